@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.25)
+project(descry VERSION 0.1.0 DESCRIPTION "3D shape descriptors for time-varying meshes" LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(DESCRY_BUILD_TESTS "Build the doctest suite" ${PROJECT_IS_TOP_LEVEL})
+option(DESCRY_BUILD_EXAMPLES "Build the examples and the descry CLI" ${PROJECT_IS_TOP_LEVEL})
+option(DESCRY_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
+option(DESCRY_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+option(DESCRY_WERROR "Treat warnings in descry's own code as errors" OFF)
+option(DESCRY_SANITIZE "Build tests and tools with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(DESCRY_HEADER_CHECK "Compile every public header on its own (a test target)" ${PROJECT_IS_TOP_LEVEL})
+
+find_package(Eigen3 CONFIG REQUIRED)
+find_package(Spectra CONFIG REQUIRED)
+find_package(tinyobjloader CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(descry INTERFACE)
+add_library(descry::descry ALIAS descry)
+target_compile_features(descry INTERFACE cxx_std_20)
+target_include_directories(descry INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# tinyobjloader's double-precision build: OBJ coordinates are read as double like every other format.
+target_link_libraries(descry INTERFACE Eigen3::Eigen Spectra::Spectra tinyobjloader::tinyobjloader_double
+                      Threads::Threads)
+
+if(PROJECT_IS_TOP_LEVEL)
+  # Flags for descry's own targets (tests, examples, benchmarks); never forced on users.
+  add_library(descry_dev_flags INTERFACE)
+  target_compile_options(descry_dev_flags INTERFACE -Wall -Wextra $<$<BOOL:${DESCRY_WERROR}>:-Werror>)
+  if(DESCRY_SANITIZE)
+    target_compile_options(descry_dev_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                           -fno-sanitize-recover=undefined)
+    target_link_options(descry_dev_flags INTERFACE -fsanitize=address,undefined)
+  endif()
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endif()
+
+# Where scripts/setup.sh unpacks the CGAL meshes; tests and benchmarks read the environment
+# variable DESCRY_CGAL_DATA first, so a moved data folder needs no rebuild.
+set(DESCRY_CGAL_DATA "$ENV{HOME}/.cache/descry/cgal-data" CACHE PATH "Unpacked libcgal-demo data folder")
+
+if(DESCRY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DESCRY_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(DESCRY_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+if(DESCRY_INSTALL)
+  install(TARGETS descry EXPORT descryTargets)
+  install(DIRECTORY include/descry DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(DESCRY_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/descry)
+  install(EXPORT descryTargets NAMESPACE descry:: DESTINATION ${DESCRY_CMAKE_DIR})
+  configure_package_config_file(cmake/descryConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/descryConfig.cmake
+                                INSTALL_DESTINATION ${DESCRY_CMAKE_DIR})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/descryConfigVersion.cmake
+                                   COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/descryConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/descryConfigVersion.cmake
+          DESTINATION ${DESCRY_CMAKE_DIR})
+endif()

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The test command (README, .ci/run): set-up, then two builds, each running the whole suite:
+#   1. Release, -Wall -Wextra -Werror on descry's code, every header compiled alone, plus an
+#      outside project built against the installed package;
+#   2. Debug with AddressSanitizer + UndefinedBehaviorSanitizer.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs="${DESCRY_JOBS:-2}"
+
+scripts/setup.sh
+
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DDESCRY_WERROR=ON
+cmake --build build/release -j "$jobs"
+ctest --test-dir build/release --output-on-failure -j "$jobs"
+
+rm -rf build/prefix build/consumer
+cmake --install build/release --prefix build/prefix >/dev/null
+cmake -S tests/install -B build/consumer -DCMAKE_PREFIX_PATH="$PWD/build/prefix" -DCMAKE_BUILD_TYPE=Release
+cmake --build build/consumer -j "$jobs"
+build/consumer/consumer
+
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DDESCRY_SANITIZE=ON -DDESCRY_BUILD_BENCHMARKS=OFF \
+      -DDESCRY_HEADER_CHECK=OFF -DDESCRY_INSTALL=OFF
+cmake --build build/asan -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build/asan --output-on-failure -j "$jobs"
+echo "test: all green"

@@ -1,0 +1,43 @@
+# One doctest executable per module folder (tests/<module>/*.test.cpp), one ctest each, so a
+# failing module is named by ctest and modules build in parallel.
+find_package(doctest CONFIG QUIET)
+if(NOT doctest_FOUND)
+  find_path(DOCTEST_INCLUDE_DIR doctest/doctest.h REQUIRED)
+  add_library(doctest::doctest INTERFACE IMPORTED)
+  target_include_directories(doctest::doctest INTERFACE ${DOCTEST_INCLUDE_DIR})
+endif()
+
+
+add_library(descry_test_main STATIC main.cpp)
+target_link_libraries(descry_test_main PUBLIC descry::descry doctest::doctest descry_dev_flags)
+target_include_directories(descry_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(descry_test_main PUBLIC DESCRY_CGAL_DATA_DEFAULT="${DESCRY_CGAL_DATA}")
+
+file(GLOB descry_test_modules LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${descry_test_modules})
+  if(IS_DIRECTORY ${dir} AND NOT dir MATCHES "/(support|install|data)$")
+    get_filename_component(module ${dir} NAME)
+    file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.test.cpp)
+    if(sources)
+      add_executable(test_${module} ${sources})
+      target_link_libraries(test_${module} PRIVATE descry_test_main)
+      add_test(NAME ${module} COMMAND test_${module})
+      set_tests_properties(${module} PROPERTIES ENVIRONMENT "DESCRY_CLI=$<TARGET_FILE_DIR:test_${module}>/descry")
+    endif()
+  endif()
+endforeach()
+
+if(DESCRY_HEADER_CHECK)
+  # Every public header compiled alone: one generated translation unit per header.
+  file(GLOB_RECURSE public_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
+       ${PROJECT_SOURCE_DIR}/include/descry/*.hpp)
+  set(check_sources)
+  foreach(h ${public_headers})
+    string(MAKE_C_IDENTIFIER ${h} id)
+    set(src ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
+    file(CONFIGURE OUTPUT ${src} CONTENT "#include <${h}>\n#include <${h}>\n")
+    list(APPEND check_sources ${src})
+  endforeach()
+  add_library(descry_header_check OBJECT ${check_sources})
+  target_link_libraries(descry_header_check PRIVATE descry::descry descry_dev_flags)
+endif()
