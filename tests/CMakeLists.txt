@@ -41,3 +41,5 @@ if(DESCRY_HEADER_CHECK)
   add_library(descry_header_check OBJECT ${check_sources})
   target_link_libraries(descry_header_check PRIVATE descry::descry descry_dev_flags)
 endif()
+
+add_test(NAME umbrella COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/umbrella_check.cmake)

@@ -11,6 +11,8 @@
 #include "descry/core/types.hpp"
 #include "descry/core/up_axis.hpp"
 #include "descry/core/version.hpp"
+#include "descry/descriptor/descriptor.hpp"
+#include "descry/geodesic/geodesic_backend.hpp"
 #include "descry/mesh/adjacency.hpp"
 #include "descry/mesh/check.hpp"
 #include "descry/mesh/eigen_mesh.hpp"
