@@ -1,0 +1,379 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// Exact shortest paths on the edge graph of a triangle mesh (Euclidean edge lengths): the
+/// `DijkstraGeodesics` model of `GeodesicBackend`.
+///
+/// Graph distances over-estimate surface geodesics ("metrication": on a regular grid the error
+/// does not vanish under refinement, see ALGORITHMS.md §6), but they are exact, deterministic and
+/// what Hilaga et al. integrate for the MRG's mu. Use `FastMarchingGeodesics` or the heat method
+/// when the surface distance itself matters.
+///
+/// Performance notes (why the data structures are as they are):
+/// - the graph is stored once, in CSR form, with the edge lengths precomputed next to the target
+///   indices (one sequential stream per settled vertex);
+/// - vertices are renumbered internally in breadth-first order so that the vertices a wavefront
+///   touches are close in memory (subdivided and scanned meshes are often stored in an order with
+///   poor locality); results are mapped back to the caller's numbering;
+/// - the priority queue is a 4-ary heap with decrease-key through a position index, keys stored
+///   inline (no indirection on comparisons); a lazy binary heap is selectable for comparison;
+/// - all per-query scratch lives in a `Workspace` the caller may reuse, so a query allocates
+///   nothing but its result (and not even that with `distance_into`). No global state.
+///
+/// \code
+/// descry::DijkstraGeodesics dj(mesh);
+/// const std::array<descry::Index, 1> src{0};
+/// descry::VertexField d = dj.distance(src);        // metres, +inf where unreachable
+/// auto tree = dj.shortest_path_tree(src);          // predecessors, for paths
+/// std::vector<descry::Index> path = descry::tree_path(tree, 42);
+/// \endcode
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "descry/core/concepts.hpp"
+#include "descry/core/error.hpp"
+#include "descry/core/types.hpp"
+#include "descry/geodesic/geodesic_backend.hpp"
+#include "descry/mesh/adjacency.hpp"
+
+namespace descry {
+
+/// Priority queue used by `DijkstraGeodesics`.
+enum class DijkstraHeap {
+  quaternary,   ///< 4-ary heap, decrease-key via a position index (default, measured fastest)
+  lazy_binary,  ///< binary heap with duplicate entries, stale ones skipped on pop
+};
+
+/// Options of `DijkstraGeodesics`.
+struct DijkstraOptions {
+  /// Renumber vertices internally in breadth-first order for memory locality. Results are always
+  /// in the caller's numbering; this only changes speed.
+  bool reorder_vertices = true;
+  /// Priority queue implementation; both give identical distances.
+  DijkstraHeap heap = DijkstraHeap::quaternary;
+};
+
+/// A shortest-path tree: `distance[v]` in metres (+inf where unreachable or beyond the radius) and
+/// `predecessor[v]`, the previous vertex on a shortest path (-1 for sources and unreached vertices).
+/// Both in the caller's vertex numbering.
+struct DijkstraTree {
+  VertexField distance;
+  std::vector<Index> predecessor;
+};
+
+/// The vertices of the tree path from its source to `target`, source first; empty when `target`
+/// was not reached. \throws InvalidArgument if `target` is outside [0, #V).
+inline std::vector<Index> tree_path(const DijkstraTree& tree, Index target) {
+  const auto nv = static_cast<Index>(tree.predecessor.size());
+  if (target < 0 || target >= nv)
+    throw InvalidArgument("tree_path: target vertex " + std::to_string(target) + " outside [0, " +
+                          std::to_string(nv) + ")");
+  std::vector<Index> path;
+  if (!std::isfinite(tree.distance[target])) return path;
+  // A tree has at most #V vertices on a path: the bound makes a corrupted tree fail, not hang.
+  for (Index v = target; v != -1 && static_cast<Index>(path.size()) <= nv; v = tree.predecessor[v]) path.push_back(v);
+  if (static_cast<Index>(path.size()) > nv) throw InvalidArgument("tree_path: predecessor array has a cycle");
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+/// Dijkstra geodesics on the edge graph; models `GeodesicBackend`.
+///
+/// Preparation is O(F log F) (edge extraction) + O(V + E); each query is O((V + E) log V).
+/// Memory: about 28 bytes per undirected edge plus 12 bytes per vertex, plus 24 bytes per vertex
+/// in each `Workspace`.
+class DijkstraGeodesics {
+ public:
+  using Options = DijkstraOptions;
+
+  /// Per-thread scratch for queries: distances, heap and heap positions. Sized on first use and
+  /// reused afterwards; one workspace must not be used by two threads at once.
+  class Workspace {
+   public:
+    Workspace() = default;
+
+   private:
+    friend class DijkstraGeodesics;
+    struct Entry {
+      double key;
+      Index v;
+    };
+    std::vector<double> dist_;
+    std::vector<Index> pos_;   // heap slot of a vertex, -1 when not in the heap
+    std::vector<Index> pred_;  // internal predecessor ids (only filled by tree queries)
+    std::vector<Entry> heap_;
+    std::vector<Index> src_;   // sources, internal ids
+  };
+
+  /// Prepares the edge graph of `mesh`.
+  /// \tparam M a model of TriangleMesh.
+  /// \throws InvalidMeshError for non-finite coordinates or bad face indices (check_mesh).
+  template <TriangleMesh M>
+  explicit DijkstraGeodesics(const M& mesh, Options opts = {}) : opts_(opts) {
+    const MeshAdjacency adj = build_adjacency(mesh);
+    nv_ = adj.num_vertices;
+    build_order(adj);
+    // CSR in internal order with contiguous weights.
+    offsets_.assign(static_cast<std::size_t>(nv_) + 1, 0);
+    for (Index i = 0; i < nv_; ++i) {
+      const Index v = new_to_old_[i];
+      offsets_[i + 1] = offsets_[i] + (adj.vertex_offsets[v + 1] - adj.vertex_offsets[v]);
+    }
+    targets_.resize(adj.vertex_neighbors.size());
+    weights_.resize(adj.vertex_neighbors.size());
+    std::vector<Vector3> p(static_cast<std::size_t>(nv_));
+    for (Index v = 0; v < nv_; ++v) p[v] = Vector3(position(mesh, v));
+    for (Index i = 0; i < nv_; ++i) {
+      const Index v = new_to_old_[i];
+      Index k = offsets_[i];
+      for (Index j = adj.vertex_offsets[v]; j < adj.vertex_offsets[v + 1]; ++j, ++k) {
+        const Index w = adj.vertex_neighbors[j];
+        targets_[k] = old_to_new_[w];
+        weights_[k] = (p[v] - p[w]).norm();
+      }
+    }
+  }
+
+  /// #V of the prepared mesh.
+  Index num_vertices() const { return nv_; }
+  /// Number of undirected edges of the graph.
+  Index num_edges() const { return static_cast<Index>(targets_.size() / 2); }
+  const Options& options() const { return opts_; }
+
+  /// Distances in metres from the nearest source to every vertex; +inf where unreachable.
+  /// \throws InvalidArgument for an empty source list or a source outside [0, #V).
+  VertexField distance(std::span<const Index> sources) const { return distance(sources, infinity); }
+
+  /// Same, stopping the search at `radius` metres: vertices farther than `radius` are +inf; those
+  /// within get exactly the values of the unbounded query.
+  /// \throws InvalidArgument as above, or if `radius` is negative or NaN.
+  VertexField distance(std::span<const Index> sources, double radius) const {
+    Workspace ws;
+    return distance(sources, radius, ws);
+  }
+
+  /// Same, with caller-provided scratch (no O(#V) allocation besides the result once warm).
+  VertexField distance(std::span<const Index> sources, double radius, Workspace& ws) const {
+    VertexField out(nv_);
+    distance_into(sources, radius, ws, std::span<double>(out.data(), static_cast<std::size_t>(nv_)));
+    return out;
+  }
+
+  /// Writes the #V distances into `out` (caller's numbering), allocation-free once `ws` is warm.
+  /// \throws InvalidArgument as `distance`, or if `out.size() != #V`.
+  void distance_into(std::span<const Index> sources, double radius, Workspace& ws, std::span<double> out) const {
+    if (out.size() != static_cast<std::size_t>(nv_))
+      throw InvalidArgument("DijkstraGeodesics::distance_into: output has " + std::to_string(out.size()) +
+                            " entries, the mesh " + std::to_string(nv_) + " vertices");
+    run<false>(sources, radius, ws);
+    for (Index i = 0; i < nv_; ++i) {
+      const double d = ws.dist_[i];
+      out[static_cast<std::size_t>(new_to_old_[i])] = d <= radius ? d : infinity;
+    }
+  }
+
+  /// Distances and the shortest-path tree (predecessors), in the caller's numbering. Ties between
+  /// equally short paths are broken by the first relaxation that reached the final value.
+  /// \throws InvalidArgument as `distance`.
+  DijkstraTree shortest_path_tree(std::span<const Index> sources, double radius = infinity) const {
+    Workspace ws;
+    return shortest_path_tree(sources, radius, ws);
+  }
+  DijkstraTree shortest_path_tree(std::span<const Index> sources, double radius, Workspace& ws) const {
+    run<true>(sources, radius, ws);
+    DijkstraTree t;
+    t.distance.resize(nv_);
+    t.predecessor.assign(static_cast<std::size_t>(nv_), -1);
+    for (Index i = 0; i < nv_; ++i) {
+      const Index v = new_to_old_[i];
+      const double d = ws.dist_[i];
+      const bool in = d <= radius;
+      t.distance[v] = in ? d : infinity;
+      if (in && ws.pred_[i] >= 0) t.predecessor[v] = new_to_old_[ws.pred_[i]];
+    }
+    return t;
+  }
+
+ private:
+  using Entry = Workspace::Entry;
+
+  void build_order(const MeshAdjacency& adj) {
+    new_to_old_.resize(static_cast<std::size_t>(nv_));
+    old_to_new_.assign(static_cast<std::size_t>(nv_), -1);
+    if (!opts_.reorder_vertices) {
+      for (Index v = 0; v < nv_; ++v) new_to_old_[v] = old_to_new_[v] = v;
+      return;
+    }
+    // Breadth-first numbering, one component after the other (seeded at the lowest unnumbered
+    // vertex), so that graph neighbours get nearby ids.
+    Index next = 0;
+    for (Index seed = 0; seed < nv_; ++seed) {
+      if (old_to_new_[seed] != -1) continue;
+      Index head = next;
+      old_to_new_[seed] = next;
+      new_to_old_[next++] = seed;
+      while (head < next) {
+        const Index v = new_to_old_[head++];
+        for (Index w : adj.neighbors(v))
+          if (old_to_new_[w] == -1) {
+            old_to_new_[w] = next;
+            new_to_old_[next++] = w;
+          }
+      }
+    }
+  }
+
+  void prepare(std::span<const Index> sources, double radius, Workspace& ws, bool pred) const {
+    check_sources(sources, nv_, "DijkstraGeodesics");
+    if (std::isnan(radius) || radius < 0)
+      throw InvalidArgument("DijkstraGeodesics: radius must be >= 0 (got " + std::to_string(radius) + ")");
+    const auto n = static_cast<std::size_t>(nv_);
+    if (ws.pos_.size() != n) {
+      ws.pos_.assign(n, -1);
+      ws.heap_.clear();
+      ws.heap_.reserve(n);
+    }
+    ws.dist_.assign(n, infinity);
+    if (pred) ws.pred_.assign(n, -1);
+    ws.src_.clear();
+    for (Index s : sources) ws.src_.push_back(old_to_new_[s]);
+  }
+
+  template <bool kPred>
+  void run(std::span<const Index> sources, double radius, Workspace& ws) const {
+    prepare(sources, radius, ws, kPred);
+    if (opts_.heap == DijkstraHeap::quaternary)
+      run_quaternary<kPred>(radius, ws);
+    else
+      run_lazy<kPred>(radius, ws);
+  }
+
+  // 4-ary min-heap on (key, vertex) with positions in ws.pos_. Children of slot i: 4i+1..4i+4.
+  template <bool kPred>
+  void run_quaternary(double radius, Workspace& ws) const {
+    double* dist = ws.dist_.data();
+    Index* pos = ws.pos_.data();
+    std::vector<Entry>& hv = ws.heap_;
+    hv.resize(static_cast<std::size_t>(nv_));  // capacity kept between queries: no allocation
+    Entry* heap = hv.data();
+    Index size = 0;
+    const Index* off = offsets_.data();
+    const Index* tgt = targets_.data();
+    const double* wgt = weights_.data();
+
+    auto sift_up = [&](Index i, Entry e) {
+      while (i > 0) {
+        const Index parent = (i - 1) >> 2;
+        if (!(e.key < heap[parent].key)) break;
+        heap[i] = heap[parent];
+        pos[heap[i].v] = i;
+        i = parent;
+      }
+      heap[i] = e;
+      pos[e.v] = i;
+    };
+    auto sift_down = [&](Entry e) {
+      Index i = 0;
+      for (;;) {
+        const Index c = 4 * i + 1;
+        if (c >= size) break;
+        Index m = c;
+        double mk = heap[c].key;
+        const Index end = std::min<Index>(c + 4, size);
+        for (Index k = c + 1; k < end; ++k)
+          if (heap[k].key < mk) {
+            mk = heap[k].key;
+            m = k;
+          }
+        if (!(mk < e.key)) break;
+        heap[i] = heap[m];
+        pos[heap[i].v] = i;
+        i = m;
+      }
+      heap[i] = e;
+      pos[e.v] = i;
+    };
+
+    for (Index s : ws.src_)
+      if (dist[s] != 0.0) {
+        dist[s] = 0.0;
+        sift_up(size++, Entry{0.0, s});
+      }
+    while (size > 0) {
+      const Entry top = heap[0];
+      if (top.key > radius) break;
+      pos[top.v] = -1;
+      if (--size > 0) sift_down(heap[size]);
+      const double du = top.key;
+      for (Index k = off[top.v], ke = off[top.v + 1]; k < ke; ++k) {
+        const Index w = tgt[k];
+        const double nd = du + wgt[k];
+        // A settled vertex can never improve (non-negative weights, monotone rounding), so no
+        // "settled" flag is needed.
+        if (nd < dist[w]) {
+          dist[w] = nd;
+          if constexpr (kPred) ws.pred_[w] = top.v;
+          const Index p = pos[w];
+          sift_up(p < 0 ? size++ : p, Entry{nd, w});
+        }
+      }
+    }
+    for (Index i = 0; i < size; ++i) pos[heap[i].v] = -1;  // radius stop: leave pos_ all -1
+  }
+
+  template <bool kPred>
+  void run_lazy(double radius, Workspace& ws) const {
+    double* dist = ws.dist_.data();
+    std::vector<Entry>& heap = ws.heap_;
+    heap.clear();
+    auto greater = [](const Entry& a, const Entry& b) { return a.key > b.key; };
+    for (Index s : ws.src_)
+      if (dist[s] != 0.0) {
+        dist[s] = 0.0;
+        heap.push_back(Entry{0.0, s});
+      }
+    std::make_heap(heap.begin(), heap.end(), greater);
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), greater);
+      const Entry top = heap.back();
+      heap.pop_back();
+      if (top.key > radius) break;
+      if (top.key > dist[top.v]) continue;  // stale duplicate
+      for (Index k = offsets_[top.v], ke = offsets_[top.v + 1]; k < ke; ++k) {
+        const Index w = targets_[k];
+        const double nd = top.key + weights_[k];
+        if (nd < dist[w]) {
+          dist[w] = nd;
+          if constexpr (kPred) ws.pred_[w] = top.v;
+          heap.push_back(Entry{nd, w});
+          std::push_heap(heap.begin(), heap.end(), greater);
+        }
+      }
+    }
+    heap.clear();
+  }
+
+  Options opts_;
+  Index nv_ = 0;
+  std::vector<Index> new_to_old_, old_to_new_;
+  std::vector<Index> offsets_, targets_;
+  std::vector<double> weights_;
+};
+
+static_assert(GeodesicBackend<DijkstraGeodesics>);
+
+/// One-shot: Dijkstra distances from `sources` on `mesh` (see DijkstraGeodesics).
+/// \throws InvalidMeshError, InvalidArgument as DijkstraGeodesics and its `distance`.
+template <TriangleMesh M>
+VertexField dijkstra_distance(const M& mesh, std::span<const Index> sources, double radius = infinity,
+                              DijkstraOptions opts = {}) {
+  return DijkstraGeodesics(mesh, opts).distance(sources, radius);
+}
+
+}  // namespace descry
