@@ -1,0 +1,221 @@
+// SPDX-License-Identifier: MPL-2.0
+#include <doctest/doctest.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <random>
+
+#include <descry/linalg/cotan_laplacian.hpp>
+#include <descry/linalg/mass_matrix.hpp>
+
+#include "support/meshes.hpp"
+
+using namespace descry;
+
+namespace {
+
+bool all_finite(const Eigen::SparseMatrix<double>& C) {
+  for (int k = 0; k < C.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(C, k); it; ++it)
+      if (!std::isfinite(it.value())) return false;
+  return true;
+}
+
+double max_row_sum(const Eigen::SparseMatrix<double>& C) {
+  const Eigen::VectorXd r = C * Eigen::VectorXd::Ones(C.cols());
+  return r.cwiseAbs().maxCoeff();
+}
+
+double asymmetry(const Eigen::SparseMatrix<double>& C) {
+  const Eigen::SparseMatrix<double> D = C - Eigen::SparseMatrix<double>(C.transpose());
+  return D.norm();
+}
+
+double min_eigenvalue(const Eigen::SparseMatrix<double>& C) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Eigen::MatrixXd(C), Eigen::EigenvaluesOnly);
+  return es.eigenvalues()[0];
+}
+
+// A flat mesh with obtuse triangles: a grid whose interior vertices are jittered (seeded) by
+// at most 0.2 cell per axis, too little to fold a triangle.
+EigenMesh jittered_grid(int n, double amount, unsigned seed) {
+  EigenMesh m = test::grid(n, n);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-amount / n, amount / n);
+  for (int j = 1; j < n; ++j)
+    for (int i = 1; i < n; ++i) {
+      m.V(j * (n + 1) + i, 0) += u(rng);
+      m.V(j * (n + 1) + i, 1) += u(rng);
+    }
+  return m;
+}
+
+}  // namespace
+
+TEST_SUITE("spectral") {
+  TEST_CASE("cotan Laplacian of a flat grid: known weights, symmetric, rows sum to 0") {
+    const auto m = test::grid(4, 4);
+    const auto C = cotan_laplacian(m);
+    CHECK(C.rows() == num_vertices(m));
+    CHECK(asymmetry(C) < 1e-14);
+    CHECK(max_row_sum(C) < 1e-13);
+    // Right isosceles triangles: cot 45 = 1, cot 90 = 0. The axis edge between two interior
+    // vertices sees two 45 degree angles: c = (1 + 1) / 2 = 1; the diagonal sees two right angles.
+    const Index a = 1 * 5 + 1, b = 1 * 5 + 2, d = 2 * 5 + 2;
+    CHECK(C.coeff(a, b) == doctest::Approx(-1.0));
+    CHECK(std::abs(C.coeff(a, d)) < 1e-14);
+    CHECK(C.coeff(a, a) == doctest::Approx(4.0));
+  }
+
+  TEST_CASE("cotan Laplacian reproduces the Dirichlet energy of linear functions (planar mesh)") {
+    // For f linear on a planar mesh, f^T C f = |grad f|^2 * area exactly, and (C f)_i = 0 at
+    // interior vertices (linear precision), also with obtuse triangles.
+    const auto m = jittered_grid(8, 0.2, 7);
+    const auto C = cotan_laplacian(m);
+    Eigen::VectorXd f = 2.0 * m.V.col(0) - 3.0 * m.V.col(1);
+    CHECK(f.dot(C * f) == doctest::Approx(13.0 * 1.0).epsilon(1e-12));
+    const Eigen::VectorXd Cf = C * f;
+    for (int j = 1; j < 8; ++j)
+      for (int i = 1; i < 8; ++i) CHECK(std::abs(Cf[j * 9 + i]) < 1e-12);
+  }
+
+  TEST_CASE("cotan Laplacian is PSD with a one-dimensional kernel on a closed mesh") {
+    const auto m = test::icosphere(1);
+    const auto C = cotan_laplacian(m);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Eigen::MatrixXd(C), Eigen::EigenvaluesOnly);
+    CHECK(std::abs(es.eigenvalues()[0]) < 1e-12);
+    CHECK(es.eigenvalues()[1] > 1e-3);
+    CHECK(asymmetry(C) < 1e-14);
+    CHECK(max_row_sum(C) < 1e-13);
+  }
+
+  TEST_CASE("degenerate and needle triangles give finite entries and a PSD matrix") {
+    // A fan around vertex 0 with: a zero-area face (collinear), a needle, and a face whose
+    // three vertices coincide with each other.
+    EigenMesh m;
+    m.V.resize(9, 3);
+    m.V << 0, 0, 0,  //
+        1, 0, 0,     //
+        0, 1, 0,     //
+        2, 0, 0,     // collinear with 0 and 1
+        1e-13, 1, 0,  // needle with 0 and 2
+        5, 5, 5,     //
+        5, 5, 5,     // coincident with 5
+        5, 5, 5,     // coincident with 5
+        -1, -1, 0;
+    m.F.resize(6, 3);
+    m.F << 0, 1, 2,  //
+        0, 3, 1,     // zero area
+        0, 2, 4,     // needle
+        5, 6, 7,     // a point
+        0, 8, 1,     //
+        2, 8, 0;
+    auto r = cotan_laplacian_detailed(m);
+    CHECK(all_finite(r.C));
+    CHECK(r.clamped_faces == 2);
+    CHECK(r.skipped_faces == 1);
+    CHECK(asymmetry(r.C) < 1e-6 * r.C.norm());
+    CHECK(min_eigenvalue(r.C) > -1e-9 * r.C.norm());
+    // Same with the intrinsic Delaunay variant: flips must terminate and stay finite.
+    auto rd = cotan_laplacian_detailed(m, {.intrinsic_delaunay = true});
+    CHECK(all_finite(rd.C));
+    CHECK(min_eigenvalue(rd.C) > -1e-9 * rd.C.norm());
+    // And the mass matrix: the point face gets 0, so its vertices have zero area -> error.
+    CHECK_THROWS_AS(vertex_areas(m), InvalidMeshError);
+    const auto a = vertex_areas(m, {.min_vertex_area = 1e-9});
+    CHECK(a.minCoeff() > 0.0);
+    CHECK(a.allFinite());
+  }
+
+  TEST_CASE("intrinsic Delaunay: non-negative weights, same linear precision, fewer negative edges") {
+    const auto m = jittered_grid(10, 0.2, 3);
+    const auto plain = cotan_laplacian_detailed(m);
+    const auto r = cotan_laplacian_detailed(m, {.intrinsic_delaunay = true});
+    CHECK(r.delaunay_converged);
+    CHECK(r.flips > 0);
+    int negative_plain = 0, negative_delaunay = 0;
+    for (int k = 0; k < r.C.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(r.C, k); it; ++it)
+        if (it.row() != it.col() && it.value() > 1e-12) ++negative_delaunay;
+    for (int k = 0; k < plain.C.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(plain.C, k); it; ++it)
+        if (it.row() != it.col() && it.value() > 1e-12) ++negative_plain;
+    CHECK(negative_plain > 0);       // the jittered grid has non-Delaunay edges ...
+    CHECK(negative_delaunay == 0);   // ... which the flips remove (c_ij >= 0 everywhere)
+    CHECK(asymmetry(r.C) < 1e-13);
+    CHECK(max_row_sum(r.C) < 1e-12);
+    // A planar mesh stays planar intrinsically: linear functions keep their exact energy.
+    Eigen::VectorXd f = m.V.col(0) + 0.5 * m.V.col(1);
+    CHECK(f.dot(r.C * f) == doctest::Approx(1.25).epsilon(1e-10));
+    // On an already Delaunay mesh nothing flips and the matrix is the plain one.
+    const auto s = test::icosphere(2);
+    const auto rs = cotan_laplacian_detailed(s, {.intrinsic_delaunay = true});
+    CHECK(rs.flips == 0);
+    CHECK((rs.C - cotan_laplacian(s)).norm() < 1e-10 * rs.C.norm());
+  }
+
+  TEST_CASE("cotan Laplacian: invalid input throws") {
+    EigenMesh empty;
+    CHECK_THROWS_AS(cotan_laplacian(empty), InvalidMeshError);
+    auto m = test::tetrahedron();
+    m.V(1, 2) = std::nan("");
+    CHECK_THROWS_AS(cotan_laplacian(m), InvalidMeshError);
+    CHECK_THROWS_AS(cotan_laplacian(test::tetrahedron(), {.area_floor = -1.0}), InvalidArgument);
+    CHECK_THROWS_AS(cotan_laplacian(test::tetrahedron(), {.max_flips_per_edge = 0}), InvalidArgument);
+  }
+
+  TEST_CASE("mass matrix: areas sum to the surface area, exact values on a grid and a triangle") {
+    const auto g = test::grid(5, 4, 2.0, 1.0);
+    for (MassType t : {MassType::voronoi, MassType::barycentric}) {
+      const auto a = vertex_areas(g, {.type = t});
+      CHECK(a.sum() == doctest::Approx(2.0).epsilon(1e-13));
+      CHECK(a.minCoeff() > 0.0);
+      // Interior vertex of a regular right-triangle grid: the area of one grid cell.
+      CHECK(a[2 * 6 + 2] == doctest::Approx(0.4 * 0.25).epsilon(1e-13));
+    }
+    const auto s = test::icosphere(3);
+    double area = 0.0;
+    for (Index f = 0; f < num_faces(s); ++f) {
+      const auto t = face(s, f);
+      area += 0.5 * (position(s, t[1]) - position(s, t[0])).cross(position(s, t[2]) - position(s, t[0])).norm();
+    }
+    CHECK(vertex_areas(s).sum() == doctest::Approx(area).epsilon(1e-13));
+    CHECK(vertex_areas(s, {.type = MassType::barycentric}).sum() == doctest::Approx(area).epsilon(1e-13));
+    const auto R = mass_matrix(s);
+    CHECK(R.nonZeros() == num_vertices(s));
+    CHECK(R.diagonal().sum() == doctest::Approx(area).epsilon(1e-13));
+
+    // One obtuse triangle: area/2 at the obtuse corner, area/4 at the others.
+    EigenMesh t;
+    t.V.resize(3, 3);
+    t.V << 0, 0, 0, 4, 0, 0, 2, 0.5, 0;  // obtuse at vertex 2, area 1
+    t.F.resize(1, 3);
+    t.F << 0, 1, 2;
+    const auto at = vertex_areas(t);
+    CHECK(at[2] == doctest::Approx(0.5));
+    CHECK(at[0] == doctest::Approx(0.25));
+    CHECK(at[1] == doctest::Approx(0.25));
+    // An acute one: the Voronoi areas of an equilateral triangle are area/3 each.
+    t.V << 0, 0, 0, 1, 0, 0, 0.5, std::sqrt(3.0) / 2, 0;
+    const auto ae = vertex_areas(t);
+    for (int k = 0; k < 3; ++k) CHECK(ae[k] == doctest::Approx(std::sqrt(3.0) / 12));
+  }
+
+  TEST_CASE("mass matrix: an isolated vertex is an error unless a floor is requested") {
+    auto m = test::tetrahedron();
+    m.V.conservativeResize(5, 3);
+    m.V.row(4) << 3, 3, 3;
+    try {
+      (void)vertex_areas(m);
+      FAIL("expected InvalidMeshError");
+    } catch (const InvalidMeshError& e) {
+      REQUIRE(e.elements().size() == 1);
+      CHECK(e.elements()[0] == 4);
+    }
+    const auto a = vertex_areas(m, {.min_vertex_area = 1e-8});
+    CHECK(a[4] > 0.0);
+    CHECK(a[4] < 1e-7 * a[0]);
+    CHECK_THROWS_AS(vertex_areas(m, {.min_vertex_area = 2.0}), InvalidArgument);
+  }
+}
