@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// `IntegralGeodesic<Backend>`: Hilaga et al.'s integral geodesic mu (SIGGRAPH 2001; eq. 9 of
+/// Huang et al.), mu(v) = integral over S of g(v, p) dp, approximated by
+/// sum_i g(v, b_i) * area(b_i) over base vertices b_i, then normalised.
+///
+/// Base vertices (greedy cover, Hilaga §4.2; ALGORITHMS.md §2.1): take the lowest-index
+/// uncovered vertex as a base; every uncovered vertex within geodesic radius r = sqrt(c * area)
+/// joins its cell. area(b_i) is the lumped area (one third of the incident triangle areas) of the
+/// vertices of the cell, so the cells partition the surface area exactly. (Hilaga's Java port
+/// assigns each triangle to its highest-index vertex; the lumped area is the symmetric choice.)
+/// The cover uses radius-limited searches, then one full solve per base runs on
+/// `threads` std::threads, each accumulating its own partial sum (no locks in the loop).
+///
+/// Vertices not reachable from a base (another surface component) receive nothing from it, as in
+/// Hilaga's code (g treated as 0): each component's mu integrates over that component only.
+///
+/// Invariance: the bases depend only on the connectivity and r/scale, so mu_N is invariant to
+/// rigid motions and uniform scale (mu scales by s^3, which the normalisation removes).
+///
+/// Cost: #bases full solves (Dijkstra: O(N log N) each) plus the cover; memory O(N * threads).
+/// c = 0.005 gives on the order of 100-200 bases.
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <span>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "descry/core/concepts.hpp"
+#include "descry/core/error.hpp"
+#include "descry/geodesic/geodesic_backend.hpp"
+#include "descry/mesh/check.hpp"
+#include "descry/morse/morse_function.hpp"
+
+namespace descry {
+
+/// How mu is normalised.
+enum class MuNormalization {
+  range,   ///< mu_N = (mu - min) / (max - min), in [0, 1] (Huang et al. eq. 9; default)
+  hilaga,  ///< mu_N = (mu - min) / max, in [0, 1 - min/max] (Hilaga et al., their Java port)
+  none,    ///< raw mu, m^3 (distance times area)
+};
+
+/// Options of `IntegralGeodesic`.
+struct IntegralGeodesicOptions {
+  /// Cover radius coefficient: r = sqrt(c * surface area). Must be > 0.
+  Scalar c = 0.005;
+  MuNormalization normalization = MuNormalization::range;
+  /// Worker threads for the per-base solves; 0 = hardware concurrency.
+  unsigned threads = 0;
+};
+
+/// Details of one evaluation (for benchmarks, diagnostics and tests).
+struct IntegralGeodesicResult {
+  VertexField mu;               ///< normalised as requested
+  VertexField mu_raw;           ///< un-normalised mu, m^3
+  std::vector<Index> bases;     ///< base vertices, in the order chosen
+  std::vector<Scalar> base_areas;  ///< area of each base's cell, m^2 (sums to the surface area)
+  Scalar radius = 0;            ///< cover radius r, m
+};
+
+/// Per-vertex lumped area: one third of the area of each incident triangle, m^2.
+template <TriangleMesh M>
+VertexField lumped_vertex_areas(const M& mesh) {
+  VertexField a = VertexField::Zero(num_vertices(mesh));
+  for (Index f = 0; f < num_faces(mesh); ++f) {
+    const auto t = face(mesh, f);
+    const Vector3 p0 = position(mesh, t[0]), p1 = position(mesh, t[1]), p2 = position(mesh, t[2]);
+    const Scalar A = 0.5 * (p1 - p0).cross(p2 - p0).norm() / 3.0;
+    for (int k = 0; k < 3; ++k) a[t[k]] += A;
+  }
+  return a;
+}
+
+/// Hilaga's integral geodesic on any geodesic backend.
+template <GeodesicBackend Backend>
+struct IntegralGeodesic {
+  IntegralGeodesicOptions options{};
+  typename Backend::Options backend_options{};
+
+  /// mu_N per vertex (see MuNormalization).
+  /// \throws InvalidArgument if c <= 0 or not finite; InvalidMeshError for an empty mesh, NaN
+  ///         coordinates, bad indices or zero total area; whatever the backend throws.
+  template <TriangleMesh M>
+  VertexField values(const M& mesh) const {
+    return compute(mesh).mu;
+  }
+
+  /// The full result, building the backend on `mesh`.
+  template <TriangleMesh M>
+  IntegralGeodesicResult compute(const M& mesh) const {
+    check_mesh(mesh, "IntegralGeodesic");
+    check_nonempty(mesh, "IntegralGeodesic");
+    const Backend backend(mesh, backend_options);
+    return compute(mesh, backend);
+  }
+
+  /// The full result on a backend the caller prepared for `mesh`.
+  template <TriangleMesh M>
+  IntegralGeodesicResult compute(const M& mesh, const Backend& backend) const {
+    if (!(options.c > 0.0) || !std::isfinite(options.c))
+      throw InvalidArgument("IntegralGeodesic: c must be a finite positive number");
+    check_mesh(mesh, "IntegralGeodesic");
+    check_nonempty(mesh, "IntegralGeodesic");
+    const Index nv = num_vertices(mesh);
+    if (backend.num_vertices() != nv)
+      throw InvalidArgument("IntegralGeodesic: backend was prepared for another mesh");
+    const VertexField va = lumped_vertex_areas(mesh);
+    const Scalar total = va.sum();
+    if (!(total > 0.0)) throw InvalidMeshError("IntegralGeodesic: mesh has zero surface area");
+
+    IntegralGeodesicResult out;
+    out.radius = std::sqrt(options.c * total);
+    // Greedy cover, sequential by nature (each base depends on what is covered).
+    std::vector<char> covered(static_cast<std::size_t>(nv), 0);
+    for (Index v = 0; v < nv; ++v) {
+      if (covered[v]) continue;
+      const Index src[1] = {v};
+      const VertexField d = backend.distance(std::span<const Index>(src, 1), out.radius);
+      Scalar cell = 0;
+      for (Index u = 0; u < nv; ++u)
+        if (!covered[u] && d[u] <= out.radius) {
+          covered[u] = 1;
+          cell += va[u];
+        }
+      covered[v] = 1;  // even if the backend reports a tiny non-zero distance at the source
+      out.bases.push_back(v);
+      out.base_areas.push_back(cell);
+    }
+
+    // Full solves, one per base, on worker threads with private accumulators.
+    const auto nb = out.bases.size();
+    unsigned nt = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+    nt = static_cast<unsigned>(std::min<std::size_t>(nt, nb));
+    std::vector<VertexField> partial(nt, VertexField::Zero(nv));
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    auto work = [&](unsigned t) {
+      try {
+        for (std::size_t i = t; i < nb; i += nt) {
+          const Index src[1] = {out.bases[i]};
+          const VertexField g = backend.distance(std::span<const Index>(src, 1));
+          for (Index u = 0; u < nv; ++u)
+            if (std::isfinite(g[u])) partial[t][u] += g[u] * out.base_areas[i];
+        }
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    };
+    if (nt <= 1) {
+      work(0);
+    } else {
+      std::vector<std::thread> pool;
+      pool.reserve(nt);
+      for (unsigned t = 0; t < nt; ++t) pool.emplace_back(work, t);
+      for (auto& th : pool) th.join();
+    }
+    if (error) std::rethrow_exception(error);
+    out.mu_raw = VertexField::Zero(nv);
+    for (const auto& p : partial) out.mu_raw += p;  // fixed order: deterministic sum
+    out.mu = normalize(out.mu_raw, options.normalization);
+    return out;
+  }
+
+  /// Applies a normalisation to raw mu. A constant mu becomes all zeros.
+  static VertexField normalize(const VertexField& mu, MuNormalization how) {
+    if (how == MuNormalization::none || mu.size() == 0) return mu;
+    const Scalar lo = mu.minCoeff(), hi = mu.maxCoeff();
+    if (how == MuNormalization::range) {
+      if (!(hi > lo)) return VertexField::Zero(mu.size());
+      return (mu.array() - lo) / (hi - lo);
+    }
+    if (!(hi > 0.0)) return VertexField::Zero(mu.size());
+    return (mu.array() - lo) / hi;
+  }
+};
+
+}  // namespace descry

@@ -1,0 +1,755 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// `build_reeb_graph(mesh, values, opts)`: the one Reeb graph builder of descry. It produces the
+/// multi-resolution region graph (Hilaga's MRG) and, from the same sweep, the contour graph of
+/// the Spectral Reeb Graph. Types and semantics: reeb/reeb_graph.hpp; tie-breaking:
+/// morse/vertex_order.hpp.
+///
+/// Algorithm (exact, no resampling of the mesh):
+/// 1. Every vertex gets its interval under the symbolic perturbation; a triangle whose corners
+///    lie in intervals lo..hi is split along the iso-lines into hi - lo + 1 convex pieces,
+///    one per interval (a piece is named by (face, interval)).
+/// 2. Union-find over pieces: across every interior mesh edge, the pieces of its two triangles in
+///    each interval the edge meets are joined (they share that edge segment). The components are
+///    the regions (nodes).
+/// 3. Union-find over iso-segments: triangle t crossing cut l holds one segment of the contour
+///    f = c_l; segments of adjacent triangles join through the crossing point on their shared
+///    edge. Each component is one connected contour = one edge, from the region of (t, l) to
+///    the region of (t, l + 1).
+/// 4. Areas, centroids, vertex sets, value ranges and the Euler characteristic (V - E + F of the
+///    clipped piece complex) are accumulated per region; boundary loops come from the contours
+///    (and, on open meshes, the mesh-boundary arcs); genus = (2 - loops - chi) / 2.
+/// 5. Coarser resolutions merge intervals (2i, 2i+1) -> i: regions joined by a contour on the
+///    vanishing cut are unioned (chi adds up, minus one per open contour glued).
+///
+/// Cost: O(F log F) for the edge table plus O(P + X) union-find work, where P = F + #(triangle,
+/// cut) crossings and X the edge crossings; for a fixed number of cuts that is O(N log N). The
+/// Morse function is not part of it.
+///
+/// Input requirements: an edge-manifold triangle mesh (every edge in 1 or 2 triangles), finite
+/// values. Open meshes are fine (contours may then be open polylines). Several components give
+/// a graph with as many components (`ReebGraph::surface_components`). At a non-manifold
+/// (pinched) vertex the sheets are treated as separate, since pieces connect only through edges.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "descry/core/concepts.hpp"
+#include "descry/core/error.hpp"
+#include "descry/mesh/adjacency.hpp"
+#include "descry/mesh/check.hpp"
+#include "descry/morse/morse_function.hpp"
+#include "descry/morse/vertex_order.hpp"
+#include "descry/reeb/reeb_graph.hpp"
+
+namespace descry {
+
+/// Options of build_reeb_graph().
+struct ReebGraphOptions {
+  /// R: 2^R uniform intervals over [0, 1] (cuts k / 2^R, k = 1 .. 2^R - 1) of the function,
+  /// which should then be normalised to [0, 1] (IntegralGeodesic's mu_N, normalize_to_unit_range).
+  /// Used when `cuts` is empty. Range [0, 20].
+  Index resolution = 4;
+  /// User cut values, strictly increasing and finite; if non-empty they replace the uniform ones.
+  std::vector<Scalar> cuts;
+  /// Also build the coarser resolutions by merging intervals pairwise until one interval is left
+  /// (R + 1 resolutions for uniform cuts). If false, `resolutions` holds only the finest.
+  bool multiresolution = true;
+  /// Also fill `ReebGraph::contours` (the contour graph at the finest cuts, for the SRG).
+  bool contours = false;
+  /// Keep each node's `vertices` and `faces` lists (off saves memory when only the topology and
+  /// the attributes are needed).
+  bool keep_regions = true;
+};
+
+/// The convex polygon of one piece: a triangle clipped to one interval, corners in the face's
+/// orientation (so its normal agrees with the triangle's). At most 5 corners.
+struct ClippedPiece {
+  std::array<Vector3, 5> points{};
+  int size = 0;
+  /// Area, m^2.
+  Scalar area() const {
+    Vector3 s = Vector3::Zero();
+    for (int i = 1; i + 1 < size; ++i) s += (points[i] - points[0]).cross(points[i + 1] - points[0]);
+    return 0.5 * s.norm();
+  }
+};
+
+namespace detail {
+
+struct ReebDsu {
+  std::vector<Index> p;
+  explicit ReebDsu(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), Index{0}); }
+  Index find(Index x) {
+    while (p[x] != x) x = p[x] = p[p[x]];
+    return x;
+  }
+  void unite(Index a, Index b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) p[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+// Crossing point of cut c on edge (u, v), computed from the lower end (rule 3 of
+// vertex_order.hpp) so both triangles of the edge get the identical point.
+inline Vector3 reeb_crossing(const std::vector<Vector3>& P, const VertexField& f, Index u, Index v,
+                             Scalar c) {
+  if (vertex_below(f, v, u)) std::swap(u, v);
+  const Scalar t = (c - f[u]) / (f[v] - f[u]);
+  return P[u] + t * (P[v] - P[u]);
+}
+
+inline ClippedPiece reeb_clip(const std::vector<Vector3>& P, const VertexField& f,
+                              const std::vector<Index>& vint, std::span<const Scalar> cuts,
+                              const std::array<Index, 3>& t, Index j) {
+  ClippedPiece out;
+  for (int k = 0; k < 3; ++k) {
+    const Index a = t[k], b = t[(k + 1) % 3];
+    const Index ia = vint[a], ib = vint[b];
+    if (ia == j) out.points[out.size++] = P[a];
+    // Cuts bounding interval j are j - 1 (below) and j (above); cut l lies on edge (a, b) iff
+    // min(ia, ib) <= l < max(ia, ib). Emit in travel order from a to b.
+    const Index lo = std::min(ia, ib), hi = std::max(ia, ib);
+    const bool low_cut = j - 1 >= lo && j - 1 < hi, high_cut = j >= lo && j < hi;
+    if (ia < ib) {
+      if (low_cut) out.points[out.size++] = reeb_crossing(P, f, a, b, cuts[j - 1]);
+      if (high_cut) out.points[out.size++] = reeb_crossing(P, f, a, b, cuts[j]);
+    } else if (ia > ib) {
+      if (high_cut) out.points[out.size++] = reeb_crossing(P, f, a, b, cuts[j]);
+      if (low_cut) out.points[out.size++] = reeb_crossing(P, f, a, b, cuts[j - 1]);
+    }
+  }
+  return out;
+}
+
+inline std::vector<Scalar> reeb_uniform_cuts(Index R) {
+  const Index K = Index{1} << R;
+  std::vector<Scalar> c(static_cast<std::size_t>(K - 1));
+  for (Index k = 1; k < K; ++k) c[k - 1] = static_cast<Scalar>(k) / static_cast<Scalar>(K);
+  return c;
+}
+
+inline std::vector<Scalar> reeb_bounds(const std::vector<Scalar>& cuts, Scalar lo, Scalar hi) {
+  std::vector<Scalar> b;
+  b.reserve(cuts.size() + 2);
+  b.push_back(cuts.empty() ? lo : std::min(lo, cuts.front()));
+  b.insert(b.end(), cuts.begin(), cuts.end());
+  b.push_back(cuts.empty() ? hi : std::max(hi, cuts.back()));
+  return b;
+}
+
+// What the boundary-loop count needs from the finest sweep, for every resolution.
+struct ReebBoundaryData {
+  struct BEdge {
+    Index a, b, lo, hi;    // endpoints, interval range
+    Index portion_offset;  // first element id of its portions
+    Index face;            // its one face
+  };
+  std::vector<BEdge> bedges;
+  std::vector<Index> crossing_contour;  // per boundary-edge crossing: finest contour, in bedge order
+  std::vector<Index> crossing_offset;   // per bedge: first entry in crossing_contour
+  std::vector<Index> portion_node;      // per portion element: finest node
+  Index num_portions = 0;
+};
+
+// Boundary loops of every node of `res`: closed contours incident plus the components of the
+// arcs made of open contours and mesh-boundary portions.
+inline void reeb_boundary_loops(ReebResolution& res, const ReebBoundaryData& bd,
+                                const std::vector<Index>& finest_to_node,
+                                const std::vector<Index>& finest_edge_to_edge,
+                                const std::vector<ReebEdge>& finest_edges,
+                                const std::vector<Index>& vint) {
+  for (auto& n : res.nodes) n.boundary_loops = 0;
+  for (const auto& e : res.edges)
+    if (e.closed) {
+      ++res.nodes[e.lower].boundary_loops;
+      ++res.nodes[e.upper].boundary_loops;
+    }
+  if (bd.bedges.empty()) return;
+  const Index nfe = static_cast<Index>(finest_edges.size());
+  const Index ne = bd.num_portions + 2 * nfe;
+  ReebDsu dsu(static_cast<std::size_t>(ne));
+  std::vector<char> used(static_cast<std::size_t>(ne), 0);
+  std::vector<Index> region(static_cast<std::size_t>(ne), -1);
+  for (Index p = 0; p < bd.num_portions; ++p) {
+    used[p] = 1;
+    region[p] = finest_to_node[bd.portion_node[p]];
+  }
+  std::vector<std::pair<Index, Index>> vertex_rep;  // (vertex, portion) to join per vertex
+  vertex_rep.reserve(2 * bd.bedges.size());
+  for (std::size_t be = 0; be < bd.bedges.size(); ++be) {
+    const auto& E = bd.bedges[be];
+    const Index ia = vint[E.a], ib = vint[E.b];
+    vertex_rep.emplace_back(E.a, E.portion_offset + (ia - E.lo));
+    vertex_rep.emplace_back(E.b, E.portion_offset + (ib - E.lo));
+    for (Index l = E.lo; l < E.hi; ++l) {
+      const Index below = E.portion_offset + (l - E.lo), above = below + 1;
+      const Index fc = bd.crossing_contour[bd.crossing_offset[be] + (l - E.lo)];
+      const Index ce = finest_edge_to_edge[fc];
+      if (ce >= 0) {
+        const Index cb = bd.num_portions + 2 * fc, ca = cb + 1;
+        used[cb] = used[ca] = 1;
+        region[cb] = res.edges[ce].lower;
+        region[ca] = res.edges[ce].upper;
+        dsu.unite(below, cb);
+        dsu.unite(above, ca);
+      } else {
+        dsu.unite(below, above);
+      }
+    }
+  }
+  std::sort(vertex_rep.begin(), vertex_rep.end());
+  for (std::size_t i = 1; i < vertex_rep.size(); ++i)
+    if (vertex_rep[i].first == vertex_rep[i - 1].first)
+      dsu.unite(vertex_rep[i].second, vertex_rep[i - 1].second);
+  std::vector<char> seen(static_cast<std::size_t>(ne), 0);
+  for (Index x = 0; x < ne; ++x) {
+    if (!used[x]) continue;
+    const Index r = dsu.find(x);
+    if (!seen[r]) {
+      seen[r] = 1;
+      ++res.nodes[region[x]].boundary_loops;
+    }
+  }
+}
+
+inline void reeb_finish_resolution(ReebResolution& res) {
+  res.too_coarse = false;
+  for (auto& n : res.nodes) {
+    n.genus = (2 - n.boundary_loops - n.euler_characteristic) / 2;
+    if (n.genus > 0) res.too_coarse = true;
+    n.edges_down.clear();
+    n.edges_up.clear();
+  }
+  for (Index e = 0; e < static_cast<Index>(res.edges.size()); ++e) {
+    res.nodes[res.edges[e].lower].edges_up.push_back(e);
+    res.nodes[res.edges[e].upper].edges_down.push_back(e);
+  }
+}
+
+// Renumbers provisional nodes so they are sorted by interval (stable: by first appearance).
+inline std::vector<Index> reeb_sort_by_interval(const std::vector<Index>& interval_of_node) {
+  std::vector<Index> order(interval_of_node.size());
+  std::iota(order.begin(), order.end(), Index{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](Index a, Index b) { return interval_of_node[a] < interval_of_node[b]; });
+  std::vector<Index> newid(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) newid[order[k]] = static_cast<Index>(k);
+  return newid;
+}
+
+inline ContourGraph reeb_contour_graph(const ReebResolution& res, const std::vector<Vector3>& P) {
+  ContourGraph g;
+  g.cuts = res.cuts;
+  for (Index e = 0; e < static_cast<Index>(res.edges.size()); ++e) {
+    const ReebEdge& E = res.edges[e];
+    ContourNode n;
+    n.kind = ContourNodeKind::contour;
+    n.cut = E.cut;
+    n.value = res.cuts[E.cut];
+    n.position = E.centroid;
+    n.length = E.length;
+    n.region_below = E.lower;
+    n.region_above = E.upper;
+    n.reeb_edge = e;
+    g.nodes.push_back(n);
+  }
+  auto link = [&](Index a, Index b, Index region) {
+    ContourEdge ce;
+    ce.a = a;
+    ce.b = b;
+    ce.region = region;
+    ce.length = (g.nodes[a].position - g.nodes[b].position).norm();
+    g.edges.push_back(ce);
+  };
+  auto add_node = [&](ContourNodeKind kind, Index region, Index vertex, const Vector3& pos, Scalar value) {
+    ContourNode n;
+    n.kind = kind;
+    n.region_below = n.region_above = region;
+    n.vertex = vertex;
+    n.position = pos;
+    n.value = value;
+    g.nodes.push_back(n);
+    return static_cast<Index>(g.nodes.size() - 1);
+  };
+  for (Index r = 0; r < static_cast<Index>(res.nodes.size()); ++r) {
+    const ReebNode& N = res.nodes[r];
+    const auto& D = N.edges_down;
+    const auto& U = N.edges_up;
+    if (D.empty() && U.empty()) {
+      add_node(ContourNodeKind::isolated, r, -1, N.centroid, 0.5 * (N.value_min + N.value_max));
+    } else if (D.empty()) {
+      const Index leaf = add_node(ContourNodeKind::minimum, r, N.lowest_vertex,
+                                  N.lowest_vertex >= 0 ? P[N.lowest_vertex] : N.centroid, N.value_min);
+      for (Index e : U) link(leaf, e, r);
+    } else if (U.empty()) {
+      const Index leaf = add_node(ContourNodeKind::maximum, r, N.highest_vertex,
+                                  N.highest_vertex >= 0 ? P[N.highest_vertex] : N.centroid, N.value_max);
+      for (Index e : D) link(e, leaf, r);
+    } else if (D.size() == 1) {
+      for (Index e : U) link(D[0], e, r);
+    } else if (U.size() == 1) {
+      for (Index e : D) link(e, U[0], r);
+    } else {
+      const Index j = add_node(ContourNodeKind::junction, r, -1, N.centroid, 0.5 * (N.value_min + N.value_max));
+      for (Index e : D) link(e, j, r);
+      for (Index e : U) link(j, e, r);
+    }
+  }
+  return g;
+}
+
+}  // namespace detail
+
+/// Rebuilds the polygon of one piece: face `f` clipped to interval `interval` of `cuts`, under
+/// the symbolic perturbation (a piece touching a cut only at a vertex has zero area).
+/// \throws InvalidArgument for a face or interval out of range or values of the wrong size.
+template <TriangleMesh M>
+ClippedPiece clip_face_to_interval(const M& mesh, const VertexField& values, std::span<const Scalar> cuts,
+                                   Index f, Index interval) {
+  if (f < 0 || f >= num_faces(mesh)) throw InvalidArgument("clip_face_to_interval: face out of range");
+  if (interval < 0 || interval > static_cast<Index>(cuts.size()))
+    throw InvalidArgument("clip_face_to_interval: interval out of range");
+  check_vertex_field(values, num_vertices(mesh), "clip_face_to_interval");
+  const auto t = face(mesh, f);
+  std::vector<Vector3> P(static_cast<std::size_t>(num_vertices(mesh)));
+  std::vector<Index> vint(P.size());
+  for (int k = 0; k < 3; ++k) {
+    P[t[k]] = Vector3(position(mesh, t[k]));
+    vint[t[k]] = interval_of(values[t[k]], cuts);
+  }
+  return detail::reeb_clip(P, values, vint, cuts, t, interval);
+}
+
+/// Builds the Reeb graph of the piecewise-linear function `values` on `mesh`.
+/// \param mesh an edge-manifold TriangleMesh (open or closed, any number of components), metres.
+/// \param values one finite value per vertex (normalised to [0, 1] for uniform cuts).
+/// \param opts cuts, resolutions and outputs.
+/// \return all resolutions, coarsest first; see reeb_graph.hpp for the semantics.
+/// \throws InvalidMeshError for an empty mesh, NaN coordinates, bad indices, repeated vertices in
+///         a face, or an edge shared by more than two triangles (listing it);
+///         InvalidArgument for values of the wrong size or non-finite, resolution outside
+///         [0, 20], or cuts that are not finite and strictly increasing.
+template <TriangleMesh M>
+ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebGraphOptions& opts = {}) {
+  check_mesh(mesh, "build_reeb_graph");
+  check_nonempty(mesh, "build_reeb_graph");
+  const Index nv = num_vertices(mesh), nf = num_faces(mesh);
+  check_vertex_field(values, nv, "build_reeb_graph");
+  std::vector<Scalar> cuts;
+  if (opts.cuts.empty()) {
+    if (opts.resolution < 0 || opts.resolution > 20)
+      throw InvalidArgument("build_reeb_graph: resolution " + std::to_string(opts.resolution) +
+                            " outside [0, 20]");
+    cuts = detail::reeb_uniform_cuts(opts.resolution);
+  } else {
+    cuts = opts.cuts;
+    check_cuts(cuts, "build_reeb_graph");
+  }
+  const MeshAdjacency adj = build_adjacency(mesh);
+  const Index nedges = adj.num_edges();
+  for (Index e = 0; e < nedges; ++e)
+    if (adj.faces_of_edge(e).size() > 2)
+      throw InvalidMeshError("build_reeb_graph: edge (" + std::to_string(adj.edges(e, 0)) + ", " +
+                                 std::to_string(adj.edges(e, 1)) + ") is shared by " +
+                                 std::to_string(adj.faces_of_edge(e).size()) +
+                                 " triangles (non-manifold edge)",
+                             {e});
+
+  const VertexField& f = values;
+  std::vector<Vector3> P(static_cast<std::size_t>(nv));
+  for (Index v = 0; v < nv; ++v) P[v] = Vector3(position(mesh, v));
+  std::vector<Index> vint(static_cast<std::size_t>(nv));
+  for (Index v = 0; v < nv; ++v) vint[v] = interval_of(f[v], cuts);
+
+  ReebGraph G;
+  // Surface components and Euler characteristic.
+  {
+    detail::ReebDsu vd(static_cast<std::size_t>(nv));
+    for (Index e = 0; e < nedges; ++e) vd.unite(adj.edges(e, 0), adj.edges(e, 1));
+    std::vector<char> used(static_cast<std::size_t>(nv), 0);
+    for (Index t = 0; t < nf; ++t)
+      for (int k = 0; k < 3; ++k) used[face(mesh, t)[k]] = 1;
+    Index comps = 0, verts = 0;
+    for (Index v = 0; v < nv; ++v)
+      if (used[v]) {
+        ++verts;
+        if (vd.find(v) == v) ++comps;
+      }
+    G.surface_components = comps;
+    G.surface_euler_characteristic = verts - nedges + nf;
+  }
+  std::vector<Index> vcomp(static_cast<std::size_t>(nv), -1);  // component id by smallest vertex
+  {
+    detail::ReebDsu vd(static_cast<std::size_t>(nv));
+    for (Index e = 0; e < nedges; ++e) vd.unite(adj.edges(e, 0), adj.edges(e, 1));
+    std::vector<Index> id(static_cast<std::size_t>(nv), -1);
+    Index next = 0;
+    for (Index v = 0; v < nv; ++v) {
+      const Index r = vd.find(v);  // r is the smallest vertex of its component
+      if (id[r] < 0) id[r] = next++;
+      vcomp[v] = id[r];
+    }
+  }
+
+  // 1. Pieces.
+  std::vector<Index> flo(static_cast<std::size_t>(nf)), poff(static_cast<std::size_t>(nf) + 1);
+  poff[0] = 0;
+  for (Index t = 0; t < nf; ++t) {
+    const auto tr = face(mesh, t);
+    const Index a = vint[tr[0]], b = vint[tr[1]], c = vint[tr[2]];
+    flo[t] = std::min({a, b, c});
+    poff[t + 1] = poff[t] + (std::max({a, b, c}) - flo[t] + 1);
+  }
+  const Index np = poff[nf];
+  auto piece = [&](Index t, Index j) { return poff[t] + (j - flo[t]); };
+
+  // 2-3. Union-find over pieces and over segments (segment (t, l) uses the id of piece (t, l)).
+  detail::ReebDsu pd(static_cast<std::size_t>(np)), sd(static_cast<std::size_t>(np));
+  bool has_boundary = false;
+  for (Index e = 0; e < nedges; ++e) {
+    const auto fs = adj.faces_of_edge(e);
+    if (fs.size() < 2) {
+      has_boundary = true;
+      continue;
+    }
+    const Index ia = vint[adj.edges(e, 0)], ib = vint[adj.edges(e, 1)];
+    const Index lo = std::min(ia, ib), hi = std::max(ia, ib);
+    const Index t1 = fs[0], t2 = fs[1];
+    for (Index j = lo; j <= hi; ++j) pd.unite(piece(t1, j), piece(t2, j));
+    for (Index l = lo; l < hi; ++l) sd.unite(piece(t1, l), piece(t2, l));
+  }
+
+  // Finest nodes.
+  std::vector<Index> pnode(static_cast<std::size_t>(np), -1);
+  std::vector<Index> node_interval;
+  for (Index t = 0; t < nf; ++t)
+    for (Index p = poff[t]; p < poff[t + 1]; ++p) {
+      const Index r = pd.find(p);
+      if (pnode[r] < 0) {
+        pnode[r] = static_cast<Index>(node_interval.size());
+        node_interval.push_back(flo[t] + (p - poff[t]));
+      }
+      pnode[p] = pnode[r];
+    }
+  {
+    const std::vector<Index> newid = detail::reeb_sort_by_interval(node_interval);
+    for (Index p = 0; p < np; ++p) pnode[p] = newid[pnode[p]];
+    std::vector<Index> ni(node_interval.size());
+    for (std::size_t k = 0; k < ni.size(); ++k) ni[newid[k]] = node_interval[k];
+    node_interval.swap(ni);
+  }
+  const Index nn = static_cast<Index>(node_interval.size());
+
+  ReebResolution fine;
+  fine.cuts = cuts;
+  fine.bounds = opts.cuts.empty() ? detail::reeb_bounds(cuts, 0.0, 1.0)
+                                  : detail::reeb_bounds(cuts, f.minCoeff(), f.maxCoeff());
+  fine.nodes.resize(static_cast<std::size_t>(nn));
+  std::vector<Vector3> area_moment(static_cast<std::size_t>(nn), Vector3::Zero());
+  for (Index n = 0; n < nn; ++n) {
+    fine.nodes[n].interval = node_interval[n];
+    fine.nodes[n].value_min = infinity;
+    fine.nodes[n].value_max = -infinity;
+  }
+
+  // 4. Piece geometry, faces, Euler characteristic (F and the pieces' own counts).
+  std::vector<Index> chiV(static_cast<std::size_t>(nn), 0), chiE(static_cast<std::size_t>(nn), 0),
+      chiF(static_cast<std::size_t>(nn), 0);
+  for (Index t = 0; t < nf; ++t) {
+    const auto tr = face(mesh, t);
+    const Index npieces = poff[t + 1] - poff[t];
+    if (npieces == 1) {
+      const Index n = pnode[poff[t]];
+      const Vector3 c = (P[tr[0]] + P[tr[1]] + P[tr[2]]) / 3.0;
+      const Scalar A = 0.5 * (P[tr[1]] - P[tr[0]]).cross(P[tr[2]] - P[tr[0]]).norm();
+      fine.nodes[n].area += A;
+      area_moment[n] += A * c;
+      ++chiF[n];
+      if (opts.keep_regions) fine.nodes[n].faces.push_back(t);
+      continue;
+    }
+    for (Index k = 0; k < npieces; ++k) {
+      const Index j = flo[t] + k, n = pnode[poff[t] + k];
+      const ClippedPiece pc = detail::reeb_clip(P, f, vint, cuts, tr, j);
+      Vector3 s = Vector3::Zero();
+      Vector3 m = Vector3::Zero();
+      Scalar A = 0;
+      for (int i = 1; i + 1 < pc.size; ++i) {
+        const Vector3 cr = (pc.points[i] - pc.points[0]).cross(pc.points[i + 1] - pc.points[0]);
+        s += cr;
+        const Scalar a = 0.5 * cr.norm();
+        A += a;
+        m += a * (pc.points[0] + pc.points[i] + pc.points[i + 1]) / 3.0;
+      }
+      fine.nodes[n].area += A;
+      area_moment[n] += m;
+      ++chiF[n];
+      if (opts.keep_regions) fine.nodes[n].faces.push_back(t);
+      // Segment (t, j) on cut j when the face continues above it: two E (one per side region).
+      if (j < flo[t] + npieces - 1) {
+        ++chiE[n];
+        ++chiE[pnode[poff[t] + k + 1]];
+      }
+    }
+  }
+  for (Index e = 0; e < nedges; ++e) {
+    const Index t1 = adj.faces_of_edge(e)[0];
+    const Index ia = vint[adj.edges(e, 0)], ib = vint[adj.edges(e, 1)];
+    const Index lo = std::min(ia, ib), hi = std::max(ia, ib);
+    for (Index j = lo; j <= hi; ++j) ++chiE[pnode[piece(t1, j)]];
+    for (Index l = lo; l < hi; ++l) {
+      ++chiV[pnode[piece(t1, l)]];
+      ++chiV[pnode[piece(t1, l + 1)]];
+    }
+  }
+  // Vertices: the region of the piece of any incident face in the vertex's interval.
+  std::vector<Index> vnode(static_cast<std::size_t>(nv), -1);
+  for (Index t = 0; t < nf; ++t) {
+    const auto tr = face(mesh, t);
+    for (int k = 0; k < 3; ++k) {
+      const Index v = tr[k];
+      if (vnode[v] >= 0) continue;
+      vnode[v] = pnode[piece(t, vint[v])];
+    }
+  }
+  for (Index v = 0; v < nv; ++v) {
+    const Index n = vnode[v];
+    if (n < 0) continue;  // isolated vertex, in no face
+    ReebNode& N = fine.nodes[n];
+    ++chiV[n];
+    if (opts.keep_regions) N.vertices.push_back(v);
+    N.value_min = std::min(N.value_min, f[v]);
+    N.value_max = std::max(N.value_max, f[v]);
+    if (N.lowest_vertex < 0 || vertex_below(f, v, N.lowest_vertex)) N.lowest_vertex = v;
+    if (N.highest_vertex < 0 || vertex_below(f, N.highest_vertex, v)) N.highest_vertex = v;
+  }
+  for (Index n = 0; n < nn; ++n) {
+    ReebNode& N = fine.nodes[n];
+    N.resolution = 0;  // set below once the number of resolutions is known
+    N.euler_characteristic = chiV[n] - chiE[n] + chiF[n];
+    N.centroid = N.area > 0 ? Vector3(area_moment[n] / N.area) : Vector3::Zero();
+  }
+  for (Index t = 0; t < nf; ++t) {
+    // Component of each node: that of any of its faces' vertices.
+    for (Index p = poff[t]; p < poff[t + 1]; ++p) fine.nodes[pnode[p]].component = vcomp[face(mesh, t)[0]];
+  }
+
+  // Contours (edges).
+  std::vector<Index> sedge(static_cast<std::size_t>(np), -1);
+  std::vector<Vector3> length_moment;
+  for (Index t = 0; t < nf; ++t) {
+    const auto tr = face(mesh, t);
+    const Index last = poff[t + 1] - 1;
+    if (last == poff[t]) continue;
+    // Corners sorted by the perturbed order.
+    std::array<Index, 3> s = tr;
+    std::sort(s.begin(), s.end(), [&](Index a, Index b) { return vertex_below(f, a, b); });
+    for (Index p = poff[t]; p < last; ++p) {
+      const Index l = flo[t] + (p - poff[t]);
+      const Index r = sd.find(p);
+      if (sedge[r] < 0) {
+        sedge[r] = static_cast<Index>(fine.edges.size());
+        ReebEdge E;
+        E.lower = pnode[p];
+        E.upper = pnode[p + 1];
+        E.cut = l;
+        fine.edges.push_back(E);
+        length_moment.push_back(Vector3::Zero());
+      }
+      const Index e = sedge[p] = sedge[r];
+      const Vector3 x = detail::reeb_crossing(P, f, s[0], s[2], cuts[l]);
+      const Vector3 y = vint[s[1]] > l ? detail::reeb_crossing(P, f, s[0], s[1], cuts[l])
+                                       : detail::reeb_crossing(P, f, s[1], s[2], cuts[l]);
+      const Scalar len = (x - y).norm();
+      fine.edges[e].length += len;
+      length_moment[e] += 0.5 * len * (x + y);
+    }
+  }
+  const Index nfe = static_cast<Index>(fine.edges.size());
+  for (Index e = 0; e < nfe; ++e) {
+    ReebEdge& E = fine.edges[e];
+    E.finest_edge = e;
+    // Zero total length only when every segment passes through vertices on the cut (a
+    // degenerate but valid case): fall back to the midpoint of the two regions.
+    E.centroid = E.length > 0 ? Vector3(length_moment[e] / E.length)
+                              : Vector3(0.5 * (fine.nodes[E.lower].centroid + fine.nodes[E.upper].centroid));
+  }
+  // Value ranges: regions reaching a cut attain it.
+  for (const ReebEdge& E : fine.edges) {
+    fine.nodes[E.lower].value_max = std::max(fine.nodes[E.lower].value_max, cuts[E.cut]);
+    fine.nodes[E.upper].value_min = std::min(fine.nodes[E.upper].value_min, cuts[E.cut]);
+  }
+
+  // Mesh boundary: open contours and the data for boundary loops.
+  detail::ReebBoundaryData bd;
+  if (has_boundary) {
+    for (Index e = 0; e < nedges; ++e) {
+      const auto fs = adj.faces_of_edge(e);
+      if (fs.size() != 1) continue;
+      const Index a = adj.edges(e, 0), b = adj.edges(e, 1);
+      const Index lo = std::min(vint[a], vint[b]), hi = std::max(vint[a], vint[b]);
+      bd.bedges.push_back({a, b, lo, hi, bd.num_portions, fs[0]});
+      bd.crossing_offset.push_back(static_cast<Index>(bd.crossing_contour.size()));
+      for (Index j = lo; j <= hi; ++j) bd.portion_node.push_back(pnode[piece(fs[0], j)]);
+      bd.num_portions += hi - lo + 1;
+      for (Index l = lo; l < hi; ++l) {
+        const Index ce = sedge[piece(fs[0], l)];
+        bd.crossing_contour.push_back(ce);
+        fine.edges[ce].closed = false;
+      }
+    }
+  }
+  const std::vector<ReebEdge> finest_edges = fine.edges;
+  {
+    std::vector<Index> id_nodes(static_cast<std::size_t>(nn)), id_edges(static_cast<std::size_t>(nfe));
+    std::iota(id_nodes.begin(), id_nodes.end(), Index{0});
+    std::iota(id_edges.begin(), id_edges.end(), Index{0});
+    detail::reeb_boundary_loops(fine, bd, id_nodes, id_edges, finest_edges, vint);
+  }
+  detail::reeb_finish_resolution(fine);
+  if (opts.contours) G.contours = detail::reeb_contour_graph(fine, P);
+
+  // 5. Coarser resolutions.
+  std::vector<ReebResolution> stack;
+  stack.push_back(std::move(fine));
+  std::vector<Index> finest_to_node(static_cast<std::size_t>(nn));
+  std::iota(finest_to_node.begin(), finest_to_node.end(), Index{0});
+  std::vector<Index> finest_edge_to_edge(static_cast<std::size_t>(nfe));
+  std::iota(finest_edge_to_edge.begin(), finest_edge_to_edge.end(), Index{0});
+  while (opts.multiresolution && stack.back().num_intervals() > 1) {
+    ReebResolution& F = stack.back();
+    const Index fn = static_cast<Index>(F.nodes.size());
+    detail::ReebDsu nd(static_cast<std::size_t>(fn));
+    for (const ReebEdge& E : F.edges)
+      if (E.cut % 2 == 0) nd.unite(E.lower, E.upper);
+    std::vector<Index> cid(static_cast<std::size_t>(fn), -1), cint;
+    for (Index n = 0; n < fn; ++n) {
+      const Index r = nd.find(n);
+      if (cid[r] < 0) {
+        cid[r] = static_cast<Index>(cint.size());
+        cint.push_back(F.nodes[n].interval / 2);
+      }
+      cid[n] = cid[r];
+    }
+    const std::vector<Index> newid = detail::reeb_sort_by_interval(cint);
+    ReebResolution C;
+    for (std::size_t l = 1; l < F.cuts.size(); l += 2) C.cuts.push_back(F.cuts[l]);
+    C.bounds.push_back(F.bounds.front());
+    C.bounds.insert(C.bounds.end(), C.cuts.begin(), C.cuts.end());
+    C.bounds.push_back(F.bounds.back());
+    C.nodes.resize(cint.size());
+    std::vector<Vector3> moment(cint.size(), Vector3::Zero());
+    for (auto& N : C.nodes) {
+      N.value_min = infinity;
+      N.value_max = -infinity;
+    }
+    for (Index n = 0; n < fn; ++n) {
+      const Index c = newid[cid[n]];
+      ReebNode& child = F.nodes[n];
+      ReebNode& N = C.nodes[c];
+      child.parent = c;
+      N.children.push_back(n);
+      N.interval = child.interval / 2;
+      N.component = child.component;
+      N.area += child.area;
+      moment[c] += child.area * child.centroid;
+      N.value_min = std::min(N.value_min, child.value_min);
+      N.value_max = std::max(N.value_max, child.value_max);
+      N.euler_characteristic += child.euler_characteristic;
+      if (child.lowest_vertex >= 0 && (N.lowest_vertex < 0 || vertex_below(f, child.lowest_vertex, N.lowest_vertex)))
+        N.lowest_vertex = child.lowest_vertex;
+      if (child.highest_vertex >= 0 &&
+          (N.highest_vertex < 0 || vertex_below(f, N.highest_vertex, child.highest_vertex)))
+        N.highest_vertex = child.highest_vertex;
+      if (opts.keep_regions) {
+        N.vertices.insert(N.vertices.end(), child.vertices.begin(), child.vertices.end());
+        N.faces.insert(N.faces.end(), child.faces.begin(), child.faces.end());
+      }
+    }
+    std::vector<Index> edge_map(F.edges.size(), -1);
+    for (std::size_t e = 0; e < F.edges.size(); ++e) {
+      const ReebEdge& E = F.edges[e];
+      if (E.cut % 2 == 0) {
+        if (!E.closed) --C.nodes[newid[cid[E.lower]]].euler_characteristic;  // glued along an arc
+        continue;
+      }
+      ReebEdge D = E;
+      D.lower = newid[cid[E.lower]];
+      D.upper = newid[cid[E.upper]];
+      D.cut = (E.cut - 1) / 2;
+      edge_map[e] = static_cast<Index>(C.edges.size());
+      C.edges.push_back(D);
+    }
+    for (std::size_t c = 0; c < C.nodes.size(); ++c) {
+      ReebNode& N = C.nodes[c];
+      N.centroid = N.area > 0 ? Vector3(moment[c] / N.area) : Vector3::Zero();
+      if (opts.keep_regions) {
+        std::sort(N.vertices.begin(), N.vertices.end());
+        std::sort(N.faces.begin(), N.faces.end());
+        N.faces.erase(std::unique(N.faces.begin(), N.faces.end()), N.faces.end());
+      }
+    }
+    for (auto& x : finest_to_node) x = newid[cid[x]];
+    for (auto& x : finest_edge_to_edge)
+      if (x >= 0) x = edge_map[x];
+    detail::reeb_boundary_loops(C, bd, finest_to_node, finest_edge_to_edge, finest_edges, vint);
+    detail::reeb_finish_resolution(C);
+    stack.push_back(std::move(C));
+  }
+  G.resolutions.assign(std::make_move_iterator(stack.rbegin()), std::make_move_iterator(stack.rend()));
+  for (Index r = 0; r < G.num_resolutions(); ++r) {
+    G.resolutions[r].resolution = r;
+    for (auto& N : G.resolutions[r].nodes) N.resolution = r;
+  }
+  for (Index t = 0; t < nf; ++t) {
+    const auto tr = face(mesh, t);
+    G.total_area += 0.5 * (P[tr[1]] - P[tr[0]]).cross(P[tr[2]] - P[tr[0]]).norm();
+  }
+  G.too_coarse = G.finest().too_coarse;
+  return G;
+}
+
+/// Builds the Reeb graph of any Morse function: `build_reeb_graph(mesh, f.values(mesh), opts)`.
+template <TriangleMesh M, class F>
+  requires MorseFunction<F, M>
+ReebGraph build_reeb_graph(const M& mesh, const F& function, const ReebGraphOptions& opts = {}) {
+  return build_reeb_graph(mesh, VertexField(function.values(mesh)), opts);
+}
+
+/// The contour graph alone (the Spectral Reeb Graph before pruning): iso-contours of `values`
+/// at `cuts` as nodes, edges through the bands, leaves at extrema. Same sweep as
+/// build_reeb_graph(); call that with `.contours = true` to get the band regions too (their
+/// areas and vertex sets, indexed by ContourNode::region_below/above).
+/// \throws as build_reeb_graph().
+template <TriangleMesh M>
+ContourGraph build_contour_graph(const M& mesh, const VertexField& values, std::vector<Scalar> cuts) {
+  ReebGraphOptions o;
+  o.cuts = std::move(cuts);
+  if (o.cuts.empty()) throw InvalidArgument("build_contour_graph: no cut given");
+  o.multiresolution = false;
+  o.contours = true;
+  o.keep_regions = false;
+  return build_reeb_graph(mesh, values, o).contours;
+}
+
+/// K cut values at the middle of K equal bands of [0, 1]: c_k = (k + 1/2) / K, k = 0 .. K-1
+/// (the SRG's levels for a function normalised to [0, 1]). \throws InvalidArgument if K < 1.
+inline std::vector<Scalar> midpoint_cuts(Index K) {
+  if (K < 1) throw InvalidArgument("midpoint_cuts: need at least one level");
+  std::vector<Scalar> c(static_cast<std::size_t>(K));
+  for (Index k = 0; k < K; ++k) c[k] = (static_cast<Scalar>(k) + 0.5) / static_cast<Scalar>(K);
+  return c;
+}
+
+}  // namespace descry
