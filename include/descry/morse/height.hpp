@@ -7,6 +7,10 @@
 /// saddles and one maximum. Not invariant to rotation; tilt the axis slightly to avoid the
 /// degenerate (non-generic) symmetric cases.
 
+#include <cmath>
+
+#include <Eigen/Geometry>  // core/up_axis.hpp uses cross() without including it
+
 #include "descry/core/concepts.hpp"
 #include "descry/core/error.hpp"
 #include "descry/core/up_axis.hpp"
