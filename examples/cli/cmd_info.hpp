@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+// `descry info MESH [--json]`: counts, topology and measures of a mesh file.
+
+#include <CLI/CLI.hpp>
+
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <descry/io/read_mesh.hpp>
+#include <descry/mesh/measures.hpp>
+#include <descry/mesh/validate.hpp>
+
+#include "common.hpp"
+
+namespace descry::cli {
+
+struct InfoArgs {
+  std::string mesh;
+  bool json = false;
+};
+
+inline void run_info(const InfoArgs& a) {
+  const EigenMesh mesh = read_mesh(a.mesh);
+  const MeshReport r = validate(mesh);
+  const BoundingBox box = bounding_box(mesh);
+  const double area = surface_area(mesh);
+  const double volume = signed_volume(mesh);
+  if (a.json) {
+    json j;
+    j["vertices"] = r.num_vertices;
+    j["faces"] = r.num_faces;
+    j["edges"] = r.num_edges;
+    j["components"] = r.components.size();
+    j["boundary_loops"] = r.boundary_loops.size();
+    j["euler_characteristic"] = r.euler_characteristic;
+    j["genus"] = r.genus;
+    j["manifold"] = r.manifold;
+    j["area"] = area;
+    j["volume"] = volume;
+    j["bbox_min"] = box.empty() ? json(nullptr) : to_json_vec(box.min);
+    j["bbox_max"] = box.empty() ? json(nullptr) : to_json_vec(box.max);
+    print_json(j);
+    return;
+  }
+  auto& o = std::cout;
+  o << std::setprecision(6);
+  o << a.mesh << "\n";
+  o << "  vertices " << r.num_vertices << ", faces " << r.num_faces << ", edges " << r.num_edges << "\n";
+  o << "  components " << r.components.size() << ", boundary loops " << r.boundary_loops.size()
+    << ", Euler characteristic " << r.euler_characteristic << ", genus (closed components) " << r.genus << "\n";
+  o << "  " << (r.closed ? "closed" : "open") << ", " << (r.manifold ? "manifold" : "non-manifold") << ", "
+    << (r.consistently_oriented ? "consistently oriented" : (r.orientable ? "orientable but inconsistently oriented"
+                                                                           : "not orientable"))
+    << "\n";
+  o << "  area " << area << " m^2, signed volume " << volume << " m^3\n";
+  if (!box.empty())
+    o << "  bbox [" << box.min.x() << ", " << box.min.y() << ", " << box.min.z() << "] .. [" << box.max.x() << ", "
+      << box.max.y() << ", " << box.max.z() << "]\n";
+  auto line = [&](std::size_t n, const char* what) {
+    if (n) o << "  warning: " << n << " " << what << "\n";
+  };
+  line(r.degenerate_faces.size(), "degenerate faces");
+  line(r.duplicate_faces.size(), "duplicate faces");
+  line(r.duplicate_vertices.size(), "duplicate vertices");
+  line(r.unreferenced_vertices.size(), "unreferenced vertices");
+  line(r.non_manifold_edges.size(), "non-manifold edges");
+  line(r.non_manifold_vertices.size(), "non-manifold vertices");
+  line(r.misoriented_edges.size(), "inconsistently oriented edges");
+}
+
+}  // namespace descry::cli
+
+inline void register_cmd_info(CLI::App& app) {
+  auto args = std::make_shared<descry::cli::InfoArgs>();
+  CLI::App* sub = app.add_subcommand("info", "Counts, topology (components, boundary loops, Euler characteristic, "
+                                             "genus, manifoldness) and measures (area, volume, box) of a mesh");
+  sub->add_option("mesh", args->mesh, "mesh file (.off, .obj, .ply, .stl)")->required();
+  sub->add_flag("--json", args->json, "machine-readable output on stdout");
+  sub->callback([args] { descry::cli::run_info(*args); });
+}
