@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: MPL-2.0
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <descry/geodesic/dijkstra.hpp>
+#include <descry/morse/geodesic_field.hpp>
+#include <descry/morse/height.hpp>
+#include <descry/morse/integral_geodesic.hpp>
+#include <descry/morse/vertex_order.hpp>
+
+#include <Eigen/Geometry>
+
+#include "support/meshes.hpp"
+
+using namespace descry;
+
+TEST_SUITE("morse") {
+  TEST_CASE("height along an axis") {
+    const auto m = test::box(1, 2, 3);
+    const VertexField z = HeightFunction{}.values(m);
+    for (Index v = 0; v < 8; ++v) CHECK(z[v] == doctest::Approx(m.V(v, 2)));
+    const VertexField d = HeightFunction{Vector3(2, 0, 0)}.values(m);
+    for (Index v = 0; v < 8; ++v) CHECK(d[v] == doctest::Approx(m.V(v, 0)));
+    CHECK_THROWS_AS(HeightFunction{Vector3::Zero()}.values(m), InvalidArgument);
+    static_assert(MorseFunction<HeightFunction>);
+    static_assert(MorseFunction<IntegralGeodesic<DijkstraGeodesics>>);
+    static_assert(MorseFunction<GeodesicDistanceFunction<DijkstraGeodesics>>);
+  }
+
+  TEST_CASE("symbolic perturbation: (value, index) order and cuts just above vertices") {
+    const VertexField f = (VertexField(4) << 0.5, 0.5, 0.2, 0.5).finished();
+    const VertexOrder o = make_vertex_order(f);
+    CHECK(o.order == std::vector<Index>{2, 0, 1, 3});
+    CHECK(o.rank == std::vector<Index>{1, 2, 0, 3});
+    CHECK(vertex_below(f, 0, 1));
+    CHECK_FALSE(vertex_below(f, 1, 0));
+    const std::vector<Scalar> cuts{0.2, 0.5};
+    CHECK(interval_of(0.2, cuts) == 0);  // a value equal to a cut lies below it
+    CHECK(interval_of(0.3, cuts) == 1);
+    CHECK(interval_of(0.5, cuts) == 1);
+    CHECK(interval_of(0.7, cuts) == 2);
+    CHECK_THROWS_AS(check_cuts(std::vector<Scalar>{0.1, 0.1}, "t"), InvalidArgument);
+  }
+
+  TEST_CASE("geodesic distance from a vertex set") {
+    const auto m = test::grid(6, 6);
+    GeodesicDistanceFunction<DijkstraGeodesics> g{{0}};
+    const VertexField d = g.values(m);
+    CHECK(d[0] == 0.0);
+    CHECK(d[6] == doctest::Approx(1.0));  // along the bottom row
+    g.sources = {};
+    CHECK_THROWS_AS(g.values(m), InvalidArgument);
+  }
+
+  TEST_CASE("integral geodesic: cover, normalisations, threads") {
+    const auto m = test::torus(32, 16);
+    IntegralGeodesic<DijkstraGeodesics> mu;
+    mu.options.threads = 1;
+    const IntegralGeodesicResult r = mu.compute(m);
+    const Scalar area = lumped_vertex_areas(m).sum();
+    Scalar cells = 0;
+    for (Scalar a : r.base_areas) cells += a;
+    CHECK(cells == doctest::Approx(area).epsilon(1e-12));
+    CHECK(r.radius == doctest::Approx(std::sqrt(0.005 * area)));
+    CHECK(r.bases.size() > 20);
+    CHECK(r.mu.minCoeff() == 0.0);
+    CHECK(r.mu.maxCoeff() == doctest::Approx(1.0));
+    // A rotationally symmetric torus: mu depends only on the distance to the axis, so the
+    // outer equator is the maximum and the inner one the minimum (up to the cover's sampling).
+    Index vmax = 0, vmin = 0;
+    r.mu.maxCoeff(&vmax);
+    r.mu.minCoeff(&vmin);
+    CHECK(m.V.row(vmax).head<2>().norm() > 1.2);
+    CHECK(m.V.row(vmin).head<2>().norm() < 0.8);
+    mu.options.threads = 3;
+    const IntegralGeodesicResult t = mu.compute(m);
+    CHECK((t.mu_raw - r.mu_raw).cwiseAbs().maxCoeff() <= 1e-9 * r.mu_raw.maxCoeff());
+    const VertexField h = IntegralGeodesic<DijkstraGeodesics>::normalize(r.mu_raw, MuNormalization::hilaga);
+    CHECK(h.minCoeff() == 0.0);
+    CHECK(h.maxCoeff() == doctest::Approx(1.0 - r.mu_raw.minCoeff() / r.mu_raw.maxCoeff()));
+    mu.options.c = -1;
+    CHECK_THROWS_AS(mu.compute(m), InvalidArgument);
+  }
+
+  TEST_CASE("mu_N is invariant to rigid motion and uniform scale") {
+    const auto m = test::icosphere(2);
+    EigenMesh b = m;
+    b.V.col(0) *= 1.7;  // an ellipsoid, so mu is not constant
+    EigenMesh moved = b;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vector3(1, 2, 3).normalized()).toRotationMatrix();
+    for (Index v = 0; v < b.V.rows(); ++v)
+      moved.V.row(v) = (2.5 * R * Vector3(b.V.row(v).transpose()) + Vector3(3, -1, 4)).transpose();
+    const IntegralGeodesic<DijkstraGeodesics> mu;
+    const VertexField a = mu.values(b), c = mu.values(moved);
+    CHECK((a - c).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK(a.maxCoeff() - a.minCoeff() == doctest::Approx(1.0));
+  }
+
+  TEST_CASE("bad meshes") {
+    auto m = test::tetrahedron();
+    m.V(0, 0) = std::nan("");
+    CHECK_THROWS_AS(IntegralGeodesic<DijkstraGeodesics>{}.values(m), InvalidMeshError);
+    CHECK_THROWS_AS(HeightFunction{}.values(m), InvalidMeshError);
+    CHECK_THROWS_AS(IntegralGeodesic<DijkstraGeodesics>{}.values(EigenMesh{}), InvalidMeshError);
+  }
+}
