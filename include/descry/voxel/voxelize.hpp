@@ -1,0 +1,599 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// Occupied voxels of a triangle mesh, as runs along grid columns.
+///
+/// **Closed meshes (scanline parity/winding along columns).** Every triangle is projected onto the
+/// grid's xy plane and rasterised onto the column centres it covers; at each covered column centre
+/// the height of the triangle gives one *crossing*, signed by the side the triangle faces
+/// (+1 entering when going up through a downward-facing triangle, -1 leaving). Crossings are
+/// bucketed per column (counting sort), sorted by height, and the intervals where the running
+/// winding number is non-zero (FillRule::nonzero) or odd (FillRule::even_odd) become spans of voxel
+/// centres. Cost O(N_g^2 + F + crossings), against O(N_g^3 * query) for testing every centre.
+///
+/// Robustness: projected vertex positions are snapped to a fixed-point lattice (2^b sub-steps per
+/// cell, b <= 20) so that every coverage test is exact integer arithmetic, and points lying exactly
+/// on a projected edge or vertex are decided by a symbolic perturbation of the column centre
+/// (towards +x, then +y: a "top-left" rule). A column centre therefore meets the surface of a
+/// closed mesh consistently: never twice at a shared edge or vertex, never zero times through a
+/// hole between triangles, and exactly in pairs at silhouette folds. Vertical triangles (zero
+/// projected area) contribute nothing, consistently with their neighbours.
+///
+/// **Open meshes (generalised winding number).** For a mesh S with boundary, descry closes every
+/// connected component of the boundary with a cone D from the mean of its vertices, so S + D is a
+/// cycle and its winding number J is the signed crossing count above. The generalised winding
+/// number of S is then exactly w_S(p) = J(p) - w_D(p), where w_D is the solid angle of the small cap
+/// triangles over 4 pi. Since |w_D(p)| <= area(D_k) / (4 pi (|p - c_k| - R_k)^2), w_D only matters
+/// (can reach 1/2) inside a ball around each hole; there every voxel centre is evaluated exactly
+/// (Van Oosterom-Strackee solid angles over the B cap triangles) and classified by |w_S| > 1/2, and
+/// everywhere else J != 0 decides. Cost O(N_g^2 + F + crossings + V_zone * B), V_zone = voxel
+/// centres within the holes' influence balls (radius about R_k + 0.84 sqrt(area_k)).
+///
+/// **Choosing the path.** `InsideTest::closed` (default) checks in O(F), with no allocation, that
+/// the faces form a cycle: every undirected edge is used as often a->b as b->a (nonzero rule) or an
+/// even number of times (even-odd rule). This is tested by summing two 64-bit mixing hashes of the
+/// edges with signs (resp. xor), so an unmatched edge goes unnoticed only with probability ~2^-128.
+/// An open mesh then throws InvalidMeshError naming the option to use; `InsideTest::automatic`
+/// falls back to the winding path instead. `is_closed_manifold` is the strict check (every edge in
+/// exactly two faces with opposite orientation) from `build_adjacency`.
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "descry/core/concepts.hpp"
+#include "descry/core/error.hpp"
+#include "descry/mesh/adjacency.hpp"
+#include "descry/mesh/check.hpp"
+#include "descry/voxel/voxel_grid.hpp"
+
+namespace descry {
+
+/// How voxelize decides which voxel centres are inside.
+enum class InsideTest {
+  closed,     ///< crossing counts along columns; throws InvalidMeshError if the mesh is not closed
+  winding,    ///< generalised winding number |w| > 1/2 (open meshes, holes, soups of patches)
+  automatic,  ///< `closed` when the O(F) closedness check passes, else `winding`
+};
+
+/// Which running crossing counts are "inside" on the closed path (the winding path always uses
+/// |w| > 1/2, which for a closed mesh equals `nonzero`).
+enum class FillRule {
+  nonzero,   ///< winding number != 0: overlapping components are united, orientation-agnostic
+  even_odd,  ///< ray parity: odd crossing count; tolerates inconsistently oriented closed meshes
+};
+
+/// Options of voxelize.
+struct VoxelizeOptions {
+  InsideTest method = InsideTest::closed;
+  FillRule fill = FillRule::nonzero;
+};
+
+/// Voxels (x, y, z_begin .. z_end-1) of one grid column, all occupied. z_end is exclusive.
+struct VoxelSpan {
+  Index x = 0, y = 0, z_begin = 0, z_end = 0;
+  Index size() const { return z_end - z_begin; }
+  friend bool operator==(const VoxelSpan&, const VoxelSpan&) = default;
+};
+
+/// The occupied voxels of a mesh on a grid, as maximal runs along columns.
+struct VoxelSpans {
+  VoxelGrid grid;
+  /// Sorted by (y, x, z_begin); within a column spans neither overlap nor touch.
+  std::vector<VoxelSpan> spans;
+  /// N_o: total number of occupied voxels.
+  std::int64_t occupied = 0;
+  /// Number of surface crossings found (including cap triangles on the winding path).
+  std::int64_t crossings = 0;
+  /// True when the generalised winding number path was used.
+  bool used_winding = false;
+  /// Voxel centres whose winding number was evaluated exactly (winding path only).
+  std::int64_t winding_evaluations = 0;
+
+  /// Occupied volume in cubic metres (N_o * cell^3).
+  double volume() const { return double(occupied) * grid.cell * grid.cell * grid.cell; }
+  /// Calls f(i, j, k) for every occupied voxel, span by span.
+  template <class F>
+  void for_each_voxel(F&& f) const {
+    for (const VoxelSpan& s : spans)
+      for (Index k = s.z_begin; k < s.z_end; ++k) f(s.x, s.y, k);
+  }
+  /// Calls f(const Vector3& centre) with the world position (metres) of every occupied voxel centre.
+  template <class F>
+  void for_each_centre(F&& f) const {
+    for (const VoxelSpan& s : spans)
+      for (Index k = s.z_begin; k < s.z_end; ++k) f(grid.centre(s.x, s.y, k));
+  }
+  /// Dense occupancy, index (k * ny + j) * nx + i; for tests and small grids only.
+  std::vector<std::uint8_t> to_dense() const {
+    std::vector<std::uint8_t> d(static_cast<std::size_t>(grid.num_cells()), 0);
+    for_each_voxel([&](Index i, Index j, Index k) {
+      d[(static_cast<std::size_t>(k) * grid.dims[1] + j) * grid.dims[0] + i] = 1;
+    });
+    return d;
+  }
+};
+
+/// A boundary edge of a mesh: net number of times the faces traverse from -> to (> 0).
+struct BoundaryEdge {
+  Index from = 0, to = 0, multiplicity = 0;
+};
+
+namespace detail {
+
+inline std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+inline std::uint64_t edge_key(Index a, Index b) {
+  const auto lo = static_cast<std::uint32_t>(std::min(a, b)), hi = static_cast<std::uint32_t>(std::max(a, b));
+  return (std::uint64_t(lo) << 32) | hi;
+}
+
+}  // namespace detail
+
+/// O(F), allocation-free test that the faces of `mesh` form a cycle: for FillRule::nonzero every
+/// undirected edge is traversed equally often in both directions; for FillRule::even_odd every
+/// undirected edge is used an even number of times. A closed, consistently oriented mesh passes
+/// both; non-manifold but balanced edges (two closed surfaces sharing an edge) pass too. Hashed
+/// (see the file comment): a failing mesh passes only with probability ~2^-128.
+/// \pre indices in range (see check_mesh).
+template <TriangleMesh M>
+bool faces_form_cycle(const M& mesh, FillRule rule = FillRule::nonzero) {
+  std::uint64_t h1 = 0, h2 = 0;
+  const Index nf = num_faces(mesh);
+  for (Index f = 0; f < nf; ++f) {
+    const std::array<Index, 3> t = face(mesh, f);
+    for (int c = 0; c < 3; ++c) {
+      const Index a = t[c], b = t[(c + 1) % 3];
+      const std::uint64_t key = detail::edge_key(a, b);
+      const std::uint64_t x1 = detail::splitmix64(key), x2 = detail::splitmix64(key ^ 0x5bd1e9955bd1e995ull);
+      if (rule == FillRule::even_odd) {
+        h1 ^= x1;
+        h2 ^= x2;
+      } else if (a < b) {
+        h1 += x1;
+        h2 += x2;
+      } else {
+        h1 -= x1;
+        h2 -= x2;
+      }
+    }
+  }
+  return h1 == 0 && h2 == 0;
+}
+
+/// The exact boundary of the face chain: every undirected edge whose traversals do not cancel
+/// (nonzero: net count a->b minus b->a; even_odd: odd count, oriented as first seen), sorted by
+/// (min vertex, max vertex). Empty for a closed mesh. O(F log F).
+/// \pre indices in range (see check_mesh).
+template <TriangleMesh M>
+std::vector<BoundaryEdge> boundary_edges(const M& mesh, FillRule rule = FillRule::nonzero) {
+  struct HalfEdge {
+    std::uint64_t key;
+    Index from, to;
+  };
+  const Index nf = num_faces(mesh);
+  std::vector<HalfEdge> he;
+  he.reserve(static_cast<std::size_t>(nf) * 3);
+  for (Index f = 0; f < nf; ++f) {
+    const std::array<Index, 3> t = face(mesh, f);
+    for (int c = 0; c < 3; ++c) he.push_back({detail::edge_key(t[c], t[(c + 1) % 3]), t[c], t[(c + 1) % 3]});
+  }
+  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
+  std::vector<BoundaryEdge> out;
+  for (std::size_t i = 0; i < he.size();) {
+    std::size_t j = i;
+    Index net = 0;  // traversals lo->hi minus hi->lo
+    const Index lo = static_cast<Index>(he[i].key >> 32), hi = static_cast<Index>(he[i].key & 0xffffffffu);
+    for (; j < he.size() && he[j].key == he[i].key; ++j) net += he[j].from == lo ? 1 : -1;
+    if (rule == FillRule::even_odd) {
+      if ((j - i) % 2 == 1) out.push_back({he[i].from, he[i].to, 1});
+    } else if (net > 0) {
+      out.push_back({lo, hi, net});
+    } else if (net < 0) {
+      out.push_back({hi, lo, -net});
+    }
+    i = j;
+  }
+  return out;
+}
+
+/// Strict closedness from the adjacency tables: every edge is shared by exactly two faces that
+/// traverse it in opposite directions (closed, edge-manifold, consistently oriented).
+template <TriangleMesh M>
+bool is_closed_manifold(const M& mesh, const MeshAdjacency& adj) {
+  for (Index e = 0; e < adj.num_edges(); ++e) {
+    const auto fs = adj.faces_of_edge(e);
+    if (fs.size() != 2) return false;
+    const Index a = adj.edges(e, 0), b = adj.edges(e, 1);
+    int dir = 0;  // +1 per face going a->b, -1 per face going b->a
+    for (Index f : fs) {
+      const std::array<Index, 3> t = face(mesh, f);
+      for (int c = 0; c < 3; ++c) {
+        if (t[c] == a && t[(c + 1) % 3] == b) ++dir;
+        if (t[c] == b && t[(c + 1) % 3] == a) --dir;
+      }
+    }
+    if (dir != 0) return false;
+  }
+  return true;
+}
+
+namespace detail {
+
+/// One surface crossing of a grid column: height in cell units above the grid's bottom face,
+/// and the change of winding number when passing it upwards.
+struct ColumnCrossing {
+  double z;
+  Index delta;
+};
+
+/// Fixed-point rasteriser of projected triangles onto column centres.
+class ColumnRasteriser {
+ public:
+  ColumnRasteriser(const VoxelGrid& g, double max_abs_cells) : nx_(g.dims[0]), ny_(g.dims[1]) {
+    // Snapped coordinates must stay below 2^29 so that every edge function fits in int64.
+    const double lim = std::max({max_abs_cells, double(nx_), double(ny_)}) + 2.0;
+    bits_ = 20;
+    while (bits_ > 1 && lim * double(std::int64_t(1) << bits_) >= double(std::int64_t(1) << 29)) --bits_;
+    if (lim * double(std::int64_t(1) << bits_) >= double(std::int64_t(1) << 29))
+      throw ResourceError("voxelize: the mesh lies too far (in cells) from the voxel grid for exact rasterisation");
+    step_ = std::int64_t(1) << bits_;
+    half_ = step_ / 2;
+    scale_ = double(step_);
+  }
+  std::int64_t snap(double cells) const { return std::llround(cells * scale_); }
+
+  struct P {
+    std::int64_t x, y;
+    double z;
+  };
+  struct Raw {
+    Index col;
+    Index delta;
+    double z;
+  };
+
+  /// Appends the crossings of triangle (a, b, c) (grid cell units, z unsnapped) with weight w
+  /// (crossing delta = -w for an upward-facing triangle, +w for a downward-facing one).
+  void rasterise(P a, P b, P c, Index w, std::vector<Raw>& out) const {
+    std::int64_t area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    if (area == 0) return;
+    Index delta = -w;
+    if (area < 0) {
+      std::swap(b, c);
+      area = -area;
+      delta = w;
+    }
+    const std::int64_t minx = std::min({a.x, b.x, c.x}), maxx = std::max({a.x, b.x, c.x});
+    const std::int64_t miny = std::min({a.y, b.y, c.y}), maxy = std::max({a.y, b.y, c.y});
+    // Column i has its centre at x = i * step + half.
+    const std::int64_t i0 = std::max<std::int64_t>(0, ceil_div(minx - half_, step_));
+    const std::int64_t i1 = std::min<std::int64_t>(nx_ - 1, floor_div(maxx - half_, step_));
+    if (i0 > i1) return;
+    const std::int64_t j0 = std::max<std::int64_t>(0, ceil_div(miny - half_, step_));
+    const std::int64_t j1 = std::min<std::int64_t>(ny_ - 1, floor_div(maxy - half_, step_));
+    if (j0 > j1) return;
+    // Edge functions E_uv(s) = cross(v - u, s - u) > 0 on the inner side; on the edge itself the
+    // centre is perturbed by (+eps, +eps^2): inside iff dy < 0, or dy == 0 and dx > 0.
+    struct Edge {
+      std::int64_t dx, dy, ox, oy, thr;
+    };
+    auto make = [](const P& u, const P& v) {
+      const std::int64_t dx = v.x - u.x, dy = v.y - u.y;
+      return Edge{dx, dy, u.x, u.y, (dy < 0 || (dy == 0 && dx > 0)) ? 0 : 1};
+    };
+    const Edge ea = make(b, c), eb = make(c, a), ec = make(a, b);  // opposite to a, b, c
+    const double inv = 1.0 / double(area);
+    const std::int64_t sx0 = i0 * step_ + half_;
+    for (std::int64_t j = j0; j <= j1; ++j) {
+      const std::int64_t sy = j * step_ + half_;
+      std::int64_t fa = ea.dx * (sy - ea.oy) - ea.dy * (sx0 - ea.ox);
+      std::int64_t fb = eb.dx * (sy - eb.oy) - eb.dy * (sx0 - eb.ox);
+      std::int64_t fc = ec.dx * (sy - ec.oy) - ec.dy * (sx0 - ec.ox);
+      const std::int64_t ga = -ea.dy * step_, gb = -eb.dy * step_, gc = -ec.dy * step_;
+      for (std::int64_t i = i0; i <= i1; ++i, fa += ga, fb += gb, fc += gc) {
+        if (fa >= ea.thr && fb >= eb.thr && fc >= ec.thr) {
+          const double z = (double(fa) * a.z + double(fb) * b.z + double(fc) * c.z) * inv;
+          out.push_back({static_cast<Index>(j * nx_ + i), delta, z});
+        }
+      }
+    }
+  }
+
+ private:
+  static std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+    std::int64_t q = a / b;
+    if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
+    return q;
+  }
+  static std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
+
+  std::int64_t nx_, ny_;
+  int bits_ = 20;
+  std::int64_t step_ = 1, half_ = 0;
+  double scale_ = 1.0;
+};
+
+/// Signed solid angle of triangle (a, b, c) seen from the origin (Van Oosterom & Strackee 1983):
+/// positive when the origin lies on the inner side of a counter-clockwise face.
+inline double solid_angle(const Vector3& a, const Vector3& b, const Vector3& c) {
+  const double la = a.norm(), lb = b.norm(), lc = c.norm();
+  const double num = a.dot(b.cross(c));
+  const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+  return 2.0 * std::atan2(num, den);
+}
+
+/// Appends [kb, ke) to the spans of column (i, j), merging with the previous span when they touch.
+inline void emit_span(std::vector<VoxelSpan>& spans, std::int64_t& occupied, Index i, Index j, Index kb, Index ke) {
+  if (kb >= ke) return;
+  if (!spans.empty()) {
+    VoxelSpan& last = spans.back();
+    if (last.x == i && last.y == j && last.z_end >= kb) {
+      if (ke > last.z_end) {
+        occupied += ke - last.z_end;
+        last.z_end = ke;
+      }
+      return;
+    }
+  }
+  spans.push_back({i, j, kb, ke});
+  occupied += ke - kb;
+}
+
+/// First voxel index whose centre (k + 1/2) is >= z, clamped to [0, nz].
+inline Index first_centre_at_or_above(double z, Index nz) {
+  const double k = std::ceil(z - 0.5);
+  if (!(k > 0.0)) return 0;  // also catches NaN
+  if (k >= double(nz)) return nz;
+  return static_cast<Index>(k);
+}
+
+}  // namespace detail
+
+/// Occupied voxels of `mesh` on `grid` (see the file comment for the method and its cost).
+/// \param mesh a TriangleMesh, faces counter-clockwise seen from outside (orientation matters for
+///        the winding path and the nonzero rule only through consistency)
+/// \param grid any valid grid (e.g. from make_voxel_grid); voxels outside it are not reported
+/// \throws InvalidMeshError for an empty mesh, NaN coordinates, bad indices, or (method `closed`)
+///         a mesh that is not closed, naming the option `InsideTest::winding`;
+///         InvalidArgument for a bad grid; ResourceError for a grid too large or too far away.
+template <TriangleMesh M>
+VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions& opts = {}) {
+  check_voxel_grid(grid, "voxelize");
+  check_nonempty(mesh, "voxelize");
+  check_mesh(mesh, "voxelize");
+
+  bool winding = opts.method == InsideTest::winding;
+  if (!winding) {
+    const bool closed = faces_form_cycle(mesh, opts.fill);
+    if (!closed && opts.method == InsideTest::automatic) winding = true;
+    if (!closed && opts.method == InsideTest::closed) {
+      const auto be = boundary_edges(mesh, opts.fill);
+      std::string msg = "voxelize: the mesh is not closed (" + std::to_string(be.size()) +
+                        " boundary or unmatched edges";
+      std::vector<std::int64_t> elems;
+      if (!be.empty()) {
+        msg += ", e.g. edge " + std::to_string(be[0].from) + "-" + std::to_string(be[0].to);
+        elems = {be[0].from, be[0].to};
+      }
+      msg += "); use the generalised winding number: VoxelizeOptions::method = InsideTest::winding "
+             "(or InsideTest::automatic; CLI: --winding)";
+      throw InvalidMeshError(msg, std::move(elems));
+    }
+  }
+
+  const Index nx = grid.dims[0], ny = grid.dims[1], nz = grid.dims[2];
+  const Index nv = num_vertices(mesh), nf = num_faces(mesh);
+  const double inv_cell = 1.0 / grid.cell;
+  // Vertex positions in grid cell units (origin at the grid corner).
+  std::vector<Vector3> U(static_cast<std::size_t>(nv));
+  double max_abs = 0.0;
+  for (Index v = 0; v < nv; ++v) {
+    U[v] = (grid.rotation * Vector3(position(mesh, v)) - grid.origin) * inv_cell;
+    max_abs = std::max({max_abs, std::abs(U[v].x()), std::abs(U[v].y())});
+  }
+
+  // Boundary caps (winding path): a cone from the mean of each boundary component.
+  struct Cap {
+    Vector3 a, b, c;  // cell units
+    Index weight;
+  };
+  struct Zone {
+    Vector3 centre;  // cell units
+    double radius;   // cell units
+  };
+  std::vector<Cap> caps;
+  std::vector<Zone> zones;
+  std::vector<Vector3> apex;
+  std::vector<Index> cap_component;
+  if (winding) {
+    const auto be = boundary_edges(mesh, FillRule::nonzero);
+    // Union-find over boundary vertices.
+    std::vector<Index> parent(static_cast<std::size_t>(nv), -1);
+    auto find = [&](Index x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (const auto& e : be)
+      for (Index x : {e.from, e.to})
+        if (parent[x] < 0) parent[x] = x;
+    for (const auto& e : be) {
+      const Index ra = find(e.from), rb = find(e.to);
+      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    }
+    std::vector<Index> comp_of(static_cast<std::size_t>(nv), -1);
+    std::vector<Vector3> sum;
+    std::vector<Index> cnt;
+    for (Index v = 0; v < nv; ++v) {
+      if (parent[v] < 0) continue;
+      const Index r = find(v);
+      if (comp_of[r] < 0) {
+        comp_of[r] = static_cast<Index>(sum.size());
+        sum.push_back(Vector3::Zero());
+        cnt.push_back(0);
+      }
+      comp_of[v] = comp_of[r];
+      sum[comp_of[v]] += U[v];
+      ++cnt[comp_of[v]];
+    }
+    const std::size_t ncomp = sum.size();
+    apex.resize(ncomp);
+    for (std::size_t k = 0; k < ncomp; ++k) apex[k] = sum[k] / double(cnt[k]);
+    std::vector<double> area(ncomp, 0.0), radius(ncomp, 0.0);
+    for (Index v = 0; v < nv; ++v)
+      if (comp_of[v] >= 0) radius[comp_of[v]] = std::max(radius[comp_of[v]], (U[v] - apex[comp_of[v]]).norm());
+    for (const auto& e : be) {
+      const Index k = comp_of[e.from];
+      // Edge from->to of S is cancelled by the cap triangle (apex, to, from).
+      caps.push_back({apex[k], U[e.to], U[e.from], e.multiplicity});
+      cap_component.push_back(k);
+      area[k] += 0.5 * e.multiplicity * (U[e.to] - apex[k]).cross(U[e.from] - apex[k]).norm();
+    }
+    // |w_D| < 1/2 outside the zones: each component gets 0.45 / ncomp of the budget.
+    const double beta = 0.45 / double(std::max<std::size_t>(1, ncomp));
+    for (std::size_t k = 0; k < ncomp; ++k)
+      zones.push_back({apex[k], radius[k] + std::sqrt(area[k] / (4.0 * std::numbers::pi * beta)) + 1.0});
+    for (const auto& z : zones) max_abs = std::max({max_abs, std::abs(z.centre.x()), std::abs(z.centre.y())});
+  }
+
+  detail::ColumnRasteriser R(grid, max_abs);
+  std::vector<detail::ColumnRasteriser::P> S(static_cast<std::size_t>(nv));
+  for (Index v = 0; v < nv; ++v) S[v] = {R.snap(U[v].x()), R.snap(U[v].y()), U[v].z()};
+  std::vector<detail::ColumnRasteriser::Raw> raw;
+  raw.reserve(static_cast<std::size_t>(nf) + 4 * static_cast<std::size_t>(nx + ny));
+  for (Index f = 0; f < nf; ++f) {
+    const std::array<Index, 3> t = face(mesh, f);
+    R.rasterise(S[t[0]], S[t[1]], S[t[2]], 1, raw);
+  }
+  for (const Cap& c : caps) {
+    auto sp = [&](const Vector3& p) { return detail::ColumnRasteriser::P{R.snap(p.x()), R.snap(p.y()), p.z()}; };
+    R.rasterise(sp(c.a), sp(c.b), sp(c.c), c.weight, raw);
+  }
+
+  // Counting sort of the crossings by column.
+  const std::size_t ncols = static_cast<std::size_t>(grid.num_columns());
+  std::vector<Index> offset(ncols + 1, 0);
+  for (const auto& r : raw) ++offset[static_cast<std::size_t>(r.col) + 1];
+  for (std::size_t c = 0; c < ncols; ++c) offset[c + 1] += offset[c];
+  std::vector<detail::ColumnCrossing> cross(raw.size());
+  {
+    std::vector<Index> fill(offset.begin(), offset.end() - 1);
+    for (const auto& r : raw) cross[fill[r.col]++] = {r.z, r.delta};
+  }
+  raw.clear();
+  raw.shrink_to_fit();
+
+  // Zone intervals per column (winding path).
+  struct ZoneRun {
+    Index col, k0, k1;
+  };
+  std::vector<ZoneRun> zone_runs;
+  for (const Zone& z : zones) {
+    const double r = z.radius;
+    const Index ia = std::max<Index>(0, static_cast<Index>(std::floor(z.centre.x() - r - 0.5)));
+    const Index ib = std::min<Index>(nx - 1, static_cast<Index>(std::ceil(z.centre.x() + r - 0.5)));
+    const Index ja = std::max<Index>(0, static_cast<Index>(std::floor(z.centre.y() - r - 0.5)));
+    const Index jb = std::min<Index>(ny - 1, static_cast<Index>(std::ceil(z.centre.y() + r - 0.5)));
+    for (Index j = ja; j <= jb; ++j)
+      for (Index i = ia; i <= ib; ++i) {
+        const double dx = i + 0.5 - z.centre.x(), dy = j + 0.5 - z.centre.y();
+        const double h2 = r * r - dx * dx - dy * dy;
+        if (h2 <= 0.0) continue;
+        const double h = std::sqrt(h2);
+        const Index k0 = std::max<Index>(0, static_cast<Index>(std::floor(z.centre.z() - h - 0.5)));
+        const Index k1 = std::min<Index>(nz, static_cast<Index>(std::ceil(z.centre.z() + h - 0.5)) + 1);
+        if (k0 < k1) zone_runs.push_back({j * nx + i, k0, k1});
+      }
+  }
+  std::sort(zone_runs.begin(), zone_runs.end(),
+            [](const ZoneRun& a, const ZoneRun& b) { return a.col < b.col || (a.col == b.col && a.k0 < b.k0); });
+
+  VoxelSpans out;
+  out.grid = grid;
+  out.crossings = static_cast<std::int64_t>(cross.size());
+  out.used_winding = winding;
+  const bool even_odd = !winding && opts.fill == FillRule::even_odd;
+  auto inside = [&](Index w) { return even_odd ? (w & 1) != 0 : w != 0; };
+  std::vector<std::pair<Index, Index>> base;  // J != 0 runs of one column
+  std::size_t zr = 0;
+  for (std::size_t col = 0; col < ncols; ++col) {
+    const Index lo = offset[col], hi = offset[col + 1];
+    const bool has_zone = zr < zone_runs.size() && static_cast<std::size_t>(zone_runs[zr].col) == col;
+    if (lo == hi && !has_zone) continue;
+    auto* first = cross.data() + lo;
+    auto* last = cross.data() + hi;
+    if (hi - lo <= 16) {  // insertion sort: most columns have 2-6 crossings
+      for (auto* p = first + 1; p < last; ++p)
+        for (auto* q = p; q > first && q->z < (q - 1)->z; --q) std::swap(*q, *(q - 1));
+    } else {
+      std::sort(first, last, [](const auto& a, const auto& b) { return a.z < b.z; });
+    }
+    const Index i = static_cast<Index>(col % static_cast<std::size_t>(nx));
+    const Index j = static_cast<Index>(col / static_cast<std::size_t>(nx));
+    base.clear();
+    Index w = 0;
+    double zin = 0.0;
+    for (auto* p = first; p < last; ++p) {
+      const bool was = inside(w);
+      w += p->delta;
+      const bool is = inside(w);
+      if (!was && is) zin = p->z;
+      if (was && !is) {
+        const Index kb = detail::first_centre_at_or_above(zin, nz), ke = detail::first_centre_at_or_above(p->z, nz);
+        if (kb < ke) base.emplace_back(kb, ke);
+      }
+    }
+    if (!has_zone) {
+      for (const auto& [kb, ke] : base) detail::emit_span(out.spans, out.occupied, i, j, kb, ke);
+      continue;
+    }
+    // Winding path near holes: exact w_S = J - w_D at every centre of the zone runs.
+    Index cursor = 0;
+    auto emit_base = [&](Index upto) {
+      for (const auto& [kb, ke] : base)
+        detail::emit_span(out.spans, out.occupied, i, j, std::max(kb, cursor), std::min(ke, upto));
+    };
+    const auto* cp = first;
+    Index J = 0;
+    for (; zr < zone_runs.size() && static_cast<std::size_t>(zone_runs[zr].col) == col; ++zr) {
+      const Index k0 = std::max(zone_runs[zr].k0, cursor), k1 = zone_runs[zr].k1;
+      if (k0 >= k1) continue;
+      emit_base(k0);
+      for (Index k = k0; k < k1; ++k) {
+        const double zc = k + 0.5;
+        while (cp < last && cp->z <= zc) J += (cp++)->delta;
+        const Vector3 p(i + 0.5, j + 0.5, zc);
+        double wd = 0.0;
+        for (const Cap& c : caps) wd += c.weight * detail::solid_angle(c.a - p, c.b - p, c.c - p);
+        wd /= 4.0 * std::numbers::pi;
+        ++out.winding_evaluations;
+        if (std::abs(double(J) - wd) > 0.5) detail::emit_span(out.spans, out.occupied, i, j, k, k + 1);
+      }
+      cursor = k1;
+    }
+    emit_base(nz);
+  }
+  return out;
+}
+
+/// One-shot: places a grid (make_voxel_grid) and voxelises.
+/// \throws as make_voxel_grid and voxelize.
+template <TriangleMesh M>
+VoxelSpans voxelize(const M& mesh, const VoxelGridOptions& grid_opts, const VoxelizeOptions& opts = {}) {
+  check_nonempty(mesh, "voxelize");
+  return voxelize(mesh, make_voxel_grid(mesh, grid_opts), opts);
+}
+
+}  // namespace descry
