@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// `ExtentDescriptor` ("extent"): a deliberately simple baseline descriptor of a body's pose,
+/// invariant to translation and to rotation about the vertical axis: (height of the vertex
+/// bounding box along the up axis, largest and mean horizontal distance of a vertex from the
+/// vertex centroid), in metres; dissimilarity = Euclidean distance of these three numbers.
+/// It costs O(#V), needs no valid topology, and gives the evaluation code (ROC, retrieval,
+/// transitions) a floor any real descriptor should beat.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <istream>
+#include <ostream>
+#include <string>
+
+#include "descry/core/error.hpp"
+#include "descry/core/up_axis.hpp"
+#include "descry/mesh/eigen_mesh.hpp"
+
+namespace descry {
+
+/// Baseline descriptor: vertical extent and horizontal spread of the vertices.
+class ExtentDescriptor {
+ public:
+  using Value = Eigen::Vector3d;
+
+  /// \param up the vertical axis (normalised here; default +Z).
+  /// \throws InvalidArgument for a zero or non-finite axis.
+  explicit ExtentDescriptor(Vector3 up = default_up()) : up_(up) {
+    const double n = up_.norm();
+    if (!(n > 0) || !std::isfinite(n)) throw InvalidArgument("ExtentDescriptor: up axis must be non-zero");
+    up_ /= n;
+  }
+
+  static std::string name() { return "extent"; }
+  std::string parameters() const {
+    return "extent-v1 up=" + std::to_string(up_.x()) + "," + std::to_string(up_.y()) + "," + std::to_string(up_.z());
+  }
+
+  /// \throws InvalidMeshError for an empty mesh or non-finite coordinates.
+  Value extract(const EigenMesh& m) const {
+    if (m.V.rows() == 0) throw InvalidMeshError("ExtentDescriptor: empty mesh");
+    if (!m.V.allFinite()) throw InvalidMeshError("ExtentDescriptor: non-finite vertex coordinates");
+    const Eigen::RowVector3d c = m.V.colwise().mean();
+    const Eigen::VectorXd h = (m.V * up_);
+    double rmax = 0, rsum = 0;
+    for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+      Vector3 d = (m.V.row(v) - c).transpose();
+      d -= d.dot(up_) * up_;
+      const double r = d.norm();
+      rmax = std::max(rmax, r);
+      rsum += r;
+    }
+    return Value(h.maxCoeff() - h.minCoeff(), rmax, rsum / static_cast<double>(m.V.rows()));
+  }
+
+  double dissimilarity(const Value& a, const Value& b) const { return (a - b).norm(); }
+
+  void write(std::ostream& os, const Value& a) const {
+    os.write("EXT1", 4);
+    os.write(reinterpret_cast<const char*>(a.data()), 3 * sizeof(double));
+  }
+  /// \throws IoError on a foreign or short stream.
+  Value read(std::istream& is) const {
+    char tag[4];
+    Value a;
+    if (!is.read(tag, 4) || std::memcmp(tag, "EXT1", 4) != 0) throw IoError("<stream>", "", "not an extent descriptor");
+    if (!is.read(reinterpret_cast<char*>(a.data()), 3 * sizeof(double)))
+      throw IoError("<stream>", "", "truncated extent descriptor");
+    return a;
+  }
+
+ private:
+  Vector3 up_;
+};
+
+}  // namespace descry

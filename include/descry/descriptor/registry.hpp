@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// Run-time selection of a descriptor by name ("shvr", "mds", "amrg", "srg", "extent", or any a
+/// user adds), returned type-erased as an `AnyDescriptor`, for command lines and scripts.
+///
+/// A `DescriptorRegistry` is an ordinary value (no global state): `builtin_descriptors()`
+/// returns one filled with descry's descriptors; `add` registers more. Each factory receives
+/// `DescriptorSettings`, string key/value pairs (e.g. {"metric": "l2"}); a factory must reject
+/// keys it does not know, so a typo is an error rather than silently ignored.
+
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "descry/core/error.hpp"
+#include "descry/descriptor/any_descriptor.hpp"
+#include "descry/descriptor/extent.hpp"
+
+namespace descry {
+
+/// Named settings of a descriptor, as strings (command-line style).
+using DescriptorSettings = std::map<std::string, std::string>;
+
+/// \throws InvalidArgument naming the first key of `s` not in `known`.
+inline void check_settings(const std::string& descriptor, const DescriptorSettings& s,
+                           const std::set<std::string>& known) {
+  for (const auto& [k, v] : s)
+    if (!known.count(k)) {
+      std::string list;
+      for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+      throw InvalidArgument("descriptor '" + descriptor + "' has no setting '" + k + "' (valid: " +
+                            (list.empty() ? "none" : list) + ")");
+    }
+}
+
+/// Builds a descriptor from settings. \throws InvalidArgument for a bad or unknown setting.
+using DescriptorFactory = std::function<AnyDescriptor(const DescriptorSettings&)>;
+
+/// Name -> factory.
+class DescriptorRegistry {
+ public:
+  /// Registers (or replaces) `name` with a one-line description.
+  void add(const std::string& name, DescriptorFactory factory, std::string description = {}) {
+    entries_[name] = {std::move(factory), std::move(description)};
+  }
+  bool contains(const std::string& name) const { return entries_.count(name) != 0; }
+  /// Registered names, sorted.
+  std::vector<std::string> names() const {
+    std::vector<std::string> n;
+    for (const auto& [k, v] : entries_) n.push_back(k);
+    return n;
+  }
+  const std::string& description(const std::string& name) const { return find(name).description; }
+  /// The descriptor called `name`.
+  /// \throws InvalidArgument for an unknown name (listing the valid ones) or bad settings.
+  AnyDescriptor create(const std::string& name, const DescriptorSettings& settings = {}) const {
+    return find(name).factory(settings);
+  }
+
+ private:
+  struct Entry {
+    DescriptorFactory factory;
+    std::string description;
+  };
+  const Entry& find(const std::string& name) const {
+    const auto it = entries_.find(name);
+    if (it == entries_.end()) {
+      std::string list;
+      for (const auto& [k, v] : entries_) list += (list.empty() ? "" : ", ") + k;
+      throw InvalidArgument("unknown descriptor '" + name + "' (valid: " + list + ")");
+    }
+    return it->second;
+  }
+  std::map<std::string, Entry> entries_;
+};
+
+/// A registry with every descriptor descry ships.
+inline DescriptorRegistry builtin_descriptors() {
+  DescriptorRegistry r;
+  r.add(
+      "extent",
+      [](const DescriptorSettings& s) {
+        check_settings("extent", s, {});
+        return AnyDescriptor(ExtentDescriptor{});
+      },
+      "baseline: vertical extent and horizontal spread of the vertices");
+  return r;
+}
+
+}  // namespace descry
