@@ -64,4 +64,19 @@ struct FieldFunction {
 
 static_assert(MorseFunction<FieldFunction>);
 
+/// Any Morse function rescaled to [0, 1] (normalize_to_unit_range), for uniform cuts:
+/// `Normalized<HeightFunction>{{axis}}`, `Normalized<EigenFunction>{}`.
+template <class F>
+struct Normalized {
+  F function{};
+
+  template <TriangleMesh M>
+    requires MorseFunction<F, M>
+  VertexField values(const M& mesh) const {
+    return normalize_to_unit_range(VertexField(function.values(mesh)));
+  }
+};
+
+static_assert(MorseFunction<Normalized<FieldFunction>>);
+
 }  // namespace descry

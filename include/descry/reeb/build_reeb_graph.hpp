@@ -60,7 +60,7 @@ struct ReebGraphOptions {
   /// Used when `cuts` is empty. Range [0, 20].
   Index resolution = 4;
   /// User cut values, strictly increasing and finite; if non-empty they replace the uniform ones.
-  std::vector<Scalar> cuts;
+  std::vector<Scalar> cuts{};
   /// Also build the coarser resolutions by merging intervals pairwise until one interval is left
   /// (R + 1 resolutions for uniform cuts). If false, `resolutions` holds only the finest.
   bool multiresolution = true;
