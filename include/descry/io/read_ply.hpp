@@ -1,0 +1,371 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// Reader for Stanford PLY: `ascii`, `binary_little_endian` and `binary_big_endian`.
+///
+/// The `vertex` element must have scalar properties x, y, z (any numeric type); the `face`
+/// element's list property `vertex_indices` (or `vertex_index`) gives the polygons, which are
+/// triangulated. Every other element and property (normals, colours, edges, materials, ...) is
+/// skipped by its size. Elements may come in any order.
+
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <istream>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "descry/core/error.hpp"
+#include "descry/io/detail/io_common.hpp"
+#include "descry/io/triangulate_polygon.hpp"
+#include "descry/mesh/eigen_mesh.hpp"
+
+namespace descry {
+
+namespace ply_detail {
+
+enum class Type { i8, u8, i16, u16, i32, u32, f32, f64 };
+
+inline std::optional<Type> parse_type(std::string_view s) {
+  if (s == "char" || s == "int8") return Type::i8;
+  if (s == "uchar" || s == "uint8") return Type::u8;
+  if (s == "short" || s == "int16") return Type::i16;
+  if (s == "ushort" || s == "uint16") return Type::u16;
+  if (s == "int" || s == "int32") return Type::i32;
+  if (s == "uint" || s == "uint32") return Type::u32;
+  if (s == "float" || s == "float32") return Type::f32;
+  if (s == "double" || s == "float64") return Type::f64;
+  return std::nullopt;
+}
+inline std::size_t size_of(Type t) {
+  switch (t) {
+    case Type::i8: case Type::u8: return 1;
+    case Type::i16: case Type::u16: return 2;
+    case Type::i32: case Type::u32: case Type::f32: return 4;
+    case Type::f64: return 8;
+  }
+  return 0;
+}
+inline bool is_integer(Type t) { return t != Type::f32 && t != Type::f64; }
+
+struct Property {
+  std::string name;
+  Type type = Type::f32;        // item type for lists
+  bool is_list = false;
+  Type count_type = Type::u8;   // lists only
+};
+struct Element {
+  std::string name;
+  std::int64_t count = 0;
+  std::vector<Property> props;
+};
+enum class Format { ascii, binary_le, binary_be };
+
+/// Sequential reader of the body, binary or ASCII, that reports positions in errors.
+class Body {
+ public:
+  Body(std::string_view data, std::size_t start, Format fmt, std::int64_t first_line, const std::string& name)
+      : data_(data), pos_(start), fmt_(fmt), line_(first_line), name_(name) {}
+
+  std::size_t remaining() const { return data_.size() - pos_; }
+
+  [[noreturn]] void fail(const std::string& reason) const { throw IoError(name_, where(), reason); }
+  std::string where() const {
+    return fmt_ == Format::ascii ? "line " + std::to_string(line_) : "byte " + std::to_string(pos_);
+  }
+
+  /// Reads one value of type t as a double (integers are exact up to 2^53).
+  double value(Type t, const char* what) {
+    if (fmt_ == Format::ascii) {
+      const std::string_view tok = token(what);
+      if (is_integer(t)) {
+        const auto v = io_detail::parse_int(tok);
+        if (!v) fail(std::string(what) + ": " + io_detail::quote(tok) + " is not an integer");
+        return static_cast<double>(*v);
+      }
+      const auto v = io_detail::parse_double(tok);
+      if (!v) fail(std::string(what) + ": " + io_detail::quote(tok) + " is not a number");
+      return *v;
+    }
+    const std::size_t n = size_of(t);
+    if (remaining() < n) fail(std::string("file ends inside ") + what + " (truncated)");
+    unsigned char b[8];
+    std::memcpy(b, data_.data() + pos_, n);
+    if ((fmt_ == Format::binary_be) == (std::endian::native == std::endian::little))
+      for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
+    pos_ += n;
+    switch (t) {
+      case Type::i8: { std::int8_t v; std::memcpy(&v, b, 1); return v; }
+      case Type::u8: return b[0];
+      case Type::i16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
+      case Type::u16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
+      case Type::i32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
+      case Type::u32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
+      case Type::f32: { float v; std::memcpy(&v, b, 4); return static_cast<double>(v); }
+      case Type::f64: { double v; std::memcpy(&v, b, 8); return v; }
+    }
+    return 0;
+  }
+  /// Reads an integer-typed value (list counts, indices).
+  std::int64_t integer(Type t, const char* what) { return static_cast<std::int64_t>(value(t, what)); }
+
+  /// Skips n items of type t, after checking that they can be there.
+  void skip(Type t, std::int64_t n, const char* what) {
+    if (n < 0) fail(std::string(what) + ": negative list length " + std::to_string(n));
+    if (fmt_ == Format::ascii) {
+      if (static_cast<std::uint64_t>(n) > remaining() / 2 + 1) fail(std::string(what) + ": list longer than the file");
+      for (std::int64_t i = 0; i < n; ++i) token(what);
+      return;
+    }
+    if (static_cast<std::uint64_t>(n) > remaining() / size_of(t))
+      fail(std::string(what) + ": list of " + std::to_string(n) + " items runs past the end of the file (truncated)");
+    pos_ += static_cast<std::size_t>(n) * size_of(t);
+  }
+
+  /// True if only whitespace (ASCII) or nothing (binary) is left.
+  bool at_end() {
+    if (fmt_ == Format::binary_le || fmt_ == Format::binary_be) return pos_ == data_.size();
+    skip_space();
+    return pos_ == data_.size();
+  }
+
+ private:
+  void skip_space() {
+    while (pos_ < data_.size() && io_detail::is_space(data_[pos_])) {
+      if (data_[pos_] == '\n') ++line_;
+      ++pos_;
+    }
+  }
+  std::string_view token(const char* what) {
+    skip_space();
+    if (pos_ == data_.size()) fail(std::string("file ends inside ") + what + " (truncated)");
+    const std::size_t b = pos_;
+    while (pos_ < data_.size() && !io_detail::is_space(data_[pos_])) ++pos_;
+    return data_.substr(b, pos_ - b);
+  }
+
+  std::string_view data_;
+  std::size_t pos_;
+  Format fmt_;
+  std::int64_t line_;
+  const std::string& name_;
+};
+
+}  // namespace ply_detail
+
+/// Parses PLY bytes held in memory.
+/// \param bytes the file's bytes
+/// \param name  file name used in error messages
+/// \returns the triangulated mesh; V in the file's units (metres by descry's convention)
+/// \throws IoError naming `name`, the header line, body line (ASCII) or byte offset (binary)
+///   and the reason for: missing magic or format, unknown property types, malformed header
+///   lines, negative counts or counts that cannot fit in the remaining bytes, truncation,
+///   non-numeric or NaN/Inf coordinates, faces with fewer than 3 corners or indices outside
+///   [0, #V), a missing vertex element or x/y/z property, and bytes after the last element.
+inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<memory>") {
+  using namespace ply_detail;
+  using io_detail::quote;
+  // --- header (always ASCII lines, \n or \r\n) ---
+  std::size_t pos = 0;
+  std::int64_t line_no = 0;
+  std::vector<std::string_view> tok;
+  auto next_line = [&](std::string_view& line) {
+    if (pos >= bytes.size()) return false;
+    std::size_t e = bytes.find('\n', pos);
+    if (e == std::string_view::npos) e = bytes.size();
+    line = bytes.substr(pos, e - pos);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos = e + 1;
+    ++line_no;
+    return true;
+  };
+  auto fail = [&](const std::string& reason) -> void {
+    throw IoError(name, "line " + std::to_string(line_no), reason);
+  };
+  std::string_view line;
+  if (bytes.size() < 3 || bytes.substr(0, 3) != "ply" || !next_line(line) || io_detail::trim(line) != "ply")
+    throw IoError(name, "line 1", "not a PLY file (first line is not 'ply')");
+  std::optional<Format> fmt;
+  std::vector<Element> elements;
+  bool ended = false;
+  while (next_line(line)) {
+    io_detail::split(line, tok);
+    if (tok.empty()) continue;
+    const std::string_view kw = tok[0];
+    if (kw == "comment" || kw == "obj_info") continue;
+    if (kw == "end_header") {
+      ended = true;
+      break;
+    }
+    if (kw == "format") {
+      if (tok.size() < 2) fail("format line without a format");
+      if (tok[1] == "ascii") fmt = Format::ascii;
+      else if (tok[1] == "binary_little_endian") fmt = Format::binary_le;
+      else if (tok[1] == "binary_big_endian") fmt = Format::binary_be;
+      else fail("unknown PLY format " + quote(tok[1]));
+    } else if (kw == "element") {
+      if (tok.size() != 3) fail("expected 'element NAME COUNT'");
+      const auto c = io_detail::parse_int(tok[2]);
+      if (!c) fail("element count " + quote(tok[2]) + " is not an integer");
+      if (*c < 0) fail("negative element count " + std::to_string(*c) + " for '" + std::string(tok[1]) + "'");
+      elements.push_back({std::string(tok[1]), *c, {}});
+    } else if (kw == "property") {
+      if (elements.empty()) fail("property before any element");
+      Property p;
+      if (tok.size() >= 2 && tok[1] == "list") {
+        if (tok.size() != 5) fail("expected 'property list COUNT_TYPE ITEM_TYPE NAME'");
+        const auto ct = parse_type(tok[2]), it = parse_type(tok[3]);
+        if (!ct) fail("unknown PLY property type " + quote(tok[2]));
+        if (!it) fail("unknown PLY property type " + quote(tok[3]));
+        if (!is_integer(*ct)) fail("list count type " + quote(tok[2]) + " is not an integer type");
+        p = {std::string(tok[4]), *it, true, *ct};
+      } else {
+        if (tok.size() != 3) fail("expected 'property TYPE NAME'");
+        const auto t = parse_type(tok[1]);
+        if (!t) fail("unknown PLY property type " + quote(tok[1]));
+        p = {std::string(tok[2]), *t, false, Type::u8};
+      }
+      elements.back().props.push_back(std::move(p));
+    } else {
+      fail("unknown PLY header line starting with " + quote(kw));
+    }
+  }
+  if (!ended) throw IoError(name, "line " + std::to_string(line_no), "header has no 'end_header' (truncated or not PLY)");
+  if (!fmt) throw IoError(name, "", "header has no 'format' line");
+
+  // --- which element/property is what ---
+  const Element* vertex_el = nullptr;
+  const Element* face_el = nullptr;
+  int xyz[3] = {-1, -1, -1};
+  int face_list = -1;
+  for (const Element& el : elements) {
+    if (el.name == "vertex") {
+      vertex_el = &el;
+      for (std::size_t i = 0; i < el.props.size(); ++i)
+        for (int k = 0; k < 3; ++k)
+          if (el.props[i].name == std::string(1, static_cast<char>('x' + k))) {
+            if (el.props[i].is_list) throw IoError(name, "", "vertex property '" + el.props[i].name + "' is a list");
+            xyz[k] = static_cast<int>(i);
+          }
+    } else if (el.name == "face") {
+      face_el = &el;
+      for (std::size_t i = 0; i < el.props.size(); ++i)
+        if (el.props[i].is_list && (el.props[i].name == "vertex_indices" || el.props[i].name == "vertex_index"))
+          face_list = static_cast<int>(i);
+      if (face_list >= 0 && !is_integer(el.props[face_list].type))
+        throw IoError(name, "", "face vertex indices have a floating-point type");
+      if (face_list < 0 && el.count > 0) throw IoError(name, "", "face element has no 'vertex_indices' list property");
+    }
+  }
+  if (!vertex_el) throw IoError(name, "", "no 'vertex' element");
+  for (int k = 0; k < 3; ++k)
+    if (xyz[k] < 0) throw IoError(name, "", std::string("vertex element has no '") + char('x' + k) + "' property");
+
+  // --- body ---
+  Body body(bytes, std::min(pos, bytes.size()), *fmt, line_no + 1, name);
+  const bool binary = *fmt != Format::ascii;
+  {  // plausibility of all counts before anything is allocated
+    std::uint64_t need = 0;
+    for (const Element& el : elements) {
+      std::uint64_t min_bytes = 0;
+      for (const Property& p : el.props) min_bytes += binary ? size_of(p.is_list ? p.count_type : p.type) : 2;
+      if (el.count > std::numeric_limits<Index>::max())
+        throw IoError(name, "", "header announces " + std::to_string(el.count) + " '" + el.name +
+                                    "' elements, more than descry's index type supports");
+      need += min_bytes * static_cast<std::uint64_t>(el.count);
+      if (need > body.remaining() + 1)
+        throw IoError(name, body.where(), "header announces " + std::to_string(el.count) + " '" + el.name +
+                                              "' elements but only " + std::to_string(body.remaining()) +
+                                              " bytes follow (file truncated or count wrong)");
+    }
+  }
+
+  EigenMesh mesh;
+  Index nv = -1;  // known once the vertex element is read
+  std::vector<Index> corners, offsets{0};
+  std::vector<double> row;
+  for (const Element& el : elements) {
+    const bool is_v = &el == vertex_el, is_f = &el == face_el;
+    if (is_v) mesh.V.resize(static_cast<Index>(el.count), 3);
+    if (is_f) offsets.reserve(static_cast<std::size_t>(el.count) + 1);
+    // An element without properties occupies no bytes: nothing to read however large its count.
+    const std::int64_t count = el.props.empty() ? 0 : el.count;
+    for (std::int64_t i = 0; i < count; ++i) {
+      for (std::size_t pi = 0; pi < el.props.size(); ++pi) {
+        const Property& p = el.props[pi];
+        if (p.is_list) {
+          const std::string where_before = body.where();
+          const std::int64_t n = body.integer(p.count_type, "list length");
+          if (is_f && static_cast<int>(pi) == face_list) {
+            if (n < 3)
+              throw IoError(name, where_before, "face " + std::to_string(i) + " has " + std::to_string(n) +
+                                                    " corners (a polygon needs at least 3)");
+            const std::uint64_t min_item = binary ? size_of(p.type) : 2;
+            if (static_cast<std::uint64_t>(n) > (body.remaining() + 1) / min_item)
+              throw IoError(name, where_before, "face " + std::to_string(i) + " announces " + std::to_string(n) +
+                                                    " corners, more than the file holds (truncated)");
+            for (std::int64_t k = 0; k < n; ++k) {
+              const double d = body.value(p.type, "face vertex index");
+              if (d < 0 || (nv >= 0 && d >= nv) || d > std::numeric_limits<Index>::max())
+                throw IoError(name, body.where(), "face " + std::to_string(i) + ": vertex index " +
+                                                      std::to_string(static_cast<std::int64_t>(d)) + " outside [0, " +
+                                                      (nv >= 0 ? std::to_string(nv) : std::string("#V")) + ")");
+              corners.push_back(static_cast<Index>(d));
+            }
+            offsets.push_back(static_cast<Index>(corners.size()));
+          } else {
+            body.skip(p.type, n, ("list '" + p.name + "'").c_str());
+          }
+        } else {
+          const double d = body.value(p.type, ("property '" + p.name + "' of " + el.name + " " + std::to_string(i)).c_str());
+          if (is_v)
+            for (int k = 0; k < 3; ++k)
+              if (static_cast<int>(pi) == xyz[k]) {
+                if (!std::isfinite(d))
+                  throw IoError(name, body.where(), "vertex " + std::to_string(i) + " has a non-finite coordinate");
+                mesh.V(static_cast<Index>(i), k) = d;
+              }
+        }
+      }
+    }
+    if (is_v) nv = static_cast<Index>(el.count);
+  }
+  if (!body.at_end())
+    throw IoError(name, body.where(), "unexpected data after the last element (counts wrong?)");
+
+  if (corners.size() > static_cast<std::size_t>(std::numeric_limits<Index>::max()))
+    throw IoError(name, "", "too many face corners");
+  std::vector<Index> tris;
+  tris.reserve(corners.size());
+  auto pos_of = [&](Index v) -> Vector3 { return mesh.V.row(v).transpose(); };
+  for (std::size_t f = 0; f + 1 < offsets.size(); ++f) {
+    const std::span<const Index> poly(corners.data() + offsets[f], corners.data() + offsets[f + 1]);
+    for (const Index v : poly)  // faces read before the vertex element are checked here
+      if (v >= nv)
+        throw IoError(name, "", "face " + std::to_string(f) + ": vertex index " + std::to_string(v) + " outside [0, " +
+                                    std::to_string(nv) + ")");
+    triangulate_polygon(poly, pos_of, tris);
+  }
+  mesh.F.resize(static_cast<Index>(tris.size() / 3), 3);
+  for (std::size_t t = 0; t < tris.size() / 3; ++t)
+    for (int k = 0; k < 3; ++k) mesh.F(static_cast<Index>(t), k) = tris[3 * t + k];
+  return mesh;
+}
+
+/// Reads PLY from a stream (read to its end). \throws IoError as parse_ply, or if the stream is empty.
+inline EigenMesh read_ply(std::istream& in, const std::string& name = "<stream>") {
+  return parse_ply(io_detail::load_stream(in, name), name);
+}
+
+/// Reads a PLY file. \throws IoError as parse_ply, or for a missing/unreadable/empty file.
+inline EigenMesh read_ply(const std::filesystem::path& path) {
+  return parse_ply(io_detail::load_file(path), path.string());
+}
+
+}  // namespace descry
