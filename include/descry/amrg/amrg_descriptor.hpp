@@ -1,0 +1,190 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// `AmrgDescriptor`: the augmented multi-resolution Reeb graph of Tung and Schmitt as used by
+/// Huang et al. (§2.3 of the first paper), a model of `Descriptor`.
+///
+/// extract(mesh): mu_N = IntegralGeodesic<DijkstraGeodesics> (Hilaga's integral geodesic,
+/// (mu - min)/(max - min), eq. 9) -> build_reeb_graph with 2^R uniform intervals, all
+/// resolutions r = 0..R -> attribute_mrg with the attribute set. dissimilarity(a, b) =
+/// 1 - amrg_similarity(a, b) (eq. 10, normalised to [0, 1], both matching orders averaged), so
+/// it is 0 for identical graphs, symmetric and composes with the other descriptors.
+///
+/// Defaults (documented choices): R = 2 (the first paper tuned the aMRG at r = 2), all
+/// resolutions 0..R scored, Tung and Schmitt's attribute set with AmrgWeights{} (w = 0.5 for a
+/// vs l), end-status consistency on, Hilaga's cover coefficient c = 0.005.
+///
+/// \code
+///   descry::AmrgDescriptor d({.resolution = 3});
+///   auto a = d.extract(mesh_a), b = d.extract(mesh_b);
+///   double s = d.similarity(a, b);       // in [0, 1]
+///   auto m = d.match(a, b);              // pairs of matched nodes per resolution
+/// \endcode
+
+#include <cstdint>
+#include <istream>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "descry/amrg/amrg_matching.hpp"
+#include "descry/amrg/attributed_mrg.hpp"
+#include "descry/amrg/node_attribute.hpp"
+#include "descry/amrg/tung_attributes.hpp"
+#include "descry/descriptor/descriptor.hpp"
+#include "descry/geodesic/dijkstra.hpp"
+#include "descry/mesh/eigen_mesh.hpp"
+#include "descry/morse/integral_geodesic.hpp"
+#include "descry/reeb/build_reeb_graph.hpp"
+#include "descry/srg/detail/binary_stream.hpp"
+
+namespace descry {
+
+/// Options of AmrgDescriptor and build_amrg().
+struct AmrgOptions {
+  /// R: the finest resolution has 2^R intervals of mu_N. Range [0, 10].
+  Index resolution = 2;
+  /// Integral geodesic (cover coefficient c, normalisation, threads).
+  IntegralGeodesicOptions mu = {};
+  /// Weights of the default attribute set (ignored when a custom AttributeSet is given).
+  AmrgWeights weights = {};
+  /// Compared resolutions and topological consistency.
+  AmrgMatchOptions matching = {};
+  /// Curvature smoothing of the shared precomputation.
+  MrgContextOptions context = {};
+};
+
+/// The attributed MRG of per-vertex values already normalised to [0, 1] (mu_N, or any other
+/// Morse function rescaled with normalize_to_unit_range).
+/// \throws InvalidArgument for R outside [0, 10]; as build_reeb_graph, MrgContext and attribute_mrg.
+template <TriangleMesh M>
+AttributedMrg build_amrg(const M& mesh, const VertexField& values, Index resolution, const AttributeSet& set,
+                         const MrgContextOptions& context = {}) {
+  if (resolution < 0 || resolution > 10) throw InvalidArgument("build_amrg: resolution must lie in [0, 10]");
+  const EigenMesh m = to_eigen_mesh(mesh);
+  ReebGraphOptions ro;
+  ro.resolution = resolution;
+  ro.multiresolution = true;
+  ro.keep_regions = true;
+  const ReebGraph g = build_reeb_graph(m, values, ro);
+  const MrgContext ctx(m, values, g, context);
+  return attribute_mrg(ctx, set);
+}
+
+/// The aMRG descriptor (see the file comment).
+class AmrgDescriptor {
+ public:
+  using Value = AttributedMrg;
+
+  /// Tung and Schmitt's attribute set with `opts.weights`.
+  explicit AmrgDescriptor(AmrgOptions opts = {}) : opts_(std::move(opts)), set_(tung_attributes(opts_.weights)) {}
+  /// A custom attribute set (e.g. hilaga_attributes(), or one with a user attribute).
+  AmrgDescriptor(AmrgOptions opts, AttributeSet set) : opts_(std::move(opts)), set_(std::move(set)) {}
+
+  static std::string name() { return "amrg"; }
+  const AmrgOptions& options() const { return opts_; }
+  const AttributeSet& attributes() const { return set_; }
+
+  /// \throws InvalidMeshError / InvalidArgument as IntegralGeodesic and build_amrg.
+  Value extract(const EigenMesh& mesh) const {
+    const IntegralGeodesic<DijkstraGeodesics> mu{opts_.mu, {}};
+    return build_amrg(mesh, mu.values(mesh), opts_.resolution, set_, opts_.context);
+  }
+  /// The matching of a against b (one order), with its pairs. \throws as match_amrg.
+  AmrgMatch match(const Value& a, const Value& b) const { return match_amrg(a, b, set_, opts_.matching); }
+  /// SIM in [0, 1], symmetric. \throws as match_amrg.
+  double similarity(const Value& a, const Value& b) const { return amrg_similarity(a, b, set_, opts_.matching); }
+  /// 1 - similarity. \throws as match_amrg.
+  double dissimilarity(const Value& a, const Value& b) const { return 1.0 - similarity(a, b); }
+
+  /// Versioned binary serialisation. \throws IoError if the stream fails.
+  void write(std::ostream& os, const Value& v) const {
+    detail::GraphWriter w(os);
+    w.header(magic_, 1);
+    w.put<std::uint64_t>(v.attribute_names.size());
+    for (const auto& n : v.attribute_names) w.put_string(n);
+    w.put<std::uint64_t>(v.resolutions.size());
+    for (const auto& r : v.resolutions) {
+      w.put<std::int32_t>(r.num_intervals);
+      w.put_vector(r.attribute_totals);
+      w.put<std::uint64_t>(r.nodes.size());
+      for (const auto& n : r.nodes) {
+        w.put<std::int32_t>(n.interval);
+        w.put<std::int32_t>(n.parent);
+        w.put_vector(n.children);
+        w.put_vector(n.up);
+        w.put_vector(n.down);
+        w.put<std::int32_t>(n.up_end_nodes);
+        w.put<std::int32_t>(n.down_end_nodes);
+        for (const auto& a : n.attributes) w.put_vector(a);
+      }
+    }
+    w.finish("AmrgDescriptor::write");
+  }
+  /// \throws IoError on a truncated, foreign or inconsistent stream.
+  Value read(std::istream& is) const {
+    detail::GraphReader rd(is, "amrg");
+    rd.header(magic_, 1);
+    Value v;
+    v.attribute_names.resize(rd.count(1024));
+    for (auto& n : v.attribute_names) n = rd.get_string();
+    v.resolutions.resize(rd.count(32));
+    for (auto& r : v.resolutions) {
+      r.num_intervals = rd.get<std::int32_t>();
+      r.attribute_totals = rd.get_vector<double>(v.attribute_names.size());
+      if (r.attribute_totals.size() != v.attribute_names.size()) rd.fail("attribute totals do not match the names");
+      r.nodes.resize(rd.count(std::uint64_t{1} << 26));
+      for (auto& n : r.nodes) {
+        n.interval = rd.get<std::int32_t>();
+        n.parent = rd.get<std::int32_t>();
+        n.children = rd.get_vector<Index>(std::uint64_t{1} << 26);
+        n.up = rd.get_vector<Index>(std::uint64_t{1} << 26);
+        n.down = rd.get_vector<Index>(std::uint64_t{1} << 26);
+        n.up_end_nodes = rd.get<std::int32_t>();
+        n.down_end_nodes = rd.get<std::int32_t>();
+        n.attributes.resize(v.attribute_names.size());
+        for (auto& a : n.attributes) a = rd.get_vector<double>(1 << 20);
+      }
+    }
+    // Structural checks: every index must point into the right resolution.
+    for (std::size_t r = 0; r < v.resolutions.size(); ++r) {
+      const auto& nodes = v.resolutions[r].nodes;
+      const auto in = [](Index i, std::size_t n) { return i >= 0 && static_cast<std::size_t>(i) < n; };
+      for (const auto& n : nodes) {
+        if (r > 0 && !in(n.parent, v.resolutions[r - 1].nodes.size())) rd.fail("parent index out of range");
+        for (Index c : n.children)
+          if (r + 1 >= v.resolutions.size() || !in(c, v.resolutions[r + 1].nodes.size()))
+            rd.fail("child index out of range");
+        for (Index u : n.up)
+          if (!in(u, nodes.size())) rd.fail("neighbour index out of range");
+        for (Index u : n.down)
+          if (!in(u, nodes.size())) rd.fail("neighbour index out of range");
+      }
+    }
+    return v;
+  }
+
+  /// Every parameter value, e.g. "R=2;c=0.005;norm=0;w=area:0.2,...;S=all;topo=100".
+  std::string parameters() const {
+    std::ostringstream s;
+    s << "R=" << opts_.resolution << ";c=" << opts_.mu.c << ";norm=" << static_cast<int>(opts_.mu.normalization)
+      << ";diffusion=" << opts_.context.curvature.diffusion_passes << ";attributes=" << set_.describe() << ";S=";
+    if (opts_.matching.resolutions.empty()) s << "all";
+    for (std::size_t i = 0; i < opts_.matching.resolutions.size(); ++i) s << (i ? "," : "") << opts_.matching.resolutions[i];
+    const auto& t = opts_.matching.topology;
+    s << ";topo=" << t.same_end_status << t.same_neighbour_counts << t.same_end_node_counts;
+    return s.str();
+  }
+
+ private:
+  static constexpr char magic_[9] = "DSCYAMRG";
+  AmrgOptions opts_;
+  AttributeSet set_;
+};
+
+static_assert(Descriptor<AmrgDescriptor>);
+
+}  // namespace descry

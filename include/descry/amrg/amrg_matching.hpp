@@ -1,0 +1,313 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// Coarse-to-fine topological matching of two attributed MRGs: Hilaga et al.'s algorithm
+/// (SIGGRAPH 2001 §5; ALGORITHMS.md §2.6) with Tung and Schmitt's topological consistency, and
+/// the similarity of eq. 10 of Huang et al. summed over resolutions.
+///
+/// **Node similarity.** sim(m, n) = sum_k lambda_k s_k(m, n) over the attributes k, where s_k is
+/// the attribute's own similarity of the normalised values (min(x, y) for Hilaga's a and l and
+/// the volume; min(mass) (1 - EMD) for histograms) and lambda_k = weight_k / sum of the weights
+/// of the attributes present in both graphs (an attribute whose total is 0 in either graph, such
+/// as the volume of a flat sheet, is left out). Because every attribute's masses sum to 1 per
+/// resolution, sum_{m} sim(m, m) = 1 at every resolution.
+///
+/// **The search** (Hilaga's NLIST/MPAIR/MLIST):
+/// 1. NLIST holds the nodes of the coarsest resolution of both graphs.
+/// 2. Take the node x of largest importance sim(x, x) from either list (ties: first graph, lower
+///    resolution, lower index).
+/// 3. Its candidates are the nodes y of the other list with (a) the same resolution and interval
+///    (identical mu range), (b) parents matched to each other, (c) the same MLIST label set, and
+///    (d) Tung and Schmitt's consistency: the checks selected in `TopologyConsistency`.
+/// 4. The candidate of largest mat(x, y) = -loss(x, y) - loss(up(x), up(y)) - loss(down(x),
+///    down(y)) is matched, with loss(m, n) = (sim(m, m) + sim(n, n)) / 2 - sim(m, n) and up(.)
+///    / down(.) the attribute sums of the neighbours in the next higher / lower interval.
+/// 5. Label propagation: the new pair gets id p; every node reachable from x by a strictly
+///    ascending path in x's resolution gets label +p, by a descending path -p, and the same from
+///    y in the other graph, so later pairs stay on corresponding sides of earlier ones.
+/// 6. The children of x and y join NLIST. A node without candidate leaves NLIST. Stop when
+///    either list is empty.
+///
+/// **Similarity** (eq. 10, normalised): SIM(M, N) = (1 / |S|) sum_{r in S} sum_{(m, n) in C_r}
+/// sim(m, n), over the compared resolutions S (default: all). Each resolution contributes at
+/// most 1, so SIM lies in [0, 1], and SIM(M, M) = 1 when every node matches itself (it always
+/// can: mat(m, m) = 0 is the largest possible score). The greedy search is not exactly symmetric
+/// under ties; `amrg_similarity` averages both orders.
+///
+/// Not implemented: Hilaga's candidate *groups* (several same-range nodes joined to match one
+/// node across a split); a node then stays unmatched and its share is lost.
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "descry/amrg/attributed_mrg.hpp"
+#include "descry/amrg/node_attribute.hpp"
+#include "descry/core/error.hpp"
+
+namespace descry {
+
+/// Tung and Schmitt's topological consistency checks (their `topoConsistent` mask).
+struct TopologyConsistency {
+  /// Both nodes have neighbours above, or neither; the same below (both end nodes or neither).
+  bool same_end_status = true;
+  /// Equal numbers of distinct neighbours above and below.
+  bool same_neighbour_counts = false;
+  /// Equal up_end_nodes and down_end_nodes counts.
+  bool same_end_node_counts = false;
+};
+
+/// Options of match_amrg().
+struct AmrgMatchOptions {
+  /// Resolutions whose pairs are summed (S above); empty = all. Resolutions coarser than the
+  /// finest compared one are always *matched* (the search is coarse to fine), only not scored.
+  std::vector<Index> resolutions;
+  TopologyConsistency topology = {};
+};
+
+/// One matched pair.
+struct AmrgPair {
+  Index resolution = 0;
+  Index first = -1, second = -1;  ///< node indices in the first and second graph
+  double similarity = 0;          ///< sim(first, second), before the 1/|S| factor
+};
+
+/// Result of match_amrg().
+struct AmrgMatch {
+  /// SIM(M, N) in [0, 1].
+  double similarity = 0;
+  /// Sum of sim over the pairs of each resolution (each in [0, 1]).
+  std::vector<double> per_resolution;
+  /// All matched pairs, in the order found (including resolutions not scored).
+  std::vector<AmrgPair> pairs;
+};
+
+namespace detail {
+
+struct AmrgSimilarity {
+  const AttributeSet& set;
+  std::vector<double> lambda;  // per attribute, normalised over the present ones
+
+  double sim(const std::vector<std::vector<double>>& x, const std::vector<std::vector<double>>& y) const {
+    double s = 0;
+    for (std::size_t k = 0; k < lambda.size(); ++k)
+      if (lambda[k] > 0) s += lambda[k] * set.entries()[k].similarity(x[k], y[k]);
+    return s;
+  }
+  double loss(const std::vector<std::vector<double>>& x, const std::vector<std::vector<double>>& y) const {
+    return 0.5 * (sim(x, x) + sim(y, y)) - sim(x, y);
+  }
+};
+
+inline std::vector<std::vector<double>> amrg_sum(const std::vector<AmrgNode>& nodes, const std::vector<Index>& ids,
+                                                 std::size_t na) {
+  std::vector<std::vector<double>> s(na);
+  for (Index i : ids) {
+    const auto& a = nodes[static_cast<std::size_t>(i)].attributes;
+    for (std::size_t k = 0; k < na; ++k) {
+      if (s[k].size() < a[k].size()) s[k].resize(a[k].size(), 0.0);
+      for (std::size_t c = 0; c < a[k].size(); ++c) s[k][c] += a[k][c];
+    }
+  }
+  return s;
+}
+
+inline void amrg_propagate(const std::vector<AmrgNode>& nodes, Index start, bool up, int label,
+                           std::vector<std::vector<int>>& labels) {
+  std::vector<char> seen(nodes.size(), 0);
+  std::vector<Index> stack{start};
+  seen[static_cast<std::size_t>(start)] = 1;
+  while (!stack.empty()) {
+    const Index x = stack.back();
+    stack.pop_back();
+    for (Index y : up ? nodes[static_cast<std::size_t>(x)].up : nodes[static_cast<std::size_t>(x)].down)
+      if (!seen[static_cast<std::size_t>(y)]) {
+        seen[static_cast<std::size_t>(y)] = 1;
+        auto& l = labels[static_cast<std::size_t>(y)];
+        l.insert(std::upper_bound(l.begin(), l.end(), label), label);
+        stack.push_back(y);
+      }
+  }
+}
+
+}  // namespace detail
+
+/// Matches two attributed MRGs built with the same cuts and attribute set (see the file comment).
+/// \param a, b attributed MRGs with the same number of resolutions, intervals and attributes.
+/// \param set the attribute set they were computed with (its similarities and weights).
+/// \throws InvalidArgument if the graphs differ in resolutions, interval counts or attribute
+///         names, the set does not match them, or a compared resolution does not exist.
+inline AmrgMatch match_amrg(const AttributedMrg& a, const AttributedMrg& b, const AttributeSet& set,
+                            const AmrgMatchOptions& opts = {}) {
+  const Index R = a.num_resolutions();
+  if (R != b.num_resolutions() || R == 0)
+    throw InvalidArgument("match_amrg: the graphs have different (or no) resolutions: " + std::to_string(R) + " and " +
+                          std::to_string(b.num_resolutions()));
+  for (Index r = 0; r < R; ++r)
+    if (a.resolutions[r].num_intervals != b.resolutions[r].num_intervals)
+      throw InvalidArgument("match_amrg: resolution " + std::to_string(r) + " has different interval counts");
+  const std::size_t na = set.size();
+  if (a.attribute_names.size() != na || b.attribute_names.size() != na)
+    throw InvalidArgument("match_amrg: the attribute set does not match the graphs' attributes");
+  for (std::size_t k = 0; k < na; ++k)
+    if (a.attribute_names[k] != set.entries()[k].name || b.attribute_names[k] != set.entries()[k].name)
+      throw InvalidArgument("match_amrg: attribute " + std::to_string(k) + " is '" + a.attribute_names[k] + "' / '" +
+                            b.attribute_names[k] + "', the set has '" + set.entries()[k].name + "'");
+  std::vector<char> scored(static_cast<std::size_t>(R), opts.resolutions.empty() ? 1 : 0);
+  Index finest_scored = opts.resolutions.empty() ? R - 1 : 0;
+  for (Index r : opts.resolutions) {
+    if (r < 0 || r >= R)
+      throw InvalidArgument("match_amrg: compared resolution " + std::to_string(r) + " outside [0, " +
+                            std::to_string(R - 1) + "]");
+    scored[static_cast<std::size_t>(r)] = 1;
+    finest_scored = std::max(finest_scored, r);
+  }
+  Index num_scored = 0;
+  for (char s : scored) num_scored += s;
+
+  // Attribute weights over the attributes present in both graphs.
+  detail::AmrgSimilarity S{set, std::vector<double>(na, 0.0)};
+  double wsum = 0;
+  for (std::size_t k = 0; k < na; ++k) {
+    bool present = true;
+    for (Index r = 0; r < R; ++r)
+      present = present && a.resolutions[r].attribute_totals[k] > 0 && b.resolutions[r].attribute_totals[k] > 0;
+    if (present) {
+      S.lambda[k] = set.entries()[k].weight;
+      wsum += S.lambda[k];
+    }
+  }
+  if (wsum > 0)
+    for (double& l : S.lambda) l /= wsum;
+
+  const AttributedMrg* G[2] = {&a, &b};
+  // Per graph, per resolution: partner, MLIST labels, importance sim(m, m).
+  struct State {
+    std::vector<std::vector<Index>> partner;
+    std::vector<std::vector<std::vector<int>>> labels;
+    std::vector<std::vector<double>> importance;
+  } st[2];
+  for (int s = 0; s < 2; ++s) {
+    st[s].partner.resize(static_cast<std::size_t>(R));
+    st[s].labels.resize(static_cast<std::size_t>(R));
+    st[s].importance.resize(static_cast<std::size_t>(R));
+    for (Index r = 0; r < R; ++r) {
+      const auto& nodes = G[s]->resolutions[r].nodes;
+      st[s].partner[r].assign(nodes.size(), -1);
+      st[s].labels[r].assign(nodes.size(), {});
+      st[s].importance[r].resize(nodes.size());
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        if (nodes[i].attributes.size() != na)
+          throw InvalidArgument("match_amrg: a node lacks attribute values");
+        st[s].importance[r][i] = S.sim(nodes[i].attributes, nodes[i].attributes);
+      }
+    }
+  }
+  // The lists as (resolution, node) per graph; small, scanned linearly.
+  std::vector<std::pair<Index, Index>> list[2];
+  for (int s = 0; s < 2; ++s)
+    for (Index i = 0; i < static_cast<Index>(G[s]->resolutions[0].nodes.size()); ++i) list[s].emplace_back(0, i);
+
+  const TopologyConsistency& tc = opts.topology;
+  auto consistent = [&](const AmrgNode& x, const AmrgNode& y) {
+    if (tc.same_end_status &&
+        ((x.up.empty() != y.up.empty()) || (x.down.empty() != y.down.empty())))
+      return false;
+    if (tc.same_neighbour_counts && (x.up.size() != y.up.size() || x.down.size() != y.down.size())) return false;
+    if (tc.same_end_node_counts && (x.up_end_nodes != y.up_end_nodes || x.down_end_nodes != y.down_end_nodes))
+      return false;
+    return true;
+  };
+
+  AmrgMatch out;
+  out.per_resolution.assign(static_cast<std::size_t>(R), 0.0);
+  int next_label = 1;
+  // Every iteration removes at least one entry from a list; entries are added only as children
+  // of a new pair, so the loop is bounded by the total node count.
+  while (!list[0].empty() && !list[1].empty()) {
+    // Largest importance; ties: first graph, then lower resolution, then lower index.
+    int side = -1;
+    std::size_t pos = 0;
+    double best_imp = 0;
+    Index best_r = 0, best_i = 0;
+    for (int s = 0; s < 2; ++s)
+      for (std::size_t p = 0; p < list[s].size(); ++p) {
+        const auto [r, i] = list[s][p];
+        const double imp = st[s].importance[r][static_cast<std::size_t>(i)];
+        const bool better = side < 0 || imp > best_imp ||
+                            (imp == best_imp && s == side && (r < best_r || (r == best_r && i < best_i)));
+        if (better) {
+          side = s;
+          pos = p;
+          best_imp = imp;
+          best_r = r;
+          best_i = i;
+        }
+      }
+    const int o = 1 - side;
+    const auto [r, x] = list[side][pos];
+    list[side].erase(list[side].begin() + static_cast<std::ptrdiff_t>(pos));
+    const auto& xs = G[side]->resolutions[r].nodes;
+    const auto& ys = G[o]->resolutions[r].nodes;
+    const AmrgNode& X = xs[static_cast<std::size_t>(x)];
+    const auto& xl = st[side].labels[r][static_cast<std::size_t>(x)];
+    const auto x_up = detail::amrg_sum(xs, X.up, na), x_down = detail::amrg_sum(xs, X.down, na);
+
+    std::size_t best_pos = list[o].size();
+    double best_mat = -infinity;
+    for (std::size_t p = 0; p < list[o].size(); ++p) {
+      const auto [ry, y] = list[o][p];
+      if (ry != r) continue;
+      const AmrgNode& Y = ys[static_cast<std::size_t>(y)];
+      if (Y.interval != X.interval) continue;
+      if (r > 0 && st[side].partner[r - 1][static_cast<std::size_t>(X.parent)] != Y.parent) continue;
+      if (st[o].labels[r][static_cast<std::size_t>(y)] != xl) continue;
+      if (!consistent(X, Y)) continue;
+      const double mat = -S.loss(X.attributes, Y.attributes) -
+                         S.loss(x_up, detail::amrg_sum(ys, Y.up, na)) -
+                         S.loss(x_down, detail::amrg_sum(ys, Y.down, na));
+      if (mat > best_mat) {
+        best_mat = mat;
+        best_pos = p;
+      }
+    }
+    if (best_pos == list[o].size()) continue;  // no candidate: x leaves NLIST
+    const Index y = list[o][best_pos].second;
+    list[o].erase(list[o].begin() + static_cast<std::ptrdiff_t>(best_pos));
+    st[side].partner[r][static_cast<std::size_t>(x)] = y;
+    st[o].partner[r][static_cast<std::size_t>(y)] = x;
+    const AmrgNode& Y = ys[static_cast<std::size_t>(y)];
+    AmrgPair pr;
+    pr.resolution = r;
+    pr.first = side == 0 ? x : y;
+    pr.second = side == 0 ? y : x;
+    pr.similarity = S.sim(X.attributes, Y.attributes);
+    out.pairs.push_back(pr);
+    out.per_resolution[static_cast<std::size_t>(r)] += pr.similarity;
+    const int label = next_label++;
+    detail::amrg_propagate(xs, x, true, label, st[side].labels[r]);
+    detail::amrg_propagate(xs, x, false, -label, st[side].labels[r]);
+    detail::amrg_propagate(ys, y, true, label, st[o].labels[r]);
+    detail::amrg_propagate(ys, y, false, -label, st[o].labels[r]);
+    if (r < finest_scored) {
+      for (Index c : X.children) list[side].emplace_back(r + 1, c);
+      for (Index c : Y.children) list[o].emplace_back(r + 1, c);
+    }
+  }
+  for (Index r = 0; r < R; ++r)
+    if (scored[static_cast<std::size_t>(r)]) out.similarity += out.per_resolution[static_cast<std::size_t>(r)];
+  out.similarity = std::clamp(out.similarity / static_cast<double>(num_scored), 0.0, 1.0);
+  return out;
+}
+
+/// Symmetric similarity: the mean of match_amrg(a, b) and match_amrg(b, a), in [0, 1].
+/// \throws as match_amrg.
+inline double amrg_similarity(const AttributedMrg& a, const AttributedMrg& b, const AttributeSet& set,
+                              const AmrgMatchOptions& opts = {}) {
+  return 0.5 * (match_amrg(a, b, set, opts).similarity + match_amrg(b, a, set, opts).similarity);
+}
+
+}  // namespace descry
