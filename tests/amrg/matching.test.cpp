@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: MPL-2.0
+#include <doctest/doctest.h>
+
+#include <sstream>
+
+#include <Eigen/Geometry>
+
+#include <descry/amrg/amrg_descriptor.hpp>
+#include <descry/amrg/amrg_matching.hpp>
+#include <descry/amrg/hilaga_attributes.hpp>
+#include <descry/amrg/tung_attributes.hpp>
+#include <descry/morse/height.hpp>
+
+#include "srg/shapes.hpp"
+#include "support/meshes.hpp"
+
+using namespace descry;
+
+namespace {
+AttributedMrg height_amrg(const EigenMesh& m, Index R, const AttributeSet& set) {
+  const VertexField f = normalize_to_unit_range(HeightFunction{Vector3(0.02, 0.01, 1.0)}.values(m));
+  return build_amrg(m, f, R, set);
+}
+Index node_count(const AttributedMrg& a) {
+  Index n = 0;
+  for (const auto& r : a.resolutions) n += static_cast<Index>(r.nodes.size());
+  return n;
+}
+EigenMesh moved(const EigenMesh& m, double scale) {
+  EigenMesh out = m;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vector3(1, 2, 3).normalized()).toRotationMatrix();
+  for (Index v = 0; v < num_vertices(m); ++v)
+    out.V.row(v) = (scale * R * Vector3(m.V.row(v).transpose()) + Vector3(3, -1, 2)).transpose();
+  return out;
+}
+AmrgOptions test_options() {
+  AmrgOptions o;
+  o.mu.threads = 1;
+  return o;
+}
+}  // namespace
+
+TEST_SUITE("amrg") {
+  TEST_CASE("matching a graph with itself gives similarity 1 and pairs every node") {
+    for (const auto& m : {test::torus(40, 20, 1.0, 0.35), test::humanoid(0.05)}) {
+      for (const AttributeSet& set : {tung_attributes(), hilaga_attributes(0.5)}) {
+        const auto a = height_amrg(m, 4, set);
+        const auto r = match_amrg(a, a, set);
+        CHECK(r.similarity == doctest::Approx(1.0).epsilon(1e-12));
+        for (double s : r.per_resolution) CHECK(s == doctest::Approx(1.0).epsilon(1e-12));
+        CHECK(static_cast<Index>(r.pairs.size()) == node_count(a));
+        Index self = 0;
+        for (const auto& p : r.pairs) self += p.first == p.second;
+        CHECK(self == static_cast<Index>(r.pairs.size()));
+      }
+    }
+  }
+  TEST_CASE("different shapes are less similar, symmetric, and in [0, 1]") {
+    const auto set = tung_attributes();
+    const auto h = height_amrg(test::humanoid(0.05), 3, set);
+    const auto t = height_amrg(test::torus(40, 20, 1.0, 0.35), 3, set);
+    const auto s = height_amrg(test::spider(0.05), 3, set);
+    const double ht = amrg_similarity(h, t, set), hs = amrg_similarity(h, s, set), ts = amrg_similarity(t, s, set);
+    for (double x : {ht, hs, ts}) {
+      CHECK(x >= 0.0);
+      CHECK(x < 0.999);
+    }
+    CHECK(ht == amrg_similarity(t, h, set));
+    CHECK(hs == amrg_similarity(s, h, set));
+    // Pairs returned only between same-range nodes.
+    for (const auto& p : match_amrg(h, s, set).pairs)
+      CHECK(h.resolutions[p.resolution].nodes[p.first].interval == s.resolutions[p.resolution].nodes[p.second].interval);
+  }
+  TEST_CASE("compared resolutions and topology options") {
+    const auto set = hilaga_attributes();
+    const auto a = height_amrg(test::humanoid(0.05), 3, set);
+    const auto b = height_amrg(test::spider(0.05), 3, set);
+    AmrgMatchOptions only2{.resolutions = {2}};
+    const auto m2 = match_amrg(a, b, set, only2);
+    CHECK(m2.similarity == doctest::Approx(m2.per_resolution[2]));
+    for (const auto& p : m2.pairs) CHECK(p.resolution <= 2);  // nothing finer is searched
+    CHECK(match_amrg(a, a, set, only2).similarity == doctest::Approx(1.0));
+    AmrgMatchOptions strict;
+    strict.topology = {.same_end_status = true, .same_neighbour_counts = true, .same_end_node_counts = true};
+    CHECK(match_amrg(a, a, set, strict).similarity == doctest::Approx(1.0));
+    CHECK(match_amrg(a, b, set, strict).similarity <= match_amrg(a, b, set).similarity + 1e-12);
+    CHECK_THROWS_AS(match_amrg(a, b, set, {.resolutions = {7}}), InvalidArgument);
+    const auto c = height_amrg(test::humanoid(0.05), 2, set);
+    CHECK_THROWS_AS(match_amrg(a, c, set), InvalidArgument);      // different R
+    CHECK_THROWS_AS(match_amrg(a, a, tung_attributes()), InvalidArgument);  // wrong set
+  }
+  TEST_CASE("AmrgDescriptor: identity, invariance to rigid motion and scale, serialisation") {
+    const AmrgDescriptor d(test_options());
+    CHECK(AmrgDescriptor::name() == "amrg");
+    const auto m = test::humanoid(0.05);
+    const auto a = d.extract(m);
+    CHECK(a.num_resolutions() == 3);
+    CHECK(d.dissimilarity(a, a) == doctest::Approx(0.0).epsilon(1e-12));
+    const auto b = d.extract(moved(m, 2.5));
+    CHECK(d.similarity(a, b) > 0.995);
+    const auto s = d.extract(test::spider(0.05));
+    CHECK(d.dissimilarity(a, s) > d.dissimilarity(a, b));
+    CHECK(d.dissimilarity(a, s) == d.dissimilarity(s, a));
+    std::stringstream io;
+    d.write(io, a);
+    const auto back = d.read(io);
+    CHECK(back.attribute_names == a.attribute_names);
+    CHECK(node_count(back) == node_count(a));
+    CHECK(d.dissimilarity(back, a) == doctest::Approx(0.0).epsilon(1e-12));
+    CHECK(d.dissimilarity(back, s) == doctest::Approx(d.dissimilarity(a, s)));
+    std::stringstream bad("DSCYSRG0xxxxxxxxxxxx");
+    CHECK_THROWS_AS(d.read(bad), IoError);
+    std::stringstream full;
+    d.write(full, a);
+    std::stringstream cut(full.str().substr(0, full.str().size() / 2));
+    CHECK_THROWS_AS(d.read(cut), IoError);
+    CHECK(d.parameters().find("R=2") != std::string::npos);
+  }
+}
