@@ -99,34 +99,6 @@ struct LaplaceBeltramiResult {
 
 namespace detail {
 
-/// Connected components through shared face vertices: labels 0..c-1 in order of the lowest vertex.
-template <TriangleMesh M>
-std::vector<Index> vertex_components(const M& mesh, int* count) {
-  const Index nv = num_vertices(mesh), nf = num_faces(mesh);
-  std::vector<Index> parent(static_cast<std::size_t>(nv));
-  std::iota(parent.begin(), parent.end(), Index{0});
-  auto find = [&](Index x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (Index f = 0; f < nf; ++f) {
-    const auto t = face(mesh, f);
-    for (int k = 1; k < 3; ++k) {
-      Index a = find(t[0]), b = find(t[k]);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
-  }
-  std::vector<Index> label(static_cast<std::size_t>(nv), -1);
-  int c = 0;
-  for (Index v = 0; v < nv; ++v) {
-    const Index r = find(v);
-    if (label[r] < 0) label[r] = c++;
-    label[v] = label[r];
-  }
-  *count = c;
-  return label;
-}
-
 /// Flips each column so its largest-magnitude entry (lowest index among near-ties) is positive.
 inline void fix_signs(Eigen::MatrixXd& Phi) {
   for (Eigen::Index j = 0; j < Phi.cols(); ++j) {
@@ -241,7 +213,7 @@ class LaplaceBeltramiSolver {
     C_ = cotan_laplacian(mesh, {.intrinsic_delaunay = opts_.intrinsic_delaunay});
     area_ = descry::vertex_areas(mesh, {.type = opts_.mass, .min_vertex_area = opts_.min_vertex_area});
     total_area_ = area_.sum();
-    label_ = detail::vertex_components(mesh, &num_components_);
+    label_ = detail::face_connected_components(mesh, &num_components_);
     proj_.label = &label_;
     proj_.area = &area_;
     proj_.comp_area.assign(static_cast<std::size_t>(num_components_), 0.0);

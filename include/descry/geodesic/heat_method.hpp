@@ -1,0 +1,332 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// Geodesic distance by the heat method (Crane, Weischedel & Wardetzky, "Geodesics in heat",
+/// ACM TOG 2013), a model of `GeodesicBackend` (geodesic_backend.hpp):
+///
+/// 1. heat: solve (A + t C) u = delta_sources, with A the lumped mass, C the PSD cotangent
+///    stiffness and t = m h^2 (h the mean edge length, m = `t_coef`);
+/// 2. per face X = -grad u / |grad u| (unit vectors pointing away from the sources);
+/// 3. Poisson: solve C phi = -div X (integrated divergence with the cotangent formula);
+/// 4. per connected component, shift phi so that its minimum over the sources is 0.
+///
+/// Both matrices are factored once in the constructor (Eigen SimplicialLDLT); a query costs two
+/// back-substitutions (three on a mesh with boundary) and O(F) work. C is singular (constants
+/// per component), so the Poisson matrix pins the lowest vertex of each component (its row and
+/// column become the identity): an SPD system whose solution differs from any other by a
+/// constant per component, removed in step 4.
+///
+/// **Boundary.** On a mesh with boundary the heat step averages the Neumann solution (the
+/// natural one of the matrix above) and the Dirichlet one (u = 0 on the boundary), as the paper
+/// recommends; `boundary` selects one of them alone instead. A query with a source on the
+/// boundary uses the Neumann solution only (Dirichlet would erase that source).
+///
+/// **Robustness (ALGORITHMS.md section 6).** Far from the sources u decays like exp(-d/sqrt(t))
+/// and can underflow on large meshes (geometry-central #36): each face's three u values are
+/// divided by their largest magnitude before the gradient (the direction is unchanged), and a
+/// face whose u is all zero, non-finite, or whose gradient vanishes, or a face below the area floor
+/// of cotan_laplacian.hpp, gets X = 0 instead of a 0/0. So no NaN ever reaches the output;
+/// where u underflows the distance is the smooth Poisson interpolation of its surroundings.
+/// Negative values (rounding near the sources) are clamped to 0; sources are exactly 0; vertices
+/// in components without a source, and vertices farther than `radius`, are +infinity.
+/// Accuracy is about first order in h on good meshes; on obtuse meshes the intrinsic-Delaunay
+/// Laplacian (`intrinsic_delaunay`) reduces artefacts (gptoolbox #31); then the heat and
+/// Poisson matrices use it while the gradient and divergence stay on the input triangles.
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <numeric>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "descry/core/concepts.hpp"
+#include "descry/core/error.hpp"
+#include "descry/core/types.hpp"
+#include "descry/geodesic/geodesic_backend.hpp"
+#include "descry/linalg/cotan_laplacian.hpp"
+#include "descry/linalg/mass_matrix.hpp"
+#include "descry/mesh/check.hpp"
+
+namespace descry {
+
+namespace detail {
+
+/// 1 for the endpoints of edges with exactly one incident face.
+template <TriangleMesh M>
+std::vector<char> heat_boundary_vertices(const M& mesh) {
+  const Index nv = num_vertices(mesh), nf = num_faces(mesh);
+  std::vector<std::uint64_t> keys(static_cast<std::size_t>(nf) * 3);
+  for (Index f = 0; f < nf; ++f) {
+    const auto t = face(mesh, f);
+    for (int k = 0; k < 3; ++k) {
+      const auto a = static_cast<std::uint32_t>(std::min(t[k], t[(k + 1) % 3]));
+      const auto b = static_cast<std::uint32_t>(std::max(t[k], t[(k + 1) % 3]));
+      keys[3 * static_cast<std::size_t>(f) + k] = (std::uint64_t(a) << 32) | b;
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<char> out(static_cast<std::size_t>(nv), 0);
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i + 1;
+    while (j < keys.size() && keys[j] == keys[i]) ++j;
+    if (j - i == 1) {
+      out[keys[i] >> 32] = 1;
+      out[keys[i] & 0xffffffffu] = 1;
+    }
+    i = j;
+  }
+  return out;
+}
+
+/// num_vertices/num_faces by ADL from outside the class (whose members hide them).
+template <TriangleMesh M>
+Index mesh_num_vertices(const M& m) {
+  return num_vertices(m);
+}
+template <TriangleMesh M>
+Index mesh_num_faces(const M& m) {
+  return num_faces(m);
+}
+
+}  // namespace detail
+
+/// Which heat solution the heat method uses on a mesh with boundary.
+enum class HeatBoundary {
+  average,    ///< mean of the Neumann and Dirichlet solutions (the paper's recommendation)
+  neumann,    ///< zero normal derivative (natural boundary condition)
+  dirichlet   ///< u = 0 on the boundary
+};
+
+/// Options of HeatMethod and heat_geodesic_distance().
+struct HeatMethodOptions {
+  /// m in t = m h^2 (dimensionless, > 0). Larger is smoother and more robust, smaller sharper.
+  double t_coef = 1.0;
+  /// Lumped mass A of the heat step.
+  MassType mass = MassType::barycentric;
+  /// Use the intrinsic Delaunay cotangent Laplacian for the heat and Poisson matrices.
+  bool intrinsic_delaunay = false;
+  HeatBoundary boundary = HeatBoundary::average;
+  /// Relative face-area floor (see CotanLaplacianOptions::area_floor); faces below it carry no
+  /// gradient.
+  double area_floor = 1e-10;
+};
+
+/// Heat-method geodesic distances on one mesh, prepared once (two or three sparse LDLT
+/// factorisations) and queried any number of times. Models GeodesicBackend; `distance` is
+/// const and thread-safe.
+/// \code
+/// descry::HeatMethod heat(mesh, {.t_coef = 1.0});
+/// std::vector<descry::Index> src{0};
+/// descry::VertexField d = heat.distance(src);   // metres, d[0] == 0
+/// \endcode
+class HeatMethod {
+ public:
+  using Options = HeatMethodOptions;
+
+  /// \tparam M a model of TriangleMesh.
+  /// \throws InvalidMeshError for an empty mesh, non-finite coordinates, bad or repeated indices.
+  /// \throws InvalidArgument for options outside their domain.
+  /// \throws NumericalError if a factorisation fails.
+  template <TriangleMesh M>
+  explicit HeatMethod(const M& mesh, Options opts = {}) : opts_(opts) {
+    if (!(opts_.t_coef > 0.0) || !std::isfinite(opts_.t_coef))
+      throw InvalidArgument("heat_method: t_coef must be positive and finite");
+    if (!(opts_.area_floor >= 0.0 && opts_.area_floor <= 0.1))
+      throw InvalidArgument("heat_method: area_floor must be in [0, 0.1]");
+    check_nonempty(mesh, "heat_method");
+    check_mesh(mesh, "heat_method");
+    nv_ = detail::mesh_num_vertices(mesh);
+    const Index nf = detail::mesh_num_faces(mesh);
+
+    // Per-face geometry for the gradient and divergence.
+    faces_.resize(static_cast<std::size_t>(nf));
+    double len_sum = 0.0;
+    for (Index f = 0; f < nf; ++f) {
+      const auto t = face(mesh, f);
+      FaceData& d = faces_[f];
+      d.v = {t[0], t[1], t[2]};
+      const Vector3 p[3] = {position(mesh, t[0]), position(mesh, t[1]), position(mesh, t[2])};
+      for (int k = 0; k < 3; ++k) d.E[k] = p[(k + 2) % 3] - p[(k + 1) % 3];
+      for (int k = 0; k < 3; ++k) len_sum += d.E[k].norm();
+      bool clamped = false;
+      d.cot = face_cotangents(p[0], p[1], p[2], opts_.area_floor, &clamped);
+      const Vector3 n = d.E[2].cross(-d.E[1]);  // (p1 - p0) x (p2 - p0) = 2 A N
+      d.valid = !clamped;
+      d.n_over_2a = clamped ? Vector3::Zero() : Vector3(n / n.squaredNorm());
+    }
+    h_ = len_sum / (3.0 * nf);
+    t_ = opts_.t_coef * h_ * h_;
+
+    // Components (for pinning, the shift and +inf) and boundary vertices.
+    label_ = detail::face_connected_components(mesh, &ncomp_);
+    boundary_ = detail::heat_boundary_vertices(mesh);
+    has_boundary_ = std::find(boundary_.begin(), boundary_.end(), 1) != boundary_.end();
+
+    const Eigen::SparseMatrix<double> C =
+        cotan_laplacian(mesh, {.area_floor = opts_.area_floor, .intrinsic_delaunay = opts_.intrinsic_delaunay});
+    // Isolated or zero-area vertices get a tiny area: they stay their own (source-less) component.
+    const VertexField a = descry::vertex_areas(mesh, {.type = opts_.mass, .area_floor = opts_.area_floor, .min_vertex_area = 1e-12});
+    Eigen::SparseMatrix<double> A(nv_, nv_);
+    A.reserve(Eigen::VectorXi::Constant(nv_, 1));
+    for (Index i = 0; i < nv_; ++i) A.insert(i, i) = a[i];
+    // Same pattern for every matrix (all diagonals present), so pinning only rewrites values.
+    Eigen::SparseMatrix<double> H = A + t_ * C;
+    Eigen::SparseMatrix<double> P = 0.0 * A + C;
+    H.makeCompressed();
+    P.makeCompressed();
+
+    heat_ = factor(H, "heat");
+    if (has_boundary_ && opts_.boundary != HeatBoundary::neumann) {
+      Eigen::SparseMatrix<double> HD = H;
+      for (Index i = 0; i < nv_; ++i)
+        if (boundary_[i]) pin(HD, i);
+      // A component entirely on the boundary has no Dirichlet interior: it falls back to Neumann.
+      heat_dirichlet_ = factor(HD, "Dirichlet heat");
+    }
+    std::vector<char> pinned_seen(static_cast<std::size_t>(ncomp_), 0);
+    pinned_.assign(static_cast<std::size_t>(nv_), 0);
+    for (Index i = 0; i < nv_; ++i)
+      if (!pinned_seen[label_[i]]) {
+        pinned_seen[label_[i]] = 1;
+        pinned_[i] = 1;
+        pin(P, i);
+      }
+    poisson_ = factor(P, "Poisson");
+  }
+
+  /// Number of vertices of the prepared mesh.
+  Index num_vertices() const { return nv_; }
+  /// The heat time step t = t_coef * h^2 in m^2, and h (mean edge length, m).
+  double time_step() const { return t_; }
+  double mean_edge_length() const { return h_; }
+  bool has_boundary() const { return has_boundary_; }
+  int num_components() const { return ncomp_; }
+
+  /// Distances (m) from the nearest source to every vertex; see the file comment.
+  /// \throws InvalidArgument for an empty source list or a source outside [0, #V).
+  VertexField distance(std::span<const Index> sources) const { return distance(sources, infinity); }
+
+  /// As distance(sources), with vertices farther than `radius` (m) set to +infinity.
+  /// \throws InvalidArgument also for a negative or NaN radius.
+  VertexField distance(std::span<const Index> sources, double radius) const {
+    check_sources(sources, nv_, "heat_method");
+    if (!(radius >= 0.0)) throw InvalidArgument("heat_method: radius must be >= 0");
+    // 1. Heat.
+    Eigen::VectorXd delta = Eigen::VectorXd::Zero(nv_);
+    bool source_on_boundary = false;
+    for (Index s : sources) {
+      delta[s] = 1.0;
+      source_on_boundary = source_on_boundary || boundary_[s];
+    }
+    Eigen::VectorXd u;
+    const bool use_dirichlet = heat_dirichlet_ && !source_on_boundary;
+    if (use_dirichlet) {
+      Eigen::VectorXd ud = heat_dirichlet_->solve(delta);
+      if (opts_.boundary == HeatBoundary::average)
+        u = 0.5 * (heat_->solve(delta) + ud);
+      else
+        u = std::move(ud);
+    } else {
+      u = heat_->solve(delta);
+    }
+    // 2.-3. Normalised gradient and its integrated divergence.
+    Eigen::VectorXd div = Eigen::VectorXd::Zero(nv_);
+    for (const FaceData& d : faces_) {
+      if (!d.valid) continue;
+      const double u0 = u[d.v[0]], u1 = u[d.v[1]], u2 = u[d.v[2]];
+      const double s = std::max({std::abs(u0), std::abs(u1), std::abs(u2)});
+      if (!(s > 0.0) || !std::isfinite(s)) continue;
+      const Vector3 g = d.n_over_2a.cross((u0 / s) * d.E[0] + (u1 / s) * d.E[1] + (u2 / s) * d.E[2]);
+      const double gn = g.norm();
+      if (!(gn > 0.0) || !std::isfinite(gn)) continue;
+      const Vector3 X = -g / gn;
+      const double ex[3] = {d.E[0].dot(X), d.E[1].dot(X), d.E[2].dot(X)};
+      for (int k = 0; k < 3; ++k)
+        div[d.v[k]] += 0.5 * (d.cot[(k + 2) % 3] * ex[(k + 2) % 3] - d.cot[(k + 1) % 3] * ex[(k + 1) % 3]);
+    }
+    // 4. Poisson C phi = -div X, pinned vertices at 0.
+    Eigen::VectorXd rhs = -div;
+    for (Index i = 0; i < nv_; ++i)
+      if (pinned_[i]) rhs[i] = 0.0;
+    Eigen::VectorXd phi = poisson_->solve(rhs);
+    // Shift per component so the minimum over its sources is 0; no source -> +inf.
+    std::vector<double> shift(static_cast<std::size_t>(ncomp_), infinity);
+    for (Index s : sources) shift[label_[s]] = std::min(shift[label_[s]], phi[s]);
+    VertexField dist(nv_);
+    for (Index i = 0; i < nv_; ++i) {
+      const double sh = shift[label_[i]];
+      double v = std::isinf(sh) ? infinity : phi[i] - sh;
+      if (!(v >= 0.0)) v = std::isnan(v) ? infinity : 0.0;
+      dist[i] = v > radius ? infinity : v;
+    }
+    for (Index s : sources) dist[s] = 0.0;
+    if (dist.hasNaN()) throw NumericalError("heat_method: NaN distance (please report this mesh)");
+    return dist;
+  }
+
+ private:
+  using Solver = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>;
+
+  struct FaceData {
+    std::array<Index, 3> v{};
+    std::array<Vector3, 3> E;  // edge opposite corner k, p_{k+2} - p_{k+1}
+    std::array<double, 3> cot{};
+    Vector3 n_over_2a = Vector3::Zero();  // unit normal / (2 area)
+    bool valid = false;
+  };
+
+  static std::unique_ptr<Solver> factor(const Eigen::SparseMatrix<double>& M, const char* what) {
+    auto s = std::make_unique<Solver>();
+    s->compute(M);
+    if (s->info() != Eigen::Success)
+      throw NumericalError(std::string("heat_method: sparse LDLT of the ") + what + " matrix failed");
+    return s;
+  }
+
+  /// Row and column i of the symmetric M become e_i (pattern kept).
+  static void pin(Eigen::SparseMatrix<double>& M, Index i) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(M, i); it; ++it) {
+      if (it.row() == i) {
+        it.valueRef() = 1.0;
+      } else {
+        it.valueRef() = 0.0;
+        M.coeffRef(i, it.row()) = 0.0;
+      }
+    }
+  }
+
+  Options opts_;
+  Index nv_ = 0;
+  double h_ = 0.0, t_ = 0.0;
+  int ncomp_ = 0;
+  bool has_boundary_ = false;
+  std::vector<FaceData> faces_;
+  std::vector<Index> label_;
+  std::vector<char> boundary_, pinned_;
+  std::unique_ptr<Solver> heat_, heat_dirichlet_, poisson_;
+};
+
+static_assert(GeodesicBackend<HeatMethod>);
+
+/// One-shot heat-method distances; prefer HeatMethod for more than one query on a mesh.
+/// \throws as HeatMethod's constructor and HeatMethod::distance().
+template <TriangleMesh M>
+VertexField heat_geodesic_distance(const M& mesh, std::span<const Index> sources, const HeatMethodOptions& opts = {}) {
+  if (sources.empty()) throw InvalidArgument("heat_method: no source vertex given");
+  for (Index s : sources)
+    if (s < 0 || s >= num_vertices(mesh))
+      throw InvalidArgument("heat_method: source vertex " + std::to_string(s) + " outside [0, " +
+                            std::to_string(num_vertices(mesh)) + ")");
+  return HeatMethod(mesh, opts).distance(sources);
+}
+
+}  // namespace descry
