@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "descry/amrg/amrg_descriptor.hpp"
 #include "descry/core/error.hpp"
 #include "descry/descriptor/any_descriptor.hpp"
 #include "descry/descriptor/extent.hpp"
@@ -36,6 +37,23 @@ inline void check_settings(const std::string& descriptor, const DescriptorSettin
       throw InvalidArgument("descriptor '" + descriptor + "' has no setting '" + k + "' (valid: " +
                             (list.empty() ? "none" : list) + ")");
     }
+}
+
+/// The setting `key` of `s` as a number (`fallback` if absent).
+/// \throws InvalidArgument if present but not a number.
+inline double setting_number(const std::string& descriptor, const DescriptorSettings& s, const std::string& key,
+                             double fallback) {
+  const auto it = s.find(key);
+  if (it == s.end()) return fallback;
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(it->second, &used);
+    if (used != it->second.size()) throw std::invalid_argument("trailing characters");
+    return v;
+  } catch (const std::exception&) {
+    throw InvalidArgument("descriptor '" + descriptor + "': setting " + key + "='" + it->second +
+                          "' is not a number");
+  }
 }
 
 /// Builds a descriptor from settings. \throws InvalidArgument for a bad or unknown setting.
@@ -89,6 +107,20 @@ inline DescriptorRegistry builtin_descriptors() {
         return AnyDescriptor(ExtentDescriptor{});
       },
       "baseline: vertical extent and horizontal spread of the vertices");
+  // Sequence code parallelises over frames, so descriptors run single-threaded by default
+  // (setting threads=0 uses every core inside one extraction, e.g. for `descry distance`).
+  r.add(
+      "amrg",
+      [](const DescriptorSettings& s) {
+        check_settings("amrg", s, {"resolution", "c", "threads"});
+        AmrgOptions o;
+        o.resolution = static_cast<Index>(setting_number("amrg", s, "resolution", 2));
+        o.mu.c = setting_number("amrg", s, "c", o.mu.c);
+        o.mu.threads = static_cast<unsigned>(setting_number("amrg", s, "threads", 1));
+        return AnyDescriptor(AmrgDescriptor(o));
+      },
+      "augmented multi-resolution Reeb graph (Tung & Schmitt), 1 - SIM; settings resolution (R, default 2), c, "
+      "threads");
   return r;
 }
 

@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: MPL-2.0
+// Runs the built `descry` executable (path in env DESCRY_CLI, set by ctest) on toy sequences.
+#include <doctest/doctest.h>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include <descry/sequence/npy.hpp>
+
+#include "support/meshes.hpp"
+
+namespace {
+struct Run {
+  int status = -1;
+  std::string out;
+};
+Run run(const std::string& cmd) {
+  Run r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+std::string quoted(const std::filesystem::path& p) {
+  std::string s(1, '\'');
+  s += p.string();
+  s += '\'';
+  return s;
+}
+std::string cli() {
+  const char* e = std::getenv("DESCRY_CLI");
+  if (!e) FAIL("DESCRY_CLI is not set (run through ctest, or export the path of the built descry)");
+  if (!std::filesystem::exists(e)) FAIL("DESCRY_CLI=" << e << " does not exist (build target descry_cli)");
+  return quoted(e);
+}
+void write_off(const std::filesystem::path& p, const descry::EigenMesh& m) {
+  std::ofstream os(p);
+  os.precision(17);
+  os << "OFF\n" << m.V.rows() << " " << m.F.rows() << " 0\n";
+  for (int v = 0; v < m.V.rows(); ++v) os << m.V(v, 0) << " " << m.V(v, 1) << " " << m.V(v, 2) << "\n";
+  for (int f = 0; f < m.F.rows(); ++f) os << "3 " << m.F(f, 0) << " " << m.F(f, 1) << " " << m.F(f, 2) << "\n";
+}
+// A toy gait: an ellipsoid whose x radius and height follow the phase (see sequence.test.cpp).
+std::filesystem::path toy_sequence(const std::filesystem::path& root, const std::string& name, int frames,
+                                   int shift) {
+  const auto dir = root / name;
+  std::filesystem::create_directories(dir);
+  for (int k = 0; k < frames; ++k) {
+    descry::EigenMesh m = descry::test::icosphere(1);
+    const double ph = 2 * std::numbers::pi * (k + shift) / 20 + (shift ? 0.05 : 0.0);
+    m.V.col(0) *= 1.2 + 0.4 * std::sin(ph);
+    m.V.col(1) *= 0.5;
+    m.V.col(2) *= 1.0 + 0.3 * std::cos(ph);
+    char file[32];
+    std::snprintf(file, sizeof file, "frame_%04d.off", k);
+    write_off(dir / file, m);
+  }
+  return dir;
+}
+}  // namespace
+
+TEST_SUITE("sequence") {
+  TEST_CASE("descry matrix / transitions / keyframes / query on toy sequences") {
+    const auto root = std::filesystem::temp_directory_path() / "descry_test_sequence_cli";
+    std::filesystem::remove_all(root);
+    const auto a = toy_sequence(root, "A", 30, 0), b = toy_sequence(root, "B", 30, 7);
+    const std::string d = cli();
+    // matrix: symmetric self-similarity, npy readable, png written.
+    Run r = run(d + " matrix " + quoted(a) + " --descriptor extent --window 2 -o " + quoted(root / "S.npy") +
+                " --png " + quoted(root / "S.png") + " --json --quiet");
+    REQUIRE(r.status == 0);
+    auto j = nlohmann::json::parse(r.out);
+    CHECK(j["rows"] == 30);
+    CHECK(j["cols"] == 30);
+    CHECK(j["filter"]["window"] == 2);
+    const Eigen::MatrixXd S = descry::read_npy(root / "S.npy");
+    CHECK(S.rows() == 30);
+    CHECK((S - S.transpose()).cwiseAbs().maxCoeff() < 1e-15);
+    CHECK(S(3, 23) < 1e-9);  // one period (20 frames) apart
+    CHECK(std::filesystem::file_size(root / "S.png") > 30 * 30);
+    // transitions A -> B: B(j) is A(j + 7).
+    r = run(d + " transitions " + quoted(a) + " " + quoted(b) + " --descriptor extent --window 2 --count 2 --margin 2 "
+                "--separation 4 --json --quiet");
+    REQUIRE(r.status == 0);
+    j = nlohmann::json::parse(r.out);
+    REQUIRE(j["transitions"].size() == 2);
+    for (const auto& t : j["transitions"]) {
+      const int i = t["from_frame"], k = t["to_frame"];
+      CHECK(((i - k - 7) % 20 + 20) % 20 == 0);
+    }
+    // keyframes with a fixed count.
+    r = run(d + " keyframes " + quoted(a) + " --descriptor extent --count 4 --json --quiet");
+    REQUIRE(r.status == 0);
+    j = nlohmann::json::parse(r.out);
+    CHECK(j["keyframes"].size() == 4);
+    CHECK(j["rate_distortion"]["count"].size() == j["rate_distortion"]["distortion"].size());
+    // query frame 5 of A in A: itself and one period later.
+    r = run(d + " query " + quoted(a) + " --frame 5 --descriptor extent --window 1 --threshold 0.05 --json --quiet");
+    REQUIRE(r.status == 0);
+    j = nlohmann::json::parse(r.out);
+    CHECK(j["curve"].size() == 30);
+    REQUIRE(j["matches"].size() == 2);
+    CHECK(j["matches"][0]["frame"].get<int>() % 20 == 5);
+    CHECK(j["matches"][1]["frame"].get<int>() % 20 == 5);
+    // distance between two frames; errors are one line, exit 1.
+    r = run(d + " distance " + quoted(a / "frame_0000.off") + " " + quoted(a / "frame_0020.off") +
+            " --descriptor extent --json");
+    REQUIRE(r.status == 0);
+    CHECK(nlohmann::json::parse(r.out)["distance"].get<double>() < 1e-9);
+    r = run(d + " matrix " + quoted(a) + " --descriptor nope 2>&1");
+    CHECK(r.status == 1);
+    CHECK(r.out.find("descry: error: unknown descriptor 'nope' (valid: ") == 0);
+    r = run(d + " query " + quoted(a) + " --frame 99 --descriptor extent 2>&1");
+    CHECK(r.status == 1);
+    std::filesystem::remove_all(root);
+  }
+}
