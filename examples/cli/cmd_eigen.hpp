@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+// `descry eigen MESH [--k K] [--mass voronoi|barycentric] [-o FILE] [--json]`: the k smallest
+// Laplace-Beltrami eigenpairs (C phi = lambda R phi, cotangent stiffness, lumped mass).
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <descry/io/read_mesh.hpp>
+#include <descry/spectral/laplace_beltrami_eigs.hpp>
+
+#include "common.hpp"
+
+namespace descry::cli {
+
+struct EigenArgs {
+  std::string mesh;
+  int k = 3;
+  MassType mass = MassType::voronoi;
+  std::string output;
+  bool json = false;
+};
+
+/// Writes the eigenvectors one vertex per line, k numbers per line, full precision.
+inline void write_eigenvectors(const std::string& path, const Eigen::MatrixXd& Phi) {
+  std::ofstream f(path);
+  if (!f) throw IoError(path, "", "cannot open for writing");
+  f << std::setprecision(17);
+  for (Eigen::Index i = 0; i < Phi.rows(); ++i) {
+    for (Eigen::Index j = 0; j < Phi.cols(); ++j) f << (j ? " " : "") << Phi(i, j);
+    f << "\n";
+  }
+  if (!f) throw IoError(path, "", "write failed");
+}
+
+inline void run_eigen(const EigenArgs& a) {
+  const EigenMesh mesh = read_mesh(a.mesh);
+  const auto r = laplace_beltrami_eigs(mesh, {.k = a.k, .mass = a.mass});
+  if (!a.output.empty()) write_eigenvectors(a.output, r.eigenvectors);
+  if (a.json) {
+    json j;
+    j["mesh"] = a.mesh;
+    j["vertices"] = num_vertices(mesh);
+    j["k"] = a.k;
+    j["mass"] = a.mass == MassType::voronoi ? "voronoi" : "barycentric";
+    j["eigenvalues"] = to_json_vec(r.eigenvalues);
+    j["converged"] = r.converged;
+    j["zero_multiplicity"] = r.zero_multiplicity;
+    j["components"] = r.num_components;
+    j["output"] = a.output.empty() ? json(nullptr) : json(a.output);
+    print_json(j);
+    return;
+  }
+  auto& o = std::cout;
+  o << std::setprecision(10);
+  o << a.mesh << ": " << a.k << " smallest Laplace-Beltrami eigenvalues (1/m^2, "
+    << (a.mass == MassType::voronoi ? "mixed Voronoi" : "barycentric") << " mass)\n";
+  for (Eigen::Index i = 0; i < r.eigenvalues.size(); ++i) o << "  " << i << "  " << r.eigenvalues[i] << "\n";
+  o << "  components " << r.num_components << ", zero eigenvalue multiplicity " << r.zero_multiplicity << "\n";
+  if (!a.output.empty()) o << "  eigenvectors (one vertex per line) written to " << a.output << "\n";
+}
+
+}  // namespace descry::cli
+
+inline void register_cmd_eigen(CLI::App& app) {
+  auto args = std::make_shared<descry::cli::EigenArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "eigen", "The k smallest Laplace-Beltrami eigenpairs (cotangent stiffness, lumped mass; R-orthonormal, "
+               "ascending, sign: largest entry positive)");
+  sub->add_option("mesh", args->mesh, "mesh file (.off, .obj, .ply, .stl)")->required();
+  sub->add_option("--k", args->k, "number of eigenpairs (default 3)")->check(CLI::PositiveNumber);
+  const std::map<std::string, descry::MassType> masses{{"voronoi", descry::MassType::voronoi},
+                                                        {"barycentric", descry::MassType::barycentric}};
+  sub->add_option("--mass", args->mass, "vertex areas: voronoi (mixed, default) or barycentric")
+      ->transform(CLI::CheckedTransformer(masses, CLI::ignore_case));
+  sub->add_option("-o,--output", args->output, "write the eigenvectors: one vertex per line, k numbers per line");
+  sub->add_flag("--json", args->json, "machine-readable output on stdout");
+  sub->callback([args] { descry::cli::run_eigen(*args); });
+}
