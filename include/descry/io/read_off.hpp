@@ -69,13 +69,15 @@ inline EigenMesh parse_off(std::string_view text, const std::string& name = "<me
     counts[k] = *c;
   }
   const std::int64_t nv = counts[0], nf = counts[1];
-  // A vertex line needs at least "0 0 0\n" (6 bytes), a face line "3 0 1 2\n" (8 bytes).
-  const std::uint64_t avail = cur.remaining_bytes() + 1;
-  io_detail::check_count(name, cur.where(), "vertices", nv, 6, avail);
-  io_detail::check_count(name, cur.where(), "faces", nf, 8, avail);
-  if (static_cast<std::uint64_t>(nv) * 6 + static_cast<std::uint64_t>(nf) * 8 > avail)
+  // Any vertex or face needs at least 2 bytes (a token and a separator). That bound is loose on
+  // purpose: it only has to keep a forged count from driving the allocation below, while a
+  // merely truncated file still gets the precise "file ends after k of n" message.
+  const std::uint64_t avail = cur.remaining_bytes();
+  io_detail::check_count(name, cur.where(), "vertices", nv, 2, avail);
+  io_detail::check_count(name, cur.where(), "faces", nf, 2, avail);
+  if (static_cast<std::uint64_t>(nv + nf) * 2 > avail + 1)
     fail("header announces " + std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces but only " +
-         std::to_string(avail - 1) + " bytes follow (file truncated or counts wrong)");
+         std::to_string(avail) + " bytes follow (file truncated or counts wrong)");
 
   EigenMesh mesh;
   mesh.V.resize(nv, 3);

@@ -173,15 +173,17 @@ class LineCursor {
   std::int64_t line_ = 0;
 };
 
-/// Throws unless `count` elements of at least `min_bytes` each fit in `available` bytes and in
-/// an Index. Called before any allocation sized by a count read from a file.
+/// Throws unless `count` elements of at least `min_bytes` each fit in the `available` bytes that
+/// follow, and in an Index. Called before any allocation sized by a count read from a file, so
+/// what a reader allocates is bounded by a small multiple of the file size.
 inline void check_count(const std::string& file, const std::string& where, const char* what,
                         std::int64_t count, std::uint64_t min_bytes, std::uint64_t available) {
   if (count < 0) throw IoError(file, where, std::string("negative ") + what + " count " + std::to_string(count));
   if (count > std::numeric_limits<Index>::max())
     throw IoError(file, where, std::string("header announces ") + std::to_string(count) + " " + what +
                                    ", more than descry's index type supports");
-  if (static_cast<std::uint64_t>(count) > available / std::max<std::uint64_t>(min_bytes, 1))
+  // +1: the last element of a text file may lack its trailing newline.
+  if (static_cast<std::uint64_t>(count) > (available + 1) / std::max<std::uint64_t>(min_bytes, 1))
     throw IoError(file, where, std::string("header announces ") + std::to_string(count) + " " + what +
                                    " but only " + std::to_string(available) +
                                    " bytes follow (file truncated or count wrong)");
