@@ -94,7 +94,9 @@ TEST_SUITE("geodesic") {
     lazy.heap = DijkstraHeap::lazy_binary;
     DijkstraOptions plain;
     plain.reorder_vertices = false;
-    const DijkstraGeodesics a(m), b(m, lazy), c(m, plain);
+    DijkstraOptions radix;
+    radix.heap = DijkstraHeap::radix;
+    const DijkstraGeodesics a(m), b(m, lazy), c(m, plain), r(m, radix);
     for (Index s : {0, 17, 161}) {
       const std::array<Index, 1> src{s};
       const VertexField ref = brute_force(m, s);
@@ -102,6 +104,10 @@ TEST_SUITE("geodesic") {
       CHECK((da - ref).cwiseAbs().maxCoeff() < 1e-12);
       CHECK(da == db);
       CHECK(da == dc);
+      CHECK(da == r.distance(src));
+      CHECK(r.distance(src, 0.7) == a.distance(src, 0.7));
+      CHECK(r.shortest_path_tree(src).distance == da);
+      CHECK(b.distance(src, 0.7) == a.distance(src, 0.7));
     }
   }
 
