@@ -33,8 +33,11 @@ TEST_SUITE("geodesic") {
     const std::array<Index, 2> src{0, 9};
     const VertexField dj = DijkstraGeodesics(m).distance(src);
     const VertexField fm = FastMarchingGeodesics(m).distance(src);
-    for (GeodesicMethod method : {GeodesicMethod::dijkstra, GeodesicMethod::fmm}) {
-      const VertexField& expect = method == GeodesicMethod::dijkstra ? dj : fm;
+    const VertexField ht = HeatMethod(m).distance(src);
+    for (GeodesicMethod method : {GeodesicMethod::dijkstra, GeodesicMethod::heat, GeodesicMethod::fmm}) {
+      CAPTURE(geodesic_method_name(method));
+      const VertexField& expect =
+          method == GeodesicMethod::dijkstra ? dj : (method == GeodesicMethod::heat ? ht : fm);
       const VertexField v = visit_backend(method, m, [&](const auto& b) { return b.distance(src); });
       CHECK(v == expect);
       GeodesicBackendOptions o;

@@ -33,6 +33,7 @@
 #include "descry/geodesic/dijkstra.hpp"
 #include "descry/geodesic/fast_marching.hpp"
 #include "descry/geodesic/geodesic_backend.hpp"
+#include "descry/geodesic/heat_method.hpp"
 
 namespace descry {
 
@@ -70,13 +71,12 @@ struct GeodesicBackendOptions {
   GeodesicMethod method = GeodesicMethod::dijkstra;
   DijkstraOptions dijkstra = {};
   FastMarchingOptions fmm = {};
+  HeatMethodOptions heat = {};
 };
 
 namespace detail {
-[[noreturn]] inline void heat_unavailable() {
-  throw InvalidArgument(
-      "geodesic backend 'heat' is not available in this build yet (descry/geodesic/heat_method.hpp); "
-      "use dijkstra or fmm");
+[[noreturn]] inline void bad_geodesic_method(GeodesicMethod m) {
+  throw InvalidArgument("unknown GeodesicMethod value " + std::to_string(static_cast<int>(m)));
 }
 }  // namespace detail
 
@@ -94,10 +94,12 @@ decltype(auto) visit_backend(GeodesicMethod method, const M& mesh, F&& f, const 
       const FastMarchingGeodesics b(mesh, opts.fmm);
       return std::forward<F>(f)(b);
     }
-    case GeodesicMethod::heat:
-      break;
+    case GeodesicMethod::heat: {
+      const HeatMethod b(mesh, opts.heat);
+      return std::forward<F>(f)(b);
+    }
   }
-  detail::heat_unavailable();
+  detail::bad_geodesic_method(method);
 }
 
 /// A type-erased geodesic backend chosen at run time; models `GeodesicBackend` itself.
@@ -118,9 +120,10 @@ class AnyGeodesicBackend {
         impl_ = std::make_shared<Model<FastMarchingGeodesics>>(mesh, opts.fmm);
         return;
       case GeodesicMethod::heat:
-        break;
+        impl_ = std::make_shared<Model<HeatMethod>>(mesh, opts.heat);
+        return;
     }
-    detail::heat_unavailable();
+    detail::bad_geodesic_method(opts.method);
   }
 
   GeodesicMethod method() const { return method_; }
