@@ -135,6 +135,8 @@ TEST_SUITE("histogram") {
     CHECK(histogram_distance(a, b, ChiSquareDistance{}) ==
           doctest::Approx(0.5 * (0.0625 / 0.75 + 0.0625 / 0.25 + 0.25 / 0.5)));
     CHECK(histogram_distance(a, b, IntersectionDistance{}) == doctest::Approx(1.0 - (0.25 + 0.25)));
+    const std::vector<double> half{0.25, 0.25, 0.0, 0.0};  // mass 1/2 (the rest overflowed)
+    CHECK(histogram_distance(half, half, IntersectionDistance{}) == 0.0);
     CHECK(histogram_distance(a, a, ChiSquareDistance{}) == 0.0);
     CHECK_THROWS_AS(histogram_distance(a, std::vector<double>{1.0}), InvalidArgument);
     CHECK(parse_histogram_metric("chi2") == HistogramMetric::chi2);

@@ -68,13 +68,14 @@ struct ChiSquareDistance {
   double merge_factor(Index) const { return 1.0; }
 };
 
-/// Histogram intersection distance 1 - sum min(a, b) (Swain & Ballard). Evaluated as
-/// 1 - (ma + mb) / 2 + sum |a - b| / 2, the same number for non-negative histograms, so that it
-/// accumulates monotonically.
+/// Histogram intersection distance (Swain & Ballard): (ma + mb) / 2 - sum min(a, b), which is
+/// 1 - sum min(a, b) for unit-mass histograms and stays 0 for identical histograms whose mass is
+/// below 1 (overflow). Since min(a, b) = (a + b - |a - b|) / 2 it is evaluated as sum |a - b| / 2:
+/// the same number, accumulated monotonically (and so ranking pairs exactly like L1).
 struct IntersectionDistance {
   static constexpr std::string_view name() { return "intersection"; }
   double term(double a, double b) const { return 0.5 * std::abs(a - b); }
-  double finish(double s, double ma, double mb) const { return 1.0 - 0.5 * (ma + mb) + s; }
+  double finish(double s, double, double) const { return s; }
   double merge_factor(Index) const { return 1.0; }
 };
 

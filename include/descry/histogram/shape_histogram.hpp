@@ -184,12 +184,15 @@ ShapeHistogram<B> shape_histogram(const VoxelSpans& vox, const B& binning, const
   const double inv = 1.0 / double(vox.occupied);
   out.fine.resize(H.size());
   for (std::size_t b = 0; b < H.size(); ++b) out.fine[b] = double(H[b]) * inv;
+  // Coarse bins summed from the normalised fine bins in increasing order, the way the rotation
+  // table re-bins SH* at offset 0: SH(M) then equals B(SH*(M), 0) bit for bit, so a histogram is
+  // at distance exactly 0 from itself.
   out.coarse.assign(cells * static_cast<std::size_t>(n2), 0.0);
   for (std::size_t c = 0; c < cells; ++c)
     for (Index l = 0; l < n2; ++l) {
-      std::int64_t sum = 0;
-      for (Index t = 0; t < out.fine_per_coarse; ++t) sum += H[c * nf2 + l * out.fine_per_coarse + t];
-      out.coarse[c * n2 + l] = double(sum) * inv;
+      double sum = 0.0;
+      for (Index t = 0; t < out.fine_per_coarse; ++t) sum += out.fine[c * nf2 + l * out.fine_per_coarse + t];
+      out.coarse[c * n2 + l] = sum;
     }
   return out;
 }
