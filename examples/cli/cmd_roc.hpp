@@ -1,0 +1,292 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+// `descry roc DATABASE --descriptor NAME [--window NT | --windows 0,2,5,9] [--gt-threshold NU]
+//  [--exclude-band B | --exclude-window] [--people N] [--motions a,b] [--csv ROC.csv] [--json]`:
+// the ROC curve and AUC of a descriptor's self-similarity against ground truth over a whole
+// synthetic database (Figure 6 of Huang, Tung et al.), pooled over all people and motions.
+//
+// DATABASE holds one folder per sequence, DATABASE/<person>/<motion>/ with its frames (any
+// depth works: every folder holding mesh files is a sequence). Ground truth per sequence: the
+// static matrix d_ij (metres, mean corresponding-vertex distance after removing translation and
+// the best rotation about the vertical axis) from <seq>/sequence.json when it has one, else
+// computed here from the frames (which must then share one connectivity). Binary ground truth
+// (eq. 12): similar when d_ij / d_max < NU, d_max the largest d over the database; with a time
+// filter the same filter is applied to d first (temporal ground truth, ALGORITHMS.md §1.3).
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <descry/io/read_mesh.hpp>
+#include <descry/sequence/csv.hpp>
+#include <descry/sequence/roc.hpp>
+
+#include "common.hpp"
+#include "sequence_common.hpp"
+
+namespace descry::cli {
+
+/// A sequence folder of a database and its place (person, motion) in it.
+struct DatabaseSequence {
+  std::filesystem::path dir;
+  std::string person, motion;
+};
+
+/// Every folder under `root` holding mesh files, in natural order of the relative path.
+inline std::vector<DatabaseSequence> find_sequences(const std::filesystem::path& root) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(root, ec)) throw IoError(root.string(), "", "not a folder");
+  std::vector<DatabaseSequence> out;
+  for (auto it = std::filesystem::recursive_directory_iterator(root, ec); it != std::filesystem::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (ec) break;
+    if (!it->is_directory() || it.depth() > 3) continue;
+    bool has_mesh = false;
+    for (const auto& e : std::filesystem::directory_iterator(it->path(), ec)) {
+      std::string ext = e.path().extension().string();
+      for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (e.is_regular_file() && (ext == ".off" || ext == ".obj" || ext == ".ply")) {
+        has_mesh = true;
+        break;
+      }
+    }
+    if (!has_mesh) continue;
+    const auto rel = std::filesystem::relative(it->path(), root);
+    DatabaseSequence s{it->path(), "", ""};
+    auto p = rel.begin();
+    s.person = p != rel.end() ? p->string() : "";
+    s.motion = std::distance(rel.begin(), rel.end()) > 1 ? std::next(p)->string() : s.person;
+    out.push_back(s);
+  }
+  if (out.empty()) throw IoError(root.string(), "", "no sequence folders (folders of mesh files) found");
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return natural_less(a.dir.generic_string(), b.dir.generic_string());
+  });
+  return out;
+}
+
+/// d_ij: mean distance of corresponding vertices of frames i and j after superposing centroids
+/// and the least-squares rotation about the up axis (+Z), in metres.
+/// \throws InvalidArgument if the frames differ in vertex count (no correspondence).
+inline Eigen::MatrixXd correspondence_ground_truth(const std::vector<EigenMesh>& frames, const std::string& where) {
+  const std::size_t n = frames.size();
+  std::vector<VertexMatrix> c(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (frames[k].V.rows() != frames[0].V.rows())
+      throw InvalidArgument(where + ": frames differ in vertex count; ground truth needs corresponded frames "
+                                    "(or a sequence.json with it)");
+    c[k] = frames[k].V.rowwise() - frames[k].V.colwise().mean();
+  }
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const auto& p = c[i];
+      const auto& q = c[j];
+      // 2D Procrustes about z: minimise sum |p - R q|^2.
+      const double s = (q.col(0).cwiseProduct(p.col(1)) - q.col(1).cwiseProduct(p.col(0))).sum();
+      const double co = (q.col(0).cwiseProduct(p.col(0)) + q.col(1).cwiseProduct(p.col(1))).sum();
+      const double w = std::atan2(s, co), cw = std::cos(w), sw = std::sin(w);
+      double sum = 0;
+      for (Eigen::Index v = 0; v < p.rows(); ++v) {
+        const double x = cw * q(v, 0) - sw * q(v, 1), y = sw * q(v, 0) + cw * q(v, 1);
+        sum += std::sqrt((p(v, 0) - x) * (p(v, 0) - x) + (p(v, 1) - y) * (p(v, 1) - y) +
+                         (p(v, 2) - q(v, 2)) * (p(v, 2) - q(v, 2)));
+      }
+      D(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          D(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = sum / static_cast<double>(p.rows());
+    }
+  return D;
+}
+
+/// The static ground-truth distance matrix of a sequence: from sequence.json if it has one
+/// (key ground_truth.distance, or gt_distance), else from the frames' correspondence.
+inline Eigen::MatrixXd sequence_ground_truth(const Sequence& seq, const std::filesystem::path& dir) {
+  const auto manifest = dir / "sequence.json";
+  if (std::filesystem::exists(manifest)) {
+    std::ifstream is(manifest);
+    json j;
+    try {
+      j = json::parse(is);
+    } catch (const std::exception& e) {
+      throw IoError(manifest.string(), "", std::string("invalid JSON: ") + e.what());
+    }
+    const json* m = nullptr;
+    if (j.contains("ground_truth") && j["ground_truth"].is_object() && j["ground_truth"].contains("distance"))
+      m = &j["ground_truth"]["distance"];
+    else if (j.contains("gt_distance"))
+      m = &j["gt_distance"];
+    if (m) {
+      const auto n = static_cast<Eigen::Index>(m->size());
+      Eigen::MatrixXd D(n, n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if ((*m)[static_cast<std::size_t>(i)].size() != static_cast<std::size_t>(n))
+          throw IoError(manifest.string(), "", "ground-truth matrix is not square");
+        for (Eigen::Index k = 0; k < n; ++k) D(i, k) = (*m)[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
+      }
+      if (static_cast<std::size_t>(n) != seq.size())
+        throw IoError(manifest.string(), "", "ground truth has " + std::to_string(n) + " frames, the folder " +
+                                                 std::to_string(seq.size()));
+      return D;
+    }
+  }
+  std::vector<EigenMesh> frames;
+  for (const auto& f : seq.frames()) frames.push_back(read_mesh(f));
+  return correspondence_ground_truth(frames, dir.string());
+}
+
+struct RocArgs {
+  std::string database;
+  DescriptorArgs d;
+  int window = 0;
+  std::string windows;
+  double gt_threshold = 0.1;
+  int exclude_band = 0;
+  bool exclude_window = false;
+  int people = 0;
+  std::string motions;
+  std::string csv;
+  int points = 101;
+  bool json = false;
+};
+
+inline void run_roc(const RocArgs& args) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const AnyDescriptor d = make_descriptor(args.d);
+  std::vector<int> windows = args.windows.empty() ? std::vector<int>{args.window} : parse_list<int>(args.windows, "--windows");
+  for (int w : windows)
+    if (w < 0) throw InvalidArgument("--windows: N_t must be >= 0");
+  if (!(args.gt_threshold > 0) || args.gt_threshold > 1) throw InvalidArgument("--gt-threshold must lie in (0, 1]");
+  if (args.points < 2) throw InvalidArgument("--points must be >= 2");
+  // Select sequences.
+  std::vector<DatabaseSequence> all = find_sequences(args.database), seqs;
+  std::vector<std::string> people, motions_keep;
+  if (!args.motions.empty()) {
+    std::stringstream ss(args.motions);
+    for (std::string m; std::getline(ss, m, ',');) motions_keep.push_back(m);
+  }
+  for (const auto& s : all) {
+    if (std::find(people.begin(), people.end(), s.person) == people.end()) {
+      if (args.people > 0 && static_cast<int>(people.size()) >= args.people) continue;
+      people.push_back(s.person);
+    }
+    if (!motions_keep.empty() && std::find(motions_keep.begin(), motions_keep.end(), s.motion) == motions_keep.end())
+      continue;
+    seqs.push_back(s);
+  }
+  if (seqs.empty()) throw InvalidArgument("no sequence of the database matches --people / --motions");
+  // Descriptors and frame-to-frame matrices, ground truth.
+  std::vector<Eigen::MatrixXd> S(seqs.size()), G(seqs.size());
+  double t_desc = 0, t_mat = 0;
+  std::size_t frames = 0;
+  for (std::size_t k = 0; k < seqs.size(); ++k) {
+    const Sequence seq = Sequence::from_folder(seqs[k].dir);
+    frames += seq.size();
+    auto ta = std::chrono::steady_clock::now();
+    DescriptorArgs quiet = args.d;
+    const auto v = sequence_descriptors(d, seq, quiet);
+    t_desc += seconds_since(ta);
+    ta = std::chrono::steady_clock::now();
+    S[k] = frame_matrix(d, v, nullptr, args.d, seqs[k].person + "/" + seqs[k].motion);
+    t_mat += seconds_since(ta);
+    G[k] = sequence_ground_truth(seq, seqs[k].dir);
+    if (G[k].rows() != S[k].rows())
+      throw InvalidArgument(seqs[k].dir.string() + ": ground truth and frames differ in size");
+  }
+  const double d_max = database_max_dissimilarity(G);
+  if (!(d_max > 0)) throw InvalidArgument("ground truth is zero everywhere: every frame has the same shape");
+  json runs = json::array();
+  RocCurve first;
+  for (int w : windows) {
+    const auto tr = std::chrono::steady_clock::now();
+    RocAccumulator acc;
+    const PairSelection sel{.upper_triangle = true, .exclude_band = args.exclude_window ? std::max(w, args.exclude_band)
+                                                                                         : args.exclude_band};
+    for (std::size_t k = 0; k < seqs.size(); ++k) {
+      const Eigen::MatrixXd St = BoxFilter{w}.apply(S[k]);
+      const Eigen::MatrixXd Gt = BoxFilter{w}.apply(G[k]) / d_max;
+      acc.add(St, classify_similar(Gt, args.gt_threshold), sel);
+    }
+    const RocCurve full = acc.curve();
+    const RocCurve c = full.resampled(static_cast<std::size_t>(args.points));
+    json r;
+    r["window"] = w;
+    r["auc"] = full.auc;
+    r["eer"] = full.equal_error_rate();
+    r["tpr_at_fpr_0.1"] = full.tpr_at_fpr(0.1);
+    r["positives"] = full.positives;
+    r["negatives"] = full.negatives;
+    r["pairs"] = acc.pairs();
+    r["s_max"] = acc.s_max();
+    r["exclude_band"] = sel.exclude_band;
+    r["fpr"] = c.fpr;
+    r["tpr"] = c.tpr;
+    r["threshold"] = c.threshold;
+    r["roc_seconds"] = seconds_since(tr);
+    runs.push_back(r);
+    if (runs.size() == 1) first = c;
+    if (!args.csv.empty()) {
+      std::filesystem::path p = args.csv;
+      if (windows.size() > 1)
+        p = p.parent_path() / (p.stem().string() + "_nt" + std::to_string(w) + p.extension().string());
+      write_csv_columns(p, {"fpr", "tpr", "threshold"}, {c.fpr, c.tpr, c.threshold});
+    }
+  }
+  json j = runs[0];
+  j["descriptor"] = d.name();
+  j["parameters"] = d.parameters();
+  j["database"] = args.database;
+  j["sequences"] = seqs.size();
+  j["people"] = people.size();
+  j["frames"] = frames;
+  j["gt_threshold"] = args.gt_threshold;
+  j["gt_max_distance"] = d_max;
+  j["descriptor_seconds"] = t_desc;
+  j["matrix_seconds"] = t_mat;
+  j["seconds"] = seconds_since(t0);
+  if (windows.size() > 1) j["runs"] = runs;
+  if (args.json) {
+    print_json(j);
+    return;
+  }
+  std::cout << "ROC of " << d.name() << " on " << seqs.size() << " sequences (" << frames << " frames, "
+            << people.size() << " people), ground truth d/d_max < " << args.gt_threshold << "\n";
+  for (const auto& r : runs)
+    std::cout << "  N_t = " << r["window"] << ": AUC " << r["auc"].get<double>() << ", EER "
+              << r["eer"].get<double>() << ", TPR at FPR 0.1 " << r["tpr_at_fpr_0.1"].get<double>() << " ("
+              << r["positives"] << " similar / " << r["negatives"] << " dissimilar pairs)\n";
+}
+
+}  // namespace descry::cli
+
+inline void register_cmd_roc(CLI::App& app) {
+  auto args = std::make_shared<descry::cli::RocArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "roc", "ROC curve and AUC of a descriptor against the ground truth of a synthetic database (all people and "
+             "motions pooled)");
+  sub->add_option("database", args->database, "database folder (DATABASE/<person>/<motion>/frames)")->required();
+  descry::cli::add_descriptor_options(sub, args->d);
+  sub->add_option("--window", args->window, "temporal filter half-width N_t (eq. 11) for matrix and ground truth")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--windows", args->windows, "several N_t at once, e.g. 0,2,5,9 (JSON key runs; descriptors "
+                                              "and matrices computed once)");
+  sub->add_option("--gt-threshold", args->gt_threshold,
+                  "ground truth: similar when d / d_max < this (d: mean vertex distance, d_max over the database)");
+  sub->add_option("--exclude-band", args->exclude_band, "ignore pairs with |i - j| <= this (0: only the diagonal; "
+                                                        "-1: keep it)");
+  sub->add_flag("--exclude-window", args->exclude_window, "ignore pairs with |i - j| <= N_t (overlapping windows)");
+  sub->add_option("--people", args->people, "use only the first N people")->check(CLI::NonNegativeNumber);
+  sub->add_option("--motions", args->motions, "use only these motions, comma separated");
+  sub->add_option("--csv", args->csv, "write the curve (fpr, tpr, threshold); with --windows one file per N_t "
+                                      "(_ntN suffix)");
+  sub->add_option("--points", args->points, "points of the resampled curve in JSON/CSV");
+  sub->add_flag("--json", args->json, "machine-readable output: auc, tpr, fpr, threshold, eer, positives, negatives, "
+                                      "runs (with --windows), timings");
+  sub->callback([args] { descry::cli::run_roc(*args); });
+}
