@@ -24,8 +24,9 @@
 /// 5. Coarser resolutions merge intervals (2i, 2i+1) -> i: regions joined by a contour on the
 ///    vanishing cut are unioned (chi adds up, minus one per open contour glued).
 ///
-/// Cost: O(F log F) for the edge table plus O(P + X) union-find work, where P = F + #(triangle,
-/// cut) crossings and X the edge crossings; for a fixed number of cuts that is O(N log N). The
+/// Cost: O(F) for the edge table (counting sort) plus O(P + X) near-linear union-find work, where P = F + #(triangle,
+/// cut) crossings and X the edge crossings, and O(N log N) at worst for the per-vertex sorts; for a
+/// fixed number of cuts that is O(N log N). The
 /// Morse function is not part of it.
 ///
 /// Input requirements: an edge-manifold triangle mesh (every edge in 1 or 2 triangles), finite
@@ -45,7 +46,6 @@
 
 #include "descry/core/concepts.hpp"
 #include "descry/core/error.hpp"
-#include "descry/mesh/adjacency.hpp"
 #include "descry/mesh/check.hpp"
 #include "descry/morse/morse_function.hpp"
 #include "descry/morse/vertex_order.hpp"
@@ -130,6 +130,55 @@ inline ClippedPiece reeb_clip(const std::vector<Vector3>& P, const VertexField& 
     }
   }
   return out;
+}
+
+// Undirected edges with their one or two faces, by a counting sort on the lower vertex (O(F)
+// plus tiny per-vertex sorts): the builder needs no more of MeshAdjacency, and this is the
+// largest fixed cost of the sweep.
+struct ReebEdgeTable {
+  std::vector<Index> a, b, f0, f1;  // a < b; f1 = -1 on the mesh boundary
+  Index size() const { return static_cast<Index>(a.size()); }
+};
+
+inline ReebEdgeTable reeb_edge_table(const std::vector<std::array<Index, 3>>& F, Index nv) {
+  const auto nf = static_cast<Index>(F.size());
+  std::vector<Index> off(static_cast<std::size_t>(nv) + 1, 0);
+  for (const auto& t : F)
+    for (int k = 0; k < 3; ++k) ++off[std::min(t[k], t[(k + 1) % 3]) + 1];
+  for (Index v = 0; v < nv; ++v) off[v + 1] += off[v];
+  std::vector<std::pair<Index, Index>> he(static_cast<std::size_t>(nf) * 3);  // (upper vertex, face)
+  {
+    std::vector<Index> fill(off.begin(), off.end() - 1);
+    for (Index f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const Index u = F[f][k], w = F[f][(k + 1) % 3];
+        he[fill[std::min(u, w)]++] = {std::max(u, w), f};
+      }
+  }
+  ReebEdgeTable E;
+  E.a.reserve(he.size() / 2 + 1);
+  E.b.reserve(he.size() / 2 + 1);
+  E.f0.reserve(he.size() / 2 + 1);
+  E.f1.reserve(he.size() / 2 + 1);
+  for (Index v = 0; v < nv; ++v) {
+    const auto first = he.begin() + off[v], last = he.begin() + off[v + 1];
+    std::sort(first, last);
+    for (auto it = first; it != last;) {
+      auto end = it;
+      while (end != last && end->first == it->first) ++end;
+      const auto count = end - it;
+      if (count > 2)
+        throw InvalidMeshError("build_reeb_graph: edge (" + std::to_string(v) + ", " + std::to_string(it->first) +
+                                   ") is shared by " + std::to_string(count) + " triangles (non-manifold edge)",
+                               {v, it->first});
+      E.a.push_back(v);
+      E.b.push_back(it->first);
+      E.f0.push_back(it->second);
+      E.f1.push_back(count == 2 ? (it + 1)->second : -1);
+      it = end;
+    }
+  }
+  return E;
 }
 
 inline std::vector<Scalar> reeb_uniform_cuts(Index R) {
@@ -356,15 +405,10 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
     cuts = opts.cuts;
     check_cuts(cuts, "build_reeb_graph");
   }
-  const MeshAdjacency adj = build_adjacency(mesh);
-  const Index nedges = adj.num_edges();
-  for (Index e = 0; e < nedges; ++e)
-    if (adj.faces_of_edge(e).size() > 2)
-      throw InvalidMeshError("build_reeb_graph: edge (" + std::to_string(adj.edges(e, 0)) + ", " +
-                                 std::to_string(adj.edges(e, 1)) + ") is shared by " +
-                                 std::to_string(adj.faces_of_edge(e).size()) +
-                                 " triangles (non-manifold edge)",
-                             {e});
+  std::vector<std::array<Index, 3>> Fs(static_cast<std::size_t>(nf));
+  for (Index t = 0; t < nf; ++t) Fs[t] = face(mesh, t);
+  const detail::ReebEdgeTable ET = detail::reeb_edge_table(Fs, nv);
+  const Index nedges = ET.size();
 
   const VertexField& f = values;
   std::vector<Vector3> P(static_cast<std::size_t>(nv));
@@ -376,10 +420,10 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
   // Surface components and Euler characteristic.
   {
     detail::ReebDsu vd(static_cast<std::size_t>(nv));
-    for (Index e = 0; e < nedges; ++e) vd.unite(adj.edges(e, 0), adj.edges(e, 1));
+    for (Index e = 0; e < nedges; ++e) vd.unite(ET.a[e], ET.b[e]);
     std::vector<char> used(static_cast<std::size_t>(nv), 0);
     for (Index t = 0; t < nf; ++t)
-      for (int k = 0; k < 3; ++k) used[face(mesh, t)[k]] = 1;
+      for (int k = 0; k < 3; ++k) used[Fs[t][k]] = 1;
     Index comps = 0, verts = 0;
     for (Index v = 0; v < nv; ++v)
       if (used[v]) {
@@ -392,7 +436,7 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
   std::vector<Index> vcomp(static_cast<std::size_t>(nv), -1);  // component id by smallest vertex
   {
     detail::ReebDsu vd(static_cast<std::size_t>(nv));
-    for (Index e = 0; e < nedges; ++e) vd.unite(adj.edges(e, 0), adj.edges(e, 1));
+    for (Index e = 0; e < nedges; ++e) vd.unite(ET.a[e], ET.b[e]);
     std::vector<Index> id(static_cast<std::size_t>(nv), -1);
     Index next = 0;
     for (Index v = 0; v < nv; ++v) {
@@ -406,7 +450,7 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
   std::vector<Index> flo(static_cast<std::size_t>(nf)), poff(static_cast<std::size_t>(nf) + 1);
   poff[0] = 0;
   for (Index t = 0; t < nf; ++t) {
-    const auto tr = face(mesh, t);
+    const auto& tr = Fs[t];
     const Index a = vint[tr[0]], b = vint[tr[1]], c = vint[tr[2]];
     flo[t] = std::min({a, b, c});
     poff[t + 1] = poff[t] + (std::max({a, b, c}) - flo[t] + 1);
@@ -418,14 +462,13 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
   detail::ReebDsu pd(static_cast<std::size_t>(np)), sd(static_cast<std::size_t>(np));
   bool has_boundary = false;
   for (Index e = 0; e < nedges; ++e) {
-    const auto fs = adj.faces_of_edge(e);
-    if (fs.size() < 2) {
+    if (ET.f1[e] < 0) {
       has_boundary = true;
       continue;
     }
-    const Index ia = vint[adj.edges(e, 0)], ib = vint[adj.edges(e, 1)];
+    const Index ia = vint[ET.a[e]], ib = vint[ET.b[e]];
     const Index lo = std::min(ia, ib), hi = std::max(ia, ib);
-    const Index t1 = fs[0], t2 = fs[1];
+    const Index t1 = ET.f0[e], t2 = ET.f1[e];
     for (Index j = lo; j <= hi; ++j) pd.unite(piece(t1, j), piece(t2, j));
     for (Index l = lo; l < hi; ++l) sd.unite(piece(t1, l), piece(t2, l));
   }
@@ -467,7 +510,7 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
   std::vector<Index> chiV(static_cast<std::size_t>(nn), 0), chiE(static_cast<std::size_t>(nn), 0),
       chiF(static_cast<std::size_t>(nn), 0);
   for (Index t = 0; t < nf; ++t) {
-    const auto tr = face(mesh, t);
+    const auto& tr = Fs[t];
     const Index npieces = poff[t + 1] - poff[t];
     if (npieces == 1) {
       const Index n = pnode[poff[t]];
@@ -504,8 +547,8 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
     }
   }
   for (Index e = 0; e < nedges; ++e) {
-    const Index t1 = adj.faces_of_edge(e)[0];
-    const Index ia = vint[adj.edges(e, 0)], ib = vint[adj.edges(e, 1)];
+    const Index t1 = ET.f0[e];
+    const Index ia = vint[ET.a[e]], ib = vint[ET.b[e]];
     const Index lo = std::min(ia, ib), hi = std::max(ia, ib);
     for (Index j = lo; j <= hi; ++j) ++chiE[pnode[piece(t1, j)]];
     for (Index l = lo; l < hi; ++l) {
@@ -516,7 +559,7 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
   // Vertices: the region of the piece of any incident face in the vertex's interval.
   std::vector<Index> vnode(static_cast<std::size_t>(nv), -1);
   for (Index t = 0; t < nf; ++t) {
-    const auto tr = face(mesh, t);
+    const auto& tr = Fs[t];
     for (int k = 0; k < 3; ++k) {
       const Index v = tr[k];
       if (vnode[v] >= 0) continue;
@@ -542,14 +585,14 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
   }
   for (Index t = 0; t < nf; ++t) {
     // Component of each node: that of any of its faces' vertices.
-    for (Index p = poff[t]; p < poff[t + 1]; ++p) fine.nodes[pnode[p]].component = vcomp[face(mesh, t)[0]];
+    for (Index p = poff[t]; p < poff[t + 1]; ++p) fine.nodes[pnode[p]].component = vcomp[Fs[t][0]];
   }
 
   // Contours (edges).
   std::vector<Index> sedge(static_cast<std::size_t>(np), -1);
   std::vector<Vector3> length_moment;
   for (Index t = 0; t < nf; ++t) {
-    const auto tr = face(mesh, t);
+    const auto& tr = Fs[t];
     const Index last = poff[t + 1] - 1;
     if (last == poff[t]) continue;
     // Corners sorted by the perturbed order.
@@ -595,9 +638,9 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
   detail::ReebBoundaryData bd;
   if (has_boundary) {
     for (Index e = 0; e < nedges; ++e) {
-      const auto fs = adj.faces_of_edge(e);
-      if (fs.size() != 1) continue;
-      const Index a = adj.edges(e, 0), b = adj.edges(e, 1);
+      if (ET.f1[e] >= 0) continue;
+      const Index a = ET.a[e], b = ET.b[e];
+      const std::array<Index, 1> fs{ET.f0[e]};
       const Index lo = std::min(vint[a], vint[b]), hi = std::max(vint[a], vint[b]);
       bd.bedges.push_back({a, b, lo, hi, bd.num_portions, fs[0]});
       bd.crossing_offset.push_back(static_cast<Index>(bd.crossing_contour.size()));
@@ -672,10 +715,6 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
       if (child.highest_vertex >= 0 &&
           (N.highest_vertex < 0 || vertex_below(f, N.highest_vertex, child.highest_vertex)))
         N.highest_vertex = child.highest_vertex;
-      if (opts.keep_regions) {
-        N.vertices.insert(N.vertices.end(), child.vertices.begin(), child.vertices.end());
-        N.faces.insert(N.faces.end(), child.faces.begin(), child.faces.end());
-      }
     }
     std::vector<Index> edge_map(F.edges.size(), -1);
     for (std::size_t e = 0; e < F.edges.size(); ++e) {
@@ -694,15 +733,21 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
     for (std::size_t c = 0; c < C.nodes.size(); ++c) {
       ReebNode& N = C.nodes[c];
       N.centroid = N.area > 0 ? Vector3(moment[c] / N.area) : Vector3::Zero();
-      if (opts.keep_regions) {
-        std::sort(N.vertices.begin(), N.vertices.end());
-        std::sort(N.faces.begin(), N.faces.end());
-        N.faces.erase(std::unique(N.faces.begin(), N.faces.end()), N.faces.end());
-      }
     }
     for (auto& x : finest_to_node) x = newid[cid[x]];
     for (auto& x : finest_edge_to_edge)
       if (x >= 0) x = edge_map[x];
+    if (opts.keep_regions) {
+      // One scan in vertex and face order keeps the lists sorted and unique without sorting
+      // (the pieces of one face in one coarse interval are consecutive).
+      for (Index v = 0; v < nv; ++v)
+        if (vnode[v] >= 0) C.nodes[finest_to_node[vnode[v]]].vertices.push_back(v);
+      for (Index t = 0; t < nf; ++t)
+        for (Index p = poff[t]; p < poff[t + 1]; ++p) {
+          auto& fl = C.nodes[finest_to_node[pnode[p]]].faces;
+          if (fl.empty() || fl.back() != t) fl.push_back(t);
+        }
+    }
     detail::reeb_boundary_loops(C, bd, finest_to_node, finest_edge_to_edge, finest_edges, vint);
     detail::reeb_finish_resolution(C);
     stack.push_back(std::move(C));
@@ -713,7 +758,7 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
     for (auto& N : G.resolutions[r].nodes) N.resolution = r;
   }
   for (Index t = 0; t < nf; ++t) {
-    const auto tr = face(mesh, t);
+    const auto& tr = Fs[t];
     G.total_area += 0.5 * (P[tr[1]] - P[tr[0]]).cross(P[tr[2]] - P[tr[0]]).norm();
   }
   G.too_coarse = G.finest().too_coarse;
