@@ -10,6 +10,7 @@
 /// transitions) a floor any real descriptor should beat.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // core/up_axis.hpp uses cross() without including it
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
