@@ -1,0 +1,304 @@
+// SPDX-License-Identifier: MPL-2.0
+// Laplace-Beltrami and heat-method benchmarks against mesh size, with baselines measured in the
+// same run: scipy eigsh (bench/baseline_scipy_eigsh.py, if /usr/bin/python3 has scipy) for the
+// second eigenpair, and CGAL's Heat_method_3 (if libcgal-dev is installed) for the heat method.
+// A ratio table is printed after the Google Benchmark output.
+//
+// Meshes: icospheres at levels 5..7 (10K..164K vertices) and CGAL meshes from ~10K to ~180K
+// vertices (the largest is refined_elephant after one 1-to-4 midpoint subdivision).
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <descry/geodesic/heat_method.hpp>
+#include <descry/io/read_mesh.hpp>
+#include <descry/linalg/cotan_laplacian.hpp>
+#include <descry/linalg/mass_matrix.hpp>
+#include <descry/spectral/laplace_beltrami_eigs.hpp>
+
+#include "support/meshes.hpp"
+
+#if __has_include(<CGAL/Heat_method_3/Surface_mesh_geodesic_distances_3.h>)
+#ifndef CGAL_EIGEN3_ENABLED
+#define CGAL_EIGEN3_ENABLED 1
+#endif
+#include <CGAL/Heat_method_3/Surface_mesh_geodesic_distances_3.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#define DESCRY_BENCH_HAVE_CGAL 1
+#endif
+
+namespace {
+
+using descry::EigenMesh;
+using descry::Index;
+using Clock = std::chrono::steady_clock;
+
+// 1-to-4 midpoint subdivision (geometry unchanged): a bigger real mesh from a CGAL one.
+EigenMesh subdivide(const EigenMesh& m) {
+  std::map<std::pair<Index, Index>, Index> mid;
+  std::vector<Eigen::RowVector3d> V;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) V.push_back(m.V.row(i));
+  auto midpoint = [&](Index a, Index b) {
+    const auto key = std::minmax(a, b);
+    const auto it = mid.find(key);
+    if (it != mid.end()) return it->second;
+    V.push_back(0.5 * (V[a] + V[b]));
+    return mid[key] = static_cast<Index>(V.size() - 1);
+  };
+  EigenMesh out;
+  out.F.resize(4 * m.F.rows(), 3);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Index a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
+    const Index ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+    out.F.row(4 * f) << a, ab, ca;
+    out.F.row(4 * f + 1) << b, bc, ab;
+    out.F.row(4 * f + 2) << c, ca, bc;
+    out.F.row(4 * f + 3) << ab, bc, ca;
+  }
+  out.V.resize(static_cast<Eigen::Index>(V.size()), 3);
+  for (std::size_t i = 0; i < V.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = V[i];
+  return out;
+}
+
+struct BenchMesh {
+  std::string name;
+  EigenMesh mesh;
+};
+
+// Family "ico": icosphere levels; family "cgal": real meshes. Built once, on first use.
+const std::vector<BenchMesh>& family(const std::string& which) {
+  static std::map<std::string, std::vector<BenchMesh>> cache;
+  auto it = cache.find(which);
+  if (it != cache.end()) return it->second;
+  std::vector<BenchMesh> out;
+  if (which == "ico") {
+    for (int level : {5, 6, 7}) out.push_back({"icosphere" + std::to_string(level), descry::test::icosphere(level)});
+  } else {
+    for (const char* f : {"ChineseDragon-10kv", "armadillo", "refined_elephant"})
+      out.push_back({f, descry::read_mesh(descry::test::cgal_mesh(std::string("meshes/") + f + ".off"))});
+    out.push_back({"refined_elephant_x4", subdivide(out.back().mesh)});
+  }
+  return cache[which] = std::move(out);
+}
+
+// Seconds per iteration of every benchmark, keyed by "what|mesh", for the ratio table.
+std::map<std::string, double>& timings() {
+  static std::map<std::string, double> t;
+  return t;
+}
+
+void record(const std::string& what, const BenchMesh& m, double seconds_per_iter) {
+  timings()[what + "|" + m.name] = seconds_per_iter;
+}
+
+template <class F>
+void timed_loop(benchmark::State& state, const std::string& what, const BenchMesh& m, F&& body) {
+  double total = 0.0;
+  std::int64_t n = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    body();
+    total += std::chrono::duration<double>(Clock::now() - t0).count();
+    ++n;
+  }
+  state.SetComplexityN(descry::num_vertices(m.mesh));
+  state.counters["vertices"] = descry::num_vertices(m.mesh);
+  if (n) record(what, m, total / static_cast<double>(n));
+}
+
+void bm_assembly(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  timed_loop(state, "assembly", m, [&] {
+    auto C = descry::cotan_laplacian(m.mesh);
+    auto a = descry::vertex_areas(m.mesh);
+    benchmark::DoNotOptimize(C);
+    benchmark::DoNotOptimize(a);
+  });
+}
+
+void bm_factor(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  const auto C = descry::cotan_laplacian(m.mesh);
+  const auto a = descry::vertex_areas(m.mesh);
+  Eigen::SparseMatrix<double> A = C;
+  const double sigma = -1e-6 / a.sum();
+  for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= sigma * a[i];
+  timed_loop(state, "factor", m, [&] {
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+    benchmark::DoNotOptimize(ldlt.info());
+  });
+}
+
+// The second eigenpair as a user gets it: assembly + factorisation + Lanczos (k = 3 including
+// the constant); scipy's figure times eigsh only (factorisation + Lanczos), so this is conservative.
+void bm_eigs(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  timed_loop(state, "eigs_k3", m, [&] {
+    const auto r = descry::laplace_beltrami_eigs(m.mesh, {.k = 3, .mass = descry::MassType::barycentric});
+    benchmark::DoNotOptimize(r.eigenvalues.data());
+  });
+}
+
+void bm_heat_setup(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  timed_loop(state, "heat_setup", m, [&] {
+    descry::HeatMethod hm(m.mesh);
+    benchmark::DoNotOptimize(hm.time_step());
+  });
+}
+
+void bm_heat_query(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  const descry::HeatMethod hm(m.mesh);
+  const Index n = descry::num_vertices(m.mesh);
+  Index next = 0;
+  timed_loop(state, "heat_source", m, [&] {
+    const std::array<Index, 1> src{next};
+    next = static_cast<Index>((next + 7919) % n);
+    auto d = hm.distance(src);
+    benchmark::DoNotOptimize(d.data());
+  });
+}
+
+// scipy eigsh run by /usr/bin/python3 on the same mesh (written to a temporary OFF file).
+void bm_scipy(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  const std::filesystem::path script = std::filesystem::path(__FILE__).parent_path() / "baseline_scipy_eigsh.py";
+  const std::filesystem::path off = std::filesystem::temp_directory_path() / ("descry_bench_" + m.name + ".off");
+  descry::write_mesh(off, m.mesh);
+  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = python + " " + script.string() + " " + off.string() + " 3 2>/dev/null";
+  double total = 0.0;
+  std::int64_t n = 0;
+  for (auto _ : state) {
+    std::string out;
+    if (FILE* p = popen(cmd.c_str(), "r")) {
+      std::array<char, 4096> buf{};
+      while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+      pclose(p);
+    }
+    const auto pos = out.find("\"seconds\": ");
+    if (pos == std::string::npos) {
+      state.SkipWithError("scipy baseline unavailable (python3-scipy missing?)");
+      break;
+    }
+    const double s = std::stod(out.substr(pos + 11));
+    state.SetIterationTime(s);
+    total += s;
+    ++n;
+  }
+  std::filesystem::remove(off);
+  state.SetComplexityN(descry::num_vertices(m.mesh));
+  if (n) record("scipy_eigsh_k3", m, total / static_cast<double>(n));
+}
+
+#ifdef DESCRY_BENCH_HAVE_CGAL
+using CgalKernel = CGAL::Simple_cartesian<double>;
+using CgalMesh = CGAL::Surface_mesh<CgalKernel::Point_3>;
+using CgalVertex = boost::graph_traits<CgalMesh>::vertex_descriptor;
+using CgalHeat = CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<CgalMesh>;
+
+std::unique_ptr<CgalMesh> to_cgal(const EigenMesh& m) {
+  auto sm = std::make_unique<CgalMesh>();
+  std::vector<CgalVertex> vs;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) vs.push_back(sm->add_vertex({m.V(i, 0), m.V(i, 1), m.V(i, 2)}));
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) sm->add_face(vs[m.F(f, 0)], vs[m.F(f, 1)], vs[m.F(f, 2)]);
+  return sm;
+}
+
+void bm_cgal_setup(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  const auto sm = to_cgal(m.mesh);
+  timed_loop(state, "cgal_heat_setup", m, [&] {
+    CgalHeat hm(*sm);
+    benchmark::DoNotOptimize(&hm);
+  });
+}
+
+void bm_cgal_query(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  auto sm = to_cgal(m.mesh);
+  auto dist = sm->add_property_map<CgalVertex, double>("v:distance", 0).first;
+  CgalHeat hm(*sm);
+  // A first query outside the timing: CGAL factors lazily on the first estimate.
+  hm.add_source(*vertices(*sm).begin());
+  hm.estimate_geodesic_distances(dist);
+  const auto n = static_cast<std::size_t>(sm->number_of_vertices());
+  std::size_t next = 0;
+  timed_loop(state, "cgal_heat_source", m, [&] {
+    hm.clear_sources();
+    hm.add_source(CgalVertex(static_cast<CgalMesh::size_type>(next)));
+    next = (next + 7919) % n;
+    hm.estimate_geodesic_distances(dist);
+    benchmark::DoNotOptimize(&dist);
+  });
+}
+#endif
+
+void register_all() {
+  for (const std::string fam : {"ico", "cgal"}) {
+    const int count = fam == "ico" ? 3 : 4;
+    auto reg = [&](const std::string& name, void (*fn)(benchmark::State&, const std::string&), bool manual = false) {
+      auto* b = benchmark::RegisterBenchmark((name + "/" + fam).c_str(), [fn, fam](benchmark::State& s) { fn(s, fam); });
+      b->DenseRange(0, count - 1)->Unit(benchmark::kMillisecond)->Complexity();
+      if (manual)
+        b->UseManualTime()->Iterations(1);
+      else
+        b->MinTime(0.3);
+    };
+    reg("assembly", bm_assembly);
+    reg("factor_ldlt", bm_factor);
+    reg("eigs_k3", bm_eigs);
+    reg("scipy_eigsh_k3", bm_scipy, true);
+    reg("heat_setup", bm_heat_setup);
+    reg("heat_per_source", bm_heat_query);
+#ifdef DESCRY_BENCH_HAVE_CGAL
+    reg("cgal_heat_setup", bm_cgal_setup);
+    reg("cgal_heat_per_source", bm_cgal_query);
+#endif
+  }
+}
+
+void print_ratios() {
+  const auto& t = timings();
+  auto get = [&](const std::string& k) {
+    const auto it = t.find(k);
+    return it == t.end() ? -1.0 : it->second;
+  };
+  std::printf("\nRatios measured in this run (descry / baseline; < 1 means descry is faster)\n");
+  std::printf("%-22s %9s | %10s %10s %6s | %10s %10s %6s | %10s %10s %6s\n", "mesh", "#V", "eigs ms", "scipy ms",
+              "ratio", "heat set", "CGAL set", "ratio", "heat/src", "CGAL/src", "ratio");
+  for (const std::string fam : {"ico", "cgal"})
+    for (const auto& m : family(fam)) {
+      const double e = get("eigs_k3|" + m.name), s = get("scipy_eigsh_k3|" + m.name);
+      const double hs = get("heat_setup|" + m.name), cs = get("cgal_heat_setup|" + m.name);
+      const double hq = get("heat_source|" + m.name), cq = get("cgal_heat_source|" + m.name);
+      auto ratio = [](double a, double b) { return a > 0 && b > 0 ? a / b : -1.0; };
+      std::printf("%-22s %9d | %10.1f %10.1f %6.2f | %10.1f %10.1f %6.2f | %10.2f %10.2f %6.2f\n", m.name.c_str(),
+                  static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e, 1e3 * s, ratio(e, s), 1e3 * hs, 1e3 * cs,
+                  ratio(hs, cs), 1e3 * hq, 1e3 * cq, ratio(hq, cq));
+    }
+  std::printf("(-1: baseline not available in this build or run)\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  print_ratios();
+  return 0;
+}
