@@ -14,6 +14,7 @@
 
 #include <filesystem>
 #include <istream>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>

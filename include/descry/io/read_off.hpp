@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <istream>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>

@@ -16,7 +16,9 @@
 #include <cstring>
 #include <filesystem>
 #include <istream>
+#include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>

@@ -18,6 +18,7 @@
 #include <cstring>
 #include <filesystem>
 #include <istream>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <unordered_map>
