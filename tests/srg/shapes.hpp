@@ -36,12 +36,14 @@ inline EigenMesh humanoid(double cell = 0.03) {
   return polygonize_solid(s, cell);
 }
 
-/// A spider: an elongated body (cephalothorax + abdomen along X, 0.9 m long) and eight straight
-/// legs radiating out and down, four per side, of slightly different lengths.
+/// A spider: a body along X (abdomen behind, cephalothorax and a protruding head in front, 1.9 m
+/// long) and eight straight legs radiating out and down, four per side, of slightly different
+/// lengths. Ten protrusions: eight feet and the two body ends.
 inline EigenMesh spider(double cell = 0.03) {
   synth::ImplicitSurface s;
-  s.primitives.push_back(limb({-0.45, 0, 0.45}, {0.0, 0, 0.45}, 0.10, 0.16, 0.05));  // abdomen
-  s.primitives.push_back(limb({0.0, 0, 0.45}, {0.40, 0, 0.45}, 0.13, 0.07, 0.05));   // cephalothorax
+  s.primitives.push_back(limb({-0.95, 0, 0.50}, {0.0, 0, 0.45}, 0.10, 0.16, 0.05));  // abdomen
+  s.primitives.push_back(limb({0.0, 0, 0.45}, {0.45, 0, 0.45}, 0.13, 0.08, 0.05));   // cephalothorax
+  s.primitives.push_back(limb({0.45, 0, 0.45}, {0.90, 0, 0.50}, 0.08, 0.06, 0.03));  // head
   const double angles[4] = {-60, -20, 20, 60};
   for (double side : {-1.0, 1.0})
     for (int k = 0; k < 4; ++k) {

@@ -6,12 +6,14 @@
 /// graph of a Morse function at K levels, pruned, with a root and the endpoint features.
 ///
 /// Pipeline (each step is a public function, so a variant is a few lines of glue):
-/// 1. values f (phi_2 by default, any MorseFunction otherwise), rescaled to [0, 1];
+/// 1. values f (phi_2 by default, fiedler_vector(); any MorseFunction or field otherwise),
+///    rescaled to [0, 1];
 /// 2. `build_reeb_graph(mesh, f, {.cuts = midpoint_cuts(K), .contours = true})`: every connected
 ///    iso-contour at c_k = (k + 1/2) / K is a node at its arc-length centroid, edges run through
 ///    the bands, leaves sit at the extrema (reeb/build_reeb_graph.hpp);
-/// 3. `skeleton_from_contour_graph()`: a SkeletonGraph whose edge lengths are the centroid
-///    distances and whose edge areas share out each band's area among the edges through it;
+/// 3. `skeleton_from_reeb_graph()`: a SkeletonGraph whose edge lengths are the centroid
+///    distances and whose edge areas share out each band's area among the edges through it,
+///    plus a leaf at every local extremum of f the K levels miss;
 /// 4. the root c: the node nearest (Euclidean) to the area-weighted surface centroid, chosen
 ///    before pruning and protected by it (the paper's "mesh centroid (root node)");
 /// 5. `prune_skeleton()` (srg/prune_skeleton.hpp);
@@ -26,15 +28,19 @@
 ///   srg.features.w;   // one row (a, dv, dc) per endpoint
 /// \endcode
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
 #include "descry/core/concepts.hpp"
 #include "descry/core/error.hpp"
+#include "descry/mesh/adjacency.hpp"
 #include "descry/mesh/check.hpp"
 #include "descry/morse/morse_function.hpp"
+#include "descry/morse/vertex_order.hpp"
 #include "descry/reeb/build_reeb_graph.hpp"
 #include "descry/reeb/reeb_graph.hpp"
+#include "descry/spectral/laplace_beltrami_eigs.hpp"
 #include "descry/srg/endpoint_features.hpp"
 #include "descry/srg/prune_skeleton.hpp"
 #include "descry/srg/skeleton_graph.hpp"
@@ -49,6 +55,14 @@ struct SpectralReebGraphOptions {
   /// Pruning of non-salient nodes; `prune = false` keeps the raw contour graph.
   bool prune = true;
   PruneOptions pruning = {};
+  /// Also give a leaf to every local extremum vertex of f that the contour graph does not show
+  /// (see skeleton_from_reeb_graph): a protrusion whose range of f is smaller than the level
+  /// spacing 1/K (typically a limb near the nodal set of phi_2) is then not lost.
+  bool interior_extrema = true;
+  /// Eigensolver settings for phi_2 (used by the overload without values). The multiplicity
+  /// verification passes are off by default: phi_2 of a repeated lambda_2 is any function of
+  /// its eigenspace anyway, and the passes would double the cost.
+  LaplaceBeltramiOptions eigen = {.verify_multiplicity = false};
 };
 
 /// A Spectral Reeb Graph: the pruned skeleton and its endpoint features.
@@ -107,6 +121,124 @@ inline SkeletonGraph skeleton_from_contour_graph(const ContourGraph& cg, const R
   return g;
 }
 
+/// The skeleton of a Reeb graph built with `.contours = true` and `keep_regions = true`:
+/// skeleton_from_contour_graph(), plus (if `interior_extrema`) one leaf per strict local
+/// extremum vertex of f (under the symbolic perturbation: all neighbours above, or all below)
+/// that is not already the builder's leaf of its region. Such an extremum lies in a band region
+/// R that the levels cross only elsewhere; its leaf sits at the vertex and joins the nearest
+/// (Euclidean) skeleton node standing for R (a contour bounding R, or R's leaf or junction).
+/// R's area is then split by nearest node: each face of R goes to the closest of R's nodes and
+/// extra leaves (by face centroid), the leaves' shares (scaled so R's total is kept) become
+/// their edge areas and the rest is shared equally by R's contour-graph edges. Spurious extrema
+/// give short or small branches, which pruning removes.
+/// \throws InvalidArgument if the graph lacks its contour graph or regions, or `values` does
+///         not match the mesh.
+template <TriangleMesh M>
+SkeletonGraph skeleton_from_reeb_graph(const M& mesh, const VertexField& values, const ReebGraph& G,
+                                       bool interior_extrema = true) {
+  check_vertex_field(values, num_vertices(mesh), "skeleton_from_reeb_graph");
+  const ContourGraph& cg = G.contours;
+  const ReebResolution& fin = G.finest();
+  SkeletonGraph g = skeleton_from_contour_graph(cg, fin, G.total_area);
+  if (!interior_extrema) return g;
+  const Index nv = num_vertices(mesh), nr = static_cast<Index>(fin.nodes.size());
+  std::vector<Index> region_of(static_cast<std::size_t>(nv), -1);
+  for (Index r = 0; r < nr; ++r)
+    for (Index v : fin.nodes[static_cast<std::size_t>(r)].vertices) region_of[static_cast<std::size_t>(v)] = r;
+  if (nr > 0 && fin.nodes[0].vertices.empty() && fin.nodes[0].faces.empty())
+    throw InvalidArgument("skeleton_from_reeb_graph: the Reeb graph was built without its regions");
+  // Skeleton nodes standing for each region, and the builder's leaf vertices.
+  std::vector<std::vector<Index>> region_nodes(static_cast<std::size_t>(nr));
+  std::vector<char> is_leaf_vertex(static_cast<std::size_t>(nv), 0);
+  for (Index i = 0; i < static_cast<Index>(cg.nodes.size()); ++i) {
+    const ContourNode& c = cg.nodes[static_cast<std::size_t>(i)];
+    for (Index r : {c.region_below, c.region_above})
+      if (r >= 0 && r < nr && (region_nodes[static_cast<std::size_t>(r)].empty() ||
+                               region_nodes[static_cast<std::size_t>(r)].back() != i))
+        region_nodes[static_cast<std::size_t>(r)].push_back(i);
+    if (c.vertex >= 0 && c.vertex < nv) is_leaf_vertex[static_cast<std::size_t>(c.vertex)] = 1;
+  }
+  const MeshAdjacency A = build_adjacency(mesh);
+  std::vector<std::vector<Index>> extra(static_cast<std::size_t>(nr));  // new skeleton node ids per region
+  for (Index v = 0; v < nv; ++v) {
+    const auto nb = A.neighbors(v);
+    const Index r = region_of[static_cast<std::size_t>(v)];
+    if (nb.empty() || is_leaf_vertex[static_cast<std::size_t>(v)] || r < 0) continue;
+    bool all_below = true, all_above = true;
+    for (Index u : nb) {
+      if (vertex_below(values, v, u)) all_below = false;
+      else all_above = false;
+    }
+    if (!all_below && !all_above) continue;
+    const auto& cand = region_nodes[static_cast<std::size_t>(r)];
+    if (cand.empty()) continue;
+    const Vector3 p = position(mesh, v);
+    Index best = cand[0];
+    for (Index c : cand)
+      if ((g.nodes[static_cast<std::size_t>(c)].position - p).squaredNorm() <
+          (g.nodes[static_cast<std::size_t>(best)].position - p).squaredNorm())
+        best = c;
+    SkeletonNode n;
+    n.position = p;
+    n.value = values[v];
+    n.source = -1;
+    g.nodes.push_back(n);
+    const Index id = g.num_nodes() - 1;
+    SkeletonEdge e;
+    e.a = best;
+    e.b = id;
+    e.length = (g.nodes[static_cast<std::size_t>(best)].position - p).norm();
+    g.edges.push_back(e);
+    extra[static_cast<std::size_t>(r)].push_back(id);
+  }
+  // Re-split the area of regions that received extra leaves.
+  std::vector<Index> edge_of_leaf(g.nodes.size(), -1);
+  for (Index i = 0; i < g.num_edges(); ++i)
+    if (g.edges[static_cast<std::size_t>(i)].b >= static_cast<Index>(cg.nodes.size()))
+      edge_of_leaf[static_cast<std::size_t>(g.edges[static_cast<std::size_t>(i)].b)] = i;
+  for (Index r = 0; r < nr; ++r) {
+    const auto& ex = extra[static_cast<std::size_t>(r)];
+    if (ex.empty()) continue;
+    std::vector<Index> targets = region_nodes[static_cast<std::size_t>(r)];
+    targets.insert(targets.end(), ex.begin(), ex.end());
+    std::vector<Scalar> share(targets.size(), 0.0);
+    Scalar sum = 0;
+    for (Index f : fin.nodes[static_cast<std::size_t>(r)].faces) {
+      const auto t = face(mesh, f);
+      const Vector3 a = position(mesh, t[0]), b = position(mesh, t[1]), c = position(mesh, t[2]);
+      const Vector3 mid = (a + b + c) / 3.0;
+      const Scalar w = 0.5 * (b - a).cross(c - a).norm();
+      std::size_t best = 0;
+      for (std::size_t k = 1; k < targets.size(); ++k)
+        if ((g.nodes[static_cast<std::size_t>(targets[k])].position - mid).squaredNorm() <
+            (g.nodes[static_cast<std::size_t>(targets[best])].position - mid).squaredNorm())
+          best = k;
+      share[best] += w;
+      sum += w;
+    }
+    if (!(sum > 0)) continue;
+    const Scalar region_area = fin.nodes[static_cast<std::size_t>(r)].area;
+    Scalar to_leaves = 0;
+    for (std::size_t k = region_nodes[static_cast<std::size_t>(r)].size(); k < targets.size(); ++k) {
+      const Scalar a = share[k] / sum * region_area;
+      g.edges[static_cast<std::size_t>(edge_of_leaf[static_cast<std::size_t>(targets[k])])].area = a;
+      to_leaves += a;
+    }
+    // The contour-graph edges through r keep the rest, in equal parts as before.
+    std::vector<Index> band_edges;
+    for (Index i = 0; i < static_cast<Index>(cg.edges.size()); ++i)
+      if (cg.edges[static_cast<std::size_t>(i)].region == r) band_edges.push_back(i);
+    const Scalar rest = std::max(Scalar{0}, region_area - to_leaves);
+    if (band_edges.empty()) {
+      for (Index c : region_nodes[static_cast<std::size_t>(r)])
+        if (cg.nodes[static_cast<std::size_t>(c)].kind == ContourNodeKind::isolated) g.nodes[static_cast<std::size_t>(c)].area = rest;
+    } else {
+      for (Index i : band_edges) g.edges[static_cast<std::size_t>(i)].area = rest / static_cast<Scalar>(band_edges.size());
+    }
+  }
+  return g;
+}
+
 /// Area-weighted centroid of a surface, m. \throws InvalidMeshError for a mesh of zero area.
 template <TriangleMesh M>
 Vector3 surface_centroid(const M& mesh) {
@@ -144,14 +276,15 @@ SpectralReebGraph spectral_reeb_graph(const M& mesh, const VertexField& values,
   ro.cuts = midpoint_cuts(opts.levels);
   ro.multiresolution = false;
   ro.contours = true;
-  ro.keep_regions = false;
-  const ReebGraph G = build_reeb_graph(mesh, normalize_to_unit_range(values), ro);
+  ro.keep_regions = opts.interior_extrema;
+  const VertexField f = normalize_to_unit_range(values);
+  const ReebGraph G = build_reeb_graph(mesh, f, ro);
   if (G.surface_components != 1)
     throw InvalidMeshError("spectral_reeb_graph: the mesh has " + std::to_string(G.surface_components) +
                            " connected components; the Spectral Reeb Graph needs a connected surface "
                            "(keep the largest component, or build one graph per component)");
   SpectralReebGraph out;
-  SkeletonGraph raw = skeleton_from_contour_graph(G.contours, G.finest(), G.total_area);
+  SkeletonGraph raw = skeleton_from_reeb_graph(mesh, f, G, opts.interior_extrema);
   out.raw_nodes = raw.num_nodes();
   out.raw_edges = raw.num_edges();
   out.surface_centroid = surface_centroid(mesh);
@@ -168,6 +301,17 @@ template <TriangleMesh M, class F>
   requires MorseFunction<F, M>
 SpectralReebGraph spectral_reeb_graph(const M& mesh, const F& function, const SpectralReebGraphOptions& opts = {}) {
   return spectral_reeb_graph(mesh, VertexField(function.values(mesh)), opts);
+}
+
+/// The Spectral Reeb Graph proper: of phi_2, the Fiedler vector of the cotangent
+/// Laplace-Beltrami operator (spectral/laplace_beltrami_eigs.hpp, settings `opts.eigen`).
+/// \throws InvalidMeshError for a mesh with several components (fiedler_vector says so), and as
+///         fiedler_vector and the overload with values.
+template <TriangleMesh M>
+SpectralReebGraph spectral_reeb_graph(const M& mesh, const SpectralReebGraphOptions& opts = {}) {
+  check_mesh(mesh, "spectral_reeb_graph");
+  check_nonempty(mesh, "spectral_reeb_graph");
+  return spectral_reeb_graph(mesh, fiedler_vector(mesh, opts.eigen), opts);
 }
 
 }  // namespace descry

@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// `SrgDescriptor`: the Spectral Reeb Graph descriptor of Mohamed & Ben Hamza (Algorithm 1), a
+/// model of `Descriptor`, with the endpoint dissimilarity as a policy.
+///
+/// extract(mesh) = spectral_reeb_graph(mesh, opts) (phi_2, K levels, pruning, root, endpoint
+/// features); dissimilarity(a, b) = Matcher{}(a.features, b.features).distance.
+/// `SrgDescriptor` uses `AssignmentMatching` (0 for identical graphs, as the Descriptor concept
+/// asks); `BasicSrgDescriptor<AllPairsSum>` is eq. 6 as printed (symmetric, but D(G, G) > 0).
+///
+/// \code
+///   descry::SrgDescriptor d({.levels = 32});
+///   auto a = d.extract(mesh_a), b = d.extract(mesh_b);
+///   double D = d.dissimilarity(a, b);
+///   auto pairs = d.match(a, b).pairs;     // endpoint correspondence
+/// \endcode
+
+#include <cstdint>
+#include <istream>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "descry/descriptor/descriptor.hpp"
+#include "descry/mesh/eigen_mesh.hpp"
+#include "descry/srg/detail/binary_stream.hpp"
+#include "descry/srg/endpoint_dissimilarity.hpp"
+#include "descry/srg/spectral_reeb_graph.hpp"
+
+namespace descry {
+
+/// The SRG descriptor with endpoint matcher `Matcher` (see the file comment).
+template <EndpointMatcher Matcher = AssignmentMatching>
+class BasicSrgDescriptor {
+ public:
+  using Value = SpectralReebGraph;
+
+  explicit BasicSrgDescriptor(SpectralReebGraphOptions opts = {}, Matcher matcher = {})
+      : opts_(std::move(opts)), matcher_(std::move(matcher)) {}
+
+  static std::string name() { return "srg"; }
+  const SpectralReebGraphOptions& options() const { return opts_; }
+
+  /// \throws InvalidMeshError for a disconnected or invalid mesh; as spectral_reeb_graph().
+  Value extract(const EigenMesh& mesh) const { return spectral_reeb_graph(mesh, opts_); }
+  /// The endpoint correspondence and D.
+  EndpointMatch match(const Value& a, const Value& b) const { return matcher_(a.features, b.features); }
+  /// D >= 0, symmetric.
+  double dissimilarity(const Value& a, const Value& b) const { return match(a, b).distance; }
+
+  /// Versioned binary serialisation. \throws IoError if the stream fails.
+  void write(std::ostream& os, const Value& v) const {
+    detail::GraphWriter w(os);
+    w.header(magic_, 1);
+    const SkeletonGraph& g = v.skeleton;
+    w.put<std::uint64_t>(g.nodes.size());
+    for (const auto& n : g.nodes) {
+      for (int k = 0; k < 3; ++k) w.put<double>(n.position[k]);
+      w.put<double>(n.area);
+      w.put<double>(n.value);
+      w.put<std::int32_t>(n.source);
+    }
+    w.put<std::uint64_t>(g.edges.size());
+    for (const auto& e : g.edges) {
+      w.put<std::int32_t>(e.a);
+      w.put<std::int32_t>(e.b);
+      w.put<double>(e.length);
+      w.put<double>(e.area);
+      w.put<std::int32_t>(e.contracted);
+    }
+    w.put<double>(g.total_area);
+    w.put<std::int32_t>(g.root);
+    w.put<std::int32_t>(v.raw_nodes);
+    w.put<std::int32_t>(v.raw_edges);
+    for (int k = 0; k < 3; ++k) w.put<double>(v.surface_centroid[k]);
+    w.put_vector(v.features.endpoints);
+    for (Index i = 0; i < v.features.size(); ++i)
+      for (int k = 0; k < 3; ++k) w.put<double>(v.features.w(i, k));
+    w.finish("SrgDescriptor::write");
+  }
+
+  /// \throws IoError on a truncated, foreign or inconsistent stream.
+  Value read(std::istream& is) const {
+    detail::GraphReader rd(is, "srg");
+    rd.header(magic_, 1);
+    Value v;
+    SkeletonGraph& g = v.skeleton;
+    g.nodes.resize(rd.count(std::uint64_t{1} << 24));
+    for (auto& n : g.nodes) {
+      for (int k = 0; k < 3; ++k) n.position[k] = rd.get<double>();
+      n.area = rd.get<double>();
+      n.value = rd.get<double>();
+      n.source = rd.get<std::int32_t>();
+    }
+    g.edges.resize(rd.count(std::uint64_t{1} << 24));
+    for (auto& e : g.edges) {
+      e.a = rd.get<std::int32_t>();
+      e.b = rd.get<std::int32_t>();
+      e.length = rd.get<double>();
+      e.area = rd.get<double>();
+      e.contracted = rd.get<std::int32_t>();
+    }
+    g.total_area = rd.get<double>();
+    g.root = rd.get<std::int32_t>();
+    v.raw_nodes = rd.get<std::int32_t>();
+    v.raw_edges = rd.get<std::int32_t>();
+    for (int k = 0; k < 3; ++k) v.surface_centroid[k] = rd.get<double>();
+    v.features.endpoints = rd.get_vector<Index>(g.nodes.size());
+    v.features.w.resize(v.features.size(), 3);
+    for (Index i = 0; i < v.features.size(); ++i)
+      for (int k = 0; k < 3; ++k) v.features.w(i, k) = rd.get<double>();
+    try {
+      check_skeleton(g, "srg");
+    } catch (const InvalidArgument& e) {
+      rd.fail(std::string("inconsistent skeleton: ") + e.what());
+    }
+    for (Index e : v.features.endpoints)
+      if (e < 0 || e >= g.num_nodes()) rd.fail("endpoint index out of range");
+    return v;
+  }
+
+  /// Every parameter value, e.g. "K=32;prune=1;len=0.04;area=0.01;contract=1;matcher=assignment".
+  std::string parameters() const {
+    std::ostringstream s;
+    s << "K=" << opts_.levels << ";prune=" << opts_.prune << ";len=" << opts_.pruning.min_branch_length
+      << ";area=" << opts_.pruning.min_branch_area << ";contract=" << opts_.pruning.contract_chains
+      << ";mass=" << static_cast<int>(opts_.eigen.mass) << ";idt=" << opts_.eigen.intrinsic_delaunay
+      << ";matcher=" << Matcher::name();
+    return s.str();
+  }
+
+ private:
+  static constexpr char magic_[9] = "DSCYSRG1";
+  SpectralReebGraphOptions opts_;
+  Matcher matcher_;
+};
+
+/// The SRG descriptor with optimal endpoint assignment (the default).
+using SrgDescriptor = BasicSrgDescriptor<AssignmentMatching>;
+
+static_assert(Descriptor<SrgDescriptor>);
+static_assert(Descriptor<BasicSrgDescriptor<AllPairsSum>>);
+
+}  // namespace descry
