@@ -35,6 +35,14 @@ inline void run_distance(const DistanceArgs& args) {
   j["descriptor"] = d.name();
   j["parameters"] = d.parameters();
   j["distance"] = d.dissimilarity(va, vb);
+  // The richer APIs: the best rotation of SHvr (eq. 6 with p = A, q = B) and the aMRG's SIM.
+  if (const auto* sh = d.target<ShapeHistogramDescriptor>()) {
+    const RotationMatch m = sh->match(va.get<ShapeHistogramDescriptor::Value>(), vb.get<ShapeHistogramDescriptor::Value>());
+    j["angle_deg"] = m.angle_deg;
+    j["distance_ab"] = m.distance;
+  }
+  if (const auto* am = d.target<AmrgDescriptor>())
+    j["similarity"] = am->similarity(va.get<AmrgDescriptor::Value>(), vb.get<AmrgDescriptor::Value>());
   j["extract_seconds"] = t_extract;
   j["distance_seconds"] = seconds_since(t1);
   if (args.json) {
@@ -42,7 +50,10 @@ inline void run_distance(const DistanceArgs& args) {
     return;
   }
   std::cout << std::setprecision(8) << args.a << " vs " << args.b << " (" << d.name() << "): distance "
-            << j["distance"].get<double>() << "\n";
+            << j["distance"].get<double>();
+  if (j.contains("angle_deg")) std::cout << ", best rotation " << j["angle_deg"].get<double>() << " deg";
+  if (j.contains("similarity")) std::cout << ", similarity " << j["similarity"].get<double>();
+  std::cout << "\n";
 }
 
 }  // namespace descry::cli
@@ -53,6 +64,8 @@ inline void register_cmd_distance(CLI::App& app) {
   sub->add_option("a", args->a, "first mesh file")->required();
   sub->add_option("b", args->b, "second mesh file")->required();
   descry::cli::add_descriptor_options(sub, args->d);
-  sub->add_flag("--json", args->json, "machine-readable output: descriptor, parameters, distance, timings");
+  sub->add_flag("--json", args->json, "machine-readable output: descriptor, parameters, distance, timings; shvr "
+                                      "adds angle_deg (rotate B by it about the vertical to match A) and "
+                                      "distance_ab (eq. 6 in that order), amrg adds similarity (SIM, eq. 10)");
   sub->callback([args] { descry::cli::run_distance(*args); });
 }

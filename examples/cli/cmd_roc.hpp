@@ -9,8 +9,9 @@
 // depth works: every folder holding mesh files is a sequence). Ground truth per sequence: the
 // static matrix d_ij (metres, mean corresponding-vertex distance after removing translation and
 // the best rotation about the vertical axis) from <seq>/sequence.json when it has one, else
-// computed here from the frames (which must then share one connectivity). Binary ground truth
-// (eq. 12): similar when d_ij / d_max < NU, d_max the largest d over the database; with a time
+// computed from the frames by synth::ground_truth_matrix (which needs one connectivity). Binary ground truth
+// (eq. 12): similar when d_ij / d_max < NU (d_max: the largest d of the database), or d_ij < M
+// metres with --gt-distance M; with a time
 // filter the same filter is applied to d first (temporal ground truth, ALGORITHMS.md §1.3).
 
 #include <CLI/CLI.hpp>
@@ -27,6 +28,7 @@
 #include <descry/io/read_mesh.hpp>
 #include <descry/sequence/csv.hpp>
 #include <descry/sequence/roc.hpp>
+#include <descry/synth/ground_truth.hpp>
 
 #include "common.hpp"
 #include "sequence_common.hpp"
@@ -72,39 +74,6 @@ inline std::vector<DatabaseSequence> find_sequences(const std::filesystem::path&
   return out;
 }
 
-/// d_ij: mean distance of corresponding vertices of frames i and j after superposing centroids
-/// and the least-squares rotation about the up axis (+Z), in metres.
-/// \throws InvalidArgument if the frames differ in vertex count (no correspondence).
-inline Eigen::MatrixXd correspondence_ground_truth(const std::vector<EigenMesh>& frames, const std::string& where) {
-  const std::size_t n = frames.size();
-  std::vector<VertexMatrix> c(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (frames[k].V.rows() != frames[0].V.rows())
-      throw InvalidArgument(where + ": frames differ in vertex count; ground truth needs corresponded frames "
-                                    "(or a sequence.json with it)");
-    c[k] = frames[k].V.rowwise() - frames[k].V.colwise().mean();
-  }
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const auto& p = c[i];
-      const auto& q = c[j];
-      // 2D Procrustes about z: minimise sum |p - R q|^2.
-      const double s = (q.col(0).cwiseProduct(p.col(1)) - q.col(1).cwiseProduct(p.col(0))).sum();
-      const double co = (q.col(0).cwiseProduct(p.col(0)) + q.col(1).cwiseProduct(p.col(1))).sum();
-      const double w = std::atan2(s, co), cw = std::cos(w), sw = std::sin(w);
-      double sum = 0;
-      for (Eigen::Index v = 0; v < p.rows(); ++v) {
-        const double x = cw * q(v, 0) - sw * q(v, 1), y = sw * q(v, 0) + cw * q(v, 1);
-        sum += std::sqrt((p(v, 0) - x) * (p(v, 0) - x) + (p(v, 1) - y) * (p(v, 1) - y) +
-                         (p(v, 2) - q(v, 2)) * (p(v, 2) - q(v, 2)));
-      }
-      D(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-          D(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = sum / static_cast<double>(p.rows());
-    }
-  return D;
-}
-
 /// The static ground-truth distance matrix of a sequence: from sequence.json if it has one
 /// (key ground_truth.distance, or gt_distance), else from the frames' correspondence.
 inline Eigen::MatrixXd sequence_ground_truth(const Sequence& seq, const std::filesystem::path& dir) {
@@ -136,9 +105,14 @@ inline Eigen::MatrixXd sequence_ground_truth(const Sequence& seq, const std::fil
       return D;
     }
   }
-  std::vector<EigenMesh> frames;
-  for (const auto& f : seq.frames()) frames.push_back(read_mesh(f));
-  return correspondence_ground_truth(frames, dir.string());
+  std::vector<VertexMatrix> frames;
+  for (const auto& f : seq.frames()) {
+    frames.push_back(read_mesh(f).V);
+    if (frames.back().rows() != frames.front().rows())
+      throw InvalidArgument(dir.string() + ": frames differ in vertex count; the ground truth needs corresponded "
+                                           "frames or a sequence.json holding it");
+  }
+  return synth::ground_truth_matrix(frames);
 }
 
 struct RocArgs {
@@ -147,6 +121,7 @@ struct RocArgs {
   int window = 0;
   std::string windows;
   double gt_threshold = 0.1;
+  double gt_distance = 0;
   int exclude_band = 0;
   bool exclude_window = false;
   int people = 0;
@@ -201,6 +176,9 @@ inline void run_roc(const RocArgs& args) {
   }
   const double d_max = database_max_dissimilarity(G);
   if (!(d_max > 0)) throw InvalidArgument("ground truth is zero everywhere: every frame has the same shape");
+  // Similar when d / d_max < nu, or d < gt_distance metres when given.
+  const double gt_scale = args.gt_distance > 0 ? 1.0 : d_max;
+  const double gt_nu = args.gt_distance > 0 ? args.gt_distance : args.gt_threshold;
   json runs = json::array();
   RocCurve first;
   for (int w : windows) {
@@ -210,8 +188,8 @@ inline void run_roc(const RocArgs& args) {
                                                                                          : args.exclude_band};
     for (std::size_t k = 0; k < seqs.size(); ++k) {
       const Eigen::MatrixXd St = BoxFilter{w}.apply(S[k]);
-      const Eigen::MatrixXd Gt = BoxFilter{w}.apply(G[k]) / d_max;
-      acc.add(St, classify_similar(Gt, args.gt_threshold), sel);
+      const Eigen::MatrixXd Gt = BoxFilter{w}.apply(G[k]) / gt_scale;
+      acc.add(St, classify_similar(Gt, gt_nu), sel);
     }
     const RocCurve full = acc.curve();
     const RocCurve c = full.resampled(static_cast<std::size_t>(args.points));
@@ -245,7 +223,10 @@ inline void run_roc(const RocArgs& args) {
   j["sequences"] = seqs.size();
   j["people"] = people.size();
   j["frames"] = frames;
-  j["gt_threshold"] = args.gt_threshold;
+  if (args.gt_distance > 0)
+    j["gt_distance"] = args.gt_distance;
+  else
+    j["gt_threshold"] = args.gt_threshold;
   j["gt_max_distance"] = d_max;
   j["descriptor_seconds"] = t_desc;
   j["matrix_seconds"] = t_mat;
@@ -256,7 +237,10 @@ inline void run_roc(const RocArgs& args) {
     return;
   }
   std::cout << "ROC of " << d.name() << " on " << seqs.size() << " sequences (" << frames << " frames, "
-            << people.size() << " people), ground truth d/d_max < " << args.gt_threshold << "\n";
+            << people.size() << " people), ground truth "
+            << (args.gt_distance > 0 ? "d < " + std::to_string(args.gt_distance) + " m"
+                                     : "d/d_max < " + std::to_string(args.gt_threshold))
+            << "\n";
   for (const auto& r : runs)
     std::cout << "  N_t = " << r["window"] << ": AUC " << r["auc"].get<double>() << ", EER "
               << r["eer"].get<double>() << ", TPR at FPR 0.1 " << r["tpr_at_fpr_0.1"].get<double>() << " ("
@@ -278,6 +262,8 @@ inline void register_cmd_roc(CLI::App& app) {
                                               "and matrices computed once)");
   sub->add_option("--gt-threshold", args->gt_threshold,
                   "ground truth: similar when d / d_max < this (d: mean vertex distance, d_max over the database)");
+  sub->add_option("--gt-distance", args->gt_distance,
+                  "ground truth: similar when d < this many metres (instead of --gt-threshold)");
   sub->add_option("--exclude-band", args->exclude_band, "ignore pairs with |i - j| <= this (0: only the diagonal; "
                                                         "-1: keep it)");
   sub->add_flag("--exclude-window", args->exclude_window, "ignore pairs with |i - j| <= N_t (overlapping windows)");

@@ -18,6 +18,9 @@
 #include <vector>
 
 #include "descry/amrg/amrg_descriptor.hpp"
+#include "descry/histogram/shape_histogram_descriptor.hpp"
+#include "descry/mds/mds_descriptor.hpp"
+#include "descry/srg/srg_descriptor.hpp"
 #include "descry/core/error.hpp"
 #include "descry/descriptor/any_descriptor.hpp"
 #include "descry/descriptor/extent.hpp"
@@ -121,6 +124,59 @@ inline DescriptorRegistry builtin_descriptors() {
       },
       "augmented multi-resolution Reeb graph (Tung & Schmitt), 1 - SIM; settings resolution (R, default 2), c, "
       "threads");
+  r.add(
+      "shvr",
+      [](const DescriptorSettings& s) {
+        const auto names = shvr_setting_names();
+        check_settings("shvr", s, std::set<std::string>(names.begin(), names.end()));
+        ShapeHistogramDescriptorOptions o;
+        for (const auto& [k, v] : s) apply_shvr_setting(o, k, v);
+        return AnyDescriptor(ShapeHistogramDescriptor(o));
+      },
+      "rotated volumetric spherical shape histogram (eq. 1-6); settings metric (l1|l2|chi2|intersection), bins, "
+      "rmax, grid, cell, ...");
+  r.add(
+      "mds",
+      [](const DescriptorSettings& s) {
+        check_settings("mds", s, {"distance", "points", "landmarks", "backend", "alignment", "threads"});
+        MdsDescriptorOptions o;
+        if (auto it = s.find("distance"); it != s.end()) {
+          if (it->second == "hausdorff")
+            o.distance = MdsDistance::hausdorff;
+          else if (it->second == "chamfer")
+            o.distance = MdsDistance::chamfer;
+          else
+            throw InvalidArgument("mds: distance='" + it->second + "' (choose hausdorff or chamfer)");
+        }
+        if (auto it = s.find("alignment"); it != s.end()) {
+          if (it->second == "none")
+            o.alignment.method = AlignmentMethod::none;
+          else if (it->second == "pca")
+            o.alignment.method = AlignmentMethod::principal_axes;
+          else if (it->second == "icp")
+            o.alignment.method = AlignmentMethod::principal_axes_icp;
+          else
+            throw InvalidArgument("mds: alignment='" + it->second + "' (choose none, pca or icp)");
+        }
+        if (auto it = s.find("backend"); it != s.end()) o.form.backend = parse_geodesic_method(it->second);
+        o.form.keep_points = static_cast<Index>(setting_number("mds", s, "points", o.form.keep_points));
+        o.form.landmarks = static_cast<Index>(setting_number("mds", s, "landmarks", o.form.landmarks));
+        o.form.threads = static_cast<unsigned>(setting_number("mds", s, "threads", 1));
+        return AnyDescriptor(MdsDescriptor(o));
+      },
+      "MDS canonical form + aligned Hausdorff distance (eq. 7-8); settings distance (hausdorff|chamfer), points, "
+      "landmarks, backend, alignment (none|pca|icp), threads");
+  r.add(
+      "srg",
+      [](const DescriptorSettings& s) {
+        check_settings("srg", s, {"levels", "prune"});
+        SpectralReebGraphOptions o;
+        o.levels = static_cast<Index>(setting_number("srg", s, "levels", o.levels));
+        o.prune = setting_number("srg", s, "prune", 1) != 0;
+        return AnyDescriptor(SrgDescriptor(o));
+      },
+      "spectral Reeb graph endpoint features (Mohamed & Ben Hamza), assignment distance; settings levels (K), "
+      "prune (0|1)");
   return r;
 }
 
