@@ -172,6 +172,9 @@ TEST_SUITE("io") {
     expect("p16.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n",
            "line 14", "file ends inside face vertex index (truncated)");
+    expect("p16b.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n\n2 0 1\n",
+           "line 14", "face 0 has 2 corners");
     expect("p17.ply", "ply\nformat binary_middle_endian 1.0\n", "line 2", "unknown PLY format");
     expect("p18.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
                       "end_header\n0 0 0\n1 1 1\n",

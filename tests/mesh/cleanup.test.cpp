@@ -56,6 +56,36 @@ TEST_SUITE("mesh") {
     CHECK(r.euler_characteristic == 2);
     CHECK_THROWS_AS(weld_vertices(s, {.tolerance = -1}), InvalidArgument);
   }
+  TEST_CASE("weld with tolerance equals the brute-force greedy rule (grid cells are invisible)") {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    EigenMesh pts;
+    pts.V.resize(400, 3);
+    for (Index v = 0; v < 400; ++v) pts.V.row(v) << u(rng), u(rng), u(rng);
+    pts.V.bottomRows(100) = pts.V.topRows(100).array() + 0.01;  // near duplicates, distance 0.0173
+    pts.F.resize(0, 3);
+    for (const double tol : {0.02, 0.15, 0.4}) {
+      CAPTURE(tol);
+      const CleanupResult w = weld_vertices(pts, {.tolerance = tol});
+      // Brute force: each vertex joins the nearest earlier kept vertex within tol.
+      std::vector<Index> kept, rep(400);
+      for (Index v = 0; v < 400; ++v) {
+        Index found = -1;
+        double best = tol * tol;
+        for (const Index k : kept) {
+          const double d2 = (pts.V.row(k) - pts.V.row(v)).squaredNorm();
+          if (d2 <= best && (found < 0 || d2 < best)) {
+            best = d2;
+            found = k;
+          }
+        }
+        if (found < 0) kept.push_back(v);
+        rep[v] = found < 0 ? v : found;
+      }
+      CHECK(w.mesh.V.rows() == static_cast<Index>(kept.size()));
+      for (Index v = 0; v < 400; ++v) CHECK(w.mesh.V.row(w.vertex_map[v]) == pts.V.row(rep[v]));
+    }
+  }
   TEST_CASE("drop degenerate and duplicate faces, remove unreferenced vertices") {
     EigenMesh m = test::box();
     m.V.conservativeResize(10, 3);

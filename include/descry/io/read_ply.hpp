@@ -69,6 +69,33 @@ struct Element {
 };
 enum class Format { ascii, binary_le, binary_be };
 
+/// What is being read, for error messages; the text is only assembled when an error occurs
+/// (building it per value would dominate the reading time).
+struct What {
+  What(const char* t) : text(t) {}  // NOLINT(google-explicit-constructor): plain labels
+  What(const char* t, const std::string& p, const std::string& e, std::int64_t i)
+      : text(t), prop(&p), element(&e), index(i) {}
+  const char* text;
+  const std::string* prop = nullptr;
+  const std::string* element = nullptr;
+  std::int64_t index = -1;
+  std::string str() const {
+    std::string s = text;
+    if (prop) {
+      s += " '";
+      s += *prop;
+      s += '\'';
+    }
+    if (element) {
+      s += " of ";
+      s += *element;
+      s += ' ';
+      s += std::to_string(index);
+    }
+    return s;
+  }
+};
+
 /// Sequential reader of the body, binary or ASCII, that reports positions in errors.
 class Body {
  public:
@@ -78,25 +105,35 @@ class Body {
   std::size_t remaining() const { return data_.size() - pos_; }
 
   [[noreturn]] void fail(const std::string& reason) const { throw IoError(name_, where(), reason); }
-  std::string where() const {
-    return fmt_ == Format::ascii ? "line " + std::to_string(line_) : "byte " + std::to_string(pos_);
+  std::string where() const { return where({pos_, line_}); }
+  /// A position to report later (cheap, unlike formatting where() in advance).
+  struct Mark {
+    std::size_t pos;
+    std::int64_t line;
+  };
+  Mark mark() {
+    if (fmt_ == Format::ascii) skip_space();  // so the mark names the line of the next token
+    return {pos_, line_};
+  }
+  std::string where(Mark m) const {
+    return fmt_ == Format::ascii ? "line " + std::to_string(m.line) : "byte " + std::to_string(m.pos);
   }
 
   /// Reads one value of type t as a double (integers are exact up to 2^53).
-  double value(Type t, const char* what) {
+  double value(Type t, const What& what) {
     if (fmt_ == Format::ascii) {
       const std::string_view tok = token(what);
       if (is_integer(t)) {
         const auto v = io_detail::parse_int(tok);
-        if (!v) fail(std::string(what) + ": " + io_detail::quote(tok) + " is not an integer");
+        if (!v) fail(what.str() + ": " + io_detail::quote(tok) + " is not an integer");
         return static_cast<double>(*v);
       }
       const auto v = io_detail::parse_double(tok);
-      if (!v) fail(std::string(what) + ": " + io_detail::quote(tok) + " is not a number");
+      if (!v) fail(what.str() + ": " + io_detail::quote(tok) + " is not a number");
       return *v;
     }
     const std::size_t n = size_of(t);
-    if (remaining() < n) fail(std::string("file ends inside ") + what + " (truncated)");
+    if (remaining() < n) fail("file ends inside " + what.str() + " (truncated)");
     unsigned char b[8];
     std::memcpy(b, data_.data() + pos_, n);
     if ((fmt_ == Format::binary_be) == (std::endian::native == std::endian::little))
@@ -115,18 +152,18 @@ class Body {
     return 0;
   }
   /// Reads an integer-typed value (list counts, indices).
-  std::int64_t integer(Type t, const char* what) { return static_cast<std::int64_t>(value(t, what)); }
+  std::int64_t integer(Type t, const What& what) { return static_cast<std::int64_t>(value(t, what)); }
 
   /// Skips n items of type t, after checking that they can be there.
-  void skip(Type t, std::int64_t n, const char* what) {
-    if (n < 0) fail(std::string(what) + ": negative list length " + std::to_string(n));
+  void skip(Type t, std::int64_t n, const What& what) {
+    if (n < 0) fail(what.str() + ": negative list length " + std::to_string(n));
     if (fmt_ == Format::ascii) {
-      if (static_cast<std::uint64_t>(n) > remaining() / 2 + 1) fail(std::string(what) + ": list longer than the file");
+      if (static_cast<std::uint64_t>(n) > remaining() / 2 + 1) fail(what.str() + ": list longer than the file");
       for (std::int64_t i = 0; i < n; ++i) token(what);
       return;
     }
     if (static_cast<std::uint64_t>(n) > remaining() / size_of(t))
-      fail(std::string(what) + ": list of " + std::to_string(n) + " items runs past the end of the file (truncated)");
+      fail(what.str() + ": list of " + std::to_string(n) + " items runs past the end of the file (truncated)");
     pos_ += static_cast<std::size_t>(n) * size_of(t);
   }
 
@@ -144,9 +181,9 @@ class Body {
       ++pos_;
     }
   }
-  std::string_view token(const char* what) {
+  std::string_view token(const What& what) {
     skip_space();
-    if (pos_ == data_.size()) fail(std::string("file ends inside ") + what + " (truncated)");
+    if (pos_ == data_.size()) fail("file ends inside " + what.str() + " (truncated)");
     const std::size_t b = pos_;
     while (pos_ < data_.size() && !io_detail::is_space(data_[pos_])) ++pos_;
     return data_.substr(b, pos_ - b);
@@ -302,15 +339,15 @@ inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<m
       for (std::size_t pi = 0; pi < el.props.size(); ++pi) {
         const Property& p = el.props[pi];
         if (p.is_list) {
-          const std::string where_before = body.where();
+          const Body::Mark before = body.mark();
           const std::int64_t n = body.integer(p.count_type, "list length");
           if (is_f && static_cast<int>(pi) == face_list) {
             if (n < 3)
-              throw IoError(name, where_before, "face " + std::to_string(i) + " has " + std::to_string(n) +
+              throw IoError(name, body.where(before), "face " + std::to_string(i) + " has " + std::to_string(n) +
                                                     " corners (a polygon needs at least 3)");
             const std::uint64_t min_item = binary ? size_of(p.type) : 2;
             if (static_cast<std::uint64_t>(n) > (body.remaining() + 1) / min_item)
-              throw IoError(name, where_before, "face " + std::to_string(i) + " announces " + std::to_string(n) +
+              throw IoError(name, body.where(before), "face " + std::to_string(i) + " announces " + std::to_string(n) +
                                                     " corners, more than the file holds (truncated)");
             for (std::int64_t k = 0; k < n; ++k) {
               const double d = body.value(p.type, "face vertex index");
@@ -322,10 +359,10 @@ inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<m
             }
             offsets.push_back(static_cast<Index>(corners.size()));
           } else {
-            body.skip(p.type, n, ("list '" + p.name + "'").c_str());
+            body.skip(p.type, n, What("list", p.name, el.name, i));
           }
         } else {
-          const double d = body.value(p.type, ("property '" + p.name + "' of " + el.name + " " + std::to_string(i)).c_str());
+          const double d = body.value(p.type, What("property", p.name, el.name, i));
           if (is_v)
             for (int k = 0; k < 3; ++k)
               if (static_cast<int>(pi) == xyz[k]) {

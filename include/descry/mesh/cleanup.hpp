@@ -145,7 +145,8 @@ struct WeldOptions {
 };
 
 /// Merges duplicate vertices. Greedy in vertex order: each vertex joins the first earlier kept
-/// vertex within `tolerance` (found through a hash grid of cell size `tolerance`), else is kept;
+/// vertex within `tolerance` (nearest, found through a hash grid of cell size 2 * tolerance),
+/// else is kept;
 /// kept vertices keep their position. Faces are renumbered, never removed, so faces may come out
 /// degenerate (follow with drop_degenerate_faces, or use clean_mesh). Expected O(V).
 /// \throws InvalidMeshError for non-finite coordinates or out-of-range indices;
@@ -160,12 +161,17 @@ CleanupResult weld_vertices(const M& mesh, const WeldOptions& opts = {}) {
   std::vector<char> keep(static_cast<std::size_t>(nv), 0);
   std::vector<Index> rep(static_cast<std::size_t>(nv));  // input vertex -> kept input vertex
   using Cell = std::array<std::int64_t, 3>;
-  std::unordered_map<Cell, std::vector<Index>, cleanup_detail::CellHash> grid;
+  // Cell -> first kept vertex in it; further kept vertices of the cell chain through `next`.
+  std::unordered_map<Cell, Index, cleanup_detail::CellHash> grid;
   grid.reserve(static_cast<std::size_t>(nv));
+  std::vector<Index> next(static_cast<std::size_t>(nv), -1);
   const double tol = opts.tolerance;
+  // Cells are 2 * tol wide: a point's tol-ball then overlaps at most 2 cells per axis, the one
+  // it is in and the neighbour on the side of the half it sits in, so 8 cells are searched.
+  const double cell = 2 * tol;
   if (tol > 0) {
     const double max_abs = m.V.rows() ? m.V.cwiseAbs().maxCoeff() : 0.0;
-    if (max_abs / tol > 1e15) throw InvalidArgument("weld_vertices: tolerance too small for the coordinate range");
+    if (max_abs / cell > 1e15) throw InvalidArgument("weld_vertices: tolerance too small for the coordinate range");
   }
   for (Index v = 0; v < nv; ++v) {
     const Vector3 p = m.V.row(v).transpose();
@@ -173,35 +179,39 @@ CleanupResult weld_vertices(const M& mesh, const WeldOptions& opts = {}) {
       // Exact: the cell key is the bit pattern (with -0.0 folded onto 0.0).
       const Cell key{std::bit_cast<std::int64_t>(p.x() + 0.0), std::bit_cast<std::int64_t>(p.y() + 0.0),
                      std::bit_cast<std::int64_t>(p.z() + 0.0)};
-      auto [it, inserted] = grid.try_emplace(key);
-      if (inserted) {
-        it->second.push_back(v);
-        keep[v] = 1;
-        rep[v] = v;
-      } else {
-        rep[v] = it->second.front();
-      }
+      const auto [it, inserted] = grid.try_emplace(key, v);
+      keep[v] = inserted;
+      rep[v] = it->second;
       continue;
     }
-    const Cell c{static_cast<std::int64_t>(std::floor(p.x() / tol)), static_cast<std::int64_t>(std::floor(p.y() / tol)),
-                 static_cast<std::int64_t>(std::floor(p.z() / tol))};
+    Cell c;
+    std::array<std::int64_t, 3> side;
+    for (int k = 0; k < 3; ++k) {
+      const double q = p[k] / cell, f = std::floor(q);
+      c[k] = static_cast<std::int64_t>(f);
+      side[k] = q - f < 0.5 ? -1 : 1;
+    }
     Index found = -1;
     double best = tol * tol;
-    for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find(Cell{c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == grid.end()) continue;
-          for (const Index w : it->second) {
-            const double d2 = (m.V.row(w).transpose() - p).squaredNorm();
-            if (d2 <= best && (found < 0 || d2 < best || w < found)) {
-              best = d2;
-              found = w;
-            }
-          }
+    for (int corner = 0; corner < 8; ++corner) {
+      const Cell n{c[0] + ((corner & 1) ? side[0] : 0), c[1] + ((corner & 2) ? side[1] : 0),
+                   c[2] + ((corner & 4) ? side[2] : 0)};
+      const auto it = grid.find(n);
+      if (it == grid.end()) continue;
+      for (Index w = it->second; w >= 0; w = next[w]) {
+        const double d2 = (m.V.row(w).transpose() - p).squaredNorm();
+        if (d2 <= best && (found < 0 || d2 < best || w < found)) {
+          best = d2;
+          found = w;
         }
+      }
+    }
     if (found < 0) {
-      grid[c].push_back(v);
+      const auto [it, inserted] = grid.try_emplace(c, v);
+      if (!inserted) {  // prepend to the cell's chain
+        next[v] = it->second;
+        it->second = v;
+      }
       keep[v] = 1;
       rep[v] = v;
     } else {
