@@ -55,7 +55,7 @@ TEST_SUITE("reeb") {
       for (const char* key : {"nodes", "edges", "loops", "components", "endpoints", "levels"})
         CHECK_MESSAGE(j.contains(key), key);
       CHECK(j["components"] == 1);
-      CHECK(j["loops"].get<int>() + j["surface_genus_sum"].get<int>() == 2);
+      CHECK(j["loops"].get<int>() + j["genus_in_nodes"].get<int>() == 2);
       CHECK(j["levels"].size() == 6);
       CHECK(j["levels"][0] == 1);
       CHECK(j["edges"].get<int>() - j["nodes"].get<int>() + 1 == j["loops"].get<int>());
