@@ -217,22 +217,26 @@ class ShapeHistogramDescriptor {
   /// \throws InvalidMeshError (empty, NaN, open without inside=winding, no occupied voxel),
   ///         InvalidArgument, ResourceError as shape_histogram.
   Value extract(const EigenMesh& mesh) const {
-    return std::visit(
-        [&](const auto& b) {
-          const auto h = shape_histogram(mesh, b, opts_.histogram);
-          Value v;
-          v.counts = h.counts;
-          v.fine_per_coarse = h.fine_per_coarse;
-          v.occupied = h.occupied;
-          v.overflow = h.overflow;
-          v.centre = h.centre;
-          v.binning = h.binning.describe();
-          v.coarse = h.coarse;
-          v.fine = h.fine;
-          v.table = make_rotation_table(v.coarse, v.fine, v.counts, v.fine_per_coarse);
-          return v;
-        },
-        binning_);
+    return std::visit([&](const auto& b) { return make_value(shape_histogram(mesh, b, opts_.histogram)); }, binning_);
+  }
+
+  /// The binning these options describe.
+  const AnyBinning& binning() const { return binning_; }
+
+  /// A Value from a shape histogram computed elsewhere (e.g. from voxels already at hand).
+  template <Binning B>
+  static Value make_value(const ShapeHistogram<B>& h) {
+    Value v;
+    v.counts = h.counts;
+    v.fine_per_coarse = h.fine_per_coarse;
+    v.occupied = h.occupied;
+    v.overflow = h.overflow;
+    v.centre = h.centre;
+    v.binning = h.binning.describe();
+    v.coarse = h.coarse;
+    v.fine = h.fine;
+    v.table = make_rotation_table(v.coarse, v.fine, v.counts, v.fine_per_coarse);
+    return v;
   }
 
   /// Eq. 6 as written: min over rotations of q = b of the metric between SH(a) and B(SH*(b)).

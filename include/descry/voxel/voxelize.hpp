@@ -417,7 +417,8 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
   std::vector<Cap> caps;
   std::vector<Zone> zones;
   std::vector<Vector3> apex;
-  std::vector<Index> cap_component;
+  std::vector<std::size_t> cap_offset;
+  std::vector<double> cap_area, cap_radius;
   if (winding) {
     const auto be = boundary_edges(mesh, FillRule::nonzero);
     // Union-find over boundary vertices.
@@ -454,17 +455,31 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
     std::vector<double> area(ncomp, 0.0), radius(ncomp, 0.0);
     for (Index v = 0; v < nv; ++v)
       if (comp_of[v] >= 0) radius[comp_of[v]] = std::max(radius[comp_of[v]], (U[v] - apex[comp_of[v]]).norm());
-    for (const auto& e : be) {
+    // Caps grouped by component (cap_offset is CSR over components).
+    std::vector<std::size_t> order(be.size());
+    for (std::size_t e = 0; e < be.size(); ++e) order[e] = e;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return comp_of[be[x].from] < comp_of[be[y].from]; });
+    cap_offset.assign(ncomp + 1, 0);
+    for (std::size_t idx : order) {
+      const auto& e = be[idx];
       const Index k = comp_of[e.from];
       // Edge from->to of S is cancelled by the cap triangle (apex, to, from).
       caps.push_back({apex[k], U[e.to], U[e.from], e.multiplicity});
-      cap_component.push_back(k);
+      ++cap_offset[static_cast<std::size_t>(k) + 1];
       area[k] += 0.5 * e.multiplicity * (U[e.to] - apex[k]).cross(U[e.from] - apex[k]).norm();
     }
-    // |w_D| < 1/2 outside the zones: each component gets 0.45 / ncomp of the budget.
-    const double beta = 0.45 / double(std::max<std::size_t>(1, ncomp));
-    for (std::size_t k = 0; k < ncomp; ++k)
-      zones.push_back({apex[k], radius[k] + std::sqrt(area[k] / (4.0 * std::numbers::pi * beta)) + 1.0});
+    for (std::size_t k = 0; k < ncomp; ++k) cap_offset[k + 1] += cap_offset[k];
+    // |w_D| < 1/2 outside the zones: component k gets the share 0.45 * A_k / sum A of the budget,
+    // so every zone radius is R_k + sqrt(sum A / (4 pi 0.45)).
+    double total_area = 0.0;
+    for (double a : area) total_area += a;
+    const double reach = std::sqrt(total_area / (4.0 * std::numbers::pi * 0.45));
+    for (std::size_t k = 0; k < ncomp; ++k) {
+      zones.push_back({apex[k], radius[k] + reach + 1.0});
+      cap_area.push_back(area[k]);
+      cap_radius.push_back(radius[k]);
+    }
     for (const auto& z : zones) max_abs = std::max({max_abs, std::abs(z.centre.x()), std::abs(z.centre.y())});
   }
 
@@ -527,6 +542,15 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
   const bool even_odd = !winding && opts.fill == FillRule::even_odd;
   auto inside = [&](Index w) { return even_odd ? (w & 1) != 0 : w != 0; };
   std::vector<std::pair<Index, Index>> base;  // J != 0 runs of one column
+  std::vector<std::size_t> pending;
+  auto cap_winding = [&](std::size_t q, const Vector3& p) {
+    double w = 0.0;
+    for (std::size_t t = cap_offset[q]; t < cap_offset[q + 1]; ++t) {
+      const Cap& c = caps[t];
+      w += c.weight * detail::solid_angle(c.a - p, c.b - p, c.c - p);
+    }
+    return w / (4.0 * std::numbers::pi);
+  };
   std::size_t zr = 0;
   for (std::size_t col = 0; col < ncols; ++col) {
     const Index lo = offset[col], hi = offset[col + 1];
@@ -575,9 +599,24 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
         const double zc = k + 0.5;
         while (cp < last && cp->z <= zc) J += (cp++)->delta;
         const Vector3 p(i + 0.5, j + 0.5, zc);
-        double wd = 0.0;
-        for (const Cap& c : caps) wd += c.weight * detail::solid_angle(c.a - p, c.b - p, c.c - p);
-        wd /= 4.0 * std::numbers::pi;
+        // Exact solid angles of the caps that can matter (bound > 0.02); the others only through
+        // their bound |w_k| <= A_k / (4 pi (|p - c_k| - R_k)^2), evaluated too if still undecided.
+        double wd = 0.0, rest = 0.0;
+        pending.clear();
+        for (std::size_t q = 0; q + 1 < cap_offset.size(); ++q) {
+          const double gap = (p - apex[q]).norm() - cap_radius[q];
+          const double b = gap > 0.0 ? cap_area[q] / (4.0 * std::numbers::pi * gap * gap) : infinity;
+          if (b > 0.02) {
+            wd += cap_winding(q, p);
+          } else {
+            rest += b;
+            pending.push_back(q);
+          }
+        }
+        const double margin = std::abs(double(J) - wd) - 0.5;
+        if (std::abs(margin) <= rest) {
+          for (std::size_t q : pending) wd += cap_winding(q, p);
+        }
         ++out.winding_evaluations;
         if (std::abs(double(J) - wd) > 0.5) detail::emit_span(out.spans, out.occupied, i, j, k, k + 1);
       }
