@@ -57,23 +57,6 @@ struct AmrgOptions {
   MrgContextOptions context = {};
 };
 
-/// The attributed MRG of per-vertex values already normalised to [0, 1] (mu_N, or any other
-/// Morse function rescaled with normalize_to_unit_range).
-/// \throws InvalidArgument for R outside [0, 10]; as build_reeb_graph, MrgContext and attribute_mrg.
-template <TriangleMesh M>
-AttributedMrg build_amrg(const M& mesh, const VertexField& values, Index resolution, const AttributeSet& set,
-                         const MrgContextOptions& context = {}) {
-  if (resolution < 0 || resolution > 10) throw InvalidArgument("build_amrg: resolution must lie in [0, 10]");
-  const EigenMesh m = to_eigen_mesh(mesh);
-  ReebGraphOptions ro;
-  ro.resolution = resolution;
-  ro.multiresolution = true;
-  ro.keep_regions = true;
-  const ReebGraph g = build_reeb_graph(m, values, ro);
-  const MrgContext ctx(m, values, g, context);
-  return attribute_mrg(ctx, set);
-}
-
 /// The aMRG descriptor (see the file comment).
 class AmrgDescriptor {
  public:
