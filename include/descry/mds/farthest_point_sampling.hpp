@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// Geodesic farthest-point sampling with any `GeodesicBackend`: each new sample is the vertex
+/// farthest from the samples so far. The samples cover the surface evenly, so they are the
+/// landmarks of landmark MDS and the point subsets of subsampled canonical forms.
+///
+/// Cost: n distance queries; each query after the first is bounded by the current covering
+/// radius (a new sample can only lower distances that are smaller than that radius), which makes
+/// the queries of Dijkstra and fast marching shrink as the sampling proceeds.
+
+#include <array>
+#include <cmath>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "descry/core/error.hpp"
+#include "descry/core/types.hpp"
+#include "descry/geodesic/geodesic_backend.hpp"
+
+namespace descry {
+
+/// Options of farthest_point_sampling().
+struct FarthestPointOptions {
+  /// The first sample.
+  Index seed = 0;
+  /// Bound each query by the covering radius (same result, faster for bounded backends).
+  bool bounded_queries = true;
+};
+
+/// Result of farthest_point_sampling().
+struct FarthestPointResult {
+  /// Sample vertices in the order picked (samples[0] = seed).
+  std::vector<Index> samples;
+  /// Distance (metres) from every vertex to its nearest sample; +inf on components without one.
+  VertexField distance;
+  /// covering_radius[k] = max distance to the first k+1 samples (non-increasing; +inf while a
+  /// component has no sample).
+  std::vector<double> covering_radius;
+};
+
+/// Picks `n` samples by farthest-point sampling. Ties go to the lowest vertex index. Vertices of
+/// another connected component are at +inf and therefore picked first (one per component).
+/// \throws InvalidArgument if n < 1, n > #V or `seed` is out of range; whatever the backend throws.
+template <GeodesicBackend B>
+FarthestPointResult farthest_point_sampling(const B& backend, Index n, const FarthestPointOptions& opts = {}) {
+  const Index nv = backend.num_vertices();
+  if (n < 1 || n > nv)
+    throw InvalidArgument("farthest_point_sampling: sample count " + std::to_string(n) + " outside [1, " +
+                          std::to_string(nv) + "]");
+  const std::array<Index, 1> first{opts.seed};
+  check_sources(first, nv, "farthest_point_sampling (seed)");
+  FarthestPointResult r;
+  r.samples.reserve(static_cast<std::size_t>(n));
+  r.samples.push_back(opts.seed);
+  r.distance = backend.distance(std::span<const Index>(first));
+  // Never pick a vertex twice, even when distances are 0 (coincident vertices).
+  std::vector<char> picked(static_cast<std::size_t>(nv), 0);
+  picked[opts.seed] = 1;
+  auto farthest = [&](Index& arg) {
+    double m = -1;
+    for (Index v = 0; v < nv; ++v)
+      if (!picked[v] && r.distance[v] > m) {
+        m = r.distance[v];
+        arg = v;
+      }
+    return m;
+  };
+  Index arg = 0;
+  double radius = farthest(arg);
+  r.covering_radius.push_back(nv > 1 ? radius : 0.0);
+  while (static_cast<Index>(r.samples.size()) < n) {
+    r.samples.push_back(arg);
+    picked[arg] = 1;
+    const std::array<Index, 1> s{arg};
+    const double bound = opts.bounded_queries ? radius : infinity;
+    const VertexField d = backend.distance(std::span<const Index>(s), bound);
+    r.distance = r.distance.cwiseMin(d);
+    r.distance[arg] = 0.0;
+    radius = static_cast<Index>(r.samples.size()) < nv ? farthest(arg) : 0.0;
+    r.covering_radius.push_back(radius);
+  }
+  return r;
+}
+
+}  // namespace descry

@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// Distances between point sets (canonical forms), as policies:
+/// - `HausdorffDistance`: the symmetric Hausdorff distance of eq. 8 of Huang et al.,
+///   H(X, Y) = max(max_x min_y |x - y|, max_y min_x |x - y|), exact;
+/// - `ChamferDistance`: the mean variant, (mean_x min_y |x - y| + mean_y min_x |x - y|) / 2, far
+///   less sensitive to a single outlying point.
+///
+/// Both use a k-d tree over each set (O(n log n) expected instead of O(n m) brute force). The
+/// directed Hausdorff pass also stops a query as soon as a neighbour closer than the running
+/// maximum is found (such a point cannot raise the maximum), and visits points in a shuffled
+/// deterministic order so that the running maximum grows early; the result is still exact.
+/// Units: those of the points (metres for canonical forms).
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "descry/core/error.hpp"
+#include "descry/mds/kd_tree.hpp"
+
+namespace descry {
+
+namespace detail {
+inline void check_point_sets(const PointMatrix& X, const PointMatrix& Y, const char* who) {
+  if (X.rows() == 0 || Y.rows() == 0) throw InvalidArgument(std::string(who) + ": empty point set");
+  if (!X.allFinite() || !Y.allFinite()) throw InvalidArgument(std::string(who) + ": non-finite coordinate");
+}
+}  // namespace detail
+
+/// max over x in X of the distance from x to its nearest point of `tree` (exact).
+/// \throws InvalidArgument for an empty X or tree, or non-finite coordinates.
+inline double directed_hausdorff(const PointMatrix& X, const KdTree3& tree) {
+  if (X.rows() == 0 || tree.size() == 0) throw InvalidArgument("directed_hausdorff: empty point set");
+  if (!X.allFinite()) throw InvalidArgument("directed_hausdorff: non-finite coordinate");
+  const auto n = static_cast<std::uint64_t>(X.rows());
+  // Visit in the order i * stride mod n (stride coprime to n): a fixed pseudo-random order, so
+  // that a large nearest distance is met early and later queries stop early.
+  std::uint64_t stride = 2654435761u % n;
+  if (stride == 0) stride = 1;
+  while (std::gcd(stride, n) != 1) ++stride;
+  double cmax2 = 0;
+  std::uint64_t i = 0;
+  for (std::uint64_t k = 0; k < n; ++k, i = (i + stride) % n) {
+    const KdTree3::Hit h = tree.nearest_below(X.row(static_cast<Eigen::Index>(i)).transpose(), cmax2);
+    if (h.dist2 > cmax2) cmax2 = h.dist2;  // only when the search ran to the end: h is exact
+  }
+  return std::sqrt(cmax2);
+}
+
+/// Symmetric Hausdorff distance (eq. 8). \throws InvalidArgument for empty or non-finite sets.
+inline double hausdorff_distance(const PointMatrix& X, const PointMatrix& Y) {
+  detail::check_point_sets(X, Y, "hausdorff_distance");
+  return std::max(directed_hausdorff(X, KdTree3(Y)), directed_hausdorff(Y, KdTree3(X)));
+}
+
+/// mean over x in X of the distance to the nearest point of `tree`.
+inline double mean_nearest_distance(const PointMatrix& X, const KdTree3& tree) {
+  if (X.rows() == 0 || tree.size() == 0) throw InvalidArgument("mean_nearest_distance: empty point set");
+  double s = 0;
+  for (Eigen::Index i = 0; i < X.rows(); ++i) s += std::sqrt(tree.nearest(X.row(i).transpose()).dist2);
+  return s / static_cast<double>(X.rows());
+}
+
+/// Symmetric mean (Chamfer) distance. \throws InvalidArgument for empty or non-finite sets.
+inline double chamfer_distance(const PointMatrix& X, const PointMatrix& Y) {
+  detail::check_point_sets(X, Y, "chamfer_distance");
+  return 0.5 * (mean_nearest_distance(X, KdTree3(Y)) + mean_nearest_distance(Y, KdTree3(X)));
+}
+
+/// Policy: symmetric Hausdorff distance.
+struct HausdorffDistance {
+  static constexpr const char* name() { return "hausdorff"; }
+  double operator()(const PointMatrix& X, const PointMatrix& Y) const { return hausdorff_distance(X, Y); }
+  /// Same against a prepared tree of Y (both directions need both trees).
+  double operator()(const PointMatrix& X, const KdTree3& tx, const PointMatrix& Y, const KdTree3& ty) const {
+    return std::max(directed_hausdorff(X, ty), directed_hausdorff(Y, tx));
+  }
+};
+
+/// Policy: symmetric mean (Chamfer) distance.
+struct ChamferDistance {
+  static constexpr const char* name() { return "chamfer"; }
+  double operator()(const PointMatrix& X, const PointMatrix& Y) const { return chamfer_distance(X, Y); }
+  double operator()(const PointMatrix& X, const KdTree3& tx, const PointMatrix& Y, const KdTree3& ty) const {
+    return 0.5 * (mean_nearest_distance(X, ty) + mean_nearest_distance(Y, tx));
+  }
+};
+
+}  // namespace descry
