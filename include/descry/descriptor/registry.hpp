@@ -138,7 +138,7 @@ inline DescriptorRegistry builtin_descriptors() {
   r.add(
       "mds",
       [](const DescriptorSettings& s) {
-        check_settings("mds", s, {"distance", "points", "landmarks", "backend", "alignment", "threads"});
+        check_settings("mds", s, {"distance", "points", "landmarks", "backend", "alignment", "method", "threads"});
         MdsDescriptorOptions o;
         if (auto it = s.find("distance"); it != s.end()) {
           if (it->second == "hausdorff")
@@ -159,13 +159,23 @@ inline DescriptorRegistry builtin_descriptors() {
             throw InvalidArgument("mds: alignment='" + it->second + "' (choose none, pca or icp)");
         }
         if (auto it = s.find("backend"); it != s.end()) o.form.backend = parse_geodesic_method(it->second);
+        if (auto it = s.find("method"); it != s.end()) {
+          if (it->second == "auto")
+            o.form.method = MdsMethod::automatic;
+          else if (it->second == "full")
+            o.form.method = MdsMethod::full;
+          else if (it->second == "landmark")
+            o.form.method = MdsMethod::landmark;
+          else
+            throw InvalidArgument("mds: method='" + it->second + "' (choose auto, full or landmark)");
+        }
         o.form.keep_points = static_cast<Index>(setting_number("mds", s, "points", o.form.keep_points));
         o.form.landmarks = static_cast<Index>(setting_number("mds", s, "landmarks", o.form.landmarks));
         o.form.threads = static_cast<unsigned>(setting_number("mds", s, "threads", 1));
         return AnyDescriptor(MdsDescriptor(o));
       },
       "MDS canonical form + aligned Hausdorff distance (eq. 7-8); settings distance (hausdorff|chamfer), points, "
-      "landmarks, backend, alignment (none|pca|icp), threads");
+      "landmarks, backend (fmm|dijkstra|heat), alignment (none|pca|icp), method (auto|full|landmark), threads");
   r.add(
       "srg",
       [](const DescriptorSettings& s) {
