@@ -23,6 +23,7 @@
 #include <descry/io/read_mesh.hpp>
 #include <descry/linalg/cotan_laplacian.hpp>
 #include <descry/linalg/mass_matrix.hpp>
+#include <descry/linalg/sparse_ldlt.hpp>
 #include <descry/spectral/laplace_beltrami_eigs.hpp>
 
 #include "support/meshes.hpp"
@@ -134,6 +135,20 @@ void bm_factor(benchmark::State& state, const std::string& fam) {
   const double sigma = -1e-6 / a.sum();
   for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= sigma * a[i];
   timed_loop(state, "factor", m, [&] {
+    const descry::SparseLdlt ldlt(A, descry::nested_dissection_ordering(A, m.mesh.V));
+    benchmark::DoNotOptimize(ldlt.factor_nonzeros());
+  });
+}
+
+// The same factorisation with Eigen's default AMD ordering, for reference.
+void bm_factor_amd(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  const auto C = descry::cotan_laplacian(m.mesh);
+  const auto a = descry::vertex_areas(m.mesh);
+  Eigen::SparseMatrix<double> A = C;
+  const double sigma = -1e-6 / a.sum();
+  for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= sigma * a[i];
+  timed_loop(state, "factor_amd", m, [&] {
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
     benchmark::DoNotOptimize(ldlt.info());
   });
@@ -153,6 +168,14 @@ void bm_heat_setup(benchmark::State& state, const std::string& fam) {
   const auto& m = family(fam)[state.range(0)];
   timed_loop(state, "heat_setup", m, [&] {
     descry::HeatMethod hm(m.mesh);
+    benchmark::DoNotOptimize(hm.time_step());
+  });
+}
+
+void bm_heat_setup_1t(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  timed_loop(state, "heat_setup_1t", m, [&] {
+    descry::HeatMethod hm(m.mesh, {.parallel_setup = false});
     benchmark::DoNotOptimize(hm.time_step());
   });
 }
@@ -257,10 +280,12 @@ void register_all() {
         b->MinTime(0.3);
     };
     reg("assembly", bm_assembly);
-    reg("factor_ldlt", bm_factor);
+    reg("factor_ldlt_nd", bm_factor);
+    reg("factor_ldlt_amd", bm_factor_amd);
     reg("eigs_k3", bm_eigs);
     reg("scipy_eigsh_k3", bm_scipy, true);
     reg("heat_setup", bm_heat_setup);
+    reg("heat_setup_1thread", bm_heat_setup_1t);
     reg("heat_per_source", bm_heat_query);
 #ifdef DESCRY_BENCH_HAVE_CGAL
     reg("cgal_heat_setup", bm_cgal_setup);
@@ -276,19 +301,22 @@ void print_ratios() {
     return it == t.end() ? -1.0 : it->second;
   };
   std::printf("\nRatios measured in this run (descry / baseline; < 1 means descry is faster)\n");
-  std::printf("%-22s %9s | %10s %10s %6s | %10s %10s %6s | %10s %10s %6s\n", "mesh", "#V", "eigs ms", "scipy ms",
-              "ratio", "heat set", "CGAL set", "ratio", "heat/src", "CGAL/src", "ratio");
+  std::printf("%-22s %9s | %10s %10s %6s | %10s %10s %6s %6s | %10s %10s %6s | %6s\n", "mesh", "#V", "eigs ms",
+              "scipy ms", "ratio", "heat set", "CGAL set", "ratio", "1 thr", "heat/src", "CGAL/src", "ratio", "ND/AMD");
   for (const std::string fam : {"ico", "cgal"})
     for (const auto& m : family(fam)) {
       const double e = get("eigs_k3|" + m.name), s = get("scipy_eigsh_k3|" + m.name);
       const double hs = get("heat_setup|" + m.name), cs = get("cgal_heat_setup|" + m.name);
       const double hq = get("heat_source|" + m.name), cq = get("cgal_heat_source|" + m.name);
+      const double h1 = get("heat_setup_1t|" + m.name);
+      const double fn = get("factor|" + m.name), fa = get("factor_amd|" + m.name);
       auto ratio = [](double a, double b) { return a > 0 && b > 0 ? a / b : -1.0; };
-      std::printf("%-22s %9d | %10.1f %10.1f %6.2f | %10.1f %10.1f %6.2f | %10.2f %10.2f %6.2f\n", m.name.c_str(),
-                  static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e, 1e3 * s, ratio(e, s), 1e3 * hs, 1e3 * cs,
-                  ratio(hs, cs), 1e3 * hq, 1e3 * cq, ratio(hq, cq));
+      std::printf("%-22s %9d | %10.1f %10.1f %6.2f | %10.1f %10.1f %6.2f %6.2f | %10.2f %10.2f %6.2f | %6.2f\n",
+                  m.name.c_str(), static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e, 1e3 * s, ratio(e, s),
+                  1e3 * hs, 1e3 * cs, ratio(hs, cs), ratio(h1, cs), 1e3 * hq, 1e3 * cq, ratio(hq, cq), ratio(fn, fa));
     }
-  std::printf("(-1: baseline not available in this build or run)\n");
+  std::printf("(-1: baseline not available in this build or run; '1 thr': heat set-up with parallel_setup = false;\n"
+              " ND/AMD: LDLT factorisation time with the nested-dissection ordering over Eigen's AMD)\n");
 }
 
 }  // namespace

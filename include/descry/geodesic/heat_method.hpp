@@ -11,7 +11,8 @@
 /// 3. Poisson: solve C phi = -div X (integrated divergence with the cotangent formula);
 /// 4. per connected component, shift phi so that its minimum over the sources is 0.
 ///
-/// Both matrices are factored once in the constructor (Eigen SimplicialLDLT); a query costs two
+/// Both matrices are factored once in the constructor (Eigen SimplicialLDLT over a geometric
+/// nested-dissection ordering, linalg/sparse_ldlt.hpp; concurrently by default); a query costs two
 /// back-substitutions (three on a mesh with boundary) and O(F) work. C is singular (constants
 /// per component), so the Poisson matrix pins the lowest vertex of each component (its row and
 /// column become the identity): an SPD system whose solution differs from any other by a
@@ -45,7 +46,9 @@
 #include <memory>
 #include <numeric>
 #include <span>
+#include <exception>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "descry/core/concepts.hpp"
@@ -54,6 +57,7 @@
 #include "descry/geodesic/geodesic_backend.hpp"
 #include "descry/linalg/cotan_laplacian.hpp"
 #include "descry/linalg/mass_matrix.hpp"
+#include "descry/linalg/sparse_ldlt.hpp"
 #include "descry/mesh/check.hpp"
 
 namespace descry {
@@ -118,6 +122,8 @@ struct HeatMethodOptions {
   /// Relative face-area floor (see CotanLaplacianOptions::area_floor); faces below it carry no
   /// gradient.
   double area_floor = 1e-10;
+  /// Factor the two (three with boundary) matrices concurrently, one std::thread each.
+  bool parallel_setup = true;
 };
 
 /// Heat-method geodesic distances on one mesh, prepared once (two or three sparse LDLT
@@ -184,13 +190,13 @@ class HeatMethod {
     H.makeCompressed();
     P.makeCompressed();
 
-    heat_ = factor(H, "heat");
-    if (has_boundary_ && opts_.boundary != HeatBoundary::neumann) {
-      Eigen::SparseMatrix<double> HD = H;
+    Eigen::SparseMatrix<double> HD;
+    const bool dirichlet = has_boundary_ && opts_.boundary != HeatBoundary::neumann;
+    if (dirichlet) {
+      HD = H;
       for (Index i = 0; i < nv_; ++i)
         if (boundary_[i]) pin(HD, i);
-      // A component entirely on the boundary has no Dirichlet interior: it falls back to Neumann.
-      heat_dirichlet_ = factor(HD, "Dirichlet heat");
+      // A component entirely on the boundary has no Dirichlet interior: its u_D is 0 there.
     }
     std::vector<char> pinned_seen(static_cast<std::size_t>(ncomp_), 0);
     pinned_.assign(static_cast<std::size_t>(nv_), 0);
@@ -200,7 +206,35 @@ class HeatMethod {
         pinned_[i] = 1;
         pin(P, i);
       }
-    poisson_ = factor(P, "Poisson");
+    // One fill-reducing ordering for the common pattern (linalg/sparse_ldlt.hpp).
+    VertexMatrix X(nv_, 3);
+    for (Index i = 0; i < nv_; ++i) X.row(i) = Vector3(position(mesh, i)).transpose();
+    const SymmetricPermutation perm = nested_dissection_ordering(H, X);
+    struct Job {
+      const Eigen::SparseMatrix<double>* matrix;
+      std::unique_ptr<SparseLdlt>* out;
+      const char* what;
+    };
+    std::vector<Job> jobs{{&H, &heat_, "heat_method (heat matrix)"}, {&P, &poisson_, "heat_method (Poisson matrix)"}};
+    if (dirichlet) jobs.push_back({&HD, &heat_dirichlet_, "heat_method (Dirichlet heat matrix)"});
+    std::vector<std::exception_ptr> errors(jobs.size());
+    auto run = [&](std::size_t j) {
+      try {
+        *jobs[j].out = std::make_unique<SparseLdlt>(*jobs[j].matrix, perm, jobs[j].what);
+      } catch (...) {
+        errors[j] = std::current_exception();
+      }
+    };
+    if (opts_.parallel_setup) {
+      std::vector<std::thread> threads;
+      for (std::size_t j = 1; j < jobs.size(); ++j) threads.emplace_back(run, j);
+      run(0);
+      for (auto& t : threads) t.join();
+    } else {
+      for (std::size_t j = 0; j < jobs.size(); ++j) run(j);
+    }
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
   }
 
   /// Number of vertices of the prepared mesh.
@@ -274,8 +308,6 @@ class HeatMethod {
   }
 
  private:
-  using Solver = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>;
-
   struct FaceData {
     std::array<Index, 3> v{};
     std::array<Vector3, 3> E;  // edge opposite corner k, p_{k+2} - p_{k+1}
@@ -283,14 +315,6 @@ class HeatMethod {
     Vector3 n_over_2a = Vector3::Zero();  // unit normal / (2 area)
     bool valid = false;
   };
-
-  static std::unique_ptr<Solver> factor(const Eigen::SparseMatrix<double>& M, const char* what) {
-    auto s = std::make_unique<Solver>();
-    s->compute(M);
-    if (s->info() != Eigen::Success)
-      throw NumericalError(std::string("heat_method: sparse LDLT of the ") + what + " matrix failed");
-    return s;
-  }
 
   /// Row and column i of the symmetric M become e_i (pattern kept).
   static void pin(Eigen::SparseMatrix<double>& M, Index i) {
@@ -312,7 +336,7 @@ class HeatMethod {
   std::vector<FaceData> faces_;
   std::vector<Index> label_;
   std::vector<char> boundary_, pinned_;
-  std::unique_ptr<Solver> heat_, heat_dirichlet_, poisson_;
+  std::unique_ptr<SparseLdlt> heat_, heat_dirichlet_, poisson_;
 };
 
 static_assert(GeodesicBackend<HeatMethod>);

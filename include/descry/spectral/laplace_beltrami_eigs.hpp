@@ -9,7 +9,8 @@
 ///
 /// **Method.** Spectra's `SymGEigsShiftSolver` in shift-and-invert mode: Lanczos on
 /// (C - sigma R)^{-1} R in the R-inner product, with sigma a small negative shift (so C - sigma R is
-/// symmetric positive definite) factored once by Eigen's `SimplicialLDLT`. The kernel of C is
+/// symmetric positive definite) factored once by Eigen's `SimplicialLDLT` over a geometric
+/// nested-dissection ordering (linalg/sparse_ldlt.hpp). The kernel of C is
 /// known in closed form (one constant function per connected component), so it is *deflated*:
 /// the operator projects it out R-orthogonally, Lanczos only sees the non-zero spectrum, and
 /// the c zero eigenpairs are reported exactly as (0, 1_component / sqrt(area_component)). So a
@@ -42,6 +43,7 @@
 #include "descry/core/types.hpp"
 #include "descry/linalg/cotan_laplacian.hpp"
 #include "descry/linalg/mass_matrix.hpp"
+#include "descry/linalg/sparse_ldlt.hpp"
 
 namespace descry {
 
@@ -150,7 +152,7 @@ struct KernelProjector {
 class DeflatedShiftInvertOp {
  public:
   using Scalar = double;
-  DeflatedShiftInvertOp(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& ldlt, const KernelProjector& P)
+  DeflatedShiftInvertOp(const SparseLdlt& ldlt, const KernelProjector& P)
       : ldlt_(ldlt), P_(P), n_(static_cast<Eigen::Index>(P.label->size())) {}
   Eigen::Index rows() const { return n_; }
   Eigen::Index cols() const { return n_; }
@@ -164,7 +166,7 @@ class DeflatedShiftInvertOp {
   }
 
  private:
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& ldlt_;
+  const SparseLdlt& ldlt_;
   const KernelProjector& P_;
   Eigen::Index n_;
 };
@@ -219,7 +221,11 @@ class LaplaceBeltramiSolver {
     proj_.comp_area.assign(static_cast<std::size_t>(num_components_), 0.0);
     for (std::size_t i = 0; i < label_.size(); ++i) proj_.comp_area[label_[i]] += area_[static_cast<Eigen::Index>(i)];
     sigma_ = opts_.shift / total_area_;
-    if (num_vertices() > opts_.dense_max) factor();
+    if (num_vertices() > opts_.dense_max) {
+      VertexMatrix X(num_vertices(), 3);
+      for (Index i = 0; i < num_vertices(); ++i) X.row(i) = Vector3(position(mesh, i)).transpose();
+      factor(X);
+    }
   }
 
   LaplaceBeltramiSolver(const LaplaceBeltramiSolver&) = delete;
@@ -287,13 +293,10 @@ class LaplaceBeltramiSolver {
   double shift() const { return sigma_; }
 
  private:
-  void factor() {
+  void factor(const VertexMatrix& X) {
     Eigen::SparseMatrix<double> A = C_;
     for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= sigma_ * area_[i];
-    ldlt_ = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>();
-    ldlt_->compute(A);
-    if (ldlt_->info() != Eigen::Success)
-      throw NumericalError("laplace_beltrami_eigs: sparse LDLT of C - sigma R failed (not positive definite)");
+    ldlt_ = std::make_unique<SparseLdlt>(A, nested_dissection_ordering(A, X), "laplace_beltrami_eigs (C - sigma R)");
   }
 
   void solve_dense(int nev, std::vector<double>& vals, std::vector<Eigen::VectorXd>& vecs) const {
@@ -422,7 +425,7 @@ class LaplaceBeltramiSolver {
   int num_components_ = 0;
   detail::KernelProjector proj_;
   double sigma_ = 0.0;
-  std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> ldlt_;
+  std::unique_ptr<SparseLdlt> ldlt_;
 };
 
 /// The `opts.k` smallest eigenpairs of C phi = lambda R phi; see the file comment.
