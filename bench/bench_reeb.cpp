@@ -11,16 +11,15 @@
 
 #include <benchmark/benchmark.h>
 
-#include <map>
-#include <memory>
-#include <vector>
-
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/io/read_mesh.hpp>
 #include <descry/mesh/adjacency.hpp>
 #include <descry/morse/height.hpp>
 #include <descry/morse/integral_geodesic.hpp>
 #include <descry/reeb/build_reeb_graph.hpp>
+#include <map>
+#include <memory>
+#include <vector>
 
 #include "support/meshes.hpp"
 
@@ -133,18 +132,45 @@ void BM_IntegralGeodesic(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK(BM_Adjacency)->ArgName("mesh")->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_Adjacency)
+    ->ArgName("mesh")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oNLogN);
-BENCHMARK(BM_ReebBuild)->ArgNames({"mesh", "R"})->Args({0, 6})->Args({1, 6})->Args({2, 6})->Args({3, 6})
-    ->Unit(benchmark::kMillisecond)->Complexity(benchmark::oNLogN);
-BENCHMARK(BM_ReebBuild)->ArgNames({"mesh", "R"})->Args({11, 4})->Args({11, 6})->Args({11, 8})
+BENCHMARK(BM_ReebBuild)
+    ->ArgNames({"mesh", "R"})
+    ->Args({0, 6})
+    ->Args({1, 6})
+    ->Args({2, 6})
+    ->Args({3, 6})
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oNLogN);
+BENCHMARK(BM_ReebBuild)
+    ->ArgNames({"mesh", "R"})
+    ->Args({11, 4})
+    ->Args({11, 6})
+    ->Args({11, 8})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Adjacency)->ArgName("mesh")->Arg(11)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReebBuildTopologyOnly)->ArgNames({"mesh", "R"})->Args({11, 6})->Unit(benchmark::kMillisecond);
 // Integral geodesic: N at c = 0.005 (args: mesh, c / 5e-5, threads), then base count at fixed N.
-BENCHMARK(BM_IntegralGeodesic)->ArgNames({"mesh", "c", "threads"})->Args({0, 100, 2})->Args({1, 100, 2})
-    ->Args({10, 100, 2})->Unit(benchmark::kMillisecond)->Complexity(benchmark::oNLogN)->Iterations(1);
-BENCHMARK(BM_IntegralGeodesic)->ArgNames({"mesh", "c", "threads"})->Args({0, 400, 2})->Args({0, 25, 2})
-    ->Args({0, 100, 1})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_IntegralGeodesic)
+    ->ArgNames({"mesh", "c", "threads"})
+    ->Args({0, 100, 2})
+    ->Args({1, 100, 2})
+    ->Args({10, 100, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oNLogN)
+    ->Iterations(1);
+BENCHMARK(BM_IntegralGeodesic)
+    ->ArgNames({"mesh", "c", "threads"})
+    ->Args({0, 400, 2})
+    ->Args({0, 25, 2})
+    ->Args({0, 100, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 BENCHMARK_MAIN();

@@ -7,15 +7,7 @@
 //        (default 32), pruned; nodes/edges/endpoints are the pruned skeleton's.
 
 #include <CLI/CLI.hpp>
-
 #include <chrono>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <memory>
-#include <string>
-#include <vector>
-
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/io/read_mesh.hpp>
 #include <descry/morse/eigenfunction.hpp>
@@ -24,6 +16,12 @@
 #include <descry/reeb/build_reeb_graph.hpp>
 #include <descry/reeb/export.hpp>
 #include <descry/srg/spectral_reeb_graph.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "common.hpp"
 
@@ -103,7 +101,8 @@ inline ReebSummary run_srg(const ReebArgs& a, const EigenMesh& mesh, const Verte
   s.nodes = sk.num_nodes();
   s.edges = sk.num_edges();
   s.components = detail::count_graph_components(
-      s.nodes, sk.edges, [](const SkeletonEdge& e) { return e.a; }, [](const SkeletonEdge& e) { return e.b; });
+      s.nodes, sk.edges, [](const SkeletonEdge& e) { return e.a; },
+      [](const SkeletonEdge& e) { return e.b; });
   s.loops = s.edges - s.nodes + s.components;
   s.endpoints = static_cast<Index>(endpoints(sk).size());
   s.levels.push_back(s.nodes);
@@ -147,14 +146,16 @@ inline void run_reeb(const ReebArgs& a) {
     print_json(j);
     return;
   }
-  std::cout << a.mesh << ": " << a.variant << " Reeb graph of " << args.morse << " (" << mesh.V.rows() << " vertices)\n"
-            << "  " << s.nodes << " nodes, " << s.edges << " edges, " << s.loops << " loop" << (s.loops == 1 ? "" : "s")
-            << ", " << s.components << " component" << (s.components == 1 ? "" : "s") << ", " << s.endpoints
-            << " endpoints\n  nodes per resolution:";
+  std::cout << a.mesh << ": " << a.variant << " Reeb graph of " << args.morse << " (" << mesh.V.rows()
+            << " vertices)\n"
+            << "  " << s.nodes << " nodes, " << s.edges << " edges, " << s.loops << " loop"
+            << (s.loops == 1 ? "" : "s") << ", " << s.components << " component"
+            << (s.components == 1 ? "" : "s") << ", " << s.endpoints << " endpoints\n  nodes per resolution:";
   for (Index n : s.levels) std::cout << ' ' << n;
   std::cout << "\n  morse function " << morse_s << " s, graph " << build_s << " s\n";
   if (s.too_coarse)
-    std::cout << "  note: a region holds a handle inside one interval (resolution too coarse to show its loop)\n";
+    std::cout
+        << "  note: a region holds a handle inside one interval (resolution too coarse to show its loop)\n";
   if (!a.output.empty()) std::cout << "  written to " << a.output << "\n";
 }
 
@@ -162,18 +163,28 @@ inline void run_reeb(const ReebArgs& a) {
 
 inline void register_cmd_reeb(CLI::App& app) {
   auto args = std::make_shared<descry::cli::ReebArgs>();
-  CLI::App* sub = app.add_subcommand("reeb", "Reeb graph of a Morse function: Hilaga's multi-resolution graph (mrg) "
-                                             "or the Spectral Reeb Graph's contour graph (srg)");
+  CLI::App* sub = app.add_subcommand("reeb",
+                                     "Reeb graph of a Morse function: Hilaga's multi-resolution graph (mrg) "
+                                     "or the Spectral Reeb Graph's contour graph (srg)");
   sub->add_option("mesh", args->mesh, "mesh file")->required();
-  sub->add_option("--morse", args->morse, "integral-geodesic (Hilaga's mu_N; default for mrg), fiedler (phi_2; default for srg), height (+Z)")
+  sub->add_option(
+         "--morse", args->morse,
+         "integral-geodesic (Hilaga's mu_N; default for mrg), fiedler (phi_2; default for srg), height (+Z)")
       ->check(CLI::IsMember({"integral-geodesic", "fiedler", "height"}));
-  sub->add_option("--resolution", args->resolution, "R: 2^R intervals at the finest resolution (mrg, default 4)");
-  sub->add_option("--levels", args->levels, "K: contour levels (srg, default 32) or intervals (mrg, overrides R)");
+  sub->add_option("--resolution", args->resolution,
+                  "R: 2^R intervals at the finest resolution (mrg, default 4)");
+  sub->add_option("--levels", args->levels,
+                  "K: contour levels (srg, default 32) or intervals (mrg, overrides R)");
   sub->add_option("--variant", args->variant, "mrg (default) or srg")->check(CLI::IsMember({"mrg", "srg"}));
-  sub->add_option("--mu-coeff", args->mu_coeff, "integral geodesic cover radius coefficient c (r = sqrt(c area))");
-  sub->add_option("--normalization", args->normalization, "mu_N: range ((mu-min)/(max-min), default) or hilaga")
+  sub->add_option("--mu-coeff", args->mu_coeff,
+                  "integral geodesic cover radius coefficient c (r = sqrt(c area))");
+  sub->add_option("--normalization", args->normalization,
+                  "mu_N: range ((mu-min)/(max-min), default) or hilaga")
       ->check(CLI::IsMember({"range", "hilaga"}));
-  sub->add_option("-o,--output", args->output, "write the graph: .json (mrg, all resolutions), .obj or .ply (polyline of the finest graph or skeleton)");
-  sub->add_flag("--json", args->json, "machine-readable summary: nodes, edges, loops, components, endpoints, levels");
+  sub->add_option("-o,--output", args->output,
+                  "write the graph: .json (mrg, all resolutions), .obj or .ply (polyline of the finest graph "
+                  "or skeleton)");
+  sub->add_flag("--json", args->json,
+                "machine-readable summary: nodes, edges, loops, components, endpoints, levels");
   sub->callback([args] { descry::cli::run_reeb(*args); });
 }

@@ -2,13 +2,12 @@
 // Hilaga's multi-resolution Reeb graph built from the Laplace-Beltrami Fiedler function phi_2
 // instead of the integral geodesic mu: only the Morse function changes.
 //   example_mrg_from_eigenfunction MESH.off [R]
-#include <iostream>
-#include <string>
-
 #include <descry/io/read_mesh.hpp>
 #include <descry/morse/eigenfunction.hpp>
 #include <descry/reeb/build_reeb_graph.hpp>
 #include <descry/reeb/export.hpp>
+#include <iostream>
+#include <string>
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -24,8 +23,8 @@ int main(int argc, char** argv) {
 
   for (const auto& res : mrg.resolutions)
     std::cout << "r = " << res.resolution << ": " << res.nodes.size() << " nodes, " << res.edges.size()
-              << " edges, " << descry::first_betti_number(res) << " loops" << (res.too_coarse ? " (too coarse)" : "")
-              << "\n";
+              << " edges, " << descry::first_betti_number(res) << " loops"
+              << (res.too_coarse ? " (too coarse)" : "") << "\n";
   descry::write_json("mrg_phi2.json", mrg);
   descry::write_polyline("mrg_phi2.ply", descry::to_polyline(mrg.finest()));
   std::cout << "wrote mrg_phi2.json and mrg_phi2.ply\n";

@@ -5,11 +5,10 @@
 // polyline export do the rest. Hilaga/Tung's aMRG matcher (reeb/amrg.hpp) plugs in where
 // `my_similarity` is.
 #include <cmath>
-#include <iostream>
-
 #include <descry/io/read_mesh.hpp>
 #include <descry/reeb/build_reeb_graph.hpp>
 #include <descry/reeb/export.hpp>
+#include <iostream>
 
 // 1. A Morse function: Euclidean distance from the centre of mass, in metres.
 struct DistanceFromCentre {

@@ -29,7 +29,8 @@ TEST_SUITE("morse") {
     const auto m = test::torus(40, 16);
     const VertexField phi = normalize_to_unit_range(EigenFunction{}.values(m));
     const ReebGraph g = build_reeb_graph(m, phi, ReebGraphOptions{.resolution = 4});
-    const ReebGraph h = build_reeb_graph(m, VertexField(1.0 - phi.array()), ReebGraphOptions{.resolution = 4});
+    const ReebGraph h =
+        build_reeb_graph(m, VertexField(1.0 - phi.array()), ReebGraphOptions{.resolution = 4});
     CHECK(first_betti_number(g.finest()) == 1);
     CHECK(first_betti_number(h.finest()) == 1);
     CHECK(g.finest().nodes.size() == h.finest().nodes.size());

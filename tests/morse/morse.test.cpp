@@ -1,14 +1,13 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/morse/geodesic_field.hpp>
 #include <descry/morse/height.hpp>
 #include <descry/morse/integral_geodesic.hpp>
 #include <descry/morse/vertex_order.hpp>
-
-#include <Eigen/Geometry>
 
 #include "support/meshes.hpp"
 

@@ -147,8 +147,9 @@ TEST_SUITE("reeb") {
   }
 
   TEST_CASE("CGAL double and triple torus: Betti number equals genus") {
-    for (auto [name, genus] : {std::pair{"meshes/double-torus-example.off", 2}, std::pair{"meshes/3torus.off", 3},
-                               std::pair{"meshes/eight.off", 2}, std::pair{"meshes/torus_quad.off", 1}}) {
+    for (auto [name, genus] :
+         {std::pair{"meshes/double-torus-example.off", 2}, std::pair{"meshes/3torus.off", 3},
+          std::pair{"meshes/eight.off", 2}, std::pair{"meshes/torus_quad.off", 1}}) {
       CAPTURE(name);
       const EigenMesh m = read_mesh(test::cgal_mesh(name));
       const ReebGraph g = build(m, height01(m, Vector3(0.31, 0.17, 0.93)), 5);
@@ -227,7 +228,9 @@ TEST_SUITE("reeb") {
       g[1] = std::nan("");
       CHECK_THROWS_AS(build_reeb_graph(m, g), InvalidArgument);
     }
-    SUBCASE("wrong number of values") { CHECK_THROWS_AS(build_reeb_graph(m, VertexField::Zero(3)), InvalidArgument); }
+    SUBCASE("wrong number of values") {
+      CHECK_THROWS_AS(build_reeb_graph(m, VertexField::Zero(3)), InvalidArgument);
+    }
     SUBCASE("non-manifold edge") {
       EigenMesh n = m;
       n.V.conservativeResize(5, 3);

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MPL-2.0
 // Runs the built `descry reeb` (path in env DESCRY_CLI, set by ctest) on CGAL meshes.
 #include <doctest/doctest.h>
-
 #include <sys/wait.h>
 
 #include <cstdio>

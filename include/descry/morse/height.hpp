@@ -7,9 +7,8 @@
 /// saddles and one maximum. Not invariant to rotation; tilt the axis slightly to avoid the
 /// degenerate (non-generic) symmetric cases.
 
-#include <cmath>
-
 #include <Eigen/Geometry>  // core/up_axis.hpp uses cross() without including it
+#include <cmath>
 
 #include "descry/core/concepts.hpp"
 #include "descry/core/error.hpp"

@@ -23,6 +23,7 @@
 /// Cost: #bases full solves (Dijkstra: O(N log N) each) plus the cover; memory O(N * threads).
 /// c = 0.005 gives on the order of 100-200 bases.
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -31,8 +32,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "descry/core/concepts.hpp"
 #include "descry/core/error.hpp"
@@ -60,11 +59,11 @@ struct IntegralGeodesicOptions {
 
 /// Details of one evaluation (for benchmarks, diagnostics and tests).
 struct IntegralGeodesicResult {
-  VertexField mu;               ///< normalised as requested
-  VertexField mu_raw;           ///< un-normalised mu, m^3
-  std::vector<Index> bases;     ///< base vertices, in the order chosen
+  VertexField mu;                  ///< normalised as requested
+  VertexField mu_raw;              ///< un-normalised mu, m^3
+  std::vector<Index> bases;        ///< base vertices, in the order chosen
   std::vector<Scalar> base_areas;  ///< area of each base's cell, m^2 (sums to the surface area)
-  Scalar radius = 0;            ///< cover radius r, m
+  Scalar radius = 0;               ///< cover radius r, m
 };
 
 /// Per-vertex lumped area: one third of the area of each incident triangle, m^2.

@@ -32,12 +32,11 @@ concept MorseFunction = TriangleMesh<M> && requires(const F& f, const M& m) {
 /// (naming the first such vertex). `who` prefixes the message.
 inline void check_vertex_field(const VertexField& values, Index num_vertices, const char* who) {
   if (values.size() != num_vertices)
-    throw InvalidArgument(std::string(who) + ": " + std::to_string(values.size()) +
-                          " values for a mesh of " + std::to_string(num_vertices) + " vertices");
+    throw InvalidArgument(std::string(who) + ": " + std::to_string(values.size()) + " values for a mesh of " +
+                          std::to_string(num_vertices) + " vertices");
   for (Index v = 0; v < num_vertices; ++v)
     if (!std::isfinite(values[v]))
-      throw InvalidArgument(std::string(who) + ": value of vertex " + std::to_string(v) +
-                            " is not finite");
+      throw InvalidArgument(std::string(who) + ": value of vertex " + std::to_string(v) + " is not finite");
 }
 
 /// Rescales to [0, 1]: (x - min) / (max - min). A constant field becomes all zeros (a flat
@@ -71,10 +70,8 @@ struct Normalized {
   F function{};
 
   template <TriangleMesh M>
-    requires MorseFunction<F, M>
-  VertexField values(const M& mesh) const {
-    return normalize_to_unit_range(VertexField(function.values(mesh)));
-  }
+  requires MorseFunction<F, M> VertexField values(const M& mesh)
+  const { return normalize_to_unit_range(VertexField(function.values(mesh))); }
 };
 
 static_assert(MorseFunction<Normalized<FieldFunction>>);

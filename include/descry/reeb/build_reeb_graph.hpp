@@ -24,25 +24,24 @@
 /// 5. Coarser resolutions merge intervals (2i, 2i+1) -> i: regions joined by a contour on the
 ///    vanishing cut are unioned (chi adds up, minus one per open contour glued).
 ///
-/// Cost: O(F) for the edge table (counting sort) plus O(P + X) near-linear union-find work, where P = F + #(triangle,
-/// cut) crossings and X the edge crossings, and O(N log N) at worst for the per-vertex sorts; for a
-/// fixed number of cuts that is O(N log N). The
-/// Morse function is not part of it.
+/// Cost: O(F) for the edge table (counting sort) plus O(P + X) near-linear union-find work, where P = F +
+/// #(triangle, cut) crossings and X the edge crossings, and O(N log N) at worst for the per-vertex sorts; for
+/// a fixed number of cuts that is O(N log N). The Morse function is not part of it.
 ///
 /// Input requirements: an edge-manifold triangle mesh (every edge in 1 or 2 triangles), finite
 /// values. Open meshes are fine (contours may then be open polylines). Several components give
 /// a graph with as many components (`ReebGraph::surface_components`). At a non-manifold
 /// (pinched) vertex the sheets are treated as separate, since pieces connect only through edges.
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "descry/core/concepts.hpp"
 #include "descry/core/error.hpp"
@@ -168,8 +167,9 @@ inline ReebEdgeTable reeb_edge_table(const std::vector<std::array<Index, 3>>& F,
       while (end != last && end->first == it->first) ++end;
       const auto count = end - it;
       if (count > 2)
-        throw InvalidMeshError("build_reeb_graph: edge (" + std::to_string(v) + ", " + std::to_string(it->first) +
-                                   ") is shared by " + std::to_string(count) + " triangles (non-manifold edge)",
+        throw InvalidMeshError("build_reeb_graph: edge (" + std::to_string(v) + ", " +
+                                   std::to_string(it->first) + ") is shared by " + std::to_string(count) +
+                                   " triangles (non-manifold edge)",
                                {v, it->first});
       E.a.push_back(v);
       E.b.push_back(it->first);
@@ -216,8 +216,7 @@ struct ReebBoundaryData {
 inline void reeb_boundary_loops(ReebResolution& res, const ReebBoundaryData& bd,
                                 const std::vector<Index>& finest_to_node,
                                 const std::vector<Index>& finest_edge_to_edge,
-                                const std::vector<ReebEdge>& finest_edges,
-                                const std::vector<Index>& vint) {
+                                const std::vector<ReebEdge>& finest_edges, const std::vector<Index>& vint) {
   for (auto& n : res.nodes) n.boundary_loops = 0;
   for (const auto& e : res.edges)
     if (e.closed) {
@@ -350,7 +349,8 @@ inline ContourGraph reeb_contour_graph(const ReebResolution& res, const std::vec
     } else if (U.size() == 1) {
       for (Index e : D) link(e, U[0], r);
     } else {
-      const Index j = add_node(ContourNodeKind::junction, r, -1, N.centroid, 0.5 * (N.value_min + N.value_max));
+      const Index j =
+          add_node(ContourNodeKind::junction, r, -1, N.centroid, 0.5 * (N.value_min + N.value_max));
       for (Index e : D) link(e, j, r);
       for (Index e : U) link(j, e, r);
     }
@@ -386,7 +386,8 @@ ClippedPiece clip_face_to_interval(const M& mesh, const VertexField& values, std
 /// \param opts cuts, resolutions and outputs.
 /// \return all resolutions, coarsest first; see reeb_graph.hpp for the semantics.
 /// \throws InvalidMeshError for an empty mesh, NaN coordinates, bad indices, repeated vertices in
-///         a face, or an edge shared by more than two triangles (listing it);
+///         a face, or an edge shared by more than two triangles (naming its vertices);
+///         ResourceError if the cuts would split the triangles into more than 2^28 pieces;
 ///         InvalidArgument for values of the wrong size or non-finite, resolution outside
 ///         [0, 20], or cuts that are not finite and strictly increasing.
 template <TriangleMesh M>
@@ -449,11 +450,22 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
   // 1. Pieces.
   std::vector<Index> flo(static_cast<std::size_t>(nf)), poff(static_cast<std::size_t>(nf) + 1);
   poff[0] = 0;
-  for (Index t = 0; t < nf; ++t) {
-    const auto& tr = Fs[t];
-    const Index a = vint[tr[0]], b = vint[tr[1]], c = vint[tr[2]];
-    flo[t] = std::min({a, b, c});
-    poff[t + 1] = poff[t] + (std::max({a, b, c}) - flo[t] + 1);
+  {
+    std::int64_t total = 0;
+    for (Index t = 0; t < nf; ++t) {
+      const auto& tr = Fs[t];
+      const Index a = vint[tr[0]], b = vint[tr[1]], c = vint[tr[2]];
+      flo[t] = std::min({a, b, c});
+      total += std::max({a, b, c}) - flo[t] + 1;
+    }
+    // Many cuts through big triangles multiply the pieces; refuse before allocating.
+    if (total > (std::int64_t{1} << 28))
+      throw ResourceError("build_reeb_graph: " + std::to_string(total) +
+                          " triangle pieces (too many cuts for this mesh; lower the resolution)");
+    for (Index t = 0; t < nf; ++t) {
+      const auto& tr = Fs[t];
+      poff[t + 1] = poff[t] + (std::max({vint[tr[0]], vint[tr[1]], vint[tr[2]]}) - flo[t] + 1);
+    }
   }
   const Index np = poff[nf];
   auto piece = [&](Index t, Index j) { return poff[t] + (j - flo[t]); };
@@ -710,7 +722,8 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
       N.value_min = std::min(N.value_min, child.value_min);
       N.value_max = std::max(N.value_max, child.value_max);
       N.euler_characteristic += child.euler_characteristic;
-      if (child.lowest_vertex >= 0 && (N.lowest_vertex < 0 || vertex_below(f, child.lowest_vertex, N.lowest_vertex)))
+      if (child.lowest_vertex >= 0 &&
+          (N.lowest_vertex < 0 || vertex_below(f, child.lowest_vertex, N.lowest_vertex)))
         N.lowest_vertex = child.lowest_vertex;
       if (child.highest_vertex >= 0 &&
           (N.highest_vertex < 0 || vertex_below(f, N.highest_vertex, child.highest_vertex)))
@@ -767,8 +780,8 @@ ReebGraph build_reeb_graph(const M& mesh, const VertexField& values, const ReebG
 
 /// Builds the Reeb graph of any Morse function: `build_reeb_graph(mesh, f.values(mesh), opts)`.
 template <TriangleMesh M, class F>
-  requires MorseFunction<F, M>
-ReebGraph build_reeb_graph(const M& mesh, const F& function, const ReebGraphOptions& opts = {}) {
+requires MorseFunction<F, M> ReebGraph build_reeb_graph(const M& mesh, const F& function,
+                                                        const ReebGraphOptions& opts = {}) {
   return build_reeb_graph(mesh, VertexField(function.values(mesh)), opts);
 }
 

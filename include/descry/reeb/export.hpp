@@ -41,8 +41,7 @@
 namespace descry {
 
 /// A user's own per-node attributes for the JSON: (name, value) pairs, e.g. a mean curvature.
-using ReebNodeAttributes =
-    std::function<std::vector<std::pair<std::string, double>>(const ReebNode& node)>;
+using ReebNodeAttributes = std::function<std::vector<std::pair<std::string, double>>(const ReebNode& node)>;
 
 /// Options of the JSON writer.
 struct ReebJsonOptions {
@@ -108,11 +107,16 @@ void json_array(std::ostream& os, const Range& r, Fn item) {
 
 inline const char* contour_kind_name(ContourNodeKind k) {
   switch (k) {
-    case ContourNodeKind::contour: return "contour";
-    case ContourNodeKind::minimum: return "minimum";
-    case ContourNodeKind::maximum: return "maximum";
-    case ContourNodeKind::junction: return "junction";
-    case ContourNodeKind::isolated: return "isolated";
+    case ContourNodeKind::contour:
+      return "contour";
+    case ContourNodeKind::minimum:
+      return "minimum";
+    case ContourNodeKind::maximum:
+      return "maximum";
+    case ContourNodeKind::junction:
+      return "junction";
+    case ContourNodeKind::isolated:
+      return "isolated";
   }
   return "contour";
 }
@@ -123,11 +127,13 @@ inline void write_resolution_json(std::ostream& os, const ReebResolution& res, c
   json_array(os, res.cuts, num);
   os << ", \"bounds\": ";
   json_array(os, res.bounds, num);
-  os << ", \"too_coarse\": " << (res.too_coarse ? "true" : "false") << ", \"loops\": " << first_betti_number(res)
-     << ", \"components\": " << graph_components(res) << ",\n  \"nodes\": [";
+  os << ", \"too_coarse\": " << (res.too_coarse ? "true" : "false")
+     << ", \"loops\": " << first_betti_number(res) << ", \"components\": " << graph_components(res)
+     << ",\n  \"nodes\": [";
   for (std::size_t i = 0; i < res.nodes.size(); ++i) {
     const ReebNode& n = res.nodes[i];
-    os << (i ? ",\n    " : "\n    ") << "{\"id\": " << i << ", \"interval\": " << n.interval << ", \"value_min\": ";
+    os << (i ? ",\n    " : "\n    ") << "{\"id\": " << i << ", \"interval\": " << n.interval
+       << ", \"value_min\": ";
     num(n.value_min);
     os << ", \"value_max\": ";
     num(n.value_max);
@@ -162,8 +168,8 @@ inline void write_resolution_json(std::ostream& os, const ReebResolution& res, c
   os << "],\n  \"edges\": [";
   for (std::size_t i = 0; i < res.edges.size(); ++i) {
     const ReebEdge& e = res.edges[i];
-    os << (i ? ",\n    " : "\n    ") << "{\"id\": " << i << ", \"lower\": " << e.lower << ", \"upper\": " << e.upper
-       << ", \"cut\": " << e.cut << ", \"length\": ";
+    os << (i ? ",\n    " : "\n    ") << "{\"id\": " << i << ", \"lower\": " << e.lower
+       << ", \"upper\": " << e.upper << ", \"cut\": " << e.cut << ", \"length\": ";
     num(e.length);
     os << ", \"centroid\": ";
     json_vec3(os, e.centroid);
@@ -183,8 +189,8 @@ inline void write_json(std::ostream& os, const ContourGraph& g) {
      << ",\n  \"nodes\": [";
   for (std::size_t i = 0; i < g.nodes.size(); ++i) {
     const ContourNode& n = g.nodes[i];
-    os << (i ? ",\n    " : "\n    ") << "{\"id\": " << i << ", \"kind\": \"" << detail::contour_kind_name(n.kind)
-       << "\", \"cut\": " << n.cut << ", \"value\": ";
+    os << (i ? ",\n    " : "\n    ") << "{\"id\": " << i << ", \"kind\": \""
+       << detail::contour_kind_name(n.kind) << "\", \"cut\": " << n.cut << ", \"value\": ";
     num(n.value);
     os << ", \"position\": ";
     detail::json_vec3(os, n.position);
@@ -196,8 +202,8 @@ inline void write_json(std::ostream& os, const ContourGraph& g) {
   os << "],\n  \"edges\": [";
   for (std::size_t i = 0; i < g.edges.size(); ++i) {
     const ContourEdge& e = g.edges[i];
-    os << (i ? ",\n    " : "\n    ") << "{\"a\": " << e.a << ", \"b\": " << e.b << ", \"region\": " << e.region
-       << ", \"length\": ";
+    os << (i ? ",\n    " : "\n    ") << "{\"a\": " << e.a << ", \"b\": " << e.b
+       << ", \"region\": " << e.region << ", \"length\": ";
     num(e.length);
     os << '}';
   }
@@ -286,7 +292,8 @@ inline void write_polyline(const std::filesystem::path& path, const GraphPolylin
 }
 
 /// Writes the JSON to a file. \throws IoError if it cannot be written.
-inline void write_json(const std::filesystem::path& path, const ReebGraph& g, const ReebJsonOptions& opts = {}) {
+inline void write_json(const std::filesystem::path& path, const ReebGraph& g,
+                       const ReebJsonOptions& opts = {}) {
   std::ofstream os(path);
   if (!os) throw IoError(path.string(), "", "cannot open for writing");
   write_json(os, g, opts);

@@ -219,8 +219,7 @@ inline Index graph_components(const ReebResolution& res) {
 }
 /// First Betti number (independent loops) of one resolution's graph: #E - #V + #components.
 inline Index first_betti_number(const ReebResolution& res) {
-  return static_cast<Index>(res.edges.size()) - static_cast<Index>(res.nodes.size()) +
-         graph_components(res);
+  return static_cast<Index>(res.edges.size()) - static_cast<Index>(res.nodes.size()) + graph_components(res);
 }
 /// Degree (number of incident edges, counting parallel edges) of node `n` of `res`.
 inline Index degree(const ReebResolution& res, Index n) {
@@ -235,8 +234,7 @@ inline Index graph_components(const ContourGraph& g) {
 }
 /// First Betti number of the contour graph.
 inline Index first_betti_number(const ContourGraph& g) {
-  return static_cast<Index>(g.edges.size()) - static_cast<Index>(g.nodes.size()) +
-         graph_components(g);
+  return static_cast<Index>(g.edges.size()) - static_cast<Index>(g.nodes.size()) + graph_components(g);
 }
 /// Degree of every contour-graph node.
 inline std::vector<Index> degrees(const ContourGraph& g) {
