@@ -97,14 +97,16 @@ struct AmrgSimilarity {
       if (lambda[k] > 0) s += lambda[k] * set.entries()[k].similarity(x[k], y[k]);
     return s;
   }
-  double loss(const std::vector<std::vector<double>>& x, const std::vector<std::vector<double>>& y) const {
-    return 0.5 * (sim(x, x) + sim(y, y)) - sim(x, y);
-  }
 };
 
+// Attribute sums over `ids` (all-zero values of the right lengths when `ids` is empty, so an
+// attribute never sees an empty vector).
 inline std::vector<std::vector<double>> amrg_sum(const std::vector<AmrgNode>& nodes, const std::vector<Index>& ids,
                                                  std::size_t na) {
   std::vector<std::vector<double>> s(na);
+  if (!nodes.empty())
+    for (std::size_t k = 0; k < na && k < nodes.front().attributes.size(); ++k)
+      s[k].assign(nodes.front().attributes[k].size(), 0.0);
   for (Index i : ids) {
     const auto& a = nodes[static_cast<std::size_t>(i)].attributes;
     for (std::size_t k = 0; k < na; ++k) {
@@ -189,20 +191,35 @@ inline AmrgMatch match_amrg(const AttributedMrg& a, const AttributedMrg& b, cons
     std::vector<std::vector<Index>> partner;
     std::vector<std::vector<std::vector<int>>> labels;
     std::vector<std::vector<double>> importance;
+    // Attribute sums of the neighbours above / below and their self-similarities (for mat).
+    std::vector<std::vector<std::vector<std::vector<double>>>> up_sum, down_sum;
+    std::vector<std::vector<double>> up_self, down_self;
   } st[2];
   for (int s = 0; s < 2; ++s) {
     st[s].partner.resize(static_cast<std::size_t>(R));
     st[s].labels.resize(static_cast<std::size_t>(R));
     st[s].importance.resize(static_cast<std::size_t>(R));
+    st[s].up_sum.resize(static_cast<std::size_t>(R));
+    st[s].down_sum.resize(static_cast<std::size_t>(R));
+    st[s].up_self.resize(static_cast<std::size_t>(R));
+    st[s].down_self.resize(static_cast<std::size_t>(R));
     for (Index r = 0; r < R; ++r) {
       const auto& nodes = G[s]->resolutions[r].nodes;
       st[s].partner[r].assign(nodes.size(), -1);
       st[s].labels[r].assign(nodes.size(), {});
       st[s].importance[r].resize(nodes.size());
+      st[s].up_sum[r].resize(nodes.size());
+      st[s].down_sum[r].resize(nodes.size());
+      st[s].up_self[r].resize(nodes.size());
+      st[s].down_self[r].resize(nodes.size());
       for (std::size_t i = 0; i < nodes.size(); ++i) {
         if (nodes[i].attributes.size() != na)
           throw InvalidArgument("match_amrg: a node lacks attribute values");
         st[s].importance[r][i] = S.sim(nodes[i].attributes, nodes[i].attributes);
+        st[s].up_sum[r][i] = detail::amrg_sum(nodes, nodes[i].up, na);
+        st[s].down_sum[r][i] = detail::amrg_sum(nodes, nodes[i].down, na);
+        st[s].up_self[r][i] = S.sim(st[s].up_sum[r][i], st[s].up_sum[r][i]);
+        st[s].down_self[r][i] = S.sim(st[s].down_sum[r][i], st[s].down_sum[r][i]);
       }
     }
   }
@@ -254,7 +271,7 @@ inline AmrgMatch match_amrg(const AttributedMrg& a, const AttributedMrg& b, cons
     const auto& ys = G[o]->resolutions[r].nodes;
     const AmrgNode& X = xs[static_cast<std::size_t>(x)];
     const auto& xl = st[side].labels[r][static_cast<std::size_t>(x)];
-    const auto x_up = detail::amrg_sum(xs, X.up, na), x_down = detail::amrg_sum(xs, X.down, na);
+    const std::size_t xi = static_cast<std::size_t>(x);
 
     std::size_t best_pos = list[o].size();
     double best_mat = -infinity;
@@ -266,9 +283,14 @@ inline AmrgMatch match_amrg(const AttributedMrg& a, const AttributedMrg& b, cons
       if (r > 0 && st[side].partner[r - 1][static_cast<std::size_t>(X.parent)] != Y.parent) continue;
       if (st[o].labels[r][static_cast<std::size_t>(y)] != xl) continue;
       if (!consistent(X, Y)) continue;
-      const double mat = -S.loss(X.attributes, Y.attributes) -
-                         S.loss(x_up, detail::amrg_sum(ys, Y.up, na)) -
-                         S.loss(x_down, detail::amrg_sum(ys, Y.down, na));
+      // mat = -loss(x, y) - loss(up) - loss(down), loss(m, n) = (sim(m,m) + sim(n,n)) / 2 - sim(m, n).
+      const std::size_t yi = static_cast<std::size_t>(y);
+      const double mat =
+          -(0.5 * (st[side].importance[r][xi] + st[o].importance[r][yi]) - S.sim(X.attributes, Y.attributes)) -
+          (0.5 * (st[side].up_self[r][xi] + st[o].up_self[r][yi]) -
+           S.sim(st[side].up_sum[r][xi], st[o].up_sum[r][yi])) -
+          (0.5 * (st[side].down_self[r][xi] + st[o].down_self[r][yi]) -
+           S.sim(st[side].down_sum[r][xi], st[o].down_sum[r][yi]));
       if (mat > best_mat) {
         best_mat = mat;
         best_pos = p;
