@@ -33,7 +33,7 @@
 /// **Choosing the path.** `InsideTest::closed` (default) checks in O(F), with no allocation, that
 /// the faces form a cycle: every undirected edge is used as often a->b as b->a (nonzero rule) or an
 /// even number of times (even-odd rule). This is tested by summing two 64-bit mixing hashes of the
-/// edges with signs (resp. xor), so an unmatched edge goes unnoticed only with probability ~2^-128.
+/// edges with signs (resp. xor), so an unmatched edge goes unnoticed only with probability ~2^-64.
 /// An open mesh then throws InvalidMeshError naming the option to use; `InsideTest::automatic`
 /// falls back to the winding path instead. `is_closed_manifold` is the strict check (every edge in
 /// exactly two faces with opposite orientation) from `build_adjacency`.
@@ -140,37 +140,39 @@ inline std::uint64_t edge_key(Index a, Index b) {
   return (std::uint64_t(lo) << 32) | hi;
 }
 
+/// Two 64-bit accumulators of a non-linear edge hash, signed by direction (nonzero rule) or
+/// xor-ed (even-odd): both are zero when every edge cancels.
+struct CycleHash {
+  std::uint64_t h = 0;
+  void add_face(const std::array<Index, 3>& t, FillRule rule) {
+    for (int c = 0; c < 3; ++c) {
+      const Index a = t[c], b = t[c == 2 ? 0 : c + 1];
+      std::uint64_t x = edge_key(a, b) * 0x9e3779b97f4a7c15ull;
+      x ^= x >> 29;
+      x *= 0xbf58476d1ce4e5b9ull;
+      if (rule == FillRule::even_odd)
+        h ^= x;
+      else
+        h += a < b ? x : std::uint64_t(0) - x;
+    }
+  }
+  bool zero() const { return h == 0; }
+};
+
 }  // namespace detail
 
 /// O(F), allocation-free test that the faces of `mesh` form a cycle: for FillRule::nonzero every
 /// undirected edge is traversed equally often in both directions; for FillRule::even_odd every
 /// undirected edge is used an even number of times. A closed, consistently oriented mesh passes
 /// both; non-manifold but balanced edges (two closed surfaces sharing an edge) pass too. Hashed
-/// (see the file comment): a failing mesh passes only with probability ~2^-128.
+/// (see the file comment): a failing mesh passes only with probability ~2^-64.
 /// \pre indices in range (see check_mesh).
 template <TriangleMesh M>
 bool faces_form_cycle(const M& mesh, FillRule rule = FillRule::nonzero) {
-  std::uint64_t h1 = 0, h2 = 0;
+  detail::CycleHash h;
   const Index nf = num_faces(mesh);
-  for (Index f = 0; f < nf; ++f) {
-    const std::array<Index, 3> t = face(mesh, f);
-    for (int c = 0; c < 3; ++c) {
-      const Index a = t[c], b = t[(c + 1) % 3];
-      const std::uint64_t key = detail::edge_key(a, b);
-      const std::uint64_t x1 = detail::splitmix64(key), x2 = detail::splitmix64(key ^ 0x5bd1e9955bd1e995ull);
-      if (rule == FillRule::even_odd) {
-        h1 ^= x1;
-        h2 ^= x2;
-      } else if (a < b) {
-        h1 += x1;
-        h2 += x2;
-      } else {
-        h1 -= x1;
-        h2 -= x2;
-      }
-    }
-  }
-  return h1 == 0 && h2 == 0;
+  for (Index f = 0; f < nf; ++f) h.add_face(face(mesh, f), rule);
+  return h.zero();
 }
 
 /// The exact boundary of the face chain: every undirected edge whose traversals do not cancel
@@ -253,7 +255,7 @@ class ColumnRasteriser {
     half_ = step_ / 2;
     scale_ = double(step_);
   }
-  std::int64_t snap(double cells) const { return std::llround(cells * scale_); }
+  std::int64_t snap(double cells) const { return static_cast<std::int64_t>(std::floor(cells * scale_ + 0.5)); }
 
   struct P {
     std::int64_t x, y;
@@ -267,24 +269,29 @@ class ColumnRasteriser {
 
   /// Appends the crossings of triangle (a, b, c) (grid cell units, z unsnapped) with weight w
   /// (crossing delta = -w for an upward-facing triangle, +w for a downward-facing one).
-  void rasterise(P a, P b, P c, Index w, std::vector<Raw>& out) const {
-    std::int64_t area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-    if (area == 0) return;
-    Index delta = -w;
-    if (area < 0) {
-      std::swap(b, c);
-      area = -area;
-      delta = w;
-    }
-    const std::int64_t minx = std::min({a.x, b.x, c.x}), maxx = std::max({a.x, b.x, c.x});
-    const std::int64_t miny = std::min({a.y, b.y, c.y}), maxy = std::max({a.y, b.y, c.y});
+  [[gnu::always_inline]] inline void rasterise(const P& a0, const P& b0, const P& c0, Index w,
+                                               std::vector<Raw>& out) const {
+    const P& a = a0;
+    // Most triangles of a fine mesh cover no column centre: this early test is the hot path.
+    const std::int64_t minx = std::min({a.x, b0.x, c0.x}), maxx = std::max({a.x, b0.x, c0.x});
     // Column i has its centre at x = i * step + half.
     const std::int64_t i0 = std::max<std::int64_t>(0, ceil_div(minx - half_, step_));
     const std::int64_t i1 = std::min<std::int64_t>(nx_ - 1, floor_div(maxx - half_, step_));
     if (i0 > i1) return;
+    const std::int64_t miny = std::min({a.y, b0.y, c0.y}), maxy = std::max({a.y, b0.y, c0.y});
     const std::int64_t j0 = std::max<std::int64_t>(0, ceil_div(miny - half_, step_));
     const std::int64_t j1 = std::min<std::int64_t>(ny_ - 1, floor_div(maxy - half_, step_));
     if (j0 > j1) return;
+    std::int64_t area = (b0.x - a.x) * (c0.y - a.y) - (b0.y - a.y) * (c0.x - a.x);
+    if (area == 0) return;
+    Index delta = -w;
+    const bool flip = area < 0;  // make (a, b, c) counter-clockwise
+    const P& b = flip ? c0 : b0;
+    const P& c = flip ? b0 : c0;
+    if (flip) {
+      area = -area;
+      delta = w;
+    }
     // Edge functions E_uv(s) = cross(v - u, s - u) > 0 on the inner side; on the edge itself the
     // centre is perturbed by (+eps, +eps^2): inside iff dy < 0, or dy == 0 and dx > 0.
     struct Edge {
@@ -295,7 +302,6 @@ class ColumnRasteriser {
       return Edge{dx, dy, u.x, u.y, (dy < 0 || (dy == 0 && dx > 0)) ? 0 : 1};
     };
     const Edge ea = make(b, c), eb = make(c, a), ec = make(a, b);  // opposite to a, b, c
-    const double inv = 1.0 / double(area);
     const std::int64_t sx0 = i0 * step_ + half_;
     for (std::int64_t j = j0; j <= j1; ++j) {
       const std::int64_t sy = j * step_ + half_;
@@ -305,7 +311,7 @@ class ColumnRasteriser {
       const std::int64_t ga = -ea.dy * step_, gb = -eb.dy * step_, gc = -ec.dy * step_;
       for (std::int64_t i = i0; i <= i1; ++i, fa += ga, fb += gb, fc += gc) {
         if (fa >= ea.thr && fb >= eb.thr && fc >= ec.thr) {
-          const double z = (double(fa) * a.z + double(fb) * b.z + double(fc) * c.z) * inv;
+          const double z = (double(fa) * a.z + double(fb) * b.z + double(fc) * c.z) / double(area);
           out.push_back({static_cast<Index>(j * nx_ + i), delta, z});
         }
       }
@@ -313,12 +319,9 @@ class ColumnRasteriser {
   }
 
  private:
-  static std::int64_t floor_div(std::int64_t a, std::int64_t b) {
-    std::int64_t q = a / b;
-    if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
-    return q;
-  }
-  static std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
+  // Division by step = 2^bits: arithmetic shifts (floor for negative values too, C++20).
+  std::int64_t floor_div(std::int64_t a, std::int64_t) const { return a >> bits_; }
+  std::int64_t ceil_div(std::int64_t a, std::int64_t) const { return -((-a) >> bits_); }
 
   std::int64_t nx_, ny_;
   int bits_ = 20;
@@ -373,13 +376,61 @@ template <TriangleMesh M>
 VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions& opts = {}) {
   check_voxel_grid(grid, "voxelize");
   check_nonempty(mesh, "voxelize");
-  check_mesh(mesh, "voxelize");
+  // check_mesh's checks are fused into the vertex and face passes below (same messages).
+  const Index nx = grid.dims[0], ny = grid.dims[1], nz = grid.dims[2];
+  const Index nv = num_vertices(mesh), nf = num_faces(mesh);
+  const double inv_cell = 1.0 / grid.cell;
+  const bool identity = grid.rotation.isIdentity(0.0);
+  // Vertex positions in grid cell units (origin at the grid corner).
+  auto to_cells = [&](Index v) {
+    const Vector3 p = position(mesh, v);
+    return Vector3(((identity ? p : Vector3(grid.rotation * p)) - grid.origin) * inv_cell);
+  };
+  // First pass: finiteness and the world bounding box; its corners bound |u| of every vertex.
+  Vector3 lo = Vector3::Constant(infinity), hi = Vector3::Constant(-infinity);
+  for (Index v = 0; v < nv; ++v) {
+    const Vector3 p = position(mesh, v);
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+      throw InvalidMeshError("voxelize: vertex " + std::to_string(v) + " has a non-finite coordinate", {v});
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  double max_abs = 0.0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vector3 p((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(), (corner & 4) ? hi.z() : lo.z());
+    const Vector3 u = (grid.rotation * p - grid.origin) * inv_cell;
+    max_abs = std::max({max_abs, std::abs(u.x()), std::abs(u.y())});
+  }
+  // Cap apexes are means of vertices, so max_abs also bounds them.
+  detail::ColumnRasteriser R(grid, max_abs);
+  std::vector<detail::ColumnRasteriser::P> S(static_cast<std::size_t>(nv));
+  for (Index v = 0; v < nv; ++v) {
+    const Vector3 u = to_cells(v);
+    S[v] = {R.snap(u.x()), R.snap(u.y()), u.z()};
+  }
+  std::vector<detail::ColumnRasteriser::Raw> raw;
+  raw.reserve(2 * static_cast<std::size_t>(grid.num_columns()) + 1024);
+  detail::CycleHash cycle;
+  for (Index f = 0; f < nf; ++f) {
+    const std::array<Index, 3> t = face(mesh, f);
+    for (int k = 0; k < 3; ++k)
+      if (t[k] < 0 || t[k] >= nv)
+        throw InvalidMeshError("voxelize: face " + std::to_string(f) + " has vertex index " + std::to_string(t[k]) +
+                                   " outside [0, " + std::to_string(nv) + ")",
+                               {f});
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+      throw InvalidMeshError("voxelize: face " + std::to_string(f) +
+                                 " repeats a vertex (run drop_degenerate_faces first)",
+                             {f});
+    cycle.add_face(t, opts.fill);
+    R.rasterise(S[t[0]], S[t[1]], S[t[2]], 1, raw);
+  }
 
   bool winding = opts.method == InsideTest::winding;
-  if (!winding) {
-    const bool closed = faces_form_cycle(mesh, opts.fill);
-    if (!closed && opts.method == InsideTest::automatic) winding = true;
-    if (!closed && opts.method == InsideTest::closed) {
+  if (!winding && !cycle.zero()) {
+    if (opts.method == InsideTest::automatic) {
+      winding = true;
+    } else {
       const auto be = boundary_edges(mesh, opts.fill);
       std::string msg = "voxelize: the mesh is not closed (" + std::to_string(be.size()) +
                         " boundary or unmatched edges";
@@ -392,17 +443,6 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
              "(or InsideTest::automatic; CLI: --winding)";
       throw InvalidMeshError(msg, std::move(elems));
     }
-  }
-
-  const Index nx = grid.dims[0], ny = grid.dims[1], nz = grid.dims[2];
-  const Index nv = num_vertices(mesh), nf = num_faces(mesh);
-  const double inv_cell = 1.0 / grid.cell;
-  // Vertex positions in grid cell units (origin at the grid corner).
-  std::vector<Vector3> U(static_cast<std::size_t>(nv));
-  double max_abs = 0.0;
-  for (Index v = 0; v < nv; ++v) {
-    U[v] = (grid.rotation * Vector3(position(mesh, v)) - grid.origin) * inv_cell;
-    max_abs = std::max({max_abs, std::abs(U[v].x()), std::abs(U[v].y())});
   }
 
   // Boundary caps (winding path): a cone from the mean of each boundary component.
@@ -420,6 +460,8 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
   std::vector<std::size_t> cap_offset;
   std::vector<double> cap_area, cap_radius;
   if (winding) {
+    std::vector<Vector3> U(static_cast<std::size_t>(nv));
+    for (Index v = 0; v < nv; ++v) U[v] = to_cells(v);
     const auto be = boundary_edges(mesh, FillRule::nonzero);
     // Union-find over boundary vertices.
     std::vector<Index> parent(static_cast<std::size_t>(nv), -1);
@@ -480,17 +522,6 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
       cap_area.push_back(area[k]);
       cap_radius.push_back(radius[k]);
     }
-    for (const auto& z : zones) max_abs = std::max({max_abs, std::abs(z.centre.x()), std::abs(z.centre.y())});
-  }
-
-  detail::ColumnRasteriser R(grid, max_abs);
-  std::vector<detail::ColumnRasteriser::P> S(static_cast<std::size_t>(nv));
-  for (Index v = 0; v < nv; ++v) S[v] = {R.snap(U[v].x()), R.snap(U[v].y()), U[v].z()};
-  std::vector<detail::ColumnRasteriser::Raw> raw;
-  raw.reserve(static_cast<std::size_t>(nf) + 4 * static_cast<std::size_t>(nx + ny));
-  for (Index f = 0; f < nf; ++f) {
-    const std::array<Index, 3> t = face(mesh, f);
-    R.rasterise(S[t[0]], S[t[1]], S[t[2]], 1, raw);
   }
   for (const Cap& c : caps) {
     auto sp = [&](const Vector3& p) { return detail::ColumnRasteriser::P{R.snap(p.x()), R.snap(p.y()), p.z()}; };
