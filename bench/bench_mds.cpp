@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: MPL-2.0
+// MDS canonical forms against N: full classical MDS (all-pairs geodesics + eigensolver) and
+// landmark MDS (150 farthest-point landmarks), on subdivided icospheres and the CGAL armadillo;
+// and the Hausdorff distance against the point count, k-d tree against brute force (baseline in
+// the same run, small sizes only since it is O(n m)).
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <random>
+
+#include <descry/io/read_mesh.hpp>
+#include <descry/mds/canonical_form.hpp>
+#include <descry/mds/hausdorff.hpp>
+
+#include "support/meshes.hpp"
+
+using namespace descry;
+
+namespace {
+
+// 0..4: icospheres 642, 2562, 10242, 40962, 163842 vertices; 10: armadillo (26K vertices).
+const EigenMesh& mesh(int id) {
+  static std::map<int, std::unique_ptr<EigenMesh>> cache;
+  auto& m = cache[id];
+  if (!m) m = std::make_unique<EigenMesh>(id < 10 ? test::icosphere(id + 3) : read_mesh(test::cgal_mesh("meshes/armadillo.off")));
+  return *m;
+}
+
+void run_form(benchmark::State& state, MdsMethod method, GeodesicMethod backend) {
+  const EigenMesh& m = mesh(static_cast<int>(state.range(0)));
+  CanonicalFormOptions o;
+  o.method = method;
+  o.backend = backend;
+  o.landmarks = 150;
+  o.threads = 2;
+  double stress = 0;
+  for (auto _ : state) {
+    const CanonicalForm cf = canonical_form(m, o);
+    stress = cf.mds.stress;
+    benchmark::DoNotOptimize(cf.points.data());
+  }
+  state.SetComplexityN(m.V.rows());
+  state.counters["V"] = static_cast<double>(m.V.rows());
+  state.counters["stress"] = stress;
+}
+void BM_FullMds(benchmark::State& s) { run_form(s, MdsMethod::full, GeodesicMethod::fmm); }
+void BM_LandmarkMds(benchmark::State& s) { run_form(s, MdsMethod::landmark, GeodesicMethod::fmm); }
+void BM_LandmarkMdsDijkstra(benchmark::State& s) { run_form(s, MdsMethod::landmark, GeodesicMethod::dijkstra); }
+
+PointMatrix cloud(Index n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> N(0, 1);
+  PointMatrix P(n, 3);
+  for (Index i = 0; i < n; ++i) P.row(i) << N(rng), 0.6 * N(rng), 0.3 * N(rng);
+  return P;
+}
+
+void BM_Hausdorff(benchmark::State& state) {
+  const auto n = static_cast<Index>(state.range(0));
+  const PointMatrix X = cloud(n, 1), Y = cloud(n, 2);
+  for (auto _ : state) benchmark::DoNotOptimize(hausdorff_distance(X, Y));
+  state.SetComplexityN(n);
+}
+
+void BM_HausdorffBruteForce(benchmark::State& state) {
+  const auto n = static_cast<Index>(state.range(0));
+  const PointMatrix X = cloud(n, 1), Y = cloud(n, 2);
+  for (auto _ : state) {
+    double h = 0;
+    for (int dir = 0; dir < 2; ++dir) {
+      const PointMatrix& A = dir ? Y : X;
+      const PointMatrix& B = dir ? X : Y;
+      for (Index i = 0; i < n; ++i) h = std::max(h, (B.rowwise() - A.row(i)).rowwise().squaredNorm().minCoeff());
+    }
+    benchmark::DoNotOptimize(h);
+  }
+  state.SetComplexityN(n);
+}
+
+void BM_Chamfer(benchmark::State& state) {
+  const auto n = static_cast<Index>(state.range(0));
+  const PointMatrix X = cloud(n, 1), Y = cloud(n, 2);
+  for (auto _ : state) benchmark::DoNotOptimize(chamfer_distance(X, Y));
+  state.SetComplexityN(n);
+}
+
+}  // namespace
+
+BENCHMARK(BM_FullMds)->ArgName("mesh")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()
+    ->Complexity(benchmark::oNSquared);
+BENCHMARK(BM_LandmarkMds)->ArgName("mesh")->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)
+    ->UseRealTime()->Complexity(benchmark::oNLogN);
+BENCHMARK(BM_LandmarkMds)->ArgName("mesh")->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_LandmarkMdsDijkstra)->ArgName("mesh")->Arg(3)->Arg(4)->Arg(10)->Unit(benchmark::kMillisecond)
+    ->UseRealTime()->Iterations(1);
+BENCHMARK(BM_Hausdorff)->RangeMultiplier(4)->Range(1 << 10, 1 << 18)->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oNLogN);
+BENCHMARK(BM_HausdorffBruteForce)->RangeMultiplier(4)->Range(1 << 10, 1 << 14)->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oNSquared);
+BENCHMARK(BM_Chamfer)->RangeMultiplier(4)->Range(1 << 10, 1 << 18)->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oNLogN);
+
+BENCHMARK_MAIN();
