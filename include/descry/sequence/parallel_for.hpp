@@ -2,10 +2,12 @@
 #pragma once
 
 /// \file
-/// `parallel_for(n, threads, fn)`: runs fn(0..n-1) on a few std::threads with dynamic
+/// `detail::parallel_for(n, threads, fn)`: runs fn(0..n-1) on a few std::threads with dynamic
 /// scheduling (an atomic counter), so uneven items (a big mesh, a long matrix row) balance.
 /// The first exception thrown by any item stops further work and is rethrown to the caller.
 /// Used by the sequence, similarity-matrix and evaluation code; no thread outlives the call.
+/// (In `detail` so that it never competes with another `parallel_for` a user brings in with
+/// `using namespace descry`.)
 
 #include <algorithm>
 #include <atomic>
@@ -29,6 +31,8 @@ inline unsigned resolve_thread_count(unsigned requested, std::size_t items) {
 /// Progress of a long computation: called with (items done, items total). Calls are serialised
 /// (never two at once) but may come from any worker thread; keep it cheap.
 using ProgressCallback = std::function<void(std::size_t done, std::size_t total)>;
+
+namespace detail {
 
 /// Calls `fn(i)` for every i in [0, n), on `threads` threads (0 = hardware concurrency), the
 /// calling thread being one of them. `progress`, if set, is called after each finished item.
@@ -73,4 +77,5 @@ void parallel_for(std::size_t n, unsigned threads, Fn&& fn, const ProgressCallba
   if (error) std::rethrow_exception(error);
 }
 
+}  // namespace detail
 }  // namespace descry

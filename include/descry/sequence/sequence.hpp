@@ -100,7 +100,7 @@ std::vector<typename D::Value> compute_descriptors(const D& d, std::span<const s
                                                    const SequenceOptions& opts = {}) {
   using V = typename D::Value;
   std::vector<std::optional<V>> tmp(frames.size());
-  parallel_for(
+  detail::parallel_for(
       frames.size(), opts.threads,
       [&](std::size_t k) {
         const auto& path = frames[k];

@@ -36,7 +36,7 @@ Eigen::MatrixXd pairwise_matrix(Eigen::Index np, Eigen::Index nq, Fn&& fn, bool 
   if (symmetric && np != nq) throw InvalidArgument("pairwise_matrix: a symmetric matrix must be square");
   Eigen::MatrixXd S(np, nq);
   // Rows of a triangle have uneven cost; dynamic scheduling in parallel_for balances them.
-  parallel_for(
+  detail::parallel_for(
       static_cast<std::size_t>(np), opts.threads,
       [&](std::size_t row) {
         const Eigen::Index i = static_cast<Eigen::Index>(row);
