@@ -33,6 +33,20 @@ EigenMesh moved(const EigenMesh& m, double scale) {
     out.V.row(v) = (scale * R * Vector3(m.V.row(v).transpose()) + Vector3(3, -1, 2)).transpose();
   return out;
 }
+// A user attribute: the number of mesh vertices in a node (extensive, a count).
+struct VertexCount {
+  std::string name() const { return "vertex-count"; }
+  std::vector<double> compute(const MrgContext& ctx, const MrgNodeView& v) const {
+    double n = 0;
+    for (Index d : ctx.finest_descendants(v.resolution, v.index))
+      n += static_cast<double>(ctx.graph().finest().nodes[d].vertices.size());
+    return {n};
+  }
+  double mass(std::span<const double> x) const { return x[0]; }
+  double similarity(std::span<const double> x, std::span<const double> y) const { return std::min(x[0], y[0]); }
+};
+static_assert(NodeAttribute<VertexCount>);
+
 AmrgOptions test_options() {
   AmrgOptions o;
   o.mu.threads = 1;
@@ -115,5 +129,25 @@ TEST_SUITE("amrg") {
     std::stringstream cut(full.str().substr(0, full.str().size() / 2));
     CHECK_THROWS_AS(d.read(cut), IoError);
     CHECK(d.parameters().find("R=2") != std::string::npos);
+  }
+  TEST_CASE("a user attribute in the matching, and bad input") {
+    AttributeSet set = hilaga_attributes(0.5, 0.5);
+    set.add(VertexCount{}, 0.5);
+    const AmrgDescriptor d(test_options(), set);
+    const auto a = d.extract(test::humanoid(0.06));
+    CHECK(a.attribute_names.back() == "vertex-count");
+    CHECK(d.similarity(a, a) == doctest::Approx(1.0));
+    const auto b = d.extract(test::spider(0.06));
+    CHECK(d.similarity(a, b) < 1.0);
+    CHECK(d.parameters().find("vertex-count:0.5") != std::string::npos);
+    auto nan = test::icosphere(2);
+    nan.V(3, 0) = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_AS(d.extract(nan), InvalidMeshError);
+    CHECK_THROWS_AS(d.extract(EigenMesh{}), InvalidMeshError);
+    const auto m = test::icosphere(2);
+    const VertexField f = normalize_to_unit_range(VertexField(m.V.col(2)));
+    const ReebGraph g = build_reeb_graph(m, f, {.resolution = 2, .keep_regions = false});
+    CHECK_THROWS_AS(MrgContext(m, f, g), InvalidArgument);
+    CHECK_THROWS_AS(build_amrg(m, f, 11, set), InvalidArgument);
   }
 }
