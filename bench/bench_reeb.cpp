@@ -164,13 +164,15 @@ BENCHMARK(BM_IntegralGeodesic)
     ->Args({10, 100, 2})
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oNLogN)
-    ->Iterations(1);
+    ->Iterations(1)
+    ->UseRealTime();
 BENCHMARK(BM_IntegralGeodesic)
     ->ArgNames({"mesh", "c", "threads"})
     ->Args({0, 400, 2})
     ->Args({0, 25, 2})
     ->Args({0, 100, 1})
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
+    ->Iterations(1)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();
