@@ -143,7 +143,7 @@ inline ImplicitSurface octopus_solid(Rng& rng) {
   for (int t = 0; t < 8; ++t) {
     const double a = 2 * M_PI * (t + rng.uniform(-0.15, 0.15)) / 8;
     const Vector3 out(std::cos(a), std::sin(a), 0);
-    const double curl = rng.uniform(-0.25, 0.55);  // per-segment bend (positive curls up)
+    const double curl = rng.uniform(-0.45, 0.12);  // per-segment bend (negative curls up and out)
     const double L = rng.uniform(0.55, 0.7);
     std::vector<Vector3> pts;
     std::vector<double> r;
@@ -152,7 +152,7 @@ inline ImplicitSurface octopus_solid(Rng& rng) {
     const int n = 10;
     for (int i = 0; i <= n; ++i) {
       pts.push_back(p);
-      r.push_back(0.045 * (1.0 - 0.78 * i / n));
+      r.push_back(0.05 * (1.0 - 0.62 * i / n));
       dir = Eigen::AngleAxisd(-curl * (0.3 + 0.12 * i), axis) * dir;
       p += (L / n) * dir;
     }
@@ -163,18 +163,27 @@ inline ImplicitSurface octopus_solid(Rng& rng) {
 
 /// Legs for arthropods: n per side along the body, each femur up-out then tibia down.
 inline void add_arthropod_legs(ImplicitSurface& s, Rng& rng, int per_side, double body_len, double leg_len, double r0,
-                               double z0, double spread_deg) {
+                               double z0, double spread_deg, double ax, double ay, double cx = 0.0,
+                               double yaw_center_deg = 0.0) {
+  // One posture for the whole animal (legs of one body move alike), varied a little per leg so
+  // that neighbouring legs never cross.
+  const double lift0 = rng.uniform(0.55, 0.95), knee0 = rng.uniform(1.1, 1.7);
   for (int side = 0; side < 2; ++side)
     for (int i = 0; i < per_side; ++i) {
       const double sg = side == 0 ? 1 : -1;
-      const double yaw = (spread_deg * M_PI / 180) * ((per_side > 1 ? double(i) / (per_side - 1) : 0.5) - 0.5) + rng.uniform(-0.12, 0.12);
+      const double yaw = (spread_deg * M_PI / 180) * ((per_side > 1 ? double(i) / (per_side - 1) : 0.5) - 0.5) +
+                         yaw_center_deg * M_PI / 180 + rng.uniform(-0.08, 0.08);
       const Vector3 out = rot_z(sg * (M_PI / 2 - yaw)) * Vector3::UnitX();
-      const Vector3 base(body_len * 0.3 * ((per_side > 1 ? double(i) / (per_side - 1) : 0.5) - 0.5), 0, z0);
+      // Legs leave the body at its rim (ellipse ax, ay): a leg starting deep inside could come
+      // out of the top and re-enter the side, enclosing a tunnel.
+      const double rim = 0.8 / std::sqrt(std::pow(out.x() / ax, 2) + std::pow(out.y() / ay, 2));
+      const Vector3 base = Vector3(cx, 0, z0) + rim * out;
       const Vector3 axis = Vector3::UnitZ().cross(out);  // bends in the vertical plane of the leg
-      const double lift = rng.uniform(0.5, 1.0), knee = rng.uniform(1.0, 1.8), foot = rng.uniform(-0.3, 0.4);
-      const auto pts = limb(base + 0.05 * body_len * out, out, axis, {leg_len * 0.38, leg_len * 0.4, leg_len * 0.3},
+      const double lift = lift0 + rng.uniform(-0.12, 0.12), knee = knee0 + rng.uniform(-0.15, 0.15),
+                   foot = rng.uniform(-0.2, 0.3);
+      const auto pts = limb(base, out, axis, {leg_len * 0.38, leg_len * 0.4, leg_len * 0.3},
                             {-lift, knee, foot});
-      add_tube(s, pts, {r0, r0 * 0.85, r0 * 0.7, r0 * 0.45}, 0.01);
+      add_tube(s, pts, {r0, r0 * 0.88, r0 * 0.78, r0 * 0.62}, 0.01);
     }
 }
 
@@ -182,8 +191,10 @@ inline ImplicitSurface spider_solid(Rng& rng) {
   ImplicitSurface s;
   const double c = rng.uniform(0.11, 0.14), a = rng.uniform(0.15, 0.22);
   add_ball(s, Vector3(0.05, 0, 0.12), Vector3(c * 1.1, c, c * 0.6), 0.03);          // cephalothorax
-  add_ball(s, Vector3(-0.05 - c - a * 0.8, 0, 0.16), Vector3(a * 1.2, a, a * 0.85), 0.03);  // abdomen
-  add_arthropod_legs(s, rng, 4, 0.6, rng.uniform(0.55, 0.75), 0.022, 0.12, 120);
+  add_ball(s, Vector3(-0.02 - c - a * 0.8, 0, 0.16), Vector3(a * 1.2, a, a * 0.85), 0.03);  // abdomen
+  s.primitives.push_back(round_cone(Vector3(0.05 - 0.8 * c, 0, 0.12), Vector3(-0.02 - c - 0.2 * a, 0, 0.15), 0.03, 0.03,
+                                    none(), none(), 0.02));  // pedicel
+  add_arthropod_legs(s, rng, 4, 0.6, rng.uniform(0.55, 0.75), 0.026, 0.12, 110, c * 1.1, c, 0.05, 20);
   return s;
 }
 
@@ -195,12 +206,12 @@ inline ImplicitSurface ant_solid(Rng& rng) {
   s.primitives.push_back(round_cone(Vector3(-0.08, 0, 0.14), Vector3(-0.16, 0, 0.15), 0.03, 0.03, none(), none(), 0.015));
   const double tilt = rng.uniform(-0.3, 0.3);
   add_ball(s, Vector3(-0.16 - ar * 1.2, 0, 0.17), Vector3(ar * 1.4, ar, ar * 0.9), 0.02, rot_y(tilt));  // gaster
-  add_arthropod_legs(s, rng, 3, 0.35, rng.uniform(0.4, 0.5), 0.018, 0.12, 90);
+  add_arthropod_legs(s, rng, 3, 0.35, rng.uniform(0.4, 0.5), 0.024, 0.12, 90, tr * 2.0, tr, 0.08, 10);
   for (int side = 0; side < 2; ++side) {  // antennae
     const double sg = side == 0 ? 1 : -1;
-    const auto pts = limb(Vector3(0.38, sg * 0.04, 0.2), Vector3(0.5, sg * 0.5, 0.7), Vector3(0, -sg, 0) , {0.14, 0.14},
-                          {0.0, rng.uniform(0.6, 1.2)});
-    add_tube(s, pts, {0.014, 0.012, 0.01}, 0.008);
+    const Vector3 a0(0.38, sg * 0.04, 0.2), a1 = a0 + 0.14 * Vector3(0.5, sg * 0.5, 0.7).normalized();
+    const Vector3 a2 = a1 + 0.14 * Vector3(0.9, sg * rng.uniform(0.2, 0.6), rng.uniform(-0.3, 0.3)).normalized();
+    add_tube(s, {a0, a1, a2}, {0.018, 0.017, 0.016}, 0.008);
   }
   return s;
 }
@@ -209,11 +220,11 @@ inline ImplicitSurface crab_solid(Rng& rng) {
   ImplicitSurface s;
   const double cw = rng.uniform(0.22, 0.28);
   add_ball(s, Vector3(0, 0, 0.15), Vector3(cw * 0.75, cw, 0.07), 0.03);  // carapace
-  add_arthropod_legs(s, rng, 4, 0.35, rng.uniform(0.45, 0.55), 0.022, 0.13, 80);
+  add_arthropod_legs(s, rng, 4, 0.45, rng.uniform(0.45, 0.55), 0.026, 0.13, 60, cw * 0.75, cw, -0.04, -12);
   for (int side = 0; side < 2; ++side) {  // claws
     const double sg = side == 0 ? 1 : -1;
-    const Vector3 base(0.12, sg * cw * 0.6, 0.15);
-    const auto arm = limb(base, Vector3(0.6, sg * 0.8, 0.1), Vector3(0, 0, -sg), {0.14, 0.12}, {0.0, rng.uniform(0.6, 1.1)});
+    const Vector3 base(0.16, sg * cw * 0.5, 0.17);
+    const auto arm = limb(base, Vector3(0.85, sg * 0.5, 0.15), Vector3(0, 0, -sg), {0.14, 0.12}, {0.0, rng.uniform(0.3, 0.7)});
     add_tube(s, arm, {0.03, 0.035, 0.045}, 0.015);
     const Vector3 tip = arm.back(), dir = (arm[2] - arm[1]).normalized();
     add_ball(s, tip + 0.04 * dir, Vector3(0.07, 0.05, 0.045), 0.015,
@@ -223,7 +234,7 @@ inline ImplicitSurface crab_solid(Rng& rng) {
     for (int fi = 0; fi < 2; ++fi) {
       const Vector3 fd = Eigen::AngleAxisd((fi == 0 ? 0.5 : -0.5) * open, n) * dir;
       const Vector3 fb = tip + 0.08 * dir + (fi == 0 ? 1 : -1) * 0.015 * n.cross(dir);
-      s.primitives.push_back(round_cone(fb, fb + 0.11 * fd, 0.025, 0.010, none(), none(), 0.01));
+      s.primitives.push_back(round_cone(fb, fb + 0.11 * fd, 0.025, 0.016, none(), none(), 0.01));
     }
   }
   return s;
@@ -262,13 +273,13 @@ inline ImplicitSurface spectacles_solid(Rng& rng) {
     const Vector3 bend_pt = hinge + L * 0.75 * back;
     const Vector3 tip = bend_pt + L * 0.25 * (back + Vector3(0, 0, -1.2)).normalized();
     s.primitives.push_back(round_cone(Vector3(0, sg * (2 * cy - 0.03), lh * 0.3), hinge, 0.02, 0.018, none(), none(), 0.008));
-    s.primitives.push_back(round_cone(hinge, bend_pt, 0.016, 0.014, none(), none(), 0.008));
-    s.primitives.push_back(round_cone(bend_pt, tip, 0.014, 0.012, none(), none(), 0.008));
+    s.primitives.push_back(round_cone(hinge, bend_pt, 0.018, 0.017, none(), none(), 0.008));
+    s.primitives.push_back(round_cone(bend_pt, tip, 0.017, 0.016, none(), none(), 0.008));
   }
   // Bridge, arched.
   const double arch = rng.uniform(0.02, 0.06);
   add_tube(s, {Vector3(0, cy - lr * 0.8, lh * 0.3), Vector3(0.01, 0, lh * 0.3 + arch), Vector3(0, -(cy - lr * 0.8), lh * 0.3)},
-           {0.018, 0.016, 0.018}, 0.008);
+           {0.02, 0.018, 0.02}, 0.008);
   return s;
 }
 
@@ -289,7 +300,7 @@ inline ImplicitSurface snake_solid(Rng& rng) {
     const Vector3 p = (coil > 0.05 ? Vector3(L * u * (1 - 0.3 * coil), 0, 0) + (base - Vector3(L * u * (1 - 0.3 * coil), 0, 0)) : base) +
                       Vector3(0, amp * std::sin(2 * M_PI * waves * u), lift * std::exp(-20 * u) );
     pts.push_back(p);
-    r.push_back(r0 * (u < 0.1 ? 0.8 + 2 * u : 1.0) * (1 - 0.85 * std::pow(u, 1.6)));
+    r.push_back(r0 * (u < 0.1 ? 0.8 + 2 * u : 1.0) * (1 - 0.6 * std::pow(u, 1.6)));
   }
   add_tube(s, pts, r, 0.01);
   const Vector3 hd = (pts[0] - pts[1]).normalized();
@@ -310,7 +321,7 @@ inline ImplicitSurface teddy_solid(Rng& rng) {
   for (int side = 0; side < 2; ++side) {
     const double sg = side == 0 ? 1 : -1;
     add_ball(s, hc + hr * Vector3(0, sg * h * 0.7, h * 0.75), Vector3(h * 0.2, h * 0.32, h * 0.32), 0.03);  // ears
-    const double up = rng.uniform(-0.4, 1.3), fwd = rng.uniform(-0.2, 1.0);
+    const double up = rng.uniform(0.15, 1.3), fwd = rng.uniform(-0.2, 0.6);
     const Vector3 sh(0, sg * b * 0.85, 0.35 + b * 0.8);
     const Vector3 ad = (rot_x(-sg * (0.6 + up)) * rot_y(-fwd) * -Vector3::UnitZ()).normalized();
     s.primitives.push_back(round_cone(sh, sh + 0.2 * ad, 0.07, 0.06, none(), none(), 0.03));  // arm
@@ -343,13 +354,11 @@ inline ImplicitSurface shape_solid(ShapeClass c, Rng& rng) {
 inline double thinnest(ShapeClass c) {
   switch (c) {
     case ShapeClass::human: return 0.022;
-    case ShapeClass::spider: case ShapeClass::ant: case ShapeClass::spectacles: return 0.010;
-    case ShapeClass::crab: case ShapeClass::snake: case ShapeClass::octopus: return 0.010;
     case ShapeClass::hand: return 0.024;
-    case ShapeClass::pliers: return 0.018;
-    case ShapeClass::teddy: return 0.06;
+    case ShapeClass::teddy: return 0.05;
+    default: break;
   }
-  return 0.02;
+  return 0.016;
 }
 
 }  // namespace detail
@@ -369,14 +378,19 @@ inline ShapeInstance make_shape(ShapeClass c, int k, const ShapeOptions& opt = {
   const std::uint64_t base = derive_seed(opt.seed, static_cast<std::uint64_t>(static_cast<int>(c)) * 100003u + static_cast<std::uint64_t>(k));
   for (int attempt = 0; attempt < std::max(1, opt.max_attempts); ++attempt) {
     Rng rng(derive_seed(base, static_cast<std::uint64_t>(attempt)));
-    ImplicitSurface solid = detail::shape_solid(c, rng);
-    SurfaceMeshOptions so;
-    so.target_vertices = opt.vertices;
-    so.max_cell = 0.6 * detail::thinnest(c);
-    so.oversampling = 3.0;
-    EigenMesh m = surface_mesh(solid, so);
-    const SurfaceTopology t = surface_topology(m);
+    const ImplicitSurface solid = detail::shape_solid(c, rng);
+    // Reject touching parts on the raw marching output (cheap), before decimating.
+    PolygonizeOptions po;
+    po.cell = 0.6 * detail::thinnest(c);
+    EigenMesh raw = polygonize(solid, po);
+    const SurfaceTopology t = surface_topology(raw);
     if (!t.is_sphere()) continue;
+    DecimateOptions d;
+    d.target_vertices = opt.vertices;
+    EigenMesh m = decimate(raw, d);
+    relax_on_surface(m, solid, 4, 0.5);
+    for (Index v = 0; v < num_vertices(m); ++v) m.V.row(v) = project_to_surface(solid, m.V.row(v).transpose()).transpose();
+    if (!surface_topology(m).is_sphere()) continue;  // decimation keeps topology; belt and braces
     // Centre horizontally, rest on z = 0 for humans; others centred at the origin.
     const Box3 b = bounds_of(m);
     Vector3 shift = -0.5 * (b.lo + b.hi);
