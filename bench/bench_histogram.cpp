@@ -215,6 +215,55 @@ void BM_RotationDistance_Fast(benchmark::State& st) {
 }
 BENCHMARK(BM_RotationDistance_Fast);
 
+// Pairs of similar shapes only (the figure under rotations and mild stretches: indices 0..7), the
+// k-NN / transition-search regime, and pairs of dissimilar shapes only (figure vs tipped / ball).
+void BM_RotationDistance_FastSimilar(benchmark::State& st) {
+  const auto& db = database();
+  std::size_t i = 0, j = 1;
+  std::int64_t pairs = 0, evaluated = 0;
+  for (auto _ : st) {
+    const auto m = rotation_distance(db[i].table, db[j].table, L1Distance{});
+    benchmark::DoNotOptimize(m.distance);
+    evaluated += m.evaluated;
+    ++pairs;
+    j = (j + 1) % 8;
+    if (j == i) j = (j + 1) % 8;
+    if (pairs % 7 == 0) i = (i + 1) % 8;
+  }
+  st.counters["pairs/s"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate);
+  st.counters["rotations_summed/pair"] = double(evaluated) / double(std::max<std::int64_t>(1, pairs));
+}
+BENCHMARK(BM_RotationDistance_FastSimilar);
+
+void BM_RotationDistance_FastDissimilar(benchmark::State& st) {
+  const auto& db = database();
+  std::size_t i = 0;
+  std::int64_t pairs = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(rotation_distance(db[i % 8].table, db[8 + (i / 8) % 2].table, L1Distance{}).distance);
+    ++pairs;
+    ++i;
+  }
+  st.counters["pairs/s"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RotationDistance_FastDissimilar);
+
+void BM_RotationDistance_NaiveSimilar(benchmark::State& st) {
+  const auto& db = database();
+  std::size_t i = 0;
+  std::int64_t pairs = 0;
+  for (auto _ : st) {
+    const auto& p = db[i % 8];
+    const auto& q = db[(i + 1) % 8];
+    benchmark::DoNotOptimize(
+        rotation_distance_naive(p.coarse, p.fine, q.fine, p.counts, p.fine_per_coarse, L1Distance{}).distance);
+    ++pairs;
+    ++i;
+  }
+  st.counters["pairs/s"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RotationDistance_NaiveSimilar)->Unit(benchmark::kMillisecond);
+
 void BM_RotationDistance_FastNoPruning(benchmark::State& st) {
   // The same search with a user-style policy lacking merge_factor: no lower bound, early exit only.
   struct L1NoBound {

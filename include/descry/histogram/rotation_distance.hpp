@@ -14,9 +14,10 @@
 /// where O_s (s = 0 .. S-1) are the S re-binnings of SH*(q) at sub-bin offset s, computed once per
 /// descriptor (`RotationTable`). Each rotation is then a cyclic shift by a coarse rows of O_s: a
 /// contiguous, vectorisable sum over the C = n0 * n1 cells of each azimuth row (phi-major layout).
-/// Rotations are pruned by a per-rotation lower bound on the azimuth marginals (N terms instead of
-/// N * C) and by early exit once the partial sum exceeds the best so far; the rotation with the
-/// smallest bound is evaluated first. The row sums are added in the same order as the naive search
+/// Rotations are pruned by two per-rotation lower bounds, on the azimuth marginals (N terms
+/// instead of N * C) and on the marginals over dimension 0 (N * n1 terms, r summed out), and by
+/// early exit once the partial sum exceeds the best so far; the rotation with the smallest bound
+/// is evaluated first. The row sums are added in the same order as the naive search
 /// adds them, so the minimum and its shift are bit-for-bit those of `rotation_distance_naive`
 /// (ties: the smallest shift).
 ///
@@ -47,8 +48,13 @@ struct RotationTable {
   std::vector<double> coarse_t;
   /// O_s: offsets[(s * N + phi) * C + c] = sum_{t<S} SH*[c][(S phi + t - s) mod F] (S x N x C).
   std::vector<double> offsets;
-  /// Azimuth marginals: of SH (N values) and of each O_s (S x N).
+  /// Azimuth marginals: of SH, stored twice in a row (2N values, so that a cyclic shift is an
+  /// offset), and of each O_s (S x N).
   std::vector<double> coarse_marginal, offset_marginal;
+  /// Marginals over dimension 0 (r for the spherical binning), n1 values per azimuth row:
+  /// of SH (N x n1) and of each O_s (S x N x n1): a second, tighter per-rotation bound.
+  Index n1 = 1;
+  std::vector<double> coarse_m0, offset_m0;
   /// (r, theta) marginal: sum over the azimuth of each cell (C values); rotation invariant.
   std::vector<double> cell_marginal;
   /// Total mass (sum of SH*).
@@ -97,24 +103,48 @@ inline RotationTable make_rotation_table(std::span<const double> coarse, std::sp
   for (Index c = 0; c < C; ++c)
     for (Index p = 0; p < N; ++p) t.coarse_t[static_cast<std::size_t>(p) * C + c] = coarse[c * N + p];
   t.offsets.resize(static_cast<std::size_t>(S) * N * C);
-  for (Index s = 0; s < S; ++s)
-    for (Index p = 0; p < N; ++p)
-      for (Index c = 0; c < C; ++c) {
+  for (Index c = 0; c < C; ++c) {
+    const double* row = fine.data() + static_cast<std::size_t>(c) * F;
+    for (Index s = 0; s < S; ++s)
+      for (Index p = 0; p < N; ++p) {
+        Index idx = S * p - s;  // in [-S, F), wrapped below; summed in increasing t like the naive search
+        if (idx < 0) idx += F;
         double v = 0.0;
-        for (Index k = 0; k < S; ++k) v += fine[static_cast<std::size_t>(c) * F + ((S * p + k - s) % F + F) % F];
+        for (Index k = 0; k < S; ++k) {
+          v += row[idx];
+          if (++idx == F) idx = 0;
+        }
         t.offsets[(static_cast<std::size_t>(s) * N + p) * C + c] = v;
       }
-  t.coarse_marginal.assign(N, 0.0);
+  }
+  t.coarse_marginal.assign(2 * static_cast<std::size_t>(N), 0.0);
   t.offset_marginal.assign(static_cast<std::size_t>(S) * N, 0.0);
   t.cell_marginal.assign(C, 0.0);
-  for (Index p = 0; p < N; ++p)
+  for (Index p = 0; p < N; ++p) {
     for (Index c = 0; c < C; ++c) t.coarse_marginal[p] += t.coarse_t[static_cast<std::size_t>(p) * C + c];
+    t.coarse_marginal[N + p] = t.coarse_marginal[p];
+  }
   for (Index s = 0; s < S; ++s)
     for (Index p = 0; p < N; ++p)
       for (Index c = 0; c < C; ++c)
         t.offset_marginal[static_cast<std::size_t>(s) * N + p] += t.offsets[(static_cast<std::size_t>(s) * N + p) * C + c];
   for (Index c = 0; c < C; ++c)
     for (Index f = 0; f < F; ++f) t.cell_marginal[c] += fine[static_cast<std::size_t>(c) * F + f];
+  // Marginals over dimension 0: cell c = l0 * n1 + l1.
+  const Index n0 = counts[0];
+  t.n1 = counts[1];
+  t.coarse_m0.assign(static_cast<std::size_t>(N) * t.n1, 0.0);
+  t.offset_m0.assign(static_cast<std::size_t>(S) * N * t.n1, 0.0);
+  for (Index p = 0; p < N; ++p)
+    for (Index l0 = 0; l0 < n0; ++l0)
+      for (Index l1 = 0; l1 < t.n1; ++l1)
+        t.coarse_m0[static_cast<std::size_t>(p) * t.n1 + l1] +=
+            t.coarse_t[static_cast<std::size_t>(p) * C + l0 * t.n1 + l1];
+  for (Index sp = 0; sp < S * N; ++sp)
+    for (Index l0 = 0; l0 < n0; ++l0)
+      for (Index l1 = 0; l1 < t.n1; ++l1)
+        t.offset_m0[static_cast<std::size_t>(sp) * t.n1 + l1] +=
+            t.offsets[static_cast<std::size_t>(sp) * C + l0 * t.n1 + l1];
   t.mass = detail::mass_of(fine);
   return t;
 }
@@ -129,6 +159,24 @@ namespace detail {
 inline void check_compatible(const RotationTable& p, const RotationTable& q, const char* who) {
   if (p.cells != q.cells || p.coarse_phi != q.coarse_phi || p.sub != q.sub || p.cells < 1)
     throw InvalidArgument(std::string(who) + ": histograms have different (or empty) bin layouts");
+}
+}  // namespace detail
+
+namespace detail {
+/// Whether the second per-rotation bound (marginals over dimension 0) of shift n exceeds limit.
+template <MergeBoundedDistance D>
+bool m0_bound_exceeds(const RotationTable& p, const RotationTable& q, Index n, double limit, const D& d) {
+  const Index N = p.coarse_phi, S = p.sub, s = n % S, a = n / S, n1 = p.n1;
+  const double factor = d.merge_factor(p.cells / n1);
+  const double* o = q.offset_m0.data() + static_cast<std::size_t>(s) * N * n1;
+  double partial = 0.0;
+  for (Index ph = 0; ph < N; ++ph) {
+    const Index row = ph + a < N ? ph + a : ph + a - N;
+    partial += term_sum(p.coarse_m0.data() + static_cast<std::size_t>(row) * n1, o + static_cast<std::size_t>(ph) * n1,
+                        n1, d);
+    if (partial * factor > limit) return true;
+  }
+  return false;
 }
 }  // namespace detail
 
@@ -149,9 +197,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       const double* om = q.offset_marginal.data() + static_cast<std::size_t>(s) * N;
       for (Index a = 0; a < N; ++a) {
         // Row phi of p meets row (phi - a) mod N of O_s.
-        double v = 0.0;
-        for (Index ph = 0; ph < N; ++ph) v += d.term(p.coarse_marginal[(ph + a) % N], om[ph]);
-        v *= factor;
+        const double v = factor * detail::term_sum(p.coarse_marginal.data() + a, om, N, d);
         const Index n = S * a + s;
         lb[n] = v;
         if (v < best || (v == best && n < first)) {
@@ -169,7 +215,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     double partial = 0.0;
     const double* o = q.offsets.data() + static_cast<std::size_t>(s) * N * C;
     for (Index ph = 0; ph < N; ++ph) {
-      const Index row = (ph + a) % N;
+      const Index row = ph + a < N ? ph + a : ph + a - N;
       const double v = detail::term_sum(p.coarse_t.data() + static_cast<std::size_t>(row) * C,
                                         o + static_cast<std::size_t>(ph) * C, C, d);
       rs[row] = v;
@@ -187,8 +233,11 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
   evaluate(first);
   for (Index n = 0; n < F; ++n) {
     if (n == first) continue;
-    if constexpr (MergeBoundedDistance<D>)
-      if (lb[n] > best_sum * (1.0 + 1e-9) + 1e-12) continue;
+    if constexpr (MergeBoundedDistance<D>) {
+      const double limit = best_sum * (1.0 + 1e-9) + 1e-12;
+      if (lb[n] > limit) continue;
+      if (C > p.n1 && detail::m0_bound_exceeds(p, q, n, limit, d)) continue;
+    }
     evaluate(n);
   }
   RotationMatch m;
