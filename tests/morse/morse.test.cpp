@@ -49,6 +49,14 @@ TEST_SUITE("morse") {
     CHECK(d[6] == doctest::Approx(1.0));  // along the bottom row
     g.sources = {};
     CHECK_THROWS_AS(g.values(m), InvalidArgument);
+    // Another component is unreachable: Morse values must be finite, so this is an error.
+    EigenMesh two = m;
+    two.V.conservativeResize(m.V.rows() + 3, 3);
+    two.V.bottomRows(3) << 5, 5, 0, 6, 5, 0, 5, 6, 0;
+    two.F.conservativeResize(m.F.rows() + 1, 3);
+    two.F.bottomRows(1) << m.V.rows(), m.V.rows() + 1, m.V.rows() + 2;
+    g.sources = {0};
+    CHECK_THROWS_WITH_AS(g.values(two), doctest::Contains("not reachable"), InvalidArgument);
   }
 
   TEST_CASE("integral geodesic: cover, normalisations, threads") {

@@ -265,3 +265,35 @@ TEST_SUITE("reeb") {
     }
   }
 }
+
+TEST_SUITE("reeb") {
+  TEST_CASE("contour graph (SRG mode): contours, leaves at extrema, same loops") {
+    const auto s = test::icosphere(3);
+    const VertexField f = height01(s, Vector3(0.2, 0.3, 1.0));
+    const ContourGraph c = build_contour_graph(s, f, midpoint_cuts(8));
+    CHECK(c.nodes.size() == 10);  // 8 circles and 2 extrema
+    CHECK(c.edges.size() == 9);
+    CHECK(first_betti_number(c) == 0);
+    Index minima = 0, maxima = 0;
+    for (const auto& n : c.nodes) {
+      minima += n.kind == ContourNodeKind::minimum;
+      maxima += n.kind == ContourNodeKind::maximum;
+      if (n.kind == ContourNodeKind::contour) CHECK(n.length > 0);
+    }
+    CHECK(minima == 1);
+    CHECK(maxima == 1);
+
+    const auto t = test::torus(48, 24);
+    const VertexField g = height01(t, Vector3(1.0, 0.13, 0.07));
+    const ContourGraph a = build_contour_graph(t, g, midpoint_cuts(16));
+    const ContourGraph b = build_contour_graph(t, VertexField(1.0 - g.array()), midpoint_cuts(16));
+    CHECK(first_betti_number(a) == 1);
+    CHECK(a.nodes.size() == b.nodes.size());  // the sign of the function does not matter
+    CHECK(a.edges.size() == b.edges.size());
+    CHECK_THROWS_AS(build_contour_graph(t, g, {}), InvalidArgument);
+    // A whole component inside one band: an isolated node.
+    const ContourGraph iso = build_contour_graph(s, VertexField::Zero(s.V.rows()), {0.5});
+    REQUIRE(iso.nodes.size() == 1);
+    CHECK(iso.nodes[0].kind == ContourNodeKind::isolated);
+  }
+}
