@@ -3,6 +3,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
+#include <numeric>
 #include <random>
 
 #include <descry/mds/alignment.hpp>
@@ -113,19 +115,26 @@ TEST_SUITE("mds") {
     CHECK(std::abs(cov(1, 2)) < 1e-10);
   }
 
-  TEST_CASE("ICP refines a small misalignment the sign flips cannot") {
+  TEST_CASE("ICP refines a misalignment the principal axes cannot resolve") {
+    // Three copies of a random cluster rotated by 120 degrees about z: the x-y covariance is
+    // isotropic, so the principal axes in that plane are arbitrary and the 8 flips cannot align
+    // a rotated copy; ICP from the best flip can.
     std::mt19937 rng(4);
-    // Nearly isotropic in x-y: the principal axes in that plane are unstable.
-    std::normal_distribution<double> N(0, 1);
-    PointMatrix X(400, 3);
-    for (int i = 0; i < 400; ++i) X.row(i) << N(rng), N(rng), 0.2 * N(rng);
-    PointMatrix Y = X;  // same shape, a few points dropped: axes shift slightly
-    Y.conservativeResize(380, 3);
-    const double pca = aligned_distance(X, Y, {}, ChamferDistance{}).distance;
+    std::normal_distribution<double> N(0, 0.3);
+    PointMatrix C(60, 3);
+    for (int i = 0; i < 60; ++i) C.row(i) << 1 + N(rng), N(rng), 0.5 * N(rng);
+    PointMatrix X(180, 3);
+    for (int k = 0; k < 3; ++k)
+      X.middleRows(60 * k, 60) = C * Eigen::AngleAxisd(2 * k * std::numbers::pi / 3, Vector3::UnitZ()).toRotationMatrix().transpose();
+    const PointMatrix Y = X * Eigen::AngleAxisd(0.3, Vector3::UnitZ()).toRotationMatrix().transpose();
+    const double pca = aligned_distance(X, Y).distance;
     AlignmentOptions icp;
     icp.method = AlignmentMethod::principal_axes_icp;
-    const AlignedDistance r = aligned_distance(X, Y, icp, ChamferDistance{});
-    CHECK(r.distance <= pca);
-    CHECK(r.icp_iterations >= 1);
+    icp.icp_iterations = 100;
+    const AlignedDistance r = aligned_distance(X, Y, icp);
+    MESSAGE("principal axes only ", pca, ", with ICP ", r.distance, " after ", r.icp_iterations, " iterations");
+    CHECK(r.icp_iterations > 1);
+    CHECK(r.distance < 1e-6);
+    CHECK(r.distance < 0.01 * pca);
   }
 }

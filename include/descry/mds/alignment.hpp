@@ -10,16 +10,19 @@
 ///   `AlignmentMethod::none` (as given), `principal_axes` (both to principal axes, then the
 ///   minimum over the 8 sign flips diag(+-1, +-1, +-1), which covers the axis-sign ambiguity
 ///   and reflections), or `principal_axes_icp` (then rigid ICP from the best flip).
-/// If two principal variances are nearly equal the axes are unstable; the 8 flips do not cover
-/// that and ICP is the remedy (hence the option).
+/// If two principal variances are nearly equal the axes in their plane are unstable; then the
+/// flips are combined with a coarse search over rotations in that plane (and ICP, if chosen,
+/// refines the best start).
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "descry/core/error.hpp"
 #include "descry/mds/hausdorff.hpp"
@@ -40,6 +43,11 @@ struct AlignmentOptions {
   /// relative amount.
   int icp_iterations = 30;
   double icp_tolerance = 1e-6;
+  /// Two principal variances closer than this relative amount make the axes in their plane
+  /// unstable; then the flips are combined with a coarse search over rotations about the third
+  /// axis (`coarse_steps` angles over 360 degrees) before ICP. 0 disables the search.
+  double degenerate_tolerance = 0.1;
+  int coarse_steps = 24;
 };
 
 /// Centroid, principal axes (columns, descending variance, right-handed not enforced: signs are
@@ -88,7 +96,7 @@ inline std::array<Eigen::Matrix3d, 8> sign_flips() {
 /// Result of aligned_distance().
 struct AlignedDistance {
   double distance = 0;     ///< the policy's distance after alignment (metres)
-  int flip = 0;            ///< the chosen sign flip (see sign_flips), 0 for `none`
+  int flip = 0;            ///< the sign flip (see sign_flips) of the chosen start, 0 for `none`
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< X' = X_pa R + t (X_pa: X in principal axes)
   Vector3 t = Vector3::Zero();
   int icp_iterations = 0;  ///< ICP iterations run
@@ -107,21 +115,45 @@ AlignedDistance aligned_distance(const PointMatrix& X, const PointMatrix& Y, con
     out.distance = dist(X, KdTree3(X), Y, KdTree3(Y));
     return out;
   }
-  const PointMatrix Xa = to_principal_axes(X), Ya = to_principal_axes(Y);
+  const PrincipalFrame fx = principal_frame(X), fy = principal_frame(Y);
+  const PointMatrix Xa = (X.rowwise() - fx.centroid.transpose()) * fx.axes;
+  const PointMatrix Ya = (Y.rowwise() - fy.centroid.transpose()) * fy.axes;
   const KdTree3 tx(Xa), ty(Ya);
   const auto flips = sign_flips();
-  // d(Xa F, Ya) = d(Xa, Ya F) for a sign matrix F, so the two trees serve all 8 flips.
+  // Candidate rotations R (X' = Xa R): the 8 flips, times rotations about an axis whose plane has
+  // two nearly equal variances (ALGORITHMS.md §5: fall back to a coarse rotation search).
+  std::vector<int> spin_axes;
+  if (opts.degenerate_tolerance > 0 && opts.coarse_steps > 1) {
+    auto close = [&](int i, int j) {
+      for (const PrincipalFrame* f : {&fx, &fy}) {
+        const double a = f->variances[i], b = f->variances[j];
+        if (std::abs(a - b) <= opts.degenerate_tolerance * std::max(a, b)) return true;
+      }
+      return false;
+    };
+    if (close(0, 1)) spin_axes.push_back(2);
+    if (close(1, 2)) spin_axes.push_back(0);
+  }
+  std::vector<Eigen::Matrix3d> cands;
+  for (const auto& F : flips) cands.push_back(F);
+  for (int axis : spin_axes)
+    for (int k = 1; k < opts.coarse_steps; ++k) {
+      const Eigen::Matrix3d Rot =
+          Eigen::AngleAxisd(2.0 * 3.14159265358979323846 * k / opts.coarse_steps, Vector3::Unit(axis)).toRotationMatrix();
+      for (const auto& F : flips) cands.push_back(F * Rot);
+    }
+  // d(Xa R, Ya) = d(Xa, Ya R^T) for orthogonal R, so the two trees serve every candidate.
   double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 8; ++i) {
-    const PointMatrix XF = Xa * flips[i], YF = Ya * flips[i];
-    const double d = dist(XF, tx, YF, ty);
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    const PointMatrix XR = Xa * cands[i], YR = Ya * cands[i].transpose();
+    const double d = dist(XR, tx, YR, ty);
     if (d < best) {
       best = d;
-      out.flip = i;
+      out.flip = static_cast<int>(i % 8);
+      out.R = cands[i];
     }
   }
   out.distance = best;
-  out.R = flips[out.flip];
   if (opts.method != AlignmentMethod::principal_axes_icp) return out;
 
   // Rigid ICP (proper rotations) from the best flip: match each point of X' to its nearest in Y,
@@ -141,7 +173,7 @@ AlignedDistance aligned_distance(const PointMatrix& X, const PointMatrix& Y, con
     }
     err /= static_cast<double>(cur.rows());
     out.icp_iterations = it + 1;
-    if (prev - err <= opts.icp_tolerance * prev) break;
+    if (std::isfinite(prev) && prev - err <= opts.icp_tolerance * prev) break;
     prev = err;
     const Vector3 cx = Xc.colwise().mean().transpose(), cm = M.colwise().mean().transpose();
     const Eigen::Matrix3d H = (Xc.rowwise() - cx.transpose()).transpose() * (M.rowwise() - cm.transpose());
