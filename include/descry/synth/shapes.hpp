@@ -41,6 +41,9 @@ struct ShapeOptions {
   Index vertices = 1500;          ///< vertices per instance (>= 100)
   std::uint64_t seed = 2024;      ///< benchmark seed
   int max_attempts = 24;          ///< redraws when a pose creates a handle
+  /// Grid cell relative to the class default (0.6 x its thinnest part); > 1 is faster and
+  /// coarser (tests), too coarse breaks thin parts and exhausts the redraws.
+  double cell_scale = 1.0;
 };
 
 struct ShapeInstance {
@@ -162,7 +165,7 @@ inline ImplicitSurface octopus_solid(Rng& rng) {
 }
 
 /// Legs for arthropods: n per side along the body, each femur up-out then tibia down.
-inline void add_arthropod_legs(ImplicitSurface& s, Rng& rng, int per_side, double body_len, double leg_len, double r0,
+inline void add_arthropod_legs(ImplicitSurface& s, Rng& rng, int per_side, double leg_len, double r0,
                                double z0, double spread_deg, double ax, double ay, double cx = 0.0,
                                double yaw_center_deg = 0.0) {
   // One posture for the whole animal (legs of one body move alike), varied a little per leg so
@@ -194,7 +197,7 @@ inline ImplicitSurface spider_solid(Rng& rng) {
   add_ball(s, Vector3(-0.02 - c - a * 0.8, 0, 0.16), Vector3(a * 1.2, a, a * 0.85), 0.03);  // abdomen
   s.primitives.push_back(round_cone(Vector3(0.05 - 0.8 * c, 0, 0.12), Vector3(-0.02 - c - 0.2 * a, 0, 0.15), 0.03, 0.03,
                                     none(), none(), 0.02));  // pedicel
-  add_arthropod_legs(s, rng, 4, 0.6, rng.uniform(0.55, 0.75), 0.026, 0.12, 110, c * 1.1, c, 0.05, 20);
+  add_arthropod_legs(s, rng, 4, rng.uniform(0.55, 0.75), 0.026, 0.12, 110, c * 1.1, c, 0.05, 20);
   return s;
 }
 
@@ -206,7 +209,7 @@ inline ImplicitSurface ant_solid(Rng& rng) {
   s.primitives.push_back(round_cone(Vector3(-0.08, 0, 0.14), Vector3(-0.16, 0, 0.15), 0.03, 0.03, none(), none(), 0.015));
   const double tilt = rng.uniform(-0.3, 0.3);
   add_ball(s, Vector3(-0.16 - ar * 1.2, 0, 0.17), Vector3(ar * 1.4, ar, ar * 0.9), 0.02, rot_y(tilt));  // gaster
-  add_arthropod_legs(s, rng, 3, 0.35, rng.uniform(0.4, 0.5), 0.024, 0.12, 90, tr * 2.0, tr, 0.08, 10);
+  add_arthropod_legs(s, rng, 3, rng.uniform(0.4, 0.5), 0.024, 0.12, 90, tr * 2.0, tr, 0.08, 10);
   for (int side = 0; side < 2; ++side) {  // antennae
     const double sg = side == 0 ? 1 : -1;
     const Vector3 a0(0.38, sg * 0.04, 0.2), a1 = a0 + 0.14 * Vector3(0.5, sg * 0.5, 0.7).normalized();
@@ -220,7 +223,7 @@ inline ImplicitSurface crab_solid(Rng& rng) {
   ImplicitSurface s;
   const double cw = rng.uniform(0.22, 0.28);
   add_ball(s, Vector3(0, 0, 0.15), Vector3(cw * 0.75, cw, 0.07), 0.03);  // carapace
-  add_arthropod_legs(s, rng, 4, 0.45, rng.uniform(0.45, 0.55), 0.026, 0.13, 60, cw * 0.75, cw, -0.04, -12);
+  add_arthropod_legs(s, rng, 4, rng.uniform(0.45, 0.55), 0.026, 0.13, 60, cw * 0.75, cw, -0.04, -12);
   for (int side = 0; side < 2; ++side) {  // claws
     const double sg = side == 0 ? 1 : -1;
     const Vector3 base(0.16, sg * cw * 0.5, 0.17);
@@ -369,6 +372,7 @@ inline double thinnest(ShapeClass c) {
 inline ShapeInstance make_shape(ShapeClass c, int k, const ShapeOptions& opt = {}) {
   if (k < 0) throw InvalidArgument("make_shape: instance must be non-negative");
   if (opt.vertices < 100) throw InvalidArgument("make_shape: vertices must be at least 100");
+  if (!(opt.cell_scale > 0)) throw InvalidArgument("make_shape: cell_scale must be positive");
   ShapeInstance out;
   out.cls = c;
   out.instance = k;
@@ -381,7 +385,7 @@ inline ShapeInstance make_shape(ShapeClass c, int k, const ShapeOptions& opt = {
     const ImplicitSurface solid = detail::shape_solid(c, rng);
     // Reject touching parts on the raw marching output (cheap), before decimating.
     PolygonizeOptions po;
-    po.cell = 0.6 * detail::thinnest(c);
+    po.cell = 0.6 * detail::thinnest(c) * opt.cell_scale;
     EigenMesh raw = polygonize(solid, po);
     const SurfaceTopology t = surface_topology(raw);
     if (!t.is_sphere()) continue;
