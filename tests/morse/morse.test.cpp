@@ -4,6 +4,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <descry/geodesic/dijkstra.hpp>
+#include <descry/geodesic/fast_marching.hpp>
+#include <descry/geodesic/heat_method.hpp>
 #include <descry/morse/geodesic_field.hpp>
 #include <descry/morse/height.hpp>
 #include <descry/morse/integral_geodesic.hpp>
@@ -101,6 +103,28 @@ TEST_SUITE("morse") {
     const VertexField a = mu.values(b), c = mu.values(moved);
     CHECK((a - c).cwiseAbs().maxCoeff() < 1e-9);
     CHECK(a.maxCoeff() - a.minCoeff() == doctest::Approx(1.0));
+  }
+
+  TEST_CASE("integral geodesic on other backends agrees with Dijkstra's") {
+    EigenMesh m = test::icosphere(3);
+    m.V.col(0) *= 2.0;
+    const VertexField d = IntegralGeodesic<DijkstraGeodesics>{}.values(m);
+    const VertexField f = IntegralGeodesic<FastMarchingGeodesics>{}.values(m);
+    const VertexField h = IntegralGeodesic<HeatMethod>{}.values(m);
+    // Dijkstra over-estimates (metrication), so compare shapes: strong correlation, and the
+    // maxima at the ends of the long axis for every backend.
+    auto corr = [](const VertexField& a, const VertexField& b) {
+      const Eigen::ArrayXd x = a.array() - a.mean(), y = b.array() - b.mean();
+      return (x * y).sum() / std::sqrt((x * x).sum() * (y * y).sum());
+    };
+    CHECK(corr(d, f) > 0.97);
+    CHECK(corr(d, h) > 0.97);
+    CHECK(corr(f, h) > 0.97);
+    for (const VertexField* x : {&d, &f, &h}) {
+      Index v = 0;
+      x->maxCoeff(&v);
+      CHECK(std::abs(m.V(v, 0)) > 1.9);
+    }
   }
 
   TEST_CASE("bad meshes") {
