@@ -50,6 +50,7 @@ static_assert(NodeAttribute<VertexCount>);
 AmrgOptions test_options() {
   AmrgOptions o;
   o.mu.threads = 1;
+  o.mu.c = 0.01;  // fewer mu bases than Hilaga's 0.005: the tests stay fast under ASan
   return o;
 }
 }  // namespace
@@ -106,13 +107,13 @@ TEST_SUITE("amrg") {
   TEST_CASE("AmrgDescriptor: identity, invariance to rigid motion and scale, serialisation") {
     const AmrgDescriptor d(test_options());
     CHECK(AmrgDescriptor::name() == "amrg");
-    const auto m = test::humanoid(0.05);
+    const auto m = test::humanoid(0.06);
     const auto a = d.extract(m);
     CHECK(a.num_resolutions() == 3);
     CHECK(d.dissimilarity(a, a) == doctest::Approx(0.0).epsilon(1e-12));
     const auto b = d.extract(moved(m, 2.5));
     CHECK(d.similarity(a, b) > 0.995);
-    const auto s = d.extract(test::spider(0.05));
+    const auto s = d.extract(test::spider(0.06));
     CHECK(d.dissimilarity(a, s) > d.dissimilarity(a, b));
     CHECK(d.dissimilarity(a, s) == d.dissimilarity(s, a));
     std::stringstream io;
