@@ -135,7 +135,7 @@ void bm_factor(benchmark::State& state, const std::string& fam) {
   const double sigma = -1e-6 / a.sum();
   for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= sigma * a[i];
   timed_loop(state, "factor", m, [&] {
-    const descry::SparseLdlt ldlt(A, descry::nested_dissection_ordering(A, m.mesh.V));
+    const descry::SparseLdlt ldlt(A, descry::fill_reducing_ordering(A, m.mesh.V));
     benchmark::DoNotOptimize(ldlt.factor_nonzeros());
   });
 }
@@ -280,7 +280,7 @@ void register_all() {
         b->MinTime(0.3);
     };
     reg("assembly", bm_assembly);
-    reg("factor_ldlt_nd", bm_factor);
+    reg("factor_ldlt_descry", bm_factor);
     reg("factor_ldlt_amd", bm_factor_amd);
     reg("eigs_k3", bm_eigs);
     reg("scipy_eigsh_k3", bm_scipy, true);
@@ -316,7 +316,7 @@ void print_ratios() {
                   1e3 * hs, 1e3 * cs, ratio(hs, cs), ratio(h1, cs), 1e3 * hq, 1e3 * cq, ratio(hq, cq), ratio(fn, fa));
     }
   std::printf("(-1: baseline not available in this build or run; '1 thr': heat set-up with parallel_setup = false;\n"
-              " ND/AMD: LDLT factorisation time with the nested-dissection ordering over Eigen's AMD)\n");
+              " ND/AMD: LDLT time with descry's ordering choice (incl. choosing) over Eigen's default AMD)\n");
 }
 
 }  // namespace

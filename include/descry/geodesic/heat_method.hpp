@@ -11,8 +11,9 @@
 /// 3. Poisson: solve C phi = -div X (integrated divergence with the cotangent formula);
 /// 4. per connected component, shift phi so that its minimum over the sources is 0.
 ///
-/// Both matrices are factored once in the constructor (Eigen SimplicialLDLT over a geometric
-/// nested-dissection ordering, linalg/sparse_ldlt.hpp; concurrently by default); a query costs two
+/// Both matrices are factored once in the constructor (Eigen SimplicialLDLT over the cheaper of
+/// AMD and a geometric nested-dissection ordering, linalg/sparse_ldlt.hpp; concurrently by
+/// default); a query costs two
 /// back-substitutions (three on a mesh with boundary) and O(F) work. C is singular (constants
 /// per component), so the Poisson matrix pins the lowest vertex of each component (its row and
 /// column become the identity): an SPD system whose solution differs from any other by a
@@ -124,6 +125,8 @@ struct HeatMethodOptions {
   double area_floor = 1e-10;
   /// Factor the two (three with boundary) matrices concurrently, one std::thread each.
   bool parallel_setup = true;
+  /// Fill-reducing ordering of the factorisations (linalg/sparse_ldlt.hpp).
+  FillOrdering ordering = FillOrdering::automatic;
 };
 
 /// Heat-method geodesic distances on one mesh, prepared once (two or three sparse LDLT
@@ -209,7 +212,7 @@ class HeatMethod {
     // One fill-reducing ordering for the common pattern (linalg/sparse_ldlt.hpp).
     VertexMatrix X(nv_, 3);
     for (Index i = 0; i < nv_; ++i) X.row(i) = Vector3(position(mesh, i)).transpose();
-    const SymmetricPermutation perm = nested_dissection_ordering(H, X);
+    const SymmetricPermutation perm = fill_reducing_ordering(H, X, opts_.ordering);
     struct Job {
       const Eigen::SparseMatrix<double>* matrix;
       std::unique_ptr<SparseLdlt>* out;

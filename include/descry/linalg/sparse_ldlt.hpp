@@ -6,12 +6,14 @@
 /// (C - sigma R, A + t C, pinned C), with a fill-reducing ordering that knows the geometry.
 ///
 /// Eigen's `SimplicialLDLT` orders with AMD by default. On surface meshes a *geometric nested
-/// dissection* does better: recursively split the vertices at the median of the longest axis of
+/// dissection* can do better: recursively split the vertices at the median of the longest axis of
 /// their bounding box, take the smaller one-sided vertex separator of the cut (a closed curve on
 /// the surface, O(sqrt(N)) vertices), order the two halves first and the separator last. On
 /// icospheres of 40K..160K vertices this measured ~10-15% less fill and about 2x faster
 /// factorisation and solves than AMD (bench/bench_spectral.cpp), and the ordering itself costs
-/// O(E log N). Matrices sharing one pattern (the heat method's three) share one ordering.
+/// O(E log N). It does not win everywhere (AMD was better on CGAL's scanned meshes), so
+/// fill_reducing_ordering() predicts the factorisation cost of both and keeps the cheaper.
+/// Matrices sharing one pattern (the heat method's three) share one ordering.
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -19,6 +21,7 @@
 #include <algorithm>
 #include <numeric>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "descry/core/error.hpp"
@@ -118,6 +121,64 @@ inline SymmetricPermutation nested_dissection_ordering(const Eigen::SparseMatrix
   SymmetricPermutation P(n);
   for (int k = 0; k < n; ++k) P.indices()[order[k]] = k;
   return P;
+}
+
+/// Predicted cost of factoring P A P^T: {nnz(L), sum over columns of nnz(L_col)^2 (~ flops)}, by
+/// the elimination-tree row-subtree count (Liu), in O(nnz(L)) time and O(#V) memory.
+inline std::pair<double, double> ldlt_fill(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P) {
+  Eigen::SparseMatrix<double> Ap;
+  Ap = A.selfadjointView<Eigen::Lower>().twistedBy(P);
+  const auto n = static_cast<int>(Ap.rows());
+  std::vector<int> parent(static_cast<std::size_t>(n), -1), flag(static_cast<std::size_t>(n), -1);
+  std::vector<double> count(static_cast<std::size_t>(n), 0.0);
+  for (int k = 0; k < n; ++k) {
+    flag[k] = k;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(Ap, k); it; ++it) {
+      int i = static_cast<int>(it.row());
+      if (i >= k) continue;
+      while (flag[i] != k) {
+        if (parent[i] == -1) parent[i] = k;
+        count[i] += 1.0;
+        flag[i] = k;
+        i = parent[i];
+      }
+    }
+  }
+  double nnz = 0.0, flops = 0.0;
+  for (double c : count) {
+    nnz += c;
+    flops += c * c;
+  }
+  return {nnz, flops};
+}
+
+/// Eigen's AMD ordering as a SymmetricPermutation (same convention as nested_dissection_ordering).
+inline SymmetricPermutation amd_ordering(const Eigen::SparseMatrix<double>& A) {
+  Eigen::SparseMatrix<double> full;
+  full = A.selfadjointView<Eigen::Lower>();
+  SymmetricPermutation Pinv;
+  Eigen::AMDOrdering<int>()(full, Pinv);
+  return Pinv.inverse();
+}
+
+/// Which fill-reducing ordering SparseLdlt users factor with.
+enum class FillOrdering {
+  automatic,         ///< the cheaper of the two below by predicted flops (costs both orderings + counts)
+  amd,               ///< Eigen's approximate minimum degree
+  nested_dissection  ///< geometric nested dissection (nested_dissection_ordering)
+};
+
+/// The ordering chosen by `how`. With `automatic`, the cheaper (by predicted factorisation flops,
+/// ldlt_fill) of AMD and geometric nested dissection: neither wins everywhere (on icospheres
+/// nested dissection factored ~2x faster; on CGAL's scanned meshes AMD had half the fill), and
+/// the choice costs less than one factorisation.
+inline SymmetricPermutation fill_reducing_ordering(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
+                                                   FillOrdering how = FillOrdering::automatic) {
+  if (how == FillOrdering::amd) return amd_ordering(A);
+  SymmetricPermutation nd = nested_dissection_ordering(A, X);
+  if (how == FillOrdering::nested_dissection) return nd;
+  SymmetricPermutation amd = amd_ordering(A);
+  return ldlt_fill(A, nd).second <= ldlt_fill(A, amd).second ? nd : amd;
 }
 
 /// LDL^T of P A P^T for a symmetric positive (semi)definite A, solving A x = b.

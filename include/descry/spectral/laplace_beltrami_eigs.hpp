@@ -9,8 +9,8 @@
 ///
 /// **Method.** Spectra's `SymGEigsShiftSolver` in shift-and-invert mode: Lanczos on
 /// (C - sigma R)^{-1} R in the R-inner product, with sigma a small negative shift (so C - sigma R is
-/// symmetric positive definite) factored once by Eigen's `SimplicialLDLT` over a geometric
-/// nested-dissection ordering (linalg/sparse_ldlt.hpp). The kernel of C is
+/// symmetric positive definite) factored once by Eigen's `SimplicialLDLT` over the cheaper of AMD
+/// and a geometric nested-dissection ordering (linalg/sparse_ldlt.hpp). The kernel of C is
 /// known in closed form (one constant function per connected component), so it is *deflated*:
 /// the operator projects it out R-orthogonally, Lanczos only sees the non-zero spectrum, and
 /// the c zero eigenpairs are reported exactly as (0, 1_component / sqrt(area_component)). So a
@@ -78,6 +78,8 @@ struct LaplaceBeltramiOptions {
   /// first); each finds at most one missing copy, at most `max_passes` passes.
   bool verify_multiplicity = true;
   int max_passes = 16;
+  /// Fill-reducing ordering of the factorisation (linalg/sparse_ldlt.hpp).
+  FillOrdering ordering = FillOrdering::automatic;
 };
 
 /// Result of laplace_beltrami_eigs().
@@ -296,7 +298,7 @@ class LaplaceBeltramiSolver {
   void factor(const VertexMatrix& X) {
     Eigen::SparseMatrix<double> A = C_;
     for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= sigma_ * area_[i];
-    ldlt_ = std::make_unique<SparseLdlt>(A, nested_dissection_ordering(A, X), "laplace_beltrami_eigs (C - sigma R)");
+    ldlt_ = std::make_unique<SparseLdlt>(A, fill_reducing_ordering(A, X, opts_.ordering), "laplace_beltrami_eigs (C - sigma R)");
   }
 
   void solve_dense(int nev, std::vector<double>& vals, std::vector<Eigen::VectorXd>& vecs) const {
