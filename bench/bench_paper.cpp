@@ -295,7 +295,12 @@ std::string mesh_name(int id) { return family_name(id / 10) + "x" + std::to_stri
 
 template <class Fn>
 benchmark::internal::Benchmark* add(const std::string& name, Fn&& fn) {
-  return benchmark::RegisterBenchmark(name.c_str(), std::forward<Fn>(fn))->Unit(benchmark::kMillisecond);
+  // Process CPU time (all threads): on a shared machine the wall time of single-threaded code
+  // includes waiting for a core; the CPU time of the whole process does not, and it also
+  // covers any worker threads a step starts internally.
+  return benchmark::RegisterBenchmark(name.c_str(), std::forward<Fn>(fn))
+      ->Unit(benchmark::kMillisecond)
+      ->MeasureProcessCPUTime();
 }
 
 void register_all() {

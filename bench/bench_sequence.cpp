@@ -68,9 +68,10 @@ const std::vector<AnyDescriptor::Value>& values(const std::string& name) {
 
 void BM_Extract(benchmark::State& st, const std::string& name) {
   const AnyDescriptor& d = descriptor(name);
+  const auto& seq = sequence();  // generated outside the timed loop
   std::size_t f = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(d.extract(sequence().frames[f]));
+    benchmark::DoNotOptimize(d.extract(seq.frames[f]));
     f = (f + 17) % frames;
   }
   st.counters["vertices"] = static_cast<double>(num_vertices(sequence().frames[0]));
@@ -158,6 +159,7 @@ void register_all() {
     benchmark::RegisterBenchmark(("Sequence/Extract/descriptor:" + n).c_str(),
                                  [n](benchmark::State& s) { BM_Extract(s, n); })
         ->Unit(benchmark::kMillisecond)
+        ->MeasureProcessCPUTime()
         ->MinTime(0.5);
     benchmark::RegisterBenchmark(("Sequence/DistancePerPair/descriptor:" + n).c_str(),
                                  [n](benchmark::State& s) { BM_Distance(s, n); })
@@ -168,6 +170,7 @@ void register_all() {
           [n, t](benchmark::State& s) { BM_SimilarityMatrix(s, n, t); })
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime()
+          ->MeasureProcessCPUTime()
           ->MinTime(0.5);
   }
   // Separate families per frame count would give separate fits; one family per algorithm keeps

@@ -76,5 +76,11 @@ if [[ $do_run == 1 ]]; then
   echo "uptime_after=$(uptime)" >> "$results/run_info.txt"
 fi
 
-python3 scripts/bench_report.py --results "$results" --build "$build_dir" --out docs/benchmarks.md \
+# The Debian python3-matplotlib is installed for /usr/bin/python3, which may not be the first
+# python3 on PATH (pyenv); use whichever has matplotlib.
+py=python3
+if ! python3 -c 'import matplotlib' 2>/dev/null && /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+  py=/usr/bin/python3
+fi
+"$py" scripts/bench_report.py --results "$results" --build "$build_dir" --out docs/benchmarks.md \
   --images docs/images
