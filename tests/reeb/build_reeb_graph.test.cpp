@@ -297,3 +297,25 @@ TEST_SUITE("reeb") {
     CHECK(iso.nodes[0].kind == ContourNodeKind::isolated);
   }
 }
+
+TEST_SUITE("reeb") {
+  TEST_CASE("any TriangleMesh model; keep_regions = false keeps the topology only") {
+    const auto m = test::torus(24, 12);
+    const VertexField f = height01(m, Vector3(1.0, 0.13, 0.07));
+    const Eigen::MatrixXd V = m.V;
+    const Eigen::MatrixXi F = m.F.cast<int>();
+    const MeshView<Eigen::MatrixXd, Eigen::MatrixXi> view(V, F);
+    ReebGraphOptions o;
+    o.resolution = 4;
+    const ReebGraph a = build_reeb_graph(m, f, o);
+    o.keep_regions = false;
+    const ReebGraph b = build_reeb_graph(view, f, o);
+    REQUIRE(a.finest().nodes.size() == b.finest().nodes.size());
+    CHECK(a.finest().edges.size() == b.finest().edges.size());
+    for (std::size_t i = 0; i < a.finest().nodes.size(); ++i) {
+      CHECK(a.finest().nodes[i].area == b.finest().nodes[i].area);
+      CHECK(b.finest().nodes[i].vertices.empty());
+      CHECK(b.finest().nodes[i].faces.empty());
+    }
+  }
+}
