@@ -151,4 +151,39 @@ TEST_SUITE("amrg") {
     CHECK_THROWS_AS(MrgContext(m, f, g), InvalidArgument);
     CHECK_THROWS_AS(build_amrg(m, f, 11, set), InvalidArgument);
   }
+  TEST_CASE("Hilaga's candidate groups match a split node jointly") {
+    // A: one node per interval at r = 1; B: interval 1 split into two nodes sharing b0.
+    auto node = [](Index interval, Index parent, double a, std::vector<Index> up, std::vector<Index> down) {
+      AmrgNode n;
+      n.interval = interval;
+      n.parent = parent;
+      n.up = std::move(up);
+      n.down = std::move(down);
+      n.attributes = {{a}, {a}};
+      return n;
+    };
+    auto graph = [&](std::vector<AmrgNode> fine) {
+      AttributedMrg g;
+      g.attribute_names = {"area", "mu-length"};
+      g.resolutions.resize(2);
+      g.resolutions[0].num_intervals = 1;
+      g.resolutions[0].nodes = {node(0, -1, 1.0, {}, {})};
+      g.resolutions[1].num_intervals = 2;
+      for (std::size_t i = 0; i < fine.size(); ++i) g.resolutions[0].nodes[0].children.push_back(static_cast<Index>(i));
+      g.resolutions[1].nodes = std::move(fine);
+      for (auto& r : g.resolutions) r.attribute_totals = {1.0, 1.0};
+      return g;
+    };
+    const auto A = graph({node(0, 0, 0.5, {1}, {}), node(1, 0, 0.5, {}, {0})});
+    const auto B = graph({node(0, 0, 0.5, {1, 2}, {}), node(1, 0, 0.25, {}, {0}), node(1, 0, 0.25, {}, {0})});
+    const auto set = hilaga_attributes();
+    const auto single = match_amrg(A, B, set, {.max_group = 1});
+    CHECK(single.per_resolution[1] == doctest::Approx(0.75));
+    CHECK(single.similarity == doctest::Approx(0.875));
+    const auto grouped = match_amrg(A, B, set);
+    CHECK(grouped.per_resolution[1] == doctest::Approx(1.0));
+    CHECK(grouped.similarity == doctest::Approx(1.0));
+    CHECK(grouped.pairs.size() == 4);  // r0, a0-b0, a1-b1, a1-b2
+    CHECK(match_amrg(B, A, set).similarity == doctest::Approx(1.0));  // the group may sit on either side
+  }
 }

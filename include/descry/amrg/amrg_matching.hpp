@@ -18,9 +18,10 @@
 /// 2. Take the node x of largest importance sim(x, x) from either list (ties: first graph, lower
 ///    resolution, lower index).
 /// 3. Its candidates are the nodes y of the other list with (a) the same resolution and interval
-///    (identical mu range), (b) parents matched to each other, (c) the same MLIST label set, and
+///    (identical mu range), (b) parents matched to each other (directly or through a group),
+///    (c) the same MLIST label set, and
 ///    (d) Tung and Schmitt's consistency: the checks selected in `TopologyConsistency`.
-/// 4. The candidate of largest mat(x, y) = -loss(x, y) - loss(up(x), up(y)) - loss(down(x),
+/// 4. The candidate (or candidate group, below) of largest mat(x, y) = -loss(x, y) - loss(up(x), up(y)) - loss(down(x),
 ///    down(y)) is matched, with loss(m, n) = (sim(m, m) + sim(n, n)) / 2 - sim(m, n) and up(.)
 ///    / down(.) the attribute sums of the neighbours in the next higher / lower interval.
 /// 5. Label propagation: the new pair gets id p; every node reachable from x by a strictly
@@ -35,8 +36,12 @@
 /// can: mat(m, m) = 0 is the largest possible score). The greedy search is not exactly symmetric
 /// under ties; `amrg_similarity` averages both orders.
 ///
-/// Not implemented: Hilaga's candidate *groups* (several same-range nodes joined to match one
-/// node across a split); a node then stays unmatched and its share is lost.
+/// **Candidate groups** (Hilaga; `max_group`): besides single nodes, a set of 2..max_group
+/// candidates that pass (a)-(c) and share a neighbour (a node split in one graph but not in the
+/// other) competes as one candidate with summed attributes and neighbour sums; the topology
+/// checks (d) apply to single candidates only. A matched group yields one pair per member, the
+/// group's sim(x, group) shared among them in proportion to their importance. Singles are
+/// tried first and win ties, so self-matching is unaffected.
 
 #include <algorithm>
 #include <cmath>
@@ -64,8 +69,11 @@ struct TopologyConsistency {
 struct AmrgMatchOptions {
   /// Resolutions whose pairs are summed (S above); empty = all. Resolutions coarser than the
   /// finest compared one are always *matched* (the search is coarse to fine), only not scored.
-  std::vector<Index> resolutions;
+  std::vector<Index> resolutions = {};
   TopologyConsistency topology = {};
+  /// Hilaga's candidate groups: up to this many unmatched same-range nodes of the other graph
+  /// that share a neighbour may match one node jointly (their attributes summed); < 2 disables.
+  Index max_group = 5;
 };
 
 /// One matched pair.
@@ -185,6 +193,7 @@ inline AmrgMatch match_amrg(const AttributedMrg& a, const AttributedMrg& b, cons
   if (wsum > 0)
     for (double& l : S.lambda) l /= wsum;
 
+  using Attrs = std::vector<std::vector<double>>;
   const AttributedMrg* G[2] = {&a, &b};
   // Per graph, per resolution: partner, MLIST labels, importance sim(m, m).
   struct State {
@@ -273,50 +282,107 @@ inline AmrgMatch match_amrg(const AttributedMrg& a, const AttributedMrg& b, cons
     const auto& xl = st[side].labels[r][static_cast<std::size_t>(x)];
     const std::size_t xi = static_cast<std::size_t>(x);
 
-    std::size_t best_pos = list[o].size();
+    // mat = -loss(x, y) - loss(up) - loss(down), loss(m, n) = (sim(m,m) + sim(n,n)) / 2 - sim(m, n).
+    auto mat_of = [&](const Attrs& y_attr, double y_self, const Attrs& y_up, double y_up_self, const Attrs& y_down,
+                      double y_down_self) {
+      return -(0.5 * (st[side].importance[r][xi] + y_self) - S.sim(X.attributes, y_attr)) -
+             (0.5 * (st[side].up_self[r][xi] + y_up_self) - S.sim(st[side].up_sum[r][xi], y_up)) -
+             (0.5 * (st[side].down_self[r][xi] + y_down_self) - S.sim(st[side].down_sum[r][xi], y_down));
+    };
+    std::vector<std::size_t> best;  // positions in list[o] of the chosen node or group
     double best_mat = -infinity;
+    std::vector<std::size_t> eligible;
     for (std::size_t p = 0; p < list[o].size(); ++p) {
       const auto [ry, y] = list[o][p];
       if (ry != r) continue;
       const AmrgNode& Y = ys[static_cast<std::size_t>(y)];
       if (Y.interval != X.interval) continue;
-      if (r > 0 && st[side].partner[r - 1][static_cast<std::size_t>(X.parent)] != Y.parent) continue;
+      if (r > 0 && st[side].partner[r - 1][static_cast<std::size_t>(X.parent)] != Y.parent &&
+          st[o].partner[r - 1][static_cast<std::size_t>(Y.parent)] != X.parent)
+        continue;
       if (st[o].labels[r][static_cast<std::size_t>(y)] != xl) continue;
+      eligible.push_back(p);
       if (!consistent(X, Y)) continue;
-      // mat = -loss(x, y) - loss(up) - loss(down), loss(m, n) = (sim(m,m) + sim(n,n)) / 2 - sim(m, n).
       const std::size_t yi = static_cast<std::size_t>(y);
-      const double mat =
-          -(0.5 * (st[side].importance[r][xi] + st[o].importance[r][yi]) - S.sim(X.attributes, Y.attributes)) -
-          (0.5 * (st[side].up_self[r][xi] + st[o].up_self[r][yi]) -
-           S.sim(st[side].up_sum[r][xi], st[o].up_sum[r][yi])) -
-          (0.5 * (st[side].down_self[r][xi] + st[o].down_self[r][yi]) -
-           S.sim(st[side].down_sum[r][xi], st[o].down_sum[r][yi]));
+      const double mat = mat_of(Y.attributes, st[o].importance[r][yi], st[o].up_sum[r][yi], st[o].up_self[r][yi],
+                                st[o].down_sum[r][yi], st[o].down_self[r][yi]);
       if (mat > best_mat) {
         best_mat = mat;
-        best_pos = p;
+        best = {p};
       }
     }
-    if (best_pos == list[o].size()) continue;  // no candidate: x leaves NLIST
-    const Index y = list[o][best_pos].second;
-    list[o].erase(list[o].begin() + static_cast<std::ptrdiff_t>(best_pos));
-    st[side].partner[r][static_cast<std::size_t>(x)] = y;
-    st[o].partner[r][static_cast<std::size_t>(y)] = x;
-    const AmrgNode& Y = ys[static_cast<std::size_t>(y)];
-    AmrgPair pr;
-    pr.resolution = r;
-    pr.first = side == 0 ? x : y;
-    pr.second = side == 0 ? y : x;
-    pr.similarity = S.sim(X.attributes, Y.attributes);
-    out.pairs.push_back(pr);
-    out.per_resolution[static_cast<std::size_t>(r)] += pr.similarity;
+    // Hilaga's candidate groups: eligible nodes sharing a neighbour, matched jointly.
+    if (opts.max_group >= 2 && eligible.size() >= 2) {
+      std::vector<std::pair<Index, bool>> shared;  // (neighbour, above)
+      for (std::size_t p : eligible) {
+        const AmrgNode& Y = ys[static_cast<std::size_t>(list[o][p].second)];
+        for (Index z : Y.up) shared.emplace_back(z, true);
+        for (Index z : Y.down) shared.emplace_back(z, false);
+      }
+      std::sort(shared.begin(), shared.end());
+      shared.erase(std::unique(shared.begin(), shared.end()), shared.end());
+      for (const auto& [z, above] : shared) {
+        std::vector<std::size_t> group;
+        for (std::size_t p : eligible) {
+          const AmrgNode& Y = ys[static_cast<std::size_t>(list[o][p].second)];
+          const auto& nb = above ? Y.up : Y.down;
+          if (std::binary_search(nb.begin(), nb.end(), z)) group.push_back(p);
+        }
+        if (group.size() < 2) continue;
+        std::stable_sort(group.begin(), group.end(), [&](std::size_t u, std::size_t v) {
+          return st[o].importance[r][static_cast<std::size_t>(list[o][u].second)] >
+                 st[o].importance[r][static_cast<std::size_t>(list[o][v].second)];
+        });
+        if (group.size() > static_cast<std::size_t>(opts.max_group)) group.resize(static_cast<std::size_t>(opts.max_group));
+        std::vector<Index> ids, up_ids, down_ids;
+        for (std::size_t p : group) {
+          const AmrgNode& Y = ys[static_cast<std::size_t>(list[o][p].second)];
+          ids.push_back(list[o][p].second);
+          up_ids.insert(up_ids.end(), Y.up.begin(), Y.up.end());
+          down_ids.insert(down_ids.end(), Y.down.begin(), Y.down.end());
+        }
+        for (auto* v : {&up_ids, &down_ids}) {
+          std::sort(v->begin(), v->end());
+          v->erase(std::unique(v->begin(), v->end()), v->end());
+        }
+        const Attrs g = detail::amrg_sum(ys, ids, na), gu = detail::amrg_sum(ys, up_ids, na),
+                    gd = detail::amrg_sum(ys, down_ids, na);
+        const double mat = mat_of(g, S.sim(g, g), gu, S.sim(gu, gu), gd, S.sim(gd, gd));
+        if (mat > best_mat) {
+          best_mat = mat;
+          best = group;
+        }
+      }
+    }
+    if (best.empty()) continue;  // no candidate: x leaves NLIST
+    std::vector<Index> ids;
+    for (std::size_t p : best) ids.push_back(list[o][p].second);
+    std::sort(best.rbegin(), best.rend());
+    for (std::size_t p : best) list[o].erase(list[o].begin() + static_cast<std::ptrdiff_t>(p));
+    const Attrs joint = detail::amrg_sum(ys, ids, na);
+    const double joint_sim = S.sim(X.attributes, joint), joint_self = S.sim(joint, joint);
+    st[side].partner[r][xi] = ids.front();
     const int label = next_label++;
     detail::amrg_propagate(xs, x, true, label, st[side].labels[r]);
     detail::amrg_propagate(xs, x, false, -label, st[side].labels[r]);
-    detail::amrg_propagate(ys, y, true, label, st[o].labels[r]);
-    detail::amrg_propagate(ys, y, false, -label, st[o].labels[r]);
-    if (r < finest_scored) {
+    if (r < finest_scored)
       for (Index c : X.children) list[side].emplace_back(r + 1, c);
-      for (Index c : Y.children) list[o].emplace_back(r + 1, c);
+    for (Index y : ids) {
+      const std::size_t yi = static_cast<std::size_t>(y);
+      st[o].partner[r][yi] = x;
+      AmrgPair pr;
+      pr.resolution = r;
+      pr.first = side == 0 ? x : y;
+      pr.second = side == 0 ? y : x;
+      // A group's similarity is shared among its members in proportion to their importance.
+      pr.similarity = ids.size() == 1 ? joint_sim
+                                      : (joint_self > 0 ? joint_sim * st[o].importance[r][yi] / joint_self : 0.0);
+      out.pairs.push_back(pr);
+      out.per_resolution[static_cast<std::size_t>(r)] += pr.similarity;
+      detail::amrg_propagate(ys, y, true, label, st[o].labels[r]);
+      detail::amrg_propagate(ys, y, false, -label, st[o].labels[r]);
+      if (r < finest_scored)
+        for (Index c : ys[yi].children) list[o].emplace_back(r + 1, c);
     }
   }
   for (Index r = 0; r < R; ++r)
