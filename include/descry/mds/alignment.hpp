@@ -61,7 +61,7 @@ struct PrincipalFrame {
 /// \throws InvalidArgument for an empty or non-finite point set.
 inline PrincipalFrame principal_frame(const PointMatrix& X) {
   if (X.rows() == 0) throw InvalidArgument("principal_frame: empty point set");
-  if (!X.allFinite()) throw InvalidArgument("principal_frame: non-finite coordinate");
+  if (!detail::all_finite(X)) throw InvalidArgument("principal_frame: non-finite coordinate");
   PrincipalFrame f;
   f.centroid = X.colwise().mean().transpose();
   const PointMatrix C = X.rowwise() - f.centroid.transpose();

@@ -29,7 +29,7 @@ namespace descry {
 namespace detail {
 inline void check_point_sets(const PointMatrix& X, const PointMatrix& Y, const char* who) {
   if (X.rows() == 0 || Y.rows() == 0) throw InvalidArgument(std::string(who) + ": empty point set");
-  if (!X.allFinite() || !Y.allFinite()) throw InvalidArgument(std::string(who) + ": non-finite coordinate");
+  if (!detail::all_finite(X) || !detail::all_finite(Y)) throw InvalidArgument(std::string(who) + ": non-finite coordinate");
 }
 }  // namespace detail
 
@@ -37,7 +37,7 @@ inline void check_point_sets(const PointMatrix& X, const PointMatrix& Y, const c
 /// \throws InvalidArgument for an empty X or tree, or non-finite coordinates.
 inline double directed_hausdorff(const PointMatrix& X, const KdTree3& tree) {
   if (X.rows() == 0 || tree.size() == 0) throw InvalidArgument("directed_hausdorff: empty point set");
-  if (!X.allFinite()) throw InvalidArgument("directed_hausdorff: non-finite coordinate");
+  if (!detail::all_finite(X)) throw InvalidArgument("directed_hausdorff: non-finite coordinate");
   const auto n = static_cast<std::uint64_t>(X.rows());
   // Visit in the order i * stride mod n (stride coprime to n): a fixed pseudo-random order, so
   // that a large nearest distance is met early and later queries stop early.

@@ -22,6 +22,16 @@ namespace descry {
 /// n by 3 points in metres (a canonical form, a vertex subset).
 using PointMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 
+namespace detail {
+/// True when every coordinate is finite. (Eigen's allFinite() computes x - x, which raises the
+/// floating-point "invalid" exception on inf: fatal under the debug FPE traps.)
+inline bool all_finite(const PointMatrix& P) {
+  for (Eigen::Index i = 0; i < P.size(); ++i)
+    if (!std::isfinite(P.data()[i])) return false;
+  return true;
+}
+}  // namespace detail
+
 class KdTree3 {
  public:
   /// Result of a nearest query: the index into the point set and the squared distance.
@@ -34,7 +44,7 @@ class KdTree3 {
   /// Builds the tree over a copy of `points` (rows).
   /// \throws InvalidArgument if a coordinate is not finite.
   explicit KdTree3(const PointMatrix& points) : P_(points) {
-    if (!P_.allFinite()) throw InvalidArgument("KdTree3: point set has a non-finite coordinate");
+    if (!detail::all_finite(P_)) throw InvalidArgument("KdTree3: point set has a non-finite coordinate");
     const auto n = static_cast<Index>(P_.rows());
     perm_.resize(static_cast<std::size_t>(n));
     std::iota(perm_.begin(), perm_.end(), 0);
