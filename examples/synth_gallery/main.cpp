@@ -72,14 +72,14 @@ int main(int argc, char** argv) {
   const double ppm = 150;  // pixels per metre
 
   if (only.empty() || only == "people") {  // all 14 people, front view, rest pose
-    const int cols = 7, cw = 180, ch = 320;
+    const int cols = 7, cw = 210, ch = 320;
     Image img(cols * cw, 2 * ch);
     for (int i = 0; i < person_count; ++i) {
       PersonModelOptions po;
       po.vertices = vertices;
       const PersonModel m = make_person_model(person(i), po);
       OrthoView v;
-      v.forward = -Vector3::UnitX();
+      v.forward = Vector3(-1.0, -0.45, 0.0).normalized();  // three-quarter front view: shows the hair
       v.scale = ppm;
       v.cx = cw * (i % cols) + cw / 2.0;
       v.cy = ch * (i / cols + 1) - 15;

@@ -145,7 +145,7 @@ inline Body make_body(const Person& P) {
 
   // Trunk.
   prims.push_back(ellipsoid(off(pelvis, -0.006, 0, -0.012), H * Vector3(0.074 * g, (fem ? 0.100 : 0.090) * gl, 0.072),
-                            R(pelvis), kt, part_torso));
+                            R(pelvis), kt, part_leg));  // hips: covered by the lower garment
   prims.push_back(ellipsoid(off(spine, 0.004 + 0.018 * b, 0, 0.0), H * Vector3(0.064 * g, 0.082 * gl, 0.075), R(spine),
                             kt, part_torso));
   prims.push_back(ellipsoid(off(chest, 0.002, 0, 0.022), H * Vector3(0.070 * g, (fem ? 0.098 : 0.110) * gl, 0.092),
