@@ -72,9 +72,10 @@ TEST_SUITE("histogram") {
                       " --grid 16");
     CHECK(r.status == 1);
     CHECK(r.out.find("--winding") != std::string::npos);
-    const Run w = run(exe + " histogram " + quoted(descry::test::cgal_mesh("meshes/elephant-with-holes.off")) +
+    const Run w = run(exe + " histogram " + quoted(descry::test::cgal_mesh("meshes/open_cube.off")) +
                       " --grid 16 --winding --json");
     CHECK(w.status == 0);
+    CHECK(w.out.find("\"inside_test\": \"winding\"") != std::string::npos);
     const Run b = run(exe + " histogram " + quoted(descry::test::cgal_mesh("meshes/elephant.off")) + " --bins 5,10");
     CHECK(b.status == 1);
     CHECK(r.out.find("descry: error:") != std::string::npos);

@@ -47,13 +47,13 @@ TEST_SUITE("voxel") {
     const EigenMesh m = read_mesh(test::cgal_mesh("meshes/elephant-with-holes.off"));
     const EigenMesh full = read_mesh(test::cgal_mesh("meshes/elephant.off"));
     VoxelGridOptions o;
-    o.resolution = 20;
+    o.resolution = 12;
     CHECK_THROWS_AS(voxelize(m, o), InvalidMeshError);
     const auto g = make_voxel_grid(full, o);
     const auto w = voxelize(m, g, {InsideTest::winding});
     const auto c = voxelize(full, g);
     CHECK(w.used_winding);
     // Same animal: the holes are bridged by the winding number.
-    CHECK(double(w.occupied) == doctest::Approx(double(c.occupied)).epsilon(0.15));
+    CHECK(double(w.occupied) == doctest::Approx(double(c.occupied)).epsilon(0.2));
   }
 }

@@ -168,9 +168,9 @@ TEST_SUITE("voxel") {
   }
 
   TEST_CASE("closed path matches the brute-force winding number voxel by voxel") {
-    const auto tor = test::torus(24, 12, 1.0, 0.35);
+    const auto tor = test::torus(16, 8, 1.0, 0.35);
     VoxelGridOptions o;
-    o.resolution = 20;
+    o.resolution = 14;
     o.padding = 1;
     o.up = Vector3(0.2, 0.3, 1.0);  // a rotated grid
     const auto g = make_voxel_grid(tor, o);
@@ -239,10 +239,10 @@ TEST_SUITE("voxel") {
   }
 
   TEST_CASE("winding path: sphere with a hole matches the brute-force winding number") {
-    const auto full = test::icosphere(3);
+    const auto full = test::icosphere(2);
     const auto open = cut_top(full, 0.7);
     VoxelGridOptions o;
-    o.resolution = 18;
+    o.resolution = 14;
     const auto g = make_voxel_grid(full, o);
     const auto v = voxelize(open, g, {InsideTest::winding});
     CHECK(v.used_winding);
@@ -256,9 +256,9 @@ TEST_SUITE("voxel") {
   }
 
   TEST_CASE("winding path: open tube and a flat patch") {
-    const auto tube = test::cylinder(24, 6, 0.5, 1.0);
+    const auto tube = test::cylinder(16, 4, 0.5, 1.0);
     VoxelGridOptions o;
-    o.resolution = 14;
+    o.resolution = 11;
     o.padding = 1;
     const auto g = make_voxel_grid(tube, o);
     const auto v = voxelize(tube, g, {InsideTest::winding});

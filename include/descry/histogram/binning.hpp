@@ -120,7 +120,8 @@ class RadialThresholds {
  public:
   RadialThresholds() = default;
   RadialThresholds(Index n, double r_max) : n_(n), dr_(r_max / double(n)), R2_(static_cast<std::size_t>(n) + 1) {
-    for (Index l = 0; l <= n; ++l) R2_[l] = l == n ? r_max * r_max : (l * dr_) * (l * dr_);
+    // Written out so that an infinite r_max (one shell) never forms 0 * inf.
+    for (Index l = 0; l <= n; ++l) R2_[l] = l == n ? r_max * r_max : l == 0 ? 0.0 : (l * dr_) * (l * dr_);
   }
   Index n() const { return n_; }
   double R2(Index l) const { return R2_[static_cast<std::size_t>(l)]; }
