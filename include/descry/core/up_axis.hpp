@@ -5,6 +5,7 @@
 /// The vertical axis. descry measures in metres with +Z up by default (eq. 1 of Huang et al.);
 /// every option struct that needs "up" takes a `Vector3 up` defaulting to `default_up()`.
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "descry/core/error.hpp"
