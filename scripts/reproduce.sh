@@ -42,7 +42,7 @@ if [ $FULL = 1 ]; then
   PER_CLASS=20
 else
   PEOPLE=4; MOTIONS=walk,walk-fast,run,sneak,vogue,faint; FRAMES=50
-  U_PEOPLE=2; U_MOTIONS=walk,run,vogue,faint; U_FRAMES=40
+  U_PEOPLE=2; U_MOTIONS=walk,run,vogue,faint; U_FRAMES=40   # must not exceed FRAMES (db_matched)
   PER_CLASS=10
 fi
 VERTICES=1000
@@ -94,6 +94,18 @@ timed synth_database "$DESCRY" synth database --people $PEOPLE "${MOT[@]}" --fra
 timed synth_unstructured "$DESCRY" synth database --people $U_PEOPLE "${UMOT[@]}" --frames $U_FRAMES \
   --vertices $VERTICES --unstructured "${THR[@]}" -o "$WORK/db_unstructured" --json > "$OUT/synth_unstructured.json"
 timed synth_shapes "$DESCRY" synth shapes --per-class $PER_CLASS "${THR[@]}" -o "$WORK/shapes" --json > "$OUT/synth_shapes.json"
+# The corresponded frames of exactly the unstructured sequences (same people, motions and first
+# U_FRAMES frames, as symbolic links), so the effect of re-meshing is measured on the same poses.
+# Without a sequence.json, descry roc computes their ground truth from the correspondence.
+rm -rf "$WORK/db_matched"
+for seq in "$WORK"/db_unstructured/person_*/*/; do
+  rel=${seq#"$WORK/db_unstructured/"}
+  mkdir -p "$WORK/db_matched/$rel"
+  for f in "$seq"frame_*; do
+    name=$(basename "$f"); src="$WORK/db/$rel${name%.*}.off"
+    [ -e "$src" ] && ln -s "$src" "$WORK/db_matched/$rel$name"
+  done
+done
 
 # --- evaluations ---------------------------------------------------------------------------
 for d in $DESCRIPTORS; do
@@ -101,11 +113,15 @@ for d in $DESCRIPTORS; do
   S=${SETTINGS[$d]:-}
   echo "== $d: ROC (corresponded)" >&2
   timed "roc_$d" "$DESCRY" roc "$WORK/db" --descriptor "$d" $S --windows $WINDOWS --gt-threshold $GT \
-    "${THR[@]}" --quiet --csv "$OUT/roc_$d.csv" --json > "$OUT/roc_$d.json" || echo "roc $d failed" >&2
+    "${THR[@]}" --quiet --cache "$WORK/cache" --csv "$OUT/roc_$d.csv" --json > "$OUT/roc_$d.json" || echo "roc $d failed" >&2
   echo "== $d: ROC (unstructured)" >&2
   timed "roc_unstructured_$d" "$DESCRY" roc "$WORK/db_unstructured" --descriptor "$d" $S --windows $WINDOWS \
     --gt-threshold $GT "${THR[@]}" --quiet --csv "$OUT/rocu_$d.csv" --json > "$OUT/rocu_$d.json" \
     || echo "roc (unstructured) $d failed" >&2
+  echo "== $d: ROC (corresponded, the unstructured sequences' poses)" >&2
+  timed "roc_matched_$d" "$DESCRY" roc "$WORK/db_matched" --descriptor "$d" $S --windows $WINDOWS \
+    --gt-threshold $GT "${THR[@]}" --quiet --cache "$WORK/cache" --json > "$OUT/rocm_$d.json" \
+    || echo "roc (matched) $d failed" >&2
   echo "== $d: retrieval" >&2
   timed "retrieve_$d" "$DESCRY" retrieve "$WORK/shapes" --descriptor "$d" $S "${THR[@]}" --quiet \
     --csv "$OUT/pr_$d.csv" --json > "$OUT/retrieve_$d.json" || echo "retrieve $d failed" >&2
