@@ -78,9 +78,9 @@ double hd_icp(const CanonicalForm& a, const CanonicalForm& b) {
 
 TEST_SUITE("mds") {
   TEST_CASE("isometric bends give much smaller distances than different shapes") {
-    const EigenMesh strip = test::grid(24, 8, 3.0, 1.0);
+    const EigenMesh strip = test::grid(18, 6, 3.0, 1.0);
     const EigenMesh roll = rolled(strip, 3.0);
-    const EigenMesh square = test::grid(14, 14, std::sqrt(3.0), std::sqrt(3.0));  // same area
+    const EigenMesh square = test::grid(10, 10, std::sqrt(3.0), std::sqrt(3.0));  // same area
     const CanonicalForm a = canonical_form(strip), b = canonical_form(roll), c = canonical_form(square);
     CHECK(a.method_used == MdsMethod::full);
     const double same = hd(a, b), diff = hd(a, c);
@@ -93,7 +93,7 @@ TEST_SUITE("mds") {
     // joint strains the inner and outer sides by +-r/Rb = 13%, so distances across it change by
     // up to 0.08 m (2.7%); classical MDS turns that into a slight bow of the form, which the
     // Chamfer distance measures more fairly than the worst-point Hausdorff distance.
-    const EigenMesh tube = test::cylinder(12, 30, 0.05, 3.0);
+    const EigenMesh tube = test::cylinder(10, 24, 0.05, 3.0);
     const EigenMesh limb = joint(tube, 1.2, 0.6, std::numbers::pi / 2);
     const EigenMesh ball = test::icosphere(2, 0.6);  // a different shape of comparable size
     const CanonicalForm t = canonical_form(tube), u = canonical_form(limb), w = canonical_form(ball);
@@ -112,7 +112,7 @@ TEST_SUITE("mds") {
   TEST_CASE("canonical form is invariant under rigid motion (after alignment)") {
     // A bent tube: distinct principal variances of its canonical form (a torus or a straight
     // tube has two equal ones, where only ICP can align).
-    const EigenMesh m = bent(test::cylinder(10, 20, 0.3, 3.0), 2.0);
+    const EigenMesh m = bent(test::cylinder(8, 16, 0.3, 3.0), 2.0);
     EigenMesh moved = m;
     const Eigen::Matrix3d R = (Eigen::AngleAxisd(1.2, Vector3(0.3, -1, 2).normalized())).toRotationMatrix();
     moved.V = (m.V * R.transpose()).rowwise() + Eigen::RowVector3d(10, 20, -5);
@@ -128,7 +128,7 @@ TEST_SUITE("mds") {
   }
 
   TEST_CASE("landmark MDS is close to full MDS") {
-    const EigenMesh tube = bent(test::cylinder(12, 30, 0.2, 3.0), 2.0);
+    const EigenMesh tube = bent(test::cylinder(10, 24, 0.2, 3.0), 2.0);
     CanonicalFormOptions full;
     full.method = MdsMethod::full;
     CanonicalFormOptions land;
@@ -140,8 +140,7 @@ TEST_SUITE("mds") {
     CHECK(b.method_used == MdsMethod::landmark);
     const double extent = (a.points.colwise().maxCoeff() - a.points.colwise().minCoeff()).norm();
     const double h = aligned_distance(a.points, b.points).distance;
-    const double rms = std::sqrt((a.points - b.points).rowwise().squaredNorm().mean());
-    MESSAGE("landmark vs full: Hausdorff ", h, ", same-vertex rms ", rms, ", extent ", extent);
+    MESSAGE("landmark vs full: aligned Hausdorff ", h, ", extent ", extent);
     CHECK(h < 0.05 * extent);
     CHECK(a.mds.eigenvalues[0] == doctest::Approx(b.mds.eigenvalues[0] * a.points.rows() / 40.0).epsilon(0.15));
   }

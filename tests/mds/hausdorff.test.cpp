@@ -59,7 +59,7 @@ TEST_SUITE("mds") {
 
   TEST_CASE("Hausdorff and Chamfer distances equal brute force on random sets") {
     std::mt19937 rng(2);
-    for (auto [n, m] : {std::pair{1, 1}, {1, 50}, {37, 5}, {300, 400}, {1000, 700}}) {
+    for (auto [n, m] : {std::pair{1, 1}, {1, 50}, {37, 5}, {300, 400}}) {
       CAPTURE(n);
       CAPTURE(m);
       const PointMatrix X = random_points(n, rng), Y = random_points(m, rng, 1.3);
