@@ -235,7 +235,20 @@ inline double histogram_mass(std::span<const double> x) {
 
 /// Tung and Schmitt's histogram term: min(mass) * (1 - EMD of the normalised histograms).
 inline double histogram_similarity(std::span<const double> x, std::span<const double> y) {
-  return std::min(histogram_mass(x), histogram_mass(y)) * (1.0 - histogram_emd(x, y));
+  // One pass for both masses, one for the cumulative difference (this is the matcher's hot loop).
+  double sx = 0, sy = 0;
+  for (double v : x) sx += v;
+  for (double v : y) sy += v;
+  const double m = std::max(0.0, std::min(sx, sy));
+  if (!(m > 0) || x.size() != y.size() || x.size() < 2) return m;
+  double cx = 0, cy = 0, d = 0;
+  const double ix = 1.0 / sx, iy = 1.0 / sy;
+  for (std::size_t k = 0; k + 1 < x.size(); ++k) {
+    cx += x[k] * ix;
+    cy += y[k] * iy;
+    d += std::abs(cx - cy);
+  }
+  return m * (1.0 - std::clamp(d / static_cast<double>(x.size() - 1), 0.0, 1.0));
 }
 
 /// A weighted, type-erased list of node attributes.
