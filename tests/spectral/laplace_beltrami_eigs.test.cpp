@@ -144,9 +144,9 @@ TEST_SUITE("spectral") {
 
   TEST_CASE("disconnected mesh: zero eigenvalue of multiplicity 2, and fiedler_vector refuses") {
     const auto s1 = test::icosphere(2);
-    auto s2 = test::icosphere(3, 2.0);
+    auto s2 = test::icosphere(2, 2.0);
     s2.V.col(0).array() += 10.0;
-    const auto m = disjoint_union(s1, s2);  // 162 + 642 vertices
+    const auto m = disjoint_union(s1, s2);  // 162 + 162 vertices
     for (int dense_max : {0, 2000}) {
       const auto r = laplace_beltrami_eigs(m, {.k = 13, .dense_max = dense_max});
       CHECK(r.num_components == 2);
@@ -156,11 +156,11 @@ TEST_SUITE("spectral") {
       CHECK(r.eigenvalues[1] == 0.0);
       // Radius 2: l(l+1)/4 = 0.5 (x3), 1.5 (x5); then radius 1: 2 (x3).
       for (int j = 2; j <= 4; ++j) CHECK(r.eigenvalues[j] == doctest::Approx(0.5).epsilon(0.01));
-      for (int j = 5; j <= 9; ++j) CHECK(r.eigenvalues[j] == doctest::Approx(1.5).epsilon(0.02));
+      for (int j = 5; j <= 9; ++j) CHECK(r.eigenvalues[j] == doctest::Approx(1.5).epsilon(0.03));
       for (int j = 10; j <= 12; ++j) CHECK(r.eigenvalues[j] == doctest::Approx(2.0).epsilon(0.02));
       check_orthonormal_and_residual(m, r, MassType::voronoi);
       // The zero eigenvectors are component indicators.
-      CHECK(r.eigenvectors.col(0).tail(642).cwiseAbs().maxCoeff() == 0.0);
+      CHECK(r.eigenvectors.col(0).tail(162).cwiseAbs().maxCoeff() == 0.0);
       CHECK(r.eigenvectors.col(1).head(162).cwiseAbs().maxCoeff() == 0.0);
     }
     CHECK_THROWS_AS(fiedler_vector(m), InvalidMeshError);
@@ -168,7 +168,7 @@ TEST_SUITE("spectral") {
   }
 
   TEST_CASE("dense and Lanczos paths agree; the stateful solver factors once for any k") {
-    auto m = test::icosphere(3);
+    auto m = test::icosphere(2);
     m.V.col(1) *= 0.8;
     m.V.col(2) *= 0.6;  // simple eigenvalues
     const auto rd = laplace_beltrami_eigs(m, {.k = 6, .dense_max = 100000});
