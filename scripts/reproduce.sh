@@ -8,7 +8,7 @@
 #   scripts/reproduce.sh            # reduced database (documented in results.md), ~10-15 min on 2 cores
 #   scripts/reproduce.sh --full     # 14 people x 28 motions x 100 frames, 20 shapes per class (hours)
 #
-# Options: --build DIR (a build folder with bin/descry; configured and built in Release if
+# Options: --smoke (tiny sizes, to test this script), --build DIR (a build folder with bin/descry; configured and built in Release if
 # missing, default build/reproduce), --work DIR (data and raw outputs, default
 # build/reproduce-data), --threads N, --descriptors "shvr amrg mds srg", --no-docs (leave
 # docs/results.md alone; the report goes to WORK/results.md only).
@@ -24,6 +24,7 @@ DOCS=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --full) FULL=1 ;;
+    --smoke) FULL=2 ;;
     --build) BUILD=$2; shift ;;
     --work) WORK=$2; shift ;;
     --threads) THREADS=$2; shift ;;
@@ -35,8 +36,16 @@ while [ $# -gt 0 ]; do
   shift
 done
 
+mkdir -p "$WORK"
+WORK=$(cd "$WORK" && pwd)   # absolute: db_matched holds symbolic links into it
+case "$BUILD" in /*) ;; *) BUILD=$PWD/$BUILD ;; esac
+
 # --- sizes ---------------------------------------------------------------------------------
-if [ $FULL = 1 ]; then
+if [ $FULL = 2 ]; then   # a minute-long check of this script itself, numbers meaningless
+  PEOPLE=1; MOTIONS=walk,faint; FRAMES=12
+  U_PEOPLE=1; U_MOTIONS=walk,faint; U_FRAMES=10
+  PER_CLASS=2
+elif [ $FULL = 1 ]; then
   PEOPLE=14; MOTIONS=""; FRAMES=100                 # the paper's 14 x 28 x 100
   U_PEOPLE=14; U_MOTIONS=""; U_FRAMES=100
   PER_CLASS=20
@@ -127,6 +136,15 @@ for d in $DESCRIPTORS; do
     --csv "$OUT/pr_$d.csv" --json > "$OUT/retrieve_$d.json" || echo "retrieve $d failed" >&2
 done
 
+# Sensitivity to the ground-truth threshold (descriptors from the cache; MDS skipped for time).
+GT2=0.05
+for d in $DESCRIPTORS; do
+  [ "$d" = mds ] && continue
+  S=${SETTINGS[$d]:-}
+  timed "roc_gt${GT2}_$d" "$DESCRY" roc "$WORK/db" --descriptor "$d" $S --windows 0,9 --gt-threshold $GT2 \
+    "${THR[@]}" --quiet --cache "$WORK/cache" --json > "$OUT/roc05_$d.json" || echo "roc (gt $GT2) $d failed" >&2
+done
+
 # --- plots and report ----------------------------------------------------------------------
 echo "== plots and docs/results.md" >&2
 mkdir -p "$ROOT/docs/results"
@@ -151,6 +169,6 @@ REPORT=$WORK/results.md
   --frames $FRAMES --u-people $U_PEOPLE --u-motions "${U_MOTIONS:-all 28}" --u-frames $U_FRAMES \
   --per-class $PER_CLASS --vertices $VERTICES --gt $GT --windows $WINDOWS --descriptors "$DESCRIPTORS" \
   --settings "$(for d in $DESCRIPTORS; do echo -n "$d:${SETTINGS[$d]:-(defaults)};"; done)" \
-  --plots "$( [ $DOCS = 1 ] && echo results || echo "$OUT")" --nproc "$(nproc)" > "$REPORT"
+  --plots "$( [ $DOCS = 1 ] && echo results || echo "$OUT")" --nproc "$(nproc)" --work "$WORK" > "$REPORT"
 [ $DOCS = 1 ] && cp "$REPORT" "$ROOT/docs/results.md"
 echo "== done: $REPORT ($(tail -1 "$TIMES"))" >&2
