@@ -253,7 +253,7 @@ void bm_cgal_query(benchmark::State& state, const std::string& fam) {
   auto sm = to_cgal(m.mesh);
   auto dist = sm->add_property_map<CgalVertex, double>("v:distance", 0).first;
   CgalHeat hm(*sm);
-  // A first query outside the timing: CGAL factors lazily on the first estimate.
+  // One warm-up query outside the timing (first-touch allocations of the property maps).
   hm.add_source(*vertices(*sm).begin());
   hm.estimate_geodesic_distances(dist);
   const auto n = static_cast<std::size_t>(sm->number_of_vertices());
