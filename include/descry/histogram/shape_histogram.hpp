@@ -126,7 +126,7 @@ ShapeHistogram<B> shape_histogram(const VoxelSpans& vox, const B& binning, const
     for (const VoxelSpan& s : vox.spans)
       for (Index k : {s.z_begin, s.z_end - 1}) {
         const Vector3 p = G2F * (g.centre_in_grid(s.x, s.y, k) - c_grid);
-        const double rho = std::hypot(p.x(), p.y());
+        const double rho = std::sqrt(p.x() * p.x() + p.y() * p.y());
         e.rho_max = std::max(e.rho_max, rho);
         e.r_max = std::max(e.r_max, p.norm());
         e.z_min = std::min(e.z_min, p.z());
@@ -138,7 +138,7 @@ ShapeHistogram<B> shape_histogram(const VoxelSpans& vox, const B& binning, const
       e.z_max = -infinity;
       vox.for_each_voxel([&](Index i, Index j, Index k) {
         const Vector3 p = G2F * (g.centre_in_grid(i, j, k) - c_grid);
-        e.rho_max = std::max(e.rho_max, std::hypot(p.x(), p.y()));
+        e.rho_max = std::max(e.rho_max, std::sqrt(p.x() * p.x() + p.y() * p.y()));
         e.r_max = std::max(e.r_max, p.norm());
         e.z_min = std::min(e.z_min, p.z());
         e.z_max = std::max(e.z_max, p.z());
