@@ -264,6 +264,7 @@ TEST_SUITE("voxel") {
     const auto v = voxelize(tube, g, {InsideTest::winding});
     CHECK(mismatches(v.to_dense(), brute_force(tube, g)) == 0);
     const auto patch = test::grid(4, 4);
+    o.resolution = 12;  // even: no voxel centre lies on the patch's plane (|w| = 1/2 there)
     const auto p = voxelize(patch, o, {InsideTest::winding});
     CHECK(p.occupied == 0);  // a flat patch has |w| <= 1/2 everywhere off the patch
   }
