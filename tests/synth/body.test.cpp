@@ -3,6 +3,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 #include <descry/synth/body.hpp>
 #include <descry/synth/remesh.hpp>
 
@@ -49,7 +50,12 @@ TEST_SUITE("synth") {
   }
 
   TEST_CASE("rest bodies are closed genus-0 single-component surfaces with the target vertex count") {
-    for (int i : {0, 1, 3, 6, 9}) {
+#if defined(__SANITIZE_ADDRESS__)
+    const std::vector<int> who = {1, 6};  // skirt + long hair, baggy + long hair
+#else
+    const std::vector<int> who = {0, 1, 3, 6, 9};
+#endif
+    for (int i : who) {
       CAPTURE(i);
       const Body b = make_body(person(i));
       const ImplicitSurface s = posed(b.solid, bone_transforms(b.skeleton, b.rest_pose));

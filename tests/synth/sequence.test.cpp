@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <map>
+#include <vector>
 #include <descry/synth/ground_truth.hpp>
 #include <descry/synth/sequence.hpp>
 
@@ -11,8 +12,14 @@ using namespace descry;
 using namespace descry::synth;
 
 namespace {
-// Small, coarse models keep the suite fast (also under ASan).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool sanitized = true;  // ~30x slower: one person model serves every test
+#else
+constexpr bool sanitized = false;
+#endif
+// Small, coarse models keep the suite fast.
 const PersonModel& model(int i) {
+  if (sanitized) i = 1;
   static std::map<int, PersonModel> cache;
   auto it = cache.find(i);
   if (it == cache.end()) {
@@ -29,7 +36,7 @@ const PersonModel& model(int i) {
 
 TEST_SUITE("synth") {
   TEST_CASE("corresponded frames: same vertices and faces, closed genus-0, on the ground") {
-    for (int who : {1, 3}) {
+    for (int who : sanitized ? std::vector<int>{1} : std::vector<int>{1, 3}) {
       const PersonModel& m = model(who);
       const SurfaceTopology t0 = surface_topology(m.rest_mesh);
       REQUIRE(t0.is_sphere());
