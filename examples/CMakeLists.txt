@@ -27,6 +27,8 @@ target_include_directories(descry_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli ${
 target_link_libraries(descry_cli PRIVATE descry::descry CLI11::CLI11 nlohmann_json::nlohmann_json descry_dev_flags)
 
 # Small examples: every examples/<name>/main.cpp becomes example_<name>.
+option(DESCRY_BUILD_SMALL_EXAMPLES "Build examples/<name>/main.cpp besides the CLI" ON)
+if(DESCRY_BUILD_SMALL_EXAMPLES)
 file(GLOB example_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${example_dirs})
   get_filename_component(name ${dir} NAME)
@@ -35,3 +37,4 @@ foreach(dir ${example_dirs})
     target_link_libraries(example_${name} PRIVATE descry::descry descry_dev_flags)
   endif()
 endforeach()
+endif()

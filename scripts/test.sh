@@ -20,7 +20,7 @@ cmake --build build/consumer -j "$jobs"
 build/consumer/consumer
 
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DDESCRY_SANITIZE=ON -DDESCRY_BUILD_BENCHMARKS=OFF \
-      -DDESCRY_HEADER_CHECK=OFF -DDESCRY_INSTALL=OFF
+      -DDESCRY_HEADER_CHECK=OFF -DDESCRY_INSTALL=OFF -DDESCRY_BUILD_SMALL_EXAMPLES=OFF
 cmake --build build/asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs"

@@ -8,6 +8,8 @@ if(NOT doctest_FOUND)
 endif()
 
 
+option(DESCRY_UNITY_TESTS "Compile each test module as one translation unit" ON)
+
 add_library(descry_test_main STATIC main.cpp)
 target_link_libraries(descry_test_main PUBLIC descry::descry doctest::doctest descry_dev_flags)
 target_include_directories(descry_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -21,6 +23,9 @@ foreach(dir ${descry_test_modules})
     if(sources)
       add_executable(test_${module} ${sources})
       target_link_libraries(test_${module} PRIVATE descry_test_main)
+      # One translation unit per module: the heavy Eigen/descry templates are instantiated once
+      # per module instead of once per file, which halves the suite's build time.
+      set_target_properties(test_${module} PROPERTIES UNITY_BUILD ${DESCRY_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 0)
       add_test(NAME ${module} COMMAND test_${module})
       set_tests_properties(${module} PROPERTIES ENVIRONMENT "DESCRY_CLI=$<TARGET_FILE_DIR:test_${module}>/descry")
     endif()

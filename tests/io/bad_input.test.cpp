@@ -17,6 +17,8 @@
 
 using namespace descry;
 
+#include "support/bytes.hpp"
+
 namespace {
 /// Writes `bytes` to a scratch file named `name`, reads it with read_mesh and returns the
 /// IoError message; fails the test if reading succeeds or throws anything else.
@@ -43,12 +45,7 @@ void expect(const std::string& name, std::string_view bytes, const std::string& 
   CHECK(msg.find(reason) != std::string::npos);
   CHECK(msg.find('\n') == std::string::npos);
 }
-template <class T>
-void put(std::string& s, T v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  s.append(b, sizeof(T));
-}
+using descry::test::put;
 const char* ply_head = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
 std::string ply_triangle(float z0 = 0.f, std::uint8_t corners = 3, std::int32_t last = 2) {

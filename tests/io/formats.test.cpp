@@ -16,6 +16,8 @@
 
 using namespace descry;
 
+#include "support/bytes.hpp"
+
 namespace {
 void check_same(const EigenMesh& a, const EigenMesh& b) {
   REQUIRE(a.V.rows() == b.V.rows());
@@ -31,12 +33,7 @@ EigenMesh awkward() {
   m.V(2, 2) = -0.0;
   return m;
 }
-template <class T>
-void put(std::string& s, T v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  s.append(b, sizeof(T));
-}
+using descry::test::put;
 /// Binary STL of the given triangles (normals zero).
 std::string binary_stl(const EigenMesh& m, const std::string& header = "binary STL by the descry tests") {
   std::string s = header;
