@@ -20,7 +20,7 @@
 ///   inline (no indirection on comparisons); the distance, heap position and predecessor of a
 ///   vertex share one 16-byte slot, so a relaxation touches one cache line. A lazy binary heap
 ///   and a radix heap are selectable; on the bench meshes (bench_geodesic) both were slower than
-///   the 4-ary heap (about 1.6x and 1.5x per source): a surface wavefront keeps the heap small
+///   the 4-ary heap (about 1.5x and 1.4x per source): a surface wavefront keeps the heap small
 ///   (O(sqrt N)), so its cost is dominated by memory traffic, not by the log factor;
 /// - all per-query scratch lives in a `Workspace` the caller may reuse, so a query allocates
 ///   nothing but its result (and not even that with `distance_into`). No global state.
