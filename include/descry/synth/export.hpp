@@ -18,6 +18,7 @@
 /// fixed printf format, so the same seed gives identical files on every run and machine
 /// (given the same floating-point results, i.e. the same compiler flags).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -32,13 +33,15 @@
 
 namespace descry::synth {
 
-/// A copy of the mesh with coordinates rounded to multiples of `step` metres (short, exact
-/// text in the writers).
-inline EigenMesh rounded(const EigenMesh& m, double step = 1e-6) {
+/// A copy of the mesh with coordinates rounded to `decimals` decimal places (default 6: one
+/// micrometre). Dividing the rounded integer by the exact power of ten gives the double nearest
+/// to the decimal, so the shortest-round-trip writers print it in at most `decimals` digits.
+inline EigenMesh rounded(const EigenMesh& m, int decimals = 6) {
   EigenMesh r = m;
+  const double scale = std::pow(10.0, std::clamp(decimals, 0, 15));
   for (Eigen::Index i = 0; i < r.V.size(); ++i) {
     double& x = r.V.data()[i];
-    x = std::round(x / step) * step;
+    x = std::round(x * scale) / scale;
     if (x == 0.0) x = 0.0;  // no "-0"
   }
   return r;
