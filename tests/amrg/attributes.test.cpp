@@ -15,7 +15,7 @@
 using namespace descry;
 
 namespace {
-AttributedMrg height_amrg(const EigenMesh& m, Index R, const AttributeSet& set) {
+AttributedMrg height_amrg_via_context(const EigenMesh& m, Index R, const AttributeSet& set) {
   const VertexField f = normalize_to_unit_range(HeightFunction{Vector3(0.02, 0.01, 1.0)}.values(m));
   const ReebGraph g = build_reeb_graph(m, f, {.resolution = R});
   const MrgContext ctx(m, f, g);
@@ -58,7 +58,7 @@ TEST_SUITE("amrg") {
   TEST_CASE("raw attribute oracles on a sphere") {
     const double r = 1.5;
     const auto m = test::icosphere(3, r);
-    const auto a = height_amrg(m, 2, tung_attributes());
+    const auto a = height_amrg_via_context(m, 2, tung_attributes());
     const auto& r0 = a.resolutions[0];
     REQUIRE(r0.nodes.size() == 1);
     double area = 0;
@@ -79,7 +79,7 @@ TEST_SUITE("amrg") {
   }
   TEST_CASE("attributes are normalised per resolution and coarse = union of fine") {
     const auto m = test::torus(48, 24, 1.0, 0.35);
-    const auto a = height_amrg(m, 3, tung_attributes());
+    const auto a = height_amrg_via_context(m, 3, tung_attributes());
     CHECK(a.num_resolutions() == 4);
     for (const auto& res : a.resolutions)
       for (std::size_t k = 0; k < a.attribute_names.size(); ++k) {

@@ -23,7 +23,7 @@ DistanceMatrix euclidean(const PointMatrix& P) {
   return D;
 }
 
-PointMatrix random_points(int n, unsigned seed) {
+PointMatrix random_points_mds(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> N(0, 1);
   PointMatrix P(n, 3);
@@ -53,7 +53,7 @@ static_assert(GeodesicBackend<EuclideanBackend>);
 
 TEST_SUITE("mds") {
   TEST_CASE("classical MDS recovers a Euclidean configuration (dense and Lanczos paths agree)") {
-    const PointMatrix P = random_points(150, 1);
+    const PointMatrix P = random_points_mds(150, 1);
     const DistanceMatrix D = euclidean(P);
     ClassicalMdsOptions lanczos;
     lanczos.dense_limit = 20;
@@ -99,7 +99,7 @@ TEST_SUITE("mds") {
   }
 
   TEST_CASE("classical MDS rejects bad matrices and too large requests") {
-    DistanceMatrix D = euclidean(random_points(10, 2));
+    DistanceMatrix D = euclidean(random_points_mds(10, 2));
     ClassicalMdsOptions small;
     small.max_bytes = 100;
     CHECK_THROWS_AS(classical_mds(D, small), ResourceError);
@@ -149,7 +149,7 @@ TEST_SUITE("mds") {
   }
 
   TEST_CASE("landmark MDS is exact for Euclidean distances and places landmarks as classical MDS") {
-    EuclideanBackend b{random_points(400, 5)};
+    EuclideanBackend b{random_points_mds(400, 5)};
     const FarthestPointResult fps = farthest_point_sampling(b, 20);
     for (std::size_t cache : {std::size_t{256} << 20, std::size_t{0}}) {
       CAPTURE(cache);

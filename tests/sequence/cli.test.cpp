@@ -46,7 +46,7 @@ std::string cli() {
   if (!std::filesystem::exists(e)) FAIL("DESCRY_CLI=" << e << " does not exist (build target descry_cli)");
   return quoted(e);
 }
-void write_off(const std::filesystem::path& p, const descry::EigenMesh& m) {
+void write_off_frame(const std::filesystem::path& p, const descry::EigenMesh& m) {
   std::ofstream os(p);
   os.precision(17);
   os << "OFF\n" << m.V.rows() << " " << m.F.rows() << " 0\n";
@@ -66,7 +66,7 @@ std::filesystem::path toy_sequence(const std::filesystem::path& root, const std:
     m.V.col(2) *= 1.0 + 0.3 * std::cos(ph);
     char file[32];
     std::snprintf(file, sizeof file, "frame_%04d.off", k);
-    write_off(dir / file, m);
+    write_off_frame(dir / file, m);
   }
   return dir;
 }
