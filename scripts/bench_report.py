@@ -385,8 +385,12 @@ def discussion(verdicts, runs, out):
             f"- The paper counts ONE Dijkstra solve (N log N). The integral geodesic mu (Hilaga et al., eq. 9) "
             f"runs one solve per base vertex: here {fmt_num(bases)} bases (cover radius sqrt(c A), c = 0.005), "
             f"and mu costs {mu_per_dij:.3g} single-source solves. Against that one solve alone "
-            f"({fmt_time(dj.seconds)}), SH / Dijkstra = {r_dij:.3g}: the paper's order-of-magnitude argument "
-            "holds for a single solve and is undone by the base count, which its estimate leaves out.")
+            f"({fmt_time(dj.seconds)}), SH / Dijkstra = {r_dij:.3g}: "
+            + ("even ONE solve costs about as much as, or more than, the whole SH, so the paper's estimate is off "
+               "already in its constant factors; the base count, which it leaves out, adds two more orders of "
+               "magnitude." if r_dij < 1.5 else
+               "the paper's argument holds for a single solve and is undone by the base count, which its "
+               "estimate leaves out."))
     if rb:
         out.append(
             f"- The Reeb builder alone (the sweep over the mu values, R = 2) takes {fmt_time(rb.seconds)} "
@@ -400,8 +404,10 @@ def discussion(verdicts, runs, out):
         "(tens of ns), a voxel step is a sequential span fill (about a ns), so 'operations' of the two "
         "estimates are not comparable to within an order of magnitude either.")
     out.append(
-        f"- With two threads mu's solves run in parallel (SH / aMRG = {fmt_ratio(r_two)}); the SH extraction is "
-        "single-threaded, so on more cores the gap shrinks about linearly in the core count.\n")
+        f"- With two threads mu's solves run in parallel (SH / aMRG = {fmt_ratio(r_two)} in wall time, which on "
+        "this loaded VM is inflated by waiting for cores, see the load average; on an idle machine expect about "
+        "half the 1-thread time); the SH extraction is single-threaded, so on more cores the gap shrinks "
+        "about linearly in the core count, never by two orders of magnitude.\n")
 
 
 def module_tables(runs, fits, out):
@@ -465,6 +471,21 @@ BASELINES = [
     ("bench_sequence", "similarity matrix: 2 threads / 1 thread", r"^Sequence/SimilarityMatrix100/(?P<key>descriptor:\w+)/threads:2$",
      r"^Sequence/SimilarityMatrix100/(?P<key>descriptor:\w+)/threads:1$"),
 ]
+
+
+NOTES = """### Notes on reading the per-module tables
+
+- Google Benchmark measures the CPU time of the calling thread only. A benchmark that starts worker
+  threads and is not registered with `UseRealTime()` or `MeasureProcessCPUTime()` therefore reports
+  little more than the join: in `bench_reeb`, `BM_IntegralGeodesic/.../threads:2` (and the oNLogN fit
+  over those instances) is such a case -- read `ReebGraph/IntegralGeodesic_threads1` in `bench_paper`
+  (one thread, process CPU time) instead. `bench_paper` and `bench_sequence` use process CPU time
+  throughout, and wall time for their 2-thread variants.
+- Complexity fits: Google Benchmark fits `c * f(N)` without a constant term and reports the relative
+  RMS residual; a fit with a large RMS (e.g. the Shape Histogram against N_g, whose time is dominated
+  by N_g-independent work below N_g = 200) says the model is wrong, not that the code is slow. The
+  log-log slopes in sections 2-5 are least-squares exponents over the measured points.
+"""
 
 
 def baseline_section(runs, out):
@@ -556,27 +577,56 @@ def user_section(verdicts, runs, slopes, out):
     sh_slope = [v for (p, f), v in slopes.items() if p == "ShapeHistogram/MeshSize_Ng200" and v is not None]
     rg_slope = [v for (p, f), v in slopes.items() if p == "ReebGraph/Amrg_total_threads1" and v is not None]
     grid = [v for (p, f), v in slopes.items() if p == "grid" and v is not None]
+    # SH / aMRG at every mesh size both were measured at (same family, same mesh).
+    ratios = []
+    for fam in ("person", "bull"):
+        sh_pts = {round(x): t for x, t, _ in series(runs, "bench_paper", f"ShapeHistogram/MeshSize_Ng200/family:{fam}")}
+        for x, t, _ in series(runs, "bench_paper", f"ReebGraph/Amrg_total_threads1/family:{fam}"):
+            if round(x) in sh_pts:
+                ratios.append((x, fam, t / sh_pts[round(x)]))
     if sh_slope and rg_slope:
         lines.append(
-            f"- Scaling: the SH grows with a log-log slope of {min(sh_slope):.2f}-{max(sh_slope):.2f} in N at "
-            f"fixed N_g (mostly the fixed N_g cost plus a small per-triangle term), the aMRG with "
-            f"{min(rg_slope):.2f}-{max(rg_slope):.2f} (N log N times the constant base count). The gap therefore "
-            "WIDENS with mesh size: for dense scans the SH is the cheap descriptor; the aMRG only catches up on "
-            "coarse meshes (see the plot).")
-    if grid:
+            f"- Scaling: at fixed N_g = 200 the SH grows with a log-log slope of {min(sh_slope):.2f}-"
+            f"{max(sh_slope):.2f} in N (a fixed voxel cost plus a per-triangle term), the aMRG with "
+            f"{min(rg_slope):.2f}-{max(rg_slope):.2f} (N log N times the base count, which barely changes with N: see the `bases` counter). "
+            "The gap therefore widens with mesh size.")
+    if ratios:
+        lo = min(ratios, key=lambda r: r[2])
+        hi = max(ratios, key=lambda r: r[2])
         lines.append(
-            f"- The SH's cost is governed by N_g (slope {min(grid):.2f}-{max(grid):.2f} against N_g, below the "
-            "3 of the paper's estimate because only occupied cells and spans are touched): halving N_g to 100 "
-            "cuts its time by roughly 2^slope.")
+            f"- Over all measured sizes the aMRG costs {lo[2]:.3g}x (at {fmt_num(lo[0])} vertices, {lo[1]}) to "
+            f"{hi[2]:.3g}x (at {fmt_num(hi[0])}, {hi[1]}) the SH at N_g = 200; "
+            + ("it is never the cheaper one in this range." if lo[2] > 1 else
+               "it is cheaper only on the smallest meshes."))
+    if grid:
+        k = max(grid)
+        if k < 1.5:
+            lines.append(
+                f"- At ~100K vertices the SH's time depends only weakly on N_g (log-log slope {min(grid):.2f}-"
+                f"{k:.2f} for N_g = 32..256, against 3 in the paper's model): rasterising the triangles and the "
+                "fixed-size histogram and rotation table dominate, so a finer grid is almost free and a coarser "
+                "one saves little.")
+        else:
+            lines.append(
+                f"- The SH's time grows with N_g (slope {min(grid):.2f}-{k:.2f} against N_g); halving N_g cuts it "
+                f"by about 2^{k:.1f}.")
+    seq_rows = []
+    for d in ("shvr", "amrg", "srg", "mds"):
+        ex = one(runs, "bench_sequence", rf"^Sequence/Extract/descriptor:{d}$")
+        di = one(runs, "bench_sequence", rf"^Sequence/DistancePerPair/descriptor:{d}$")
+        if ex and di:
+            seq_rows.append((d, ex.seconds, di.seconds))
+    if seq_rows:
+        parts = [f"{d}: {fmt_time(e)} per frame, {fmt_time(p)} per pair (a 100-frame self-similarity matrix: "
+                 f"{fmt_time(100 * e)} extraction + {fmt_time(5050 * p)} distances)" for d, e, p in seq_rows]
+        lines.append("- For a 3D video (1000-vertex frames), extraction is paid once per frame and the distance once "
+                     "per pair: " + "; ".join(parts) + ". For long sequences (N^2 / 2 pairs) the per-pair cost "
+                     "decides; for short ones the per-frame cost.")
     lines.append(
-        "- For a 3D video, extraction is paid once per frame and the similarity matrix once per pair: the "
-        "sequence table shows which dominates for each descriptor (graph matchings cost far more per pair "
-        "than histogram distances; for the SH the per-pair rotation search can dominate a long sequence).")
-    lines.append(
-        "- The aMRG's cost is almost all mu: fewer bases (larger c) or more cores reduce it linearly; "
-        "the Reeb builder itself is a small fraction. The SRG replaces mu by one sparse eigensolve (phi_2), "
-        "see section 4; MDS canonical forms are the most expensive (all-pairs or landmark geodesics plus an "
-        "eigensolve) and only landmark MDS is usable beyond a few thousand vertices.")
+        "- The aMRG's cost is almost all mu: fewer bases (larger c) or more cores reduce it about linearly; "
+        "the Reeb builder itself is a small fraction. The SRG replaces mu by one sparse eigensolve (phi_2, "
+        "section 4). MDS canonical forms are the most expensive per frame (all-pairs or landmark geodesics "
+        "plus an eigensolve) and only landmark MDS is usable beyond a few thousand vertices.")
     out.extend(lines)
     out.append("")
 
@@ -666,6 +716,7 @@ def main():
     sequence_section(runs, out)
     user_section(verdicts, runs, slopes, out)
     baseline_section(runs, out)
+    out.append(NOTES)
     module_tables(runs, fits, out)
 
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
