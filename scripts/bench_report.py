@@ -655,7 +655,11 @@ def main():
            "**These timings were taken on a shared 2-core VM** (see the load averages above: a load above 2 "
            "means other processes competed for the cores). Single-threaded benchmarks are reported in CPU "
            "time, which waiting for a core does not inflate; multi-threaded ones in wall time, which it does. "
-           "Ratios are between benchmarks of the same run.", ""]
+           "Ratios are between benchmarks of the same run. CPU time is not immune either: when the other vCPU "
+           "(possibly a hyperthread sibling) is busy, the same code runs slower per CPU second -- the same "
+           "100K-vertex aMRG measured 2.2 s in `Paper/` and 4.2 s in `ReebGraph/` of one loaded run. Read ratios "
+           "of benchmarks run back to back (each `Paper/` block runs within a minute) rather than absolute "
+           "times, and expect ~2x noise between sections.", ""]
     if info.get("failed"):
         out.append("**Binaries that failed in this run:** " + ", ".join(info["failed"]) + "\n")
     per_bin = {k[len("seconds_"):]: v for k, v in info.items() if k.startswith("seconds_")}
