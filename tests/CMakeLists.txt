@@ -45,6 +45,9 @@ if(DESCRY_HEADER_CHECK)
   endforeach()
   add_library(descry_header_check OBJECT ${check_sources})
   target_link_libraries(descry_header_check PRIVATE descry::descry descry_dev_flags)
+  # Parsing and template instantiation are what this check is about; skipping code generation
+  # makes it several times cheaper (no object files are written).
+  target_compile_options(descry_header_check PRIVATE -fsyntax-only -O0)
 endif()
 
 add_test(NAME umbrella COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/umbrella_check.cmake)
