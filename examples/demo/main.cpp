@@ -9,11 +9,14 @@
 // written to OUT (default out/demo): summary.json, one PNG and .npy per matrix, ROC CSVs.
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <algorithm>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <descry/descriptor/registry.hpp>
@@ -80,12 +83,30 @@ int main(int argc, char** argv) try {
   std::printf("\n");
   for (const std::string name : {"shvr", "amrg", "mds", "srg"}) {
     if (!registry.contains(name)) continue;
-    const auto d = registry.create(name);
+    // MDS on landmarks: a full 1000 x 1000 eigenproblem per frame would dominate the demo.
+    const descry::DescriptorSettings settings =
+        name == "mds" ? descry::DescriptorSettings{{"method", "landmark"}, {"landmarks", "100"}, {"points", "300"}}
+                      : descry::DescriptorSettings{};
+    const auto d = registry.create(name, settings);
     t0 = Clock::now();
     std::size_t extracted = 0;
     for (const auto& c : clips) {
-      std::vector<descry::AnyDescriptor::Value> values;
-      for (const auto& f : c.frames) values.push_back(d.extract(f));
+      // Frames are independent: extract them on every core (extract is const and thread-safe).
+      std::vector<descry::AnyDescriptor::Value> values(c.frames.size());
+      const unsigned workers = std::max(1u, std::thread::hardware_concurrency());
+      std::vector<std::thread> pool;
+      std::vector<std::exception_ptr> failed(workers);
+      for (unsigned w = 0; w < workers; ++w)
+        pool.emplace_back([&, w] {
+          try {
+            for (std::size_t k = w; k < c.frames.size(); k += workers) values[k] = d.extract(c.frames[k]);
+          } catch (...) {
+            failed[w] = std::current_exception();
+          }
+        });
+      for (auto& t : pool) t.join();
+      for (const auto& e : failed)
+        if (e) std::rethrow_exception(e);
       extracted += values.size();
       matrices[name].push_back(descry::self_similarity_matrix(d, std::span<const descry::AnyDescriptor::Value>(values)));
     }
