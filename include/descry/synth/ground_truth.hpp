@@ -22,7 +22,6 @@
 #include "descry/core/error.hpp"
 #include "descry/core/types.hpp"
 #include "descry/core/up_axis.hpp"
-#include "descry/sequence/temporal_filter.hpp"
 
 namespace descry::synth {
 
@@ -75,10 +74,21 @@ inline Eigen::MatrixXd ground_truth_matrix(const std::vector<VertexMatrix>& fram
 /// renormalised at the ends). Works for rectangular (cross-sequence) matrices too.
 /// \throws InvalidArgument for N_t < 0.
 inline Eigen::MatrixXd temporal_filter(const Eigen::MatrixXd& S, int Nt) {
-  // The same eq. 11 box filter the descriptors' matrices go through, so ground truth and
-  // prediction are filtered identically.
   if (Nt < 0) throw InvalidArgument("temporal_filter: N_t must be non-negative");
-  return BoxFilter{Nt}.apply(S);
+  Eigen::MatrixXd T(S.rows(), S.cols());
+  for (Eigen::Index i = 0; i < S.rows(); ++i)
+    for (Eigen::Index j = 0; j < S.cols(); ++j) {
+      double sum = 0;
+      int n = 0;
+      for (int k = -Nt; k <= Nt; ++k) {
+        const Eigen::Index a = i + k, b = j + k;
+        if (a < 0 || b < 0 || a >= S.rows() || b >= S.cols()) continue;
+        sum += S(a, b);
+        ++n;
+      }
+      T(i, j) = sum / n;  // n >= 1: k = 0 is always inside
+    }
+  return T;
 }
 
 /// Eq. 13 with s_min = 0: S / s_max (s_max <= 0 leaves S unchanged).
