@@ -36,9 +36,10 @@ TEST_SUITE("synth") {
       for (const Pose& p : c.poses) {
         CHECK(p.root.allFinite());
         for (const auto& a : p.angles) CHECK(a.allFinite());
-        // Standing on (or above, in flight) the ground, never below.
-        CHECK(detail::lowest_point(s, p) > -1e-9);
-        CHECK(detail::lowest_point(s, p) < 0.12);
+        // Standing on (or above, in flight) the ground, never below. Qualified: with both
+        // namespaces used, a bare `detail::` would be ambiguous with descry::detail.
+        CHECK(synth::detail::lowest_point(s, p) > -1e-9);
+        CHECK(synth::detail::lowest_point(s, p) < 0.12);
       }
     }
     CHECK_THROWS_AS(make_motion(s, "moonwalk"), InvalidArgument);

@@ -3,8 +3,11 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <vector>
+#include <descry/sequence/roc.hpp>
+#include <descry/sequence/temporal_filter.hpp>
 #include <descry/synth/ground_truth.hpp>
 #include <descry/synth/sequence.hpp>
 
@@ -121,6 +124,14 @@ TEST_SUITE("synth") {
     CHECK(B(1, 3) == 0);
     CHECK(temporal_ground_truth(S, 1, 2.6)(0, 1) == 1);
     CHECK_THROWS_AS(temporal_filter(S, -1), InvalidArgument);
+    // One implementation: these are the sequence module's eq. 11, 13 and 14.
+    CHECK((temporal_filter(S, 2) - BoxFilter{2}.apply(S)).cwiseAbs().maxCoeff() == 0.0);
+    CHECK((threshold_similar(S, 2.5) - classify_similar(S, 2.5).cast<int>()).cwiseAbs().maxCoeff() == 0);
+    CHECK(normalize_by_max(S, 0.0).cwiseAbs().maxCoeff() == 0.0);
+    CHECK_THROWS_AS(normalize_by_max(S, -1.0), InvalidArgument);
+    Eigen::MatrixXd bad = S;
+    bad(1, 2) = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_AS(temporal_filter(bad, 1), InvalidArgument);
   }
 
   TEST_CASE("unstructured frames: own connectivity and vertex count, still closed; ground truth kept") {

@@ -13,7 +13,8 @@
 /// coordinates of frames i and j. Plus the helpers that make the binary ROC ground truth: a
 /// threshold (similar when d < nu) and the temporal version, the eq. 11 box filter along the
 /// diagonal (window 2 N_t + 1, truncated and renormalised at the sequence ends) applied to the
-/// matrix before thresholding.
+/// matrix before thresholding. The helpers are thin names over the sequence module's BoxFilter,
+/// normalise_dissimilarity and classify_similar (one implementation of eq. 11, 13 and 14).
 
 #include <Eigen/Core>
 #include <cmath>
@@ -22,6 +23,8 @@
 #include "descry/core/error.hpp"
 #include "descry/core/types.hpp"
 #include "descry/core/up_axis.hpp"
+#include "descry/sequence/roc.hpp"
+#include "descry/sequence/temporal_filter.hpp"
 
 namespace descry::synth {
 
@@ -72,33 +75,25 @@ inline Eigen::MatrixXd ground_truth_matrix(const std::vector<VertexMatrix>& fram
 /// Eq. 11 time filter: s^t_ij = mean over k in [-N_t, N_t] of s_(i+k)(j+k), taking only the k
 /// for which both indices are inside the matrix (so the window is truncated and the weights
 /// renormalised at the ends). Works for rectangular (cross-sequence) matrices too.
-/// \throws InvalidArgument for N_t < 0.
+/// This is `BoxFilter{N_t}` of sequence/temporal_filter.hpp, so the ground truth and the
+/// descriptors' matrices go through one and the same filter.
+/// \throws InvalidArgument for N_t < 0 or a non-finite entry of S.
 inline Eigen::MatrixXd temporal_filter(const Eigen::MatrixXd& S, int Nt) {
   if (Nt < 0) throw InvalidArgument("temporal_filter: N_t must be non-negative");
-  Eigen::MatrixXd T(S.rows(), S.cols());
-  for (Eigen::Index i = 0; i < S.rows(); ++i)
-    for (Eigen::Index j = 0; j < S.cols(); ++j) {
-      double sum = 0;
-      int n = 0;
-      for (int k = -Nt; k <= Nt; ++k) {
-        const Eigen::Index a = i + k, b = j + k;
-        if (a < 0 || b < 0 || a >= S.rows() || b >= S.cols()) continue;
-        sum += S(a, b);
-        ++n;
-      }
-      T(i, j) = sum / n;  // n >= 1: k = 0 is always inside
-    }
-  return T;
+  return descry::BoxFilter{Nt}.apply(S);
 }
 
-/// Eq. 13 with s_min = 0: S / s_max (s_max <= 0 leaves S unchanged).
+/// Eq. 13 with s_min = 0: S / s_max; `normalise_dissimilarity` of sequence/roc.hpp (s_max = 0
+/// gives all zeros).
+/// \throws InvalidArgument for s_max < 0 or non-finite.
 inline Eigen::MatrixXd normalize_by_max(const Eigen::MatrixXd& S, double s_max) {
-  return s_max > 0 ? Eigen::MatrixXd(S / s_max) : S;
+  return descry::normalise_dissimilarity(S, s_max);
 }
 
-/// Binary ground truth: 1 (similar) where S < nu, else 0.
+/// Binary ground truth: 1 (similar) where S < nu, else 0; `classify_similar` of
+/// sequence/roc.hpp as int entries.
 inline Eigen::MatrixXi threshold_similar(const Eigen::MatrixXd& S, double nu) {
-  return (S.array() < nu).cast<int>().matrix();
+  return descry::classify_similar(S, nu).cast<int>();
 }
 
 /// Temporal binary ground truth: the filtered matrix thresholded.
