@@ -5,13 +5,14 @@
 
 #include <CLI/CLI.hpp>
 
-#include <cstdio>
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <descry/io/read_mesh.hpp>
 #include <descry/spectral/laplace_beltrami_eigs.hpp>
@@ -20,13 +21,31 @@
 
 namespace descry::cli {
 
+// --k and --mass are taken as text and checked in the callback, so a bad value is a one-line
+// `descry: error:` with exit status 1 like every other bad input (CLI11's own checks exit 105).
 struct EigenArgs {
   std::string mesh;
-  int k = 3;
-  MassType mass = MassType::voronoi;
+  std::string k = "3";
+  std::string mass = "voronoi";
   std::string output;
   bool json = false;
 };
+
+/// --k: one integer >= 1. \throws InvalidArgument naming the bad value.
+inline int parse_eigen_count(const std::string& text) {
+  const std::vector<int> v = parse_list<int>(text, "--k");
+  if (v.size() != 1 || v[0] < 1) throw InvalidArgument("--k: '" + text + "' is not one integer >= 1");
+  return v[0];
+}
+
+/// --mass: voronoi or barycentric (any case). \throws InvalidArgument naming the bad value.
+inline MassType parse_mass_type(const std::string& text) {
+  std::string lower = text;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (lower == "voronoi") return MassType::voronoi;
+  if (lower == "barycentric") return MassType::barycentric;
+  throw InvalidArgument("--mass: unknown mass '" + text + "' (valid: voronoi, barycentric)");
+}
 
 /// Writes the eigenvectors one vertex per line, k numbers per line, full precision.
 inline void write_eigenvectors(const std::string& path, const Eigen::MatrixXd& Phi) {
@@ -41,15 +60,17 @@ inline void write_eigenvectors(const std::string& path, const Eigen::MatrixXd& P
 }
 
 inline void run_eigen(const EigenArgs& a) {
+  const int k = parse_eigen_count(a.k);
+  const MassType mass = parse_mass_type(a.mass);
   const EigenMesh mesh = read_mesh(a.mesh);
-  const auto r = laplace_beltrami_eigs(mesh, {.k = a.k, .mass = a.mass});
+  const auto r = laplace_beltrami_eigs(mesh, {.k = k, .mass = mass});
   if (!a.output.empty()) write_eigenvectors(a.output, r.eigenvectors);
   if (a.json) {
     json j;
     j["mesh"] = a.mesh;
     j["vertices"] = num_vertices(mesh);
-    j["k"] = a.k;
-    j["mass"] = a.mass == MassType::voronoi ? "voronoi" : "barycentric";
+    j["k"] = k;
+    j["mass"] = mass == MassType::voronoi ? "voronoi" : "barycentric";
     j["eigenvalues"] = to_json_vec(r.eigenvalues);
     j["converged"] = r.converged;
     j["zero_multiplicity"] = r.zero_multiplicity;
@@ -60,8 +81,8 @@ inline void run_eigen(const EigenArgs& a) {
   }
   auto& o = std::cout;
   o << std::setprecision(10);
-  o << a.mesh << ": " << a.k << " smallest Laplace-Beltrami eigenvalues (1/m^2, "
-    << (a.mass == MassType::voronoi ? "mixed Voronoi" : "barycentric") << " mass)\n";
+  o << a.mesh << ": " << k << " smallest Laplace-Beltrami eigenvalues (1/m^2, "
+    << (mass == MassType::voronoi ? "mixed Voronoi" : "barycentric") << " mass)\n";
   for (Eigen::Index i = 0; i < r.eigenvalues.size(); ++i) o << "  " << i << "  " << r.eigenvalues[i] << "\n";
   o << "  components " << r.num_components << ", zero eigenvalue multiplicity " << r.zero_multiplicity << "\n";
   if (!a.output.empty()) o << "  eigenvectors (one vertex per line) written to " << a.output << "\n";
@@ -75,11 +96,8 @@ inline void register_cmd_eigen(CLI::App& app) {
       "eigen", "The k smallest Laplace-Beltrami eigenpairs (cotangent stiffness, lumped mass; R-orthonormal, "
                "ascending, sign: largest entry positive)");
   sub->add_option("mesh", args->mesh, "mesh file (.off, .obj, .ply, .stl)")->required();
-  sub->add_option("--k", args->k, "number of eigenpairs (default 3)")->check(CLI::PositiveNumber);
-  const std::map<std::string, descry::MassType> masses{{"voronoi", descry::MassType::voronoi},
-                                                        {"barycentric", descry::MassType::barycentric}};
-  sub->add_option("--mass", args->mass, "vertex areas: voronoi (mixed, default) or barycentric")
-      ->transform(CLI::CheckedTransformer(masses, CLI::ignore_case));
+  sub->add_option("--k", args->k, "number of eigenpairs, 1 <= K <= #V (default 3)")->type_name("INT");
+  sub->add_option("--mass", args->mass, "vertex areas: voronoi (mixed, default) or barycentric")->type_name("TEXT");
   sub->add_option("-o,--output", args->output, "write the eigenvectors: one vertex per line, k numbers per line");
   sub->add_flag("--json", args->json, "machine-readable output on stdout");
   sub->callback([args] { descry::cli::run_eigen(*args); });

@@ -32,7 +32,9 @@ struct GeodesicArgs {
 };
 
 inline void run_geodesic(const GeodesicArgs& a) {
+  // Checked here rather than by CLI11, so a bad value is a one-line `descry: error:` with exit 1.
   const GeodesicMethod method = parse_geodesic_method(a.backend);
+  if (!(a.radius >= 0)) throw InvalidArgument("--radius must be >= 0 metres, got " + std::to_string(a.radius));
   const std::vector<Index> sources = parse_list<Index>(a.sources, "--source");
   const EigenMesh mesh = read_mesh(a.mesh);
   check_sources(sources, num_vertices(mesh), "--source");
@@ -96,9 +98,8 @@ inline void register_cmd_geodesic(CLI::App& app) {
                                                  "the nearest source; unreachable vertices are inf)");
   sub->add_option("mesh", args->mesh, "mesh file")->required();
   sub->add_option("--source", args->sources, "source vertex indices, comma separated (0-based)")->required();
-  sub->add_option("--backend", args->backend, "dijkstra (edge graph, exact graph distances), heat, or fmm (fast "
-                                              "marching, first-order accurate)")
-      ->check(CLI::IsMember({"dijkstra", "heat", "fmm"}));
+  sub->add_option("--backend", args->backend, "dijkstra (default; edge graph, exact graph distances), heat, or fmm "
+                                              "(fast marching, first-order accurate)");
   sub->add_option("--radius", args->radius, "stop at this distance in metres (farther vertices are inf)");
   sub->add_option("-o,--output", args->output, "write one distance per vertex per line to this file");
   sub->add_flag("--json", args->json, "machine-readable output on stdout: backend, sources, max, mean (max and mean "

@@ -10,6 +10,8 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <descry/io/read_mesh.hpp>
 #include <descry/io/write_mesh.hpp>
@@ -19,9 +21,11 @@
 
 namespace descry::cli {
 
+// --landmarks and --backend are checked in the callback, so a bad value is a one-line
+// `descry: error:` with exit status 1 like every other bad input (CLI11's own checks exit 105).
 struct MdsArgs {
   std::string mesh;
-  int landmarks = -1;  // -1: automatic, 0: full MDS, > 0: landmark MDS with that many landmarks
+  std::string landmarks;  // empty: automatic, 0: full MDS, > 0: landmark MDS with that many landmarks
   std::string backend = "fmm";
   std::string output;
   bool json = false;
@@ -34,11 +38,15 @@ inline const char* mds_method_name(MdsMethod m) {
 inline void run_mds(const MdsArgs& a) {
   CanonicalFormOptions o;
   o.backend = parse_geodesic_method(a.backend);
-  if (a.landmarks < -1) throw InvalidArgument("--landmarks must be >= 0 (0: full MDS)");
-  if (a.landmarks == 0) o.method = MdsMethod::full;
-  if (a.landmarks > 0) {
-    o.method = MdsMethod::landmark;
-    o.landmarks = a.landmarks;
+  if (!a.landmarks.empty()) {
+    const std::vector<Index> n = parse_list<Index>(a.landmarks, "--landmarks");
+    if (n.size() != 1 || n[0] < 0)
+      throw InvalidArgument("--landmarks: '" + a.landmarks + "' is not one integer >= 0 (0: full MDS)");
+    if (n[0] == 0) o.method = MdsMethod::full;
+    if (n[0] > 0) {
+      o.method = MdsMethod::landmark;
+      o.landmarks = n[0];
+    }
   }
   const EigenMesh mesh = read_mesh(a.mesh);
   const auto t0 = std::chrono::steady_clock::now();
@@ -57,7 +65,12 @@ inline void run_mds(const MdsArgs& a) {
     json j;
     j["backend"] = geodesic_method_name(cf.backend);
     j["method"] = mds_method_name(cf.method_used);
-    j["points"] = cf.points.rows();
+    // The canonical form itself: one [x, y, z] (metres) per row of cf.vertices, i.e. per mesh
+    // vertex in vertex order.
+    json pts = json::array();
+    for (Eigen::Index i = 0; i < cf.points.rows(); ++i) pts.push_back({cf.points(i, 0), cf.points(i, 1), cf.points(i, 2)});
+    j["points"] = std::move(pts);
+    j["vertices"] = cf.points.rows();
     j["landmarks"] = cf.landmarks.size();
     j["eigenvalues"] = to_json_vec(r.eigenvalues);
     j["negative_eigenvalues"] = to_json_vec(r.negative_eigenvalues);
@@ -90,11 +103,12 @@ inline void register_cmd_mds(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("mds", "MDS canonical form (Elad & Kimmel): geodesic distances embedded in R^3 "
                                             "by classical or landmark MDS, centred on its principal axes");
   sub->add_option("mesh", args->mesh, "mesh file (one connected component)")->required();
-  sub->add_option("--landmarks", args->landmarks, "landmark MDS with N farthest-point landmarks; 0 = full MDS; "
-                                                  "default: full up to 2000 vertices, else 150 landmarks");
-  sub->add_option("--backend", args->backend, "geodesic backend: fmm (default), dijkstra or heat")
-      ->check(CLI::IsMember({"dijkstra", "heat", "fmm"}));
+  sub->add_option("--landmarks", args->landmarks, "landmark MDS with N farthest-point landmarks (4 <= N <= #V); "
+                                                  "0 = full MDS; default: full up to 2000 vertices, else 150 landmarks")
+      ->type_name("INT");
+  sub->add_option("--backend", args->backend, "geodesic backend: fmm (default), dijkstra or heat");
   sub->add_option("-o,--output", args->output, "write the canonical form as a mesh (same faces), e.g. canonical.off");
-  sub->add_flag("--json", args->json, "machine-readable output: points (count), eigenvalues, stress, strain, ...");
+  sub->add_flag("--json", args->json, "machine-readable output: points (the canonical form, [x, y, z] per vertex), "
+                                      "vertices (their count), eigenvalues, stress, strain, ...");
   sub->callback([args] { descry::cli::run_mds(*args); });
 }
