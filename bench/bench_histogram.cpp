@@ -20,6 +20,88 @@ using namespace descry;
 
 namespace {
 
+// The fast search as it was before the compact-cell estimate (commit dc968ed), kept here so that
+// before/after are measured in the same binary.
+namespace legacy {
+using descry::infinity;
+template <HistogramDistance D = L1Distance>
+RotationMatch rotation_distance_before(const RotationTable& p, const RotationTable& q, const D& d = {}) {
+  descry::detail::check_compatible(p, q, "rotation_distance");
+  const Index C = p.cells, N = p.coarse_phi, S = p.sub, F = N * S;
+  std::vector<double> rs(static_cast<std::size_t>(N));
+  std::vector<double> lb;
+  Index first = 0;
+  if constexpr (MergeBoundedDistance<D>) {
+    lb.resize(static_cast<std::size_t>(F));
+    const double factor = d.merge_factor(C);
+    double best = infinity;
+    for (Index s = 0; s < S; ++s) {
+      const double* om = q.offset_marginal.data() + static_cast<std::size_t>(s) * N;
+      for (Index a = 0; a < N; ++a) {
+        // Row phi of p meets row (phi - a) mod N of O_s.
+        const double v = factor * descry::detail::term_sum(p.coarse_marginal.data() + a, om, N, d);
+        const Index n = S * a + s;
+        lb[n] = v;
+        if (v < best || (v == best && n < first)) {
+          best = v;
+          first = n;
+        }
+      }
+    }
+  }
+  double best_sum = infinity;
+  Index best_n = -1, evaluated = 0;
+  auto evaluate = [&](Index n) {
+    const Index s = n % S, a = n / S;
+    const double bound = best_sum * (1.0 + 1e-12);
+    double partial = 0.0;
+    const double* o = q.offsets.data() + static_cast<std::size_t>(s) * N * C;
+    for (Index ph = 0; ph < N; ++ph) {
+      const Index row = ph + a < N ? ph + a : ph + a - N;
+      const double v = descry::detail::term_sum(p.coarse_t.data() + static_cast<std::size_t>(row) * C,
+                                        o + static_cast<std::size_t>(ph) * C, C, d);
+      rs[row] = v;
+      partial += v;
+      if (partial > bound) return;
+    }
+    ++evaluated;
+    double total = 0.0;
+    for (Index ph = 0; ph < N; ++ph) total += rs[ph];
+    if (total < best_sum || (total == best_sum && n < best_n)) {
+      best_sum = total;
+      best_n = n;
+    }
+  };
+  evaluate(first);
+  for (Index n = 0; n < F; ++n) {
+    if (n == first) continue;
+    if constexpr (MergeBoundedDistance<D>) {
+      const double limit = best_sum * (1.0 + 1e-9) + 1e-12;
+      if (lb[n] > limit) continue;
+      if (C > p.n1 && descry::detail::m0_bound_exceeds(p, q, n, limit, d)) continue;
+    }
+    evaluate(n);
+  }
+  RotationMatch m;
+  m.distance = d.finish(best_sum, p.mass, q.mass);
+  m.shift = best_n;
+  m.angle_deg = 360.0 * double(best_n) / double(F);
+  m.evaluated = evaluated;
+  return m;
+}
+
+}  // namespace legacy
+
+/// Selects the search under test: After = the library's rotation_distance, Before = legacy.
+enum Variant { After, Before };
+template <Variant V, class D>
+RotationMatch search(const RotationTable& p, const RotationTable& q, const D& d) {
+  if constexpr (V == After)
+    return rotation_distance(p, q, d);
+  else
+    return legacy::rotation_distance_before(p, q, d);
+}
+
 // ~104K vertices, ~208K faces, closed (genus 1): the paper's "N = 100K" mesh size.
 const EigenMesh& big_mesh() {
   static const EigenMesh m = test::torus(456, 228, 1.0, 0.45);
@@ -195,12 +277,13 @@ const std::vector<ShapeHistogramValue>& database() {
   return db;
 }
 
+template <Variant V>
 void BM_RotationDistance_Fast(benchmark::State& st) {
   const auto& db = database();
   std::size_t i = 0, j = 1;
   std::int64_t evaluated = 0, pairs = 0;
   for (auto _ : st) {
-    const auto m = rotation_distance(db[i].table, db[j].table, L1Distance{});
+    const auto m = search<V>(db[i].table, db[j].table, L1Distance{});
     benchmark::DoNotOptimize(m.distance);
     evaluated += m.evaluated;
     ++pairs;
@@ -213,16 +296,18 @@ void BM_RotationDistance_Fast(benchmark::State& st) {
   st.counters["pairs/s"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate);
   st.counters["rotations_summed/pair"] = double(evaluated) / double(std::max<std::int64_t>(1, pairs));
 }
-BENCHMARK(BM_RotationDistance_Fast);
+BENCHMARK_TEMPLATE(BM_RotationDistance_Fast, After);
+BENCHMARK_TEMPLATE(BM_RotationDistance_Fast, Before);
 
 // Pairs of similar shapes only (the figure under rotations and mild stretches: indices 0..7), the
 // k-NN / transition-search regime, and pairs of dissimilar shapes only (figure vs tipped / ball).
+template <Variant V>
 void BM_RotationDistance_FastSimilar(benchmark::State& st) {
   const auto& db = database();
   std::size_t i = 0, j = 1;
   std::int64_t pairs = 0, evaluated = 0;
   for (auto _ : st) {
-    const auto m = rotation_distance(db[i].table, db[j].table, L1Distance{});
+    const auto m = search<V>(db[i].table, db[j].table, L1Distance{});
     benchmark::DoNotOptimize(m.distance);
     evaluated += m.evaluated;
     ++pairs;
@@ -233,20 +318,23 @@ void BM_RotationDistance_FastSimilar(benchmark::State& st) {
   st.counters["pairs/s"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate);
   st.counters["rotations_summed/pair"] = double(evaluated) / double(std::max<std::int64_t>(1, pairs));
 }
-BENCHMARK(BM_RotationDistance_FastSimilar);
+BENCHMARK_TEMPLATE(BM_RotationDistance_FastSimilar, After);
+BENCHMARK_TEMPLATE(BM_RotationDistance_FastSimilar, Before);
 
+template <Variant V>
 void BM_RotationDistance_FastDissimilar(benchmark::State& st) {
   const auto& db = database();
   std::size_t i = 0;
   std::int64_t pairs = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(rotation_distance(db[i % 8].table, db[8 + (i / 8) % 2].table, L1Distance{}).distance);
+    benchmark::DoNotOptimize(search<V>(db[i % 8].table, db[8 + (i / 8) % 2].table, L1Distance{}).distance);
     ++pairs;
     ++i;
   }
   st.counters["pairs/s"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RotationDistance_FastDissimilar);
+BENCHMARK_TEMPLATE(BM_RotationDistance_FastDissimilar, After);
+BENCHMARK_TEMPLATE(BM_RotationDistance_FastDissimilar, Before);
 
 void BM_RotationDistance_NaiveSimilar(benchmark::State& st) {
   const auto& db = database();
@@ -264,6 +352,7 @@ void BM_RotationDistance_NaiveSimilar(benchmark::State& st) {
 }
 BENCHMARK(BM_RotationDistance_NaiveSimilar)->Unit(benchmark::kMillisecond);
 
+template <Variant V>
 void BM_RotationDistance_FastNoPruning(benchmark::State& st) {
   // The same search with a user-style policy lacking merge_factor: no lower bound, early exit only.
   struct L1NoBound {
@@ -275,7 +364,7 @@ void BM_RotationDistance_FastNoPruning(benchmark::State& st) {
   std::size_t i = 0, j = 1;
   std::int64_t pairs = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(rotation_distance(db[i].table, db[j].table, L1NoBound{}).distance);
+    benchmark::DoNotOptimize(search<V>(db[i].table, db[j].table, L1NoBound{}).distance);
     ++pairs;
     j = (j + 1) % db.size();
     if (j == i) j = (j + 1) % db.size();
@@ -283,7 +372,8 @@ void BM_RotationDistance_FastNoPruning(benchmark::State& st) {
   }
   st.counters["pairs/s"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RotationDistance_FastNoPruning);
+BENCHMARK_TEMPLATE(BM_RotationDistance_FastNoPruning, After);
+BENCHMARK_TEMPLATE(BM_RotationDistance_FastNoPruning, Before);
 
 void BM_RotationDistance_Naive(benchmark::State& st) {
   const auto& db = database();

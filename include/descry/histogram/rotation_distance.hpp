@@ -27,10 +27,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "descry/core/error.hpp"
@@ -57,14 +60,21 @@ struct RotationTable {
   std::vector<double> coarse_m0, offset_m0;
   /// (r, theta) marginal: sum over the azimuth of each cell (C values); rotation invariant.
   std::vector<double> cell_marginal;
-  /// Total mass (sum of SH*).
-  double mass = 0.0;
+  /// Whether cell c has a non-zero coarse (resp. fine) value at some azimuth (C values each):
+  /// cells empty on one side add a shift-independent amount (rotation_distance).
+  std::vector<std::uint8_t> coarse_nonzero, fine_nonzero;
+  /// Sums of |value| over the azimuth per cell: of SH (C) and of each O_s (S x C).
+  std::vector<double> coarse_cell_abs, offset_cell_abs;
+  /// Total mass (sum of SH*) and the larger of sum |SH| and sum |SH*|.
+  double mass = 0.0, abs_mass = 0.0;
 
   Index fine_bins() const { return coarse_phi * sub; }
   /// Bytes held (for memory planning: 8 * C * N * (S + 1) + small).
   std::size_t bytes() const {
     return 8 * (coarse_t.size() + offsets.size() + coarse_marginal.size() + offset_marginal.size() +
-                cell_marginal.size());
+                coarse_m0.size() + offset_m0.size() + cell_marginal.size() + coarse_cell_abs.size() +
+                offset_cell_abs.size()) +
+           coarse_nonzero.size() + fine_nonzero.size();
   }
 };
 
@@ -145,7 +155,26 @@ inline RotationTable make_rotation_table(std::span<const double> coarse, std::sp
       for (Index l1 = 0; l1 < t.n1; ++l1)
         t.offset_m0[static_cast<std::size_t>(sp) * t.n1 + l1] +=
             t.offsets[static_cast<std::size_t>(sp) * C + l0 * t.n1 + l1];
+  t.coarse_nonzero.assign(C, 0);
+  t.fine_nonzero.assign(C, 0);
+  for (Index c = 0; c < C; ++c) {
+    for (Index p = 0; p < N; ++p) t.coarse_nonzero[c] |= coarse[static_cast<std::size_t>(c) * N + p] != 0.0;
+    for (Index f = 0; f < F; ++f) t.fine_nonzero[c] |= fine[static_cast<std::size_t>(c) * F + f] != 0.0;
+  }
+  t.coarse_cell_abs.assign(C, 0.0);
+  t.offset_cell_abs.assign(static_cast<std::size_t>(S) * C, 0.0);
+  for (Index p = 0; p < N; ++p)
+    for (Index c = 0; c < C; ++c) t.coarse_cell_abs[c] += std::abs(t.coarse_t[static_cast<std::size_t>(p) * C + c]);
+  for (Index s = 0; s < S; ++s)
+    for (Index p = 0; p < N; ++p)
+      for (Index c = 0; c < C; ++c)
+        t.offset_cell_abs[static_cast<std::size_t>(s) * C + c] +=
+            std::abs(t.offsets[(static_cast<std::size_t>(s) * N + p) * C + c]);
   t.mass = detail::mass_of(fine);
+  double ac = 0.0, af = 0.0;
+  for (double x : coarse) ac += std::abs(x);
+  for (double x : fine) af += std::abs(x);
+  t.abs_mass = std::max(ac, af);
   return t;
 }
 
@@ -180,6 +209,136 @@ bool m0_bound_exceeds(const RotationTable& p, const RotationTable& q, Index n, d
 }
 }  // namespace detail
 
+namespace detail {
+
+/// Below this many candidate shifts (after the azimuth-marginal bound) the search works on the
+/// full tables; above it, it first gathers the cells that both sides occupy (see rotation_distance).
+inline constexpr std::size_t few_candidates = 64;
+
+/// sum_i term(a_i, b_i) over n pairs, in blocks of 32 with 4 accumulators, returning as soon as a
+/// block ends with the running sum above `limit` (a value > limit is then returned). The order is
+/// not the canonical one of term_sum: callers treat the result as an estimate (error analysis in
+/// rotation_distance).
+template <class D>
+inline double term_sum_until(const double* a, const double* b, Index n, double start, double limit,
+                                    const D& d) {
+  double total = start;
+  Index i = 0;
+  while (i < n) {
+    const Index end = std::min<Index>(n, i + 32);
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (; i + 4 <= end; i += 4) {
+      s0 += d.term(a[i], b[i]);
+      s1 += d.term(a[i + 1], b[i + 1]);
+      s2 += d.term(a[i + 2], b[i + 2]);
+      s3 += d.term(a[i + 3], b[i + 3]);
+    }
+    for (; i < end; ++i) s0 += d.term(a[i], b[i]);
+    total += (s0 + s1) + (s2 + s3);
+    if (total > limit) return total;
+  }
+  return total;
+}
+
+/// Distances whose term has a vector form here: |a - b| times a power of two (exact scaling).
+template <class D>
+inline constexpr bool abs_diff_term = std::is_same_v<D, L1Distance> || std::is_same_v<D, IntersectionDistance>;
+
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define DESCRY_HISTOGRAM_SIMD 1
+/// sum |a_i - b_i| with early exit (as term_sum_until_scalar), T = float or double, in 32-byte
+/// vectors (SSE2 pairs, or AVX2 when inlined into the avx2 clone below), 4 accumulators, blocks
+/// of <= 256 elements: each block is summed in T, the blocks in double.
+template <class T>
+[[gnu::always_inline]] inline double abs_diff_sum_until_body(const T* a, const T* b, Index n, double start,
+                                                             double limit) {
+  using I = std::conditional_t<sizeof(T) == 4, std::int32_t, std::int64_t>;
+  typedef T vT __attribute__((vector_size(32)));
+  typedef I vI __attribute__((vector_size(32)));
+  constexpr Index L = 32 / sizeof(T), step = 4 * L;
+  vI mask;
+  for (Index l = 0; l < L; ++l) mask[l] = std::numeric_limits<I>::max();
+  double total = start;
+  Index i = 0;
+  while (i + step <= n) {
+    const Index end = std::min<Index>(n, i + 256) / step * step;
+    vT s0 = {}, s1 = {}, s2 = {}, s3 = {};
+    for (; i < end; i += step) {
+      vT x0, y0, x1, y1, x2, y2, x3, y3;
+      __builtin_memcpy(&x0, a + i, sizeof x0);
+      __builtin_memcpy(&y0, b + i, sizeof y0);
+      __builtin_memcpy(&x1, a + i + L, sizeof x1);
+      __builtin_memcpy(&y1, b + i + L, sizeof y1);
+      __builtin_memcpy(&x2, a + i + 2 * L, sizeof x2);
+      __builtin_memcpy(&y2, b + i + 2 * L, sizeof y2);
+      __builtin_memcpy(&x3, a + i + 3 * L, sizeof x3);
+      __builtin_memcpy(&y3, b + i + 3 * L, sizeof y3);
+      s0 += reinterpret_cast<vT>(reinterpret_cast<vI>(x0 - y0) & mask);
+      s1 += reinterpret_cast<vT>(reinterpret_cast<vI>(x1 - y1) & mask);
+      s2 += reinterpret_cast<vT>(reinterpret_cast<vI>(x2 - y2) & mask);
+      s3 += reinterpret_cast<vT>(reinterpret_cast<vI>(x3 - y3) & mask);
+    }
+    vT v = (s0 + s1) + (s2 + s3);
+    T w[L];
+    __builtin_memcpy(w, &v, sizeof v);
+    for (Index h = L / 2; h >= 1; h /= 2)
+      for (Index l = 0; l < h; ++l) w[l] += w[l + h];
+    total += double(w[0]);
+    if (total > limit) return total;
+  }
+  vT t = {};
+  for (; i + L <= n; i += L) {
+    vT x, y;
+    __builtin_memcpy(&x, a + i, sizeof x);
+    __builtin_memcpy(&y, b + i, sizeof y);
+    t += reinterpret_cast<vT>(reinterpret_cast<vI>(x - y) & mask);
+  }
+  T w[L];
+  __builtin_memcpy(w, &t, sizeof t);
+  for (; i < n; ++i) w[0] += std::abs(a[i] - b[i]);
+  for (Index h = L / 2; h >= 1; h /= 2)
+    for (Index l = 0; l < h; ++l) w[l] += w[l + h];
+  return total + double(w[0]);
+}
+template <class T>
+inline double abs_diff_sum_until_default(const T* a, const T* b, Index n, double start, double limit) {
+  return abs_diff_sum_until_body(a, b, n, start, limit);
+}
+template <class T>
+[[gnu::target("avx2")]] inline double abs_diff_sum_until_avx2(const T* a, const T* b, Index n, double start,
+                                                              double limit) {
+  return abs_diff_sum_until_body(a, b, n, start, limit);
+}
+/// Whether this CPU runs the avx2 clone (cached: the answer cannot change while running).
+inline bool cpu_has_avx2() {
+  static const bool yes = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return yes;
+}
+#endif
+
+/// sum |a_i - b_i| with early exit, T = float or double (vector kernel where available).
+template <class T>
+inline double abs_diff_sum_until(const T* a, const T* b, Index n, double start, double limit) {
+#ifdef DESCRY_HISTOGRAM_SIMD
+  return cpu_has_avx2() ? abs_diff_sum_until_avx2(a, b, n, start, limit)
+                        : abs_diff_sum_until_default(a, b, n, start, limit);
+#else
+  double total = start;
+  for (Index i = 0; i < n; i += 256) {
+    T block = 0;
+    for (Index j = i; j < std::min<Index>(n, i + 256); ++j) block += std::abs(a[j] - b[j]);
+    total += double(block);
+    if (total > limit) return total;
+  }
+  return total;
+#endif
+}
+
+}  // namespace detail
+
 /// Fast exact eq. 6 (see the file comment).
 /// \throws InvalidArgument if the two tables have different layouts.
 template <HistogramDistance D = L1Distance>
@@ -187,28 +346,9 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
   detail::check_compatible(p, q, "rotation_distance");
   const Index C = p.cells, N = p.coarse_phi, S = p.sub, F = N * S;
   std::vector<double> rs(static_cast<std::size_t>(N));
-  std::vector<double> lb;
-  Index first = 0;
-  if constexpr (MergeBoundedDistance<D>) {
-    lb.resize(static_cast<std::size_t>(F));
-    const double factor = d.merge_factor(C);
-    double best = infinity;
-    for (Index s = 0; s < S; ++s) {
-      const double* om = q.offset_marginal.data() + static_cast<std::size_t>(s) * N;
-      for (Index a = 0; a < N; ++a) {
-        // Row phi of p meets row (phi - a) mod N of O_s.
-        const double v = factor * detail::term_sum(p.coarse_marginal.data() + a, om, N, d);
-        const Index n = S * a + s;
-        lb[n] = v;
-        if (v < best || (v == best && n < first)) {
-          best = v;
-          first = n;
-        }
-      }
-    }
-  }
   double best_sum = infinity;
   Index best_n = -1, evaluated = 0;
+  // The canonical sum of shift n (the naive search's order), abandoned once it exceeds the best.
   auto evaluate = [&](Index n) {
     const Index s = n % S, a = n / S;
     const double bound = best_sum * (1.0 + 1e-12);
@@ -230,15 +370,155 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       best_n = n;
     }
   };
-  evaluate(first);
-  for (Index n = 0; n < F; ++n) {
-    if (n == first) continue;
-    if constexpr (MergeBoundedDistance<D>) {
-      const double limit = best_sum * (1.0 + 1e-9) + 1e-12;
-      if (lb[n] > limit) continue;
-      if (C > p.n1 && detail::m0_bound_exceeds(p, q, n, limit, d)) continue;
+  // Candidate shifts, increasing: those the azimuth-marginal bound cannot exclude.
+  std::vector<Index> cand;
+  cand.reserve(static_cast<std::size_t>(F));
+  if constexpr (MergeBoundedDistance<D>) {
+    std::vector<double> lb(static_cast<std::size_t>(F));
+    const double factor = d.merge_factor(C);
+    double lo = infinity;
+    Index first = 0;
+    for (Index s = 0; s < S; ++s) {
+      const double* om = q.offset_marginal.data() + static_cast<std::size_t>(s) * N;
+      for (Index a = 0; a < N; ++a) {
+        // Row phi of p meets row (phi - a) mod N of O_s.
+        const double v = factor * detail::term_sum(p.coarse_marginal.data() + a, om, N, d);
+        const Index n = S * a + s;
+        lb[n] = v;
+        if (v < lo || (v == lo && n < first)) {
+          lo = v;
+          first = n;
+        }
+      }
     }
-    evaluate(n);
+    evaluate(first);
+    const double limit = best_sum * (1.0 + 1e-9) + 1e-12;
+    for (Index n = 0; n < F; ++n)
+      if (n != first && lb[n] <= limit) cand.push_back(n);
+    if (cand.size() <= detail::few_candidates) {
+      // Similar shapes: few candidates; a second bound, then the canonical sums directly.
+      for (Index n : cand) {
+        const double lim = best_sum * (1.0 + 1e-9) + 1e-12;
+        if (lb[n] > lim) continue;
+        if (C > p.n1 && detail::m0_bound_exceeds(p, q, n, lim, d)) continue;
+        evaluate(n);
+      }
+      cand.clear();
+    }
+  } else {
+    evaluate(0);
+    for (Index n = 1; n < F; ++n) cand.push_back(n);
+  }
+  if (!cand.empty()) {
+    // Many candidates (dissimilar shapes, or a shape nearly uniform in azimuth: the distance then
+    // hardly depends on the shift). A cell that one side leaves empty over the whole azimuth adds
+    // the same sum to every shift with the same sub-bin offset s (K_s below), so each candidate
+    // is first estimated on the cells both sides occupy, gathered so that the A-row window of p
+    // and the O_s block are contiguous: one flat sum of N * K terms per shift.
+    std::vector<Index> both, p_only, q_only;
+    for (Index c = 0; c < C; ++c) {
+      const bool hp = p.coarse_nonzero[c] != 0, hq = q.fine_nonzero[c] != 0;
+      if (hp && hq) both.push_back(c);
+      else if (hp) p_only.push_back(c);
+      else if (hq) q_only.push_back(c);
+    }
+    // Rows padded with zero pairs (term 0) to K, so that N * K is a multiple of 8 (whole vectors).
+    const Index K0 = static_cast<Index>(both.size()), pad = 8 / std::gcd(N, Index(8));
+    const Index K = (K0 + pad - 1) / pad * pad;
+    const std::size_t NK = static_cast<std::size_t>(N) * K;
+    std::vector<double> ks(static_cast<std::size_t>(S), 0.0);
+    double kp = 0.0;
+    if constexpr (detail::abs_diff_term<D>) {
+      // term(x, 0) = term(0, x) = k |x|: the per-cell sums of |x| are in the tables.
+      const double k = d.term(1.0, 0.0);
+      for (Index c : p_only) kp += p.coarse_cell_abs[c];
+      kp *= k;
+      if (!q_only.empty())
+        for (Index s = 0; s < S; ++s) {
+          double v = 0.0;
+          for (Index c : q_only) v += q.offset_cell_abs[static_cast<std::size_t>(s) * C + c];
+          ks[s] = k * v;
+        }
+    } else {
+      for (Index ph = 0; ph < N; ++ph) {
+        const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
+        for (Index c : p_only) kp += d.term(row[c], 0.0);
+      }
+      if (!q_only.empty())
+        for (Index s = 0; s < S; ++s) {
+          double v = 0.0;
+          for (Index ph = 0; ph < N; ++ph) {
+            const double* row = q.offsets.data() + (static_cast<std::size_t>(s) * N + ph) * C;
+            for (Index c : q_only) v += d.term(0.0, row[c]);
+          }
+          ks[s] = v;
+        }
+    }
+    // Error analysis. The canonical sum and a double estimate add the same term values (empty
+    // pairs give 0) in different orders: for m terms >= 0 they differ by at most 2 (m - 1) u
+    // times the sum (u = 2^-53), so estimate > best (1 + slack) proves canonical > best.
+    const double slack = 4.0 * double(N * C + 2) * std::numeric_limits<double>::epsilon() / 2.0;
+    // abs_diff distances are estimated in float (twice the lanes): with u_f = 2^-24, rounding the
+    // inputs and the difference moves each |a - b| by at most 2.01 u_f (|a| + |b|), i.e. the sum
+    // by 2.01 u_f (M_p + M_q) (M = absolute mass) plus 2^-149 per term for subnormals, and each
+    // block of <= 256 terms is summed with relative error <= 256 u_f; doubled for safety below.
+    auto search = [&](auto zero) {
+      using T = decltype(zero);
+      std::vector<T> pk(2 * NK), ok(static_cast<std::size_t>(S) * NK);
+      for (Index ph = 0; ph < N; ++ph) {
+        const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
+        T* dst = pk.data() + static_cast<std::size_t>(ph) * K;
+        for (Index k = 0; k < K0; ++k) dst[k] = static_cast<T>(row[both[k]]);
+      }
+      std::copy(pk.begin(), pk.begin() + static_cast<std::ptrdiff_t>(NK), pk.begin() + static_cast<std::ptrdiff_t>(NK));
+      for (Index s = 0; s < S; ++s)
+        for (Index ph = 0; ph < N; ++ph) {
+          const double* row = q.offsets.data() + (static_cast<std::size_t>(s) * N + ph) * C;
+          T* dst = ok.data() + static_cast<std::size_t>(s) * NK + static_cast<std::size_t>(ph) * K;
+          for (Index k = 0; k < K0; ++k) dst[k] = static_cast<T>(row[both[k]]);
+        }
+      constexpr bool single = std::is_same_v<T, float>;
+      const double uf = std::ldexp(1.0, -24);
+      const double conv = single ? 2 * (2.01 * uf * (p.abs_mass + q.abs_mass) + double(NK) * std::ldexp(1.0, -149)) : 0.0;
+      const double block_rel = single ? 2 * 256 * uf : 0.0;
+      const double k = detail::abs_diff_term<D> ? d.term(1.0, 0.0) : 1.0;  // term = k |a - b|, k a power of two
+      // estimate above thr(U) => canonical sum above U; canonical sum <= upper(estimate).
+      auto thr = [&](double U) { return ((U * (1.0 + slack)) / k + conv) * (1.0 + block_rel); };
+      auto upper = [&](double e) { return k * (e * (1.0 + block_rel) + conv) * (1.0 + slack); };
+      // Pass 1: estimates of all candidates, pruned against the best upper bound so far.
+      double U = best_sum;
+      std::vector<std::pair<double, Index>> kept;
+      for (Index n : cand) {
+        const Index s = n % S, a = n / S;
+        const double limit = thr(U);
+        const T* x = pk.data() + static_cast<std::size_t>(a) * K;
+        const T* y = ok.data() + static_cast<std::size_t>(s) * NK;
+        const double start = (kp + ks[s]) / k;
+        double est;
+        if constexpr (detail::abs_diff_term<D>)
+          est = detail::abs_diff_sum_until(x, y, static_cast<Index>(NK), start, limit);
+        else
+          est = detail::term_sum_until(x, y, static_cast<Index>(NK), start, limit, d);
+        if (est > limit) continue;
+        kept.emplace_back(est, n);
+        U = std::min(U, upper(est));
+      }
+      // Pass 2: canonical sums in increasing estimate, until an estimate proves the rest worse.
+      std::sort(kept.begin(), kept.end());
+      for (const auto& [est, n] : kept) {
+        if (est > thr(best_sum)) break;
+        evaluate(n);
+      }
+    };
+    // Float needs finite float inputs; far from the histograms' range of masses <= 1.
+    if constexpr (detail::abs_diff_term<D>) {
+      if (p.abs_mass < 1e30 && q.abs_mass < 1e30)
+        search(float{});
+      else
+        search(double{});
+    } else {
+      search(double{});
+    }
   }
   RotationMatch m;
   m.distance = d.finish(best_sum, p.mass, q.mass);
