@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+// Files for the CLI tests: generated meshes written to a per-process scratch folder (removed at
+// exit), output files read back, and the checks every failing command shares.
+
+#include <doctest/doctest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <descry/core/types.hpp>
+#include <descry/io/write_mesh.hpp>
+#include <descry/mesh/eigen_mesh.hpp>
+
+#include "support/cli.hpp"
+
+namespace descry::test::cli {
+
+/// Folder unique to this process, created on first use and removed when the program ends.
+inline const std::filesystem::path& cli_scratch_dir() {
+  struct Dir {
+    std::filesystem::path path;
+    Dir() {
+      path = std::filesystem::temp_directory_path() / ("descry_cli_test_" + std::to_string(::getpid()));
+      std::filesystem::create_directories(path);
+    }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  return dir.path;
+}
+
+/// Writes `mesh` to scratch/name (format by extension; coordinates round-trip exactly).
+inline std::filesystem::path write_scratch_mesh(const std::string& name, const EigenMesh& mesh) {
+  const auto p = cli_scratch_dir() / name;
+  write_mesh(p.string(), mesh);
+  return p;
+}
+
+/// The disjoint union of two meshes (b's indices shifted), two components.
+inline EigenMesh disjoint_union(const EigenMesh& a, const EigenMesh& b, const Vector3& shift_b) {
+  EigenMesh m;
+  m.V.resize(a.V.rows() + b.V.rows(), 3);
+  m.V << a.V, (b.V.rowwise() + shift_b.transpose());
+  m.F.resize(a.F.rows() + b.F.rows(), 3);
+  m.F << a.F, (b.F.array() + static_cast<Index>(a.V.rows())).matrix();
+  return m;
+}
+
+/// The lines of a text file, each split into whitespace-separated tokens.
+inline std::vector<std::vector<std::string>> read_token_lines(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  REQUIRE_MESSAGE(in.good(), "cannot read " << p);
+  std::vector<std::vector<std::string>> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::vector<std::string> toks;
+    std::string t;
+    while (ls >> t) toks.push_back(t);
+    lines.push_back(std::move(toks));
+  }
+  return lines;
+}
+
+/// The keys of a JSON object, sorted.
+inline std::set<std::string> json_keys(const nlohmann::json& j) {
+  std::set<std::string> k;
+  for (auto it = j.begin(); it != j.end(); ++it) k.insert(it.key());
+  return k;
+}
+
+/// Runs `args` (stderr captured too) and checks the contract for bad input: exit status 1 and
+/// exactly one line, `descry: error: ...`, that contains `needle`.
+inline void check_cli_error(const std::string& args, const std::string& needle) {
+  CAPTURE(args);
+  const CliRun r = run_command(cli_executable() + " " + args + " 2>&1");
+  CAPTURE(r.out);
+  CHECK(r.status == 1);
+  CHECK(r.out.rfind("descry: error: ", 0) == 0);
+  CHECK(r.out.find(needle) != std::string::npos);
+  CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 1);
+}
+
+/// Runs `args` with --json and returns the parsed object; requires exit status 0.
+inline nlohmann::json run_cli_json(const std::string& args) {
+  CAPTURE(args);
+  const CliRun r = run_command(cli_executable() + " " + args + " --json");
+  CAPTURE(r.out);
+  REQUIRE(r.status == 0);
+  nlohmann::json j = nlohmann::json::parse(r.out, nullptr, false);
+  REQUIRE_FALSE(j.is_discarded());
+  REQUIRE(j.is_object());
+  return j;
+}
+
+}  // namespace descry::test::cli
