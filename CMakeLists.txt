@@ -27,6 +27,30 @@ target_include_directories(descry INTERFACE
 target_link_libraries(descry INTERFACE Eigen3::Eigen Spectra::Spectra tinyobjloader::tinyobjloader_double
                       Threads::Threads)
 
+# Optional SuiteSparse CHOLMOD (Debian: libsuitesparse-dev): the supernodal sparse Cholesky behind
+# linalg/sparse_ldlt.hpp. Debian 12 ships no CMake config for it, hence find_path/find_library.
+# Its speed comes from the BLAS behind libblas.so.3 (install an optimised one: libopenblas0-serial).
+find_path(DESCRY_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(DESCRY_CHOLMOD_LIBRARY cholmod)
+if(DESCRY_CHOLMOD_INCLUDE_DIR AND DESCRY_CHOLMOD_LIBRARY)
+  set(_descry_cholmod_found ON)
+else()
+  set(_descry_cholmod_found OFF)
+endif()
+option(DESCRY_WITH_CHOLMOD "Use SuiteSparse CHOLMOD for sparse Cholesky (default: ON when found)" ${_descry_cholmod_found})
+if(DESCRY_WITH_CHOLMOD)
+  if(NOT _descry_cholmod_found)
+    message(FATAL_ERROR "DESCRY_WITH_CHOLMOD=ON but cholmod.h / libcholmod were not found (libsuitesparse-dev)")
+  endif()
+  target_compile_definitions(descry INTERFACE DESCRY_HAS_CHOLMOD=1)
+  target_include_directories(descry SYSTEM INTERFACE $<BUILD_INTERFACE:${DESCRY_CHOLMOD_INCLUDE_DIR}>)
+  target_link_libraries(descry INTERFACE $<BUILD_INTERFACE:${DESCRY_CHOLMOD_LIBRARY}>
+                        $<INSTALL_INTERFACE:descry::cholmod>)
+  message(STATUS "descry: CHOLMOD ${DESCRY_CHOLMOD_LIBRARY}")
+else()
+  message(STATUS "descry: without CHOLMOD (Eigen's SimplicialLDLT only)")
+endif()
+
 if(PROJECT_IS_TOP_LEVEL)
   # Flags for descry's own targets (tests, examples, benchmarks); never forced on users.
   add_library(descry_dev_flags INTERFACE)

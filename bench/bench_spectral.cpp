@@ -164,6 +164,37 @@ void bm_eigs(benchmark::State& state, const std::string& fam) {
   });
 }
 
+// The same with the Eigen SimplicialLDLT backend (the only one before CHOLMOD): before/after.
+void bm_eigs_eigen(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  timed_loop(state, "eigs_k3_eigen", m, [&] {
+    const auto r = descry::laplace_beltrami_eigs(
+        m.mesh, {.k = 3, .mass = descry::MassType::barycentric, .backend = descry::LdltBackend::eigen});
+    benchmark::DoNotOptimize(r.eigenvalues.data());
+  });
+}
+
+void bm_heat_setup_eigen(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  timed_loop(state, "heat_setup_eigen", m, [&] {
+    descry::HeatMethod hm(m.mesh, {.backend = descry::LdltBackend::eigen});
+    benchmark::DoNotOptimize(hm.time_step());
+  });
+}
+
+void bm_heat_query_eigen(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  const descry::HeatMethod hm(m.mesh, {.backend = descry::LdltBackend::eigen});
+  const Index n = descry::num_vertices(m.mesh);
+  Index next = 0;
+  timed_loop(state, "heat_source_eigen", m, [&] {
+    const std::array<Index, 1> src{next};
+    next = static_cast<Index>((next + 7919) % n);
+    auto d = hm.distance(src);
+    benchmark::DoNotOptimize(d.data());
+  });
+}
+
 void bm_heat_setup(benchmark::State& state, const std::string& fam) {
   const auto& m = family(fam)[state.range(0)];
   timed_loop(state, "heat_setup", m, [&] {
@@ -283,6 +314,11 @@ void register_all() {
     reg("factor_ldlt_descry", bm_factor);
     reg("factor_ldlt_amd", bm_factor_amd);
     reg("eigs_k3", bm_eigs);
+    if (descry::cholmod_available) {
+      reg("eigs_k3_eigen_backend", bm_eigs_eigen);
+      reg("heat_setup_eigen_backend", bm_heat_setup_eigen);
+      reg("heat_per_source_eigen_backend", bm_heat_query_eigen);
+    }
     reg("scipy_eigsh_k3", bm_scipy, true);
     reg("heat_setup", bm_heat_setup);
     reg("heat_setup_1thread", bm_heat_setup_1t);
@@ -317,6 +353,20 @@ void print_ratios() {
     }
   std::printf("(-1: baseline not available in this build or run; '1 thr': heat set-up with parallel_setup = false;\n"
               " ND/AMD: LDLT time with descry's ordering choice (incl. choosing) over Eigen's default AMD)\n");
+  std::printf("\nSparse Cholesky backend: %s (default); the same ratios with the Eigen SimplicialLDLT backend:\n",
+              descry::cholmod_available ? "CHOLMOD supernodal" : "Eigen SimplicialLDLT");
+  std::printf("%-22s %9s | %10s %6s | %10s %6s | %10s %6s\n", "mesh", "#V", "eigs ms", "ratio", "heat set", "ratio",
+              "heat/src", "ratio");
+  for (const std::string fam : {"ico", "cgal"})
+    for (const auto& m : family(fam)) {
+      auto ratio = [](double a, double b) { return a > 0 && b > 0 ? a / b : -1.0; };
+      const double e = get("eigs_k3_eigen|" + m.name), s = get("scipy_eigsh_k3|" + m.name);
+      const double hs = get("heat_setup_eigen|" + m.name), cs = get("cgal_heat_setup|" + m.name);
+      const double hq = get("heat_source_eigen|" + m.name), cq = get("cgal_heat_source|" + m.name);
+      std::printf("%-22s %9d | %10.1f %6.2f | %10.1f %6.2f | %10.2f %6.2f\n", m.name.c_str(),
+                  static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e, ratio(e, s), 1e3 * hs, ratio(hs, cs),
+                  1e3 * hq, ratio(hq, cq));
+    }
 }
 
 }  // namespace

@@ -127,6 +127,8 @@ struct HeatMethodOptions {
   bool parallel_setup = true;
   /// Fill-reducing ordering of the factorisations (linalg/sparse_ldlt.hpp).
   FillOrdering ordering = FillOrdering::automatic;
+  /// Sparse Cholesky implementation (CHOLMOD when built in, else Eigen; linalg/sparse_ldlt.hpp).
+  LdltBackend backend = LdltBackend::automatic;
 };
 
 /// Heat-method geodesic distances on one mesh, prepared once (two or three sparse LDLT
@@ -223,7 +225,7 @@ class HeatMethod {
     std::vector<std::exception_ptr> errors(jobs.size());
     auto run = [&](std::size_t j) {
       try {
-        *jobs[j].out = std::make_unique<SparseLdlt>(*jobs[j].matrix, perm, jobs[j].what);
+        *jobs[j].out = std::make_unique<SparseLdlt>(*jobs[j].matrix, perm, jobs[j].what, opts_.backend);
       } catch (...) {
         errors[j] = std::current_exception();
       }

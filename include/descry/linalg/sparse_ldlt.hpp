@@ -19,6 +19,8 @@
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <cstddef>
+#include <cstring>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -26,6 +28,16 @@
 
 #include "descry/core/error.hpp"
 #include "descry/core/types.hpp"
+
+#ifndef DESCRY_HAS_CHOLMOD
+#define DESCRY_HAS_CHOLMOD 0
+#endif
+#if DESCRY_HAS_CHOLMOD
+#include <cholmod.h>
+#include <dlfcn.h>
+
+#include <mutex>
+#endif
 
 namespace descry {
 
@@ -181,37 +193,251 @@ inline SymmetricPermutation fill_reducing_ordering(const Eigen::SparseMatrix<dou
   return ldlt_fill(A, nd).second <= ldlt_fill(A, amd).second ? nd : amd;
 }
 
-/// LDL^T of P A P^T for a symmetric positive (semi)definite A, solving A x = b.
-/// solve() is const and may run concurrently from several threads.
+/// Which sparse Cholesky implementation SparseLdlt factors with.
+enum class LdltBackend {
+  automatic,  ///< CHOLMOD when descry was built with it (DESCRY_HAS_CHOLMOD), else Eigen
+  eigen,      ///< Eigen's SimplicialLDLT (always available)
+  cholmod     ///< SuiteSparse CHOLMOD, supernodal LL^T (InvalidArgument if not built in)
+};
+
+/// True when descry was built with CHOLMOD (the CMake option DESCRY_WITH_CHOLMOD found it).
+inline constexpr bool cholmod_available = DESCRY_HAS_CHOLMOD != 0;
+
+/// The backend `automatic` resolves to, or `b` itself.
+constexpr LdltBackend resolve_backend(LdltBackend b) {
+  if (b != LdltBackend::automatic) return b;
+  return cholmod_available ? LdltBackend::cholmod : LdltBackend::eigen;
+}
+
+namespace detail {
+
+/// A supernodal factor L (L L^T = P A P^T) copied out of CHOLMOD: supernode s holds columns
+/// [super[s], super[s+1]) as a dense column-major block of pi[s+1] - pi[s] rows (the row indices
+/// are rows[pi[s] ...], the first ones being the block's own columns) stored at values[px[s]].
+/// Solving reads these arrays only, so it is const and thread-safe without any CHOLMOD state.
+struct SupernodalFactor {
+  std::vector<int> perm;  // perm[k] = original index of the k-th pivot
+  std::vector<int> super, pi, rows;
+  std::vector<std::size_t> px;
+  std::vector<double> values;
+  int max_rows = 0;
+  double nonzeros = 0.0;  // of L without its diagonal (Eigen's convention)
+
+  /// In place: y <- L^{-T} L^{-1} y (y in pivot order).
+  void solve_permuted(double* y, double* work) const {
+    const auto ns = static_cast<int>(super.size()) - 1;
+    for (int s = 0; s < ns; ++s) {
+      const int k1 = super[s], nc = super[s + 1] - k1, nr = pi[s + 1] - pi[s];
+      const Eigen::Map<const Eigen::MatrixXd> Ls(values.data() + px[s], nr, nc);
+      Eigen::Map<Eigen::VectorXd> z(y + k1, nc);
+      Ls.topRows(nc).triangularView<Eigen::Lower>().solveInPlace(z);
+      if (nr > nc) {
+        Eigen::Map<Eigen::VectorXd> w(work, nr - nc);
+        w.noalias() = Ls.bottomRows(nr - nc) * z;
+        const int* r = rows.data() + pi[s] + nc;
+        for (int i = 0; i < nr - nc; ++i) y[r[i]] -= w[i];
+      }
+    }
+    for (int s = ns - 1; s >= 0; --s) {
+      const int k1 = super[s], nc = super[s + 1] - k1, nr = pi[s + 1] - pi[s];
+      const Eigen::Map<const Eigen::MatrixXd> Ls(values.data() + px[s], nr, nc);
+      Eigen::Map<Eigen::VectorXd> z(y + k1, nc);
+      if (nr > nc) {
+        Eigen::Map<Eigen::VectorXd> w(work, nr - nc);
+        const int* r = rows.data() + pi[s] + nc;
+        for (int i = 0; i < nr - nc; ++i) w[i] = y[r[i]];
+        z.noalias() -= Ls.bottomRows(nr - nc).transpose() * w;
+      }
+      Ls.topRows(nc).transpose().triangularView<Eigen::Upper>().solveInPlace(z);
+    }
+  }
+};
+
+#if DESCRY_HAS_CHOLMOD
+/// False when the BLAS behind CHOLMOD is a sequential OpenBLAS build: that one keeps unlocked
+/// global buffers, and two factorisations at once in one process corrupt each other (measured:
+/// Debian's libopenblas0-serial, two concurrent 164K-vertex factorisations, spurious "not
+/// positive definite"). The reference BLAS, threaded OpenBLAS and MKL are reentrant.
+/// OpenBLAS says what it is through openblas_get_parallel() (0 = sequential).
+inline bool blas_is_reentrant() {
+  static const bool reentrant = [] {
+    using Fn = int (*)();
+    // NOLINTNEXTLINE: dlsym returns an object pointer; this is the POSIX way to get a function
+    void* sym = dlsym(RTLD_DEFAULT, "openblas_get_parallel");
+    if (!sym) return true;
+    Fn fn = nullptr;
+    static_assert(sizeof(fn) == sizeof(sym));
+    std::memcpy(&fn, &sym, sizeof(fn));
+    return fn() != 0;
+  }();
+  return reentrant;
+}
+
+/// Serialises CHOLMOD factorisations when the BLAS is not reentrant (blas_is_reentrant()).
+inline std::mutex& cholmod_blas_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+/// Supernodal Cholesky of P A P^T by CHOLMOD with the given pivot order `order` (order[k] = the
+/// vertex eliminated k-th); CHOLMOD may post-order it (same fill). Every CHOLMOD object lives
+/// and dies inside this call, with its own cholmod_common, so concurrent calls are safe.
+/// \throws NumericalError if A is not positive definite; ResourceError if CHOLMOD runs out of memory.
+inline SupernodalFactor cholmod_supernodal(const Eigen::SparseMatrix<double>& A, std::vector<int> order,
+                                           const std::string& who) {
+  struct Common {
+    cholmod_common c;
+    cholmod_factor* L = nullptr;
+    Common() {
+      cholmod_start(&c);
+      c.print = 0;  // the library never prints; failures become exceptions below
+      c.error_handler = nullptr;
+      c.useGPU = 0;
+      c.supernodal = CHOLMOD_SUPERNODAL;
+      c.nmethods = 1;
+      c.method[0].ordering = CHOLMOD_GIVEN;
+      c.postorder = 1;
+      c.quick_return_if_not_posdef = 1;
+    }
+    ~Common() {
+      if (L) cholmod_free_factor(&L, &c);
+      cholmod_finish(&c);
+    }
+    Common(const Common&) = delete;
+    Common& operator=(const Common&) = delete;
+  } cm;
+  // CHOLMOD reads only the lower triangle of a symmetric (stype < 0) matrix: no copy needed
+  // beyond compression.
+  Eigen::SparseMatrix<double> compressed;
+  const Eigen::SparseMatrix<double>* M = &A;
+  if (!A.isCompressed()) {
+    compressed = A;
+    compressed.makeCompressed();
+    M = &compressed;
+  }
+  cholmod_sparse S{};
+  S.nrow = S.ncol = static_cast<std::size_t>(M->rows());
+  S.nzmax = static_cast<std::size_t>(M->nonZeros());
+  S.p = const_cast<int*>(M->outerIndexPtr());
+  S.i = const_cast<int*>(M->innerIndexPtr());
+  S.x = const_cast<double*>(M->valuePtr());
+  S.stype = -1;
+  S.itype = CHOLMOD_INT;
+  S.xtype = CHOLMOD_REAL;
+  S.dtype = CHOLMOD_DOUBLE;
+  S.sorted = 1;
+  S.packed = 1;
+  auto fail = [&](const char* what) {
+    if (cm.c.status == CHOLMOD_OUT_OF_MEMORY || cm.c.status == CHOLMOD_TOO_LARGE)
+      throw ResourceError(who + ": CHOLMOD ran out of memory (" + what + ")");
+    throw NumericalError(who + ": CHOLMOD " + what + " failed (status " + std::to_string(cm.c.status) + ")");
+  };
+  std::unique_lock<std::mutex> lock(cholmod_blas_mutex(), std::defer_lock);
+  if (!blas_is_reentrant()) lock.lock();
+  cm.L = cholmod_analyze_p(&S, order.data(), nullptr, 0, &cm.c);
+  if (!cm.L || cm.c.status < CHOLMOD_OK) fail("analysis");
+  const int ok = cholmod_factorize(&S, cm.L, &cm.c);
+  if (cm.c.status == CHOLMOD_NOT_POSDEF || (ok && cm.L->minor < cm.L->n))
+    throw NumericalError(who + ": sparse Cholesky factorisation failed (matrix not positive definite)");
+  if (!ok || cm.c.status < CHOLMOD_OK) fail("factorisation");
+  if (!cm.L->is_super || !cm.L->is_ll || cm.L->xtype != CHOLMOD_REAL) fail("factorisation (not a real supernodal factor)");
+  if (lock.owns_lock()) lock.unlock();
+  const cholmod_factor& L = *cm.L;
+  SupernodalFactor F;
+  const auto n = static_cast<std::size_t>(L.n), ns = L.nsuper;
+  const int* perm = static_cast<const int*>(L.Perm);
+  const int* super = static_cast<const int*>(L.super);
+  const int* pi = static_cast<const int*>(L.pi);
+  const int* px = static_cast<const int*>(L.px);
+  const int* srows = static_cast<const int*>(L.s);
+  F.perm.assign(perm, perm + n);
+  F.super.assign(super, super + ns + 1);
+  F.pi.assign(pi, pi + ns + 1);
+  F.px.assign(px, px + ns + 1);
+  F.rows.assign(srows, srows + pi[ns]);
+  const double* x = static_cast<const double*>(L.x);
+  F.values.assign(x, x + px[ns]);
+  for (std::size_t s = 0; s < ns; ++s) F.max_rows = std::max(F.max_rows, pi[s + 1] - pi[s]);
+  F.nonzeros = cm.c.lnz - static_cast<double>(n);
+  return F;
+}
+#endif
+
+}  // namespace detail
+
+/// Sparse Cholesky (LDL^T with Eigen, supernodal LL^T with CHOLMOD) of P A P^T for a symmetric
+/// positive definite A, solving A x = b; an indefinite or singular A is an error.
+/// solve() is const and may run concurrently from several threads: the CHOLMOD backend keeps no
+/// CHOLMOD object after the constructor (the factor is copied into plain arrays and solved by
+/// our own supernodal triangular solves), so no cholmod_common is ever shared between threads.
+///
+/// Why two backends: CHOLMOD's supernodal factorisation does the dense parts of the factor
+/// (the separators of a surface mesh) with BLAS-3 kernels, several times faster than Eigen's
+/// simplicial code on 100K+ vertices with an optimised BLAS (OpenBLAS); with the reference
+/// BLAS it is not faster. Eigen's is the fallback when descry is built without CHOLMOD.
 class SparseLdlt {
  public:
   /// \param A symmetric, both triangles or the lower one stored (the lower one is used).
   /// \param P a symmetric permutation, e.g. nested_dissection_ordering(A, X).
-  /// \throws NumericalError (message prefixed by `who`) if the factorisation fails.
-  SparseLdlt(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P, const char* who = "sparse_ldlt")
-      : P_(P) {
+  /// \param backend see LdltBackend; both give the same solution up to rounding.
+  /// \throws NumericalError (message prefixed by `who`) if the factorisation fails;
+  ///         InvalidArgument for LdltBackend::cholmod in a build without CHOLMOD or a size mismatch.
+  SparseLdlt(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P, const char* who = "sparse_ldlt",
+             LdltBackend backend = LdltBackend::automatic)
+      : P_(P), backend_(resolve_backend(backend)) {
+    if (A.rows() != A.cols() || P.size() != A.rows())
+      throw InvalidArgument(std::string(who) + ": matrix and permutation sizes differ");
+    if (backend_ == LdltBackend::cholmod) {
+#if DESCRY_HAS_CHOLMOD
+      std::vector<int> order(static_cast<std::size_t>(P.size()));
+      for (Eigen::Index v = 0; v < P.size(); ++v) order[static_cast<std::size_t>(P.indices()[v])] = static_cast<int>(v);
+      super_ = detail::cholmod_supernodal(A, std::move(order), who);
+      return;
+#else
+      throw InvalidArgument(std::string(who) + ": descry was built without CHOLMOD (DESCRY_WITH_CHOLMOD)");
+#endif
+    }
     Eigen::SparseMatrix<double> Ap;
     Ap = A.selfadjointView<Eigen::Lower>().twistedBy(P_);
     ldlt_.compute(Ap);
-    if (ldlt_.info() != Eigen::Success)
+    // Eigen only fails on an exactly zero pivot; a negative one means A is indefinite, which
+    // CHOLMOD reports, so report it here too (same contract for both backends).
+    if (ldlt_.info() != Eigen::Success || !(ldlt_.vectorD().array() > 0.0).all())
       throw NumericalError(std::string(who) + ": sparse LDL^T factorisation failed (matrix not positive definite)");
   }
   SparseLdlt(const SparseLdlt&) = delete;
   SparseLdlt& operator=(const SparseLdlt&) = delete;
 
   Eigen::Index rows() const { return P_.size(); }
+  /// The backend in use (never `automatic`).
+  LdltBackend backend() const { return backend_; }
   /// x = A^{-1} b.
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    if (backend_ == LdltBackend::cholmod) {
+      const auto n = static_cast<Eigen::Index>(super_.perm.size());
+      Eigen::VectorXd y(n), x(n);
+      std::vector<double> work(static_cast<std::size_t>(super_.max_rows));
+      for (Eigen::Index k = 0; k < n; ++k) y[k] = b[super_.perm[static_cast<std::size_t>(k)]];
+      super_.solve_permuted(y.data(), work.data());
+      for (Eigen::Index k = 0; k < n; ++k) x[super_.perm[static_cast<std::size_t>(k)]] = y[k];
+      return x;
+    }
     const Eigen::VectorXd pb = P_ * b;
     const Eigen::VectorXd y = ldlt_.solve(pb);
     return P_.transpose() * y;
   }
-  /// Number of non-zeros of the factor L (a measure of fill).
-  Eigen::Index factor_nonzeros() const { return ldlt_.matrixL().nestedExpression().nonZeros(); }
+  /// Number of non-zeros of the factor L below its diagonal (a measure of fill; the same count
+  /// for both backends and one ordering).
+  Eigen::Index factor_nonzeros() const {
+    if (backend_ == LdltBackend::cholmod) return static_cast<Eigen::Index>(super_.nonzeros);
+    return ldlt_.matrixL().nestedExpression().nonZeros();
+  }
 
  private:
   SymmetricPermutation P_;
+  LdltBackend backend_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_;
+  detail::SupernodalFactor super_;
 };
 
 }  // namespace descry

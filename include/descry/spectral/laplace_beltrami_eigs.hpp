@@ -80,6 +80,8 @@ struct LaplaceBeltramiOptions {
   int max_passes = 16;
   /// Fill-reducing ordering of the factorisation (linalg/sparse_ldlt.hpp).
   FillOrdering ordering = FillOrdering::automatic;
+  /// Sparse Cholesky implementation (CHOLMOD when built in, else Eigen; linalg/sparse_ldlt.hpp).
+  LdltBackend backend = LdltBackend::automatic;
 };
 
 /// Result of laplace_beltrami_eigs().
@@ -298,7 +300,8 @@ class LaplaceBeltramiSolver {
   void factor(const VertexMatrix& X) {
     Eigen::SparseMatrix<double> A = C_;
     for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= sigma_ * area_[i];
-    ldlt_ = std::make_unique<SparseLdlt>(A, fill_reducing_ordering(A, X, opts_.ordering), "laplace_beltrami_eigs (C - sigma R)");
+    ldlt_ = std::make_unique<SparseLdlt>(A, fill_reducing_ordering(A, X, opts_.ordering),
+                                         "laplace_beltrami_eigs (C - sigma R)", opts_.backend);
   }
 
   void solve_dense(int nev, std::vector<double>& vals, std::vector<Eigen::VectorXd>& vecs) const {
@@ -344,10 +347,11 @@ class LaplaceBeltramiSolver {
   };
 
   // One shift-invert Lanczos run for the nev smallest eigenpairs outside the kernel and W.
-  LanczosPass lanczos_pass(int nev, const Eigen::MatrixXd* W) const {
+  // ncv_hint > 0 and tol > 0 override the options (the cheap screening pass below).
+  LanczosPass lanczos_pass(int nev, const Eigen::MatrixXd* W, int ncv_hint = 0, double tol = 0.0) const {
     const Index n = num_vertices();
     const Index room = n - num_components_ - (W ? static_cast<Index>(W->cols()) : 0);
-    int ncv = opts_.ncv > 0 ? opts_.ncv : std::max(2 * nev + 1, 20);
+    int ncv = ncv_hint > 0 ? ncv_hint : opts_.ncv > 0 ? opts_.ncv : std::max(2 * nev + 1, 20);
     ncv = static_cast<int>(std::min<Index>(ncv, room));
     if (ncv <= nev) throw InvalidArgument("laplace_beltrami_eigs: ncv must exceed the number of non-zero eigenpairs");
     detail::KernelProjector P = proj_;
@@ -363,7 +367,8 @@ class LaplaceBeltramiSolver {
     P.project_dual(Rv.data());
     v0 = Rv.cwiseQuotient(area_);
     eigs.init(v0.data());
-    eigs.compute(Spectra::SortRule::LargestMagn, opts_.max_iterations, opts_.tolerance, Spectra::SortRule::SmallestAlge);
+    eigs.compute(Spectra::SortRule::LargestMagn, opts_.max_iterations, tol > 0.0 ? tol : opts_.tolerance,
+                 Spectra::SortRule::SmallestAlge);
     LanczosPass out;
     out.info = eigs.info();
     out.iterations = static_cast<int>(eigs.num_iterations());
@@ -396,13 +401,23 @@ class LaplaceBeltramiSolver {
     if (opts_.verify_multiplicity && first.info == Spectra::CompInfo::Successful) {
       for (int pass = 0; pass < opts_.max_passes; ++pass) {
         if (room - static_cast<Index>(W.cols()) < 3) break;
-        LanczosPass extra = lanczos_pass(1, &W);
-        res.iterations += extra.iterations;
-        res.operations += extra.operations;
-        if (extra.info != Spectra::CompInfo::Successful || extra.values.size() == 0) break;
         std::vector<double> sorted = fval;
         std::sort(sorted.begin(), sorted.end());
         const double kth = sorted[std::min<std::size_t>(static_cast<std::size_t>(nev), sorted.size()) - 1];
+        // Screening: a short, loose pass. Its Ritz value is accurate to ~tol relative, so one
+        // clearly above the k-th found eigenvalue means no copy is missing; only a candidate
+        // near or below it is recomputed at full accuracy (symmetric meshes).
+        LanczosPass extra = lanczos_pass(1, &W, kScreenNcv, std::max(opts_.tolerance, kScreenTol));
+        res.iterations += extra.iterations;
+        res.operations += extra.operations;
+        if (extra.info != Spectra::CompInfo::Successful || extra.values.size() == 0) break;
+        if (!(extra.values[0] < kth * (1.0 + kScreenMargin))) break;
+        if (opts_.tolerance < kScreenTol) {
+          extra = lanczos_pass(1, &W);
+          res.iterations += extra.iterations;
+          res.operations += extra.operations;
+          if (extra.info != Spectra::CompInfo::Successful || extra.values.size() == 0) break;
+        }
         const double lam = extra.values[0];
         if (!(lam < kth - 1e-9 * std::max(1.0, std::abs(kth)))) break;
         fval.push_back(lam);
@@ -418,6 +433,12 @@ class LaplaceBeltramiSolver {
       vecs.push_back(W.col(static_cast<Eigen::Index>(order[j])));
     }
   }
+
+  // Screening pass of verify_multiplicity: Krylov basis size, tolerance, and the relative margin
+  // above the k-th eigenvalue within which a candidate is recomputed at full accuracy (about
+  // 100x the screening tolerance: Ritz values of a loosely converged pass can be that far off).
+  static constexpr int kScreenNcv = 8;
+  static constexpr double kScreenTol = 1e-6, kScreenMargin = 1e-4;
 
   LaplaceBeltramiOptions opts_;
   Eigen::SparseMatrix<double> C_;

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MPL-2.0
+#include <doctest/doctest.h>
+
+#include <thread>
+#include <vector>
+
+#include <descry/linalg/cotan_laplacian.hpp>
+#include <descry/linalg/mass_matrix.hpp>
+#include <descry/linalg/sparse_ldlt.hpp>
+
+#include "support/meshes.hpp"
+
+using namespace descry;
+
+namespace {
+
+Eigen::SparseMatrix<double> shifted_laplacian(const EigenMesh& m, double shift) {
+  const auto C = cotan_laplacian(m);
+  const auto a = vertex_areas(m);
+  Eigen::SparseMatrix<double> A = C;
+  for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += shift * a[i];
+  A.makeCompressed();
+  return A;
+}
+
+}  // namespace
+
+TEST_SUITE("spectral") {
+  TEST_CASE("SparseLdlt backends: automatic resolves to CHOLMOD exactly when it is built in") {
+    CHECK(resolve_backend(LdltBackend::eigen) == LdltBackend::eigen);
+    CHECK(resolve_backend(LdltBackend::cholmod) == LdltBackend::cholmod);
+    CHECK(resolve_backend(LdltBackend::automatic) == (cholmod_available ? LdltBackend::cholmod : LdltBackend::eigen));
+    const auto m = test::icosphere(2);
+    const auto A = shifted_laplacian(m, 0.1);
+    const SparseLdlt s(A, amd_ordering(A));
+    CHECK(s.backend() == resolve_backend(LdltBackend::automatic));
+    if (!cholmod_available) CHECK_THROWS_AS(SparseLdlt(A, amd_ordering(A), "t", LdltBackend::cholmod), InvalidArgument);
+  }
+
+  TEST_CASE("SparseLdlt: CHOLMOD and Eigen give the same solution and the same fill for one ordering") {
+    if (!cholmod_available) return;
+    const auto m = test::torus(48, 20);  // 960 vertices, several supernodes of width > 1
+    const auto A = shifted_laplacian(m, 1e-3);
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 2.0).array().sin();
+    for (FillOrdering how : {FillOrdering::amd, FillOrdering::nested_dissection}) {
+      const auto P = fill_reducing_ordering(A, m.V, how);
+      const SparseLdlt e(A, P, "t", LdltBackend::eigen), c(A, P, "t", LdltBackend::cholmod);
+      CHECK(c.backend() == LdltBackend::cholmod);
+      const Eigen::VectorXd xe = e.solve(b), xc = c.solve(b);
+      CHECK((A * xc - b).norm() < 1e-10 * b.norm() * (1.0 + xc.norm()));
+      CHECK((xc - xe).norm() < 1e-9 * xe.norm());
+      // Post-ordering by CHOLMOD keeps the fill of the given ordering (Liu's count, exact).
+      CHECK(static_cast<double>(c.factor_nonzeros()) == doctest::Approx(ldlt_fill(A, P).first));
+      CHECK(c.factor_nonzeros() == e.factor_nonzeros());
+    }
+    // Not positive definite: both report it as NumericalError.
+    Eigen::SparseMatrix<double> Z = A;
+    Z.coeffRef(5, 5) = -1.0;
+    const auto P = amd_ordering(Z);
+    CHECK_THROWS_AS(SparseLdlt(Z, P, "t", LdltBackend::cholmod), NumericalError);
+    CHECK_THROWS_AS(SparseLdlt(Z, P, "t", LdltBackend::eigen), NumericalError);
+    // Size mismatch.
+    SymmetricPermutation small(3);
+    small.setIdentity();
+    CHECK_THROWS_AS(SparseLdlt(A, small, "t", LdltBackend::cholmod), InvalidArgument);
+  }
+
+  TEST_CASE("SparseLdlt (CHOLMOD): solve() from several threads at once equals the serial solve") {
+    if (!cholmod_available) return;
+    const auto m = test::icosphere(3);
+    const auto A = shifted_laplacian(m, 1e-2);
+    const SparseLdlt c(A, amd_ordering(A), "t", LdltBackend::cholmod);
+    constexpr int kThreads = 4, kRounds = 25;
+    std::vector<Eigen::VectorXd> rhs, serial;
+    for (int t = 0; t < kThreads; ++t) {
+      rhs.push_back(Eigen::VectorXd::LinSpaced(A.rows(), -1.0 - t, 1.0 + 2 * t).array().cos());
+      serial.push_back(c.solve(rhs.back()));
+    }
+    std::vector<double> worst(kThreads, 0.0);
+    std::vector<std::thread> th;
+    for (int t = 0; t < kThreads; ++t)
+      th.emplace_back([&, t] {
+        for (int r = 0; r < kRounds; ++r)
+          worst[t] = std::max(worst[t], (c.solve(rhs[t]) - serial[t]).cwiseAbs().maxCoeff());
+      });
+    for (auto& t : th) t.join();
+    for (int t = 0; t < kThreads; ++t) CHECK(worst[t] == 0.0);
+    CHECK((A * serial[0] - rhs[0]).norm() < 1e-10 * rhs[0].norm() * (1.0 + serial[0].norm()));
+  }
+}
