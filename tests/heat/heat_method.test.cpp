@@ -101,6 +101,30 @@ TEST_SUITE("heat") {
     CHECK(err / num_vertices(m) < 0.03);
   }
 
+  TEST_CASE("both sparse Cholesky backends give the same distances, also solved from several threads") {
+    std::vector<LdltBackend> backends{LdltBackend::eigen};
+    if (cholmod_available) backends.push_back(LdltBackend::cholmod);
+    for (const EigenMesh& m : {test::grid(24, 24), test::torus(32, 12)}) {  // with boundary: 3 factors
+      std::vector<VertexField> ref;
+      for (LdltBackend b : backends) {
+        const HeatMethod hm(m, {.backend = b});
+        const std::vector<Index> s{3, 100};
+        ref.push_back(hm.distance(s));
+        std::vector<VertexField> out(4);
+        std::vector<std::thread> th;
+        for (int k = 0; k < 4; ++k) th.emplace_back([&, k] { out[k] = hm.distance(s); });
+        for (auto& t : th) t.join();
+        for (int k = 0; k < 4; ++k) CHECK((out[k] - ref.back()).cwiseAbs().maxCoeff() == 0.0);
+      }
+      for (std::size_t b = 1; b < ref.size(); ++b)
+        CHECK((ref[b] - ref[0]).cwiseAbs().maxCoeff() < 1e-9 * ref[0].maxCoeff());
+      // Sequential set-up is the same factorisation.
+      const HeatMethod seq(m, {.parallel_setup = false, .backend = backends.back()});
+      const std::vector<Index> s{3, 100};
+      CHECK((seq.distance(s) - ref.back()).cwiseAbs().maxCoeff() < 1e-12 * ref.back().maxCoeff());
+    }
+  }
+
   TEST_CASE("symmetry d(i, j) ~ d(j, i) and multi-source = min of single sources") {
     const auto m = test::icosphere(3);
     HeatMethod hm(m);

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <numeric>
 #include <random>
+#include <vector>
 
 #include <descry/spectral/laplace_beltrami_eigs.hpp>
 
@@ -77,6 +78,31 @@ TEST_SUITE("spectral") {
     }
     // The constant eigenfunction is 1 / sqrt(area) and positive.
     CHECK(r.eigenvectors.col(0).minCoeff() == doctest::Approx(1.0 / std::sqrt(a.sum())));
+  }
+
+  TEST_CASE("both sparse Cholesky backends: the sphere spectrum, R-orthonormal, the same eigenvalues") {
+    const auto m = test::icosphere(3);
+    std::vector<LdltBackend> backends{LdltBackend::eigen};
+    if (cholmod_available) backends.push_back(LdltBackend::cholmod);
+    std::vector<Eigen::VectorXd> values;
+    for (LdltBackend b : backends) {
+      const auto r = laplace_beltrami_eigs(m, {.k = 9, .backend = b});
+      REQUIRE(r.eigenvalues.size() == 9);
+      CHECK(r.eigenvalues[0] == 0.0);
+      for (int j = 1; j <= 3; ++j) CHECK(r.eigenvalues[j] == doctest::Approx(2.0).epsilon(0.01));
+      for (int j = 4; j <= 8; ++j) CHECK(r.eigenvalues[j] == doctest::Approx(6.0).epsilon(0.02));
+      check_orthonormal_and_residual(m, r, MassType::voronoi);
+      values.push_back(r.eigenvalues);
+    }
+    for (std::size_t b = 1; b < values.size(); ++b)
+      for (int j = 0; j < 9; ++j) CHECK(values[b][j] == doctest::Approx(values[0][j]).epsilon(1e-9));
+    // A simple eigenvalue (ellipsoid): the same sign-fixed Fiedler vector from both backends.
+    auto e = test::icosphere(3);
+    e.V.col(1) *= 0.8;
+    e.V.col(2) *= 0.6;
+    const VertexField f0 = fiedler_vector(e, {.backend = LdltBackend::eigen});
+    const VertexField f1 = fiedler_vector(e, {.backend = backends.back()});
+    CHECK((f0 - f1).cwiseAbs().maxCoeff() < 1e-6 * f0.cwiseAbs().maxCoeff());
   }
 
   TEST_CASE("unit sphere: eigenvalue error converges at second order under refinement") {

@@ -36,7 +36,7 @@ TEST_SUITE("spectral") {
     // The predicted fill is exact; the chosen ordering is never worse than either candidate.
     CHECK(ldlt_fill(A, P).first == doctest::Approx(static_cast<double>(nd.factor_nonzeros())));
     CHECK(ldlt_fill(A, amd_ordering(A)).first == doctest::Approx(static_cast<double>(amd.matrixL().nestedExpression().nonZeros())));
-    const auto best = fill_reducing_ordering(A, m.V);
+    const auto best = fill_reducing_ordering(A, m.V, FillOrdering::automatic, LdltBackend::eigen);
     CHECK(ldlt_fill(A, best).second <= std::min(ldlt_fill(A, P).second, ldlt_fill(A, amd_ordering(A)).second) * (1 + 1e-12) + 1.0);
     // Fill is compared on large meshes in bench/bench_spectral.cpp (on a mesh this small AMD wins).
     MESSAGE("fill: nested dissection " << nd.factor_nonzeros() << ", AMD " << amd.matrixL().nestedExpression().nonZeros());

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <thread>
 #include <vector>
 
@@ -63,6 +64,23 @@ TEST_SUITE("spectral") {
     SymmetricPermutation small(3);
     small.setIdentity();
     CHECK_THROWS_AS(SparseLdlt(A, small, "t", LdltBackend::cholmod), InvalidArgument);
+  }
+
+  TEST_CASE("fill_reducing_ordering for CHOLMOD: a permutation, never more fill than nested dissection") {
+    if (!cholmod_available) return;
+    for (const EigenMesh& m : {test::icosphere(3), test::torus(48, 20)}) {
+      const auto A = shifted_laplacian(m, 1e-3);
+      const auto nd = nested_dissection_ordering(A, m.V);
+      for (FillOrdering how : {FillOrdering::automatic, FillOrdering::amd}) {
+        const auto P = fill_reducing_ordering(A, m.V, how, LdltBackend::cholmod);
+        std::vector<int> seen(static_cast<std::size_t>(A.rows()), 0);
+        for (Eigen::Index i = 0; i < P.size(); ++i) ++seen[static_cast<std::size_t>(P.indices()[i])];
+        CHECK(std::all_of(seen.begin(), seen.end(), [](int c) { return c == 1; }));
+        // CHOLMOD's AMD is a different implementation than Eigen's: comparable fill.
+        CHECK(ldlt_fill(A, P).first <= 1.25 * ldlt_fill(A, amd_ordering(A)).first);
+        if (how == FillOrdering::automatic) CHECK(ldlt_fill(A, P).first <= ldlt_fill(A, nd).first);
+      }
+    }
   }
 
   TEST_CASE("SparseLdlt (CHOLMOD): solve() from several threads at once equals the serial solve") {

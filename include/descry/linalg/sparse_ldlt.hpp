@@ -173,26 +173,6 @@ inline SymmetricPermutation amd_ordering(const Eigen::SparseMatrix<double>& A) {
   return Pinv.inverse();
 }
 
-/// Which fill-reducing ordering SparseLdlt users factor with.
-enum class FillOrdering {
-  automatic,         ///< the cheaper of the two below by predicted flops (costs both orderings + counts)
-  amd,               ///< Eigen's approximate minimum degree
-  nested_dissection  ///< geometric nested dissection (nested_dissection_ordering)
-};
-
-/// The ordering chosen by `how`. With `automatic`, the cheaper (by predicted factorisation flops,
-/// ldlt_fill) of AMD and geometric nested dissection: neither wins everywhere (on icospheres
-/// nested dissection factored ~2x faster; on CGAL's scanned meshes AMD had half the fill), and
-/// the choice costs less than one factorisation.
-inline SymmetricPermutation fill_reducing_ordering(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
-                                                   FillOrdering how = FillOrdering::automatic) {
-  if (how == FillOrdering::amd) return amd_ordering(A);
-  SymmetricPermutation nd = nested_dissection_ordering(A, X);
-  if (how == FillOrdering::nested_dissection) return nd;
-  SymmetricPermutation amd = amd_ordering(A);
-  return ldlt_fill(A, nd).second <= ldlt_fill(A, amd).second ? nd : amd;
-}
-
 /// Which sparse Cholesky implementation SparseLdlt factors with.
 enum class LdltBackend {
   automatic,  ///< CHOLMOD when descry was built with it (DESCRY_HAS_CHOLMOD), else Eigen
@@ -279,35 +259,48 @@ inline std::mutex& cholmod_blas_mutex() {
   return m;
 }
 
-/// Supernodal Cholesky of P A P^T by CHOLMOD with the given pivot order `order` (order[k] = the
-/// vertex eliminated k-th); CHOLMOD may post-order it (same fill). Every CHOLMOD object lives
-/// and dies inside this call, with its own cholmod_common, so concurrent calls are safe.
-/// \throws NumericalError if A is not positive definite; ResourceError if CHOLMOD runs out of memory.
-inline SupernodalFactor cholmod_supernodal(const Eigen::SparseMatrix<double>& A, std::vector<int> order,
-                                           const std::string& who) {
-  struct Common {
-    cholmod_common c;
-    cholmod_factor* L = nullptr;
-    Common() {
-      cholmod_start(&c);
-      c.print = 0;  // the library never prints; failures become exceptions below
-      c.error_handler = nullptr;
-      c.useGPU = 0;
-      c.supernodal = CHOLMOD_SUPERNODAL;
-      c.nmethods = 1;
-      c.method[0].ordering = CHOLMOD_GIVEN;
-      c.postorder = 1;
-      c.quick_return_if_not_posdef = 1;
-    }
-    ~Common() {
-      if (L) cholmod_free_factor(&L, &c);
-      cholmod_finish(&c);
-    }
-    Common(const Common&) = delete;
-    Common& operator=(const Common&) = delete;
-  } cm;
-  // CHOLMOD reads only the lower triangle of a symmetric (stype < 0) matrix: no copy needed
-  // beyond compression.
+/// One cholmod_common (and the factor analysed with it), started and finished by RAII; never
+/// shared between threads. Printing is off: the library never prints, failures become exceptions.
+struct CholmodSession {
+  cholmod_common c;
+  cholmod_factor* L = nullptr;
+  CholmodSession() {
+    cholmod_start(&c);
+    c.print = 0;
+    c.error_handler = nullptr;
+    c.useGPU = 0;
+    c.postorder = 1;
+    c.quick_return_if_not_posdef = 1;
+  }
+  ~CholmodSession() {
+    if (L) cholmod_free_factor(&L, &c);
+    cholmod_finish(&c);
+  }
+  CholmodSession(const CholmodSession&) = delete;
+  CholmodSession& operator=(const CholmodSession&) = delete;
+};
+
+/// A CHOLMOD view (no copy) of the lower triangle of a compressed column-major symmetric matrix:
+/// CHOLMOD reads only that triangle of a stype < 0 matrix.
+inline cholmod_sparse cholmod_lower_view(const Eigen::SparseMatrix<double>& M) {
+  cholmod_sparse S{};
+  S.nrow = S.ncol = static_cast<std::size_t>(M.rows());
+  S.nzmax = static_cast<std::size_t>(M.nonZeros());
+  S.p = const_cast<int*>(M.outerIndexPtr());
+  S.i = const_cast<int*>(M.innerIndexPtr());
+  S.x = const_cast<double*>(M.valuePtr());
+  S.stype = -1;
+  S.itype = CHOLMOD_INT;
+  S.xtype = CHOLMOD_REAL;
+  S.dtype = CHOLMOD_DOUBLE;
+  S.sorted = 1;
+  S.packed = 1;
+  return S;
+}
+
+/// Pivot order (order[k] = vertex eliminated k-th, post-ordered) chosen by CHOLMOD's analysis
+/// among `candidate` (if given) and its own AMD, by the smaller nnz(L). Symbolic only.
+inline std::vector<int> cholmod_ordering(const Eigen::SparseMatrix<double>& A, std::vector<int>* candidate) {
   Eigen::SparseMatrix<double> compressed;
   const Eigen::SparseMatrix<double>* M = &A;
   if (!A.isCompressed()) {
@@ -315,18 +308,40 @@ inline SupernodalFactor cholmod_supernodal(const Eigen::SparseMatrix<double>& A,
     compressed.makeCompressed();
     M = &compressed;
   }
-  cholmod_sparse S{};
-  S.nrow = S.ncol = static_cast<std::size_t>(M->rows());
-  S.nzmax = static_cast<std::size_t>(M->nonZeros());
-  S.p = const_cast<int*>(M->outerIndexPtr());
-  S.i = const_cast<int*>(M->innerIndexPtr());
-  S.x = const_cast<double*>(M->valuePtr());
-  S.stype = -1;
-  S.itype = CHOLMOD_INT;
-  S.xtype = CHOLMOD_REAL;
-  S.dtype = CHOLMOD_DOUBLE;
-  S.sorted = 1;
-  S.packed = 1;
+  cholmod_sparse S = cholmod_lower_view(*M);
+  CholmodSession cm;
+  cm.c.supernodal = CHOLMOD_SIMPLICIAL;  // the ordering is all we want: skip supernodal symbolic
+  cm.c.nmethods = candidate ? 2 : 1;
+  cm.c.method[0].ordering = candidate ? CHOLMOD_GIVEN : CHOLMOD_AMD;
+  cm.c.method[1].ordering = CHOLMOD_AMD;
+  cm.L = cholmod_analyze_p(&S, candidate ? candidate->data() : nullptr, nullptr, 0, &cm.c);
+  if (!cm.L || cm.c.status < CHOLMOD_OK) {
+    if (cm.c.status == CHOLMOD_OUT_OF_MEMORY || cm.c.status == CHOLMOD_TOO_LARGE)
+      throw ResourceError("fill_reducing_ordering: CHOLMOD ran out of memory");
+    throw NumericalError("fill_reducing_ordering: CHOLMOD analysis failed (status " + std::to_string(cm.c.status) + ")");
+  }
+  const int* perm = static_cast<const int*>(cm.L->Perm);
+  return std::vector<int>(perm, perm + cm.L->n);
+}
+
+/// Supernodal Cholesky of P A P^T by CHOLMOD with the given pivot order `order` (order[k] = the
+/// vertex eliminated k-th); CHOLMOD may post-order it (same fill). Every CHOLMOD object lives
+/// and dies inside this call, with its own cholmod_common, so concurrent calls are safe.
+/// \throws NumericalError if A is not positive definite; ResourceError if CHOLMOD runs out of memory.
+inline SupernodalFactor cholmod_supernodal(const Eigen::SparseMatrix<double>& A, std::vector<int> order,
+                                           const std::string& who) {
+  CholmodSession cm;
+  cm.c.supernodal = CHOLMOD_SUPERNODAL;
+  cm.c.nmethods = 1;
+  cm.c.method[0].ordering = CHOLMOD_GIVEN;
+  Eigen::SparseMatrix<double> compressed;
+  const Eigen::SparseMatrix<double>* M = &A;
+  if (!A.isCompressed()) {
+    compressed = A;
+    compressed.makeCompressed();
+    M = &compressed;
+  }
+  cholmod_sparse S = cholmod_lower_view(*M);
   auto fail = [&](const char* what) {
     if (cm.c.status == CHOLMOD_OUT_OF_MEMORY || cm.c.status == CHOLMOD_TOO_LARGE)
       throw ResourceError(who + ": CHOLMOD ran out of memory (" + what + ")");
@@ -364,6 +379,46 @@ inline SupernodalFactor cholmod_supernodal(const Eigen::SparseMatrix<double>& A,
 #endif
 
 }  // namespace detail
+
+/// Which fill-reducing ordering SparseLdlt users factor with.
+enum class FillOrdering {
+  automatic,         ///< the cheaper of the two below by predicted flops (costs both orderings + counts)
+  amd,               ///< approximate minimum degree (Eigen's, or CHOLMOD's for that backend)
+  nested_dissection  ///< geometric nested dissection (nested_dissection_ordering)
+};
+
+/// The ordering chosen by `how` for a factorisation by `backend`. With `automatic`, the cheaper
+/// of AMD and geometric nested dissection: neither wins everywhere (on icospheres nested
+/// dissection factored ~2x faster; on CGAL's scanned meshes AMD had half the fill), and the
+/// choice costs less than one factorisation. For the Eigen backend the criterion is the
+/// predicted flops (ldlt_fill) against Eigen's AMD; for CHOLMOD it is CHOLMOD's own analysis
+/// (its AMD, ~4x faster than Eigen's port, and the smaller nnz(L)), post-ordered.
+inline SymmetricPermutation fill_reducing_ordering(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
+                                                   FillOrdering how = FillOrdering::automatic,
+                                                   LdltBackend backend = LdltBackend::automatic) {
+#if DESCRY_HAS_CHOLMOD
+  if (resolve_backend(backend) == LdltBackend::cholmod && how != FillOrdering::nested_dissection) {
+    if (A.rows() != A.cols() || X.rows() != A.rows()) throw InvalidArgument("fill_reducing_ordering: size mismatch");
+    std::vector<int> candidate;
+    if (how == FillOrdering::automatic) {
+      const SymmetricPermutation nd = nested_dissection_ordering(A, X);
+      candidate.resize(static_cast<std::size_t>(nd.size()));
+      for (Eigen::Index v = 0; v < nd.size(); ++v) candidate[static_cast<std::size_t>(nd.indices()[v])] = static_cast<int>(v);
+    }
+    const std::vector<int> order = detail::cholmod_ordering(A, candidate.empty() ? nullptr : &candidate);
+    SymmetricPermutation P(A.rows());
+    for (std::size_t k = 0; k < order.size(); ++k) P.indices()[order[k]] = static_cast<int>(k);
+    return P;
+  }
+#else
+  (void)backend;
+#endif
+  if (how == FillOrdering::amd) return amd_ordering(A);
+  SymmetricPermutation nd = nested_dissection_ordering(A, X);
+  if (how == FillOrdering::nested_dissection) return nd;
+  SymmetricPermutation amd = amd_ordering(A);
+  return ldlt_fill(A, nd).second <= ldlt_fill(A, amd).second ? nd : amd;
+}
 
 /// Sparse Cholesky (LDL^T with Eigen, supernodal LL^T with CHOLMOD) of P A P^T for a symmetric
 /// positive definite A, solving A x = b; an indefinite or singular A is an error.
