@@ -47,9 +47,110 @@ void check_fast_equals_naive(std::array<Index, 3> counts, Index sub, std::mt1993
   CHECK(self.distance == doctest::Approx(0.0).epsilon(1e-12));
 }
 
+/// Fast (table) and naive searches on explicit fine histograms; both must agree bit for bit.
+template <class D>
+RotationMatch check_pair(const std::vector<double>& fp, const std::vector<double>& fq, std::array<Index, 3> counts,
+                         Index sub, const D& d) {
+  const auto cp = rebin(fp, counts, sub), cq = rebin(fq, counts, sub);
+  const auto fast = rotation_distance(make_rotation_table(cp, fp, counts, sub), make_rotation_table(cq, fq, counts, sub), d);
+  const auto naive = rotation_distance_naive(cp, fp, fq, counts, sub, d);
+  CHECK(fast.distance == naive.distance);
+  CHECK(fast.shift == naive.shift);
+  return fast;
+}
+
+/// Zeroes whole cells (all azimuths) of a fine histogram: cell c is cleared when keep(c) is false.
+template <class Keep>
+std::vector<double> clear_cells(std::vector<double> f, Index cells, Index fine, Keep keep) {
+  for (Index c = 0; c < cells; ++c)
+    if (!keep(c))
+      for (Index k = 0; k < fine; ++k) f[static_cast<std::size_t>(c) * fine + k] = 0.0;
+  return f;
+}
+
+template <class D>
+void check_all_regimes(const D& d, std::mt19937& rng) {
+  const std::array<Index, 3> c{5, 10, 20};
+  const Index S = 18, F = 360, C = 50;
+  const std::size_t n = static_cast<std::size_t>(C) * F;
+  // Cells empty on one side only, on the other only, on both (constant terms of the search).
+  const auto p = clear_cells(random_hist(n, rng, 0.7), C, F, [](Index k) { return k % 3 != 0 && k < 40; });
+  const auto q = clear_cells(random_hist(n, rng, 0.7), C, F, [](Index k) { return k % 4 != 1 && k < 45; });
+  check_pair(p, q, c, S, d);
+  check_pair(q, p, c, S, d);
+  // q uniform in azimuth (a ball): O_s is the same for every s, every rotation sums the same
+  // terms in another order: exact ties and 1-ulp near-ties, broken to the smallest shift.
+  std::vector<double> u(n);
+  for (Index k = 0; k < C; ++k)
+    for (Index f = 0; f < F; ++f) u[static_cast<std::size_t>(k) * F + f] = k < 20 ? 1.0 / (20.0 * F) : 0.0;
+  check_pair(p, u, c, S, d);
+  check_pair(u, p, c, S, d);
+  // A voxel-noisy ball: nearly uniform (flat distance over the shifts).
+  auto v = u;
+  std::uniform_real_distribution<double> jitter(0.97, 1.03);
+  for (auto& x : v) x *= jitter(rng);
+  check_pair(p, v, c, S, d);
+  check_pair(v, p, c, S, d);
+  // Half-turn symmetric q: D(n) = D(n + 180) in exact arithmetic (near-ties at two shifts).
+  auto h = q;
+  for (Index k = 0; k < C; ++k)
+    for (Index f = F / 2; f < F; ++f) h[static_cast<std::size_t>(k) * F + f] = h[static_cast<std::size_t>(k) * F + f - F / 2];
+  check_pair(p, h, c, S, d);
+  // p a rotated copy of h, plus a little noise: the minimum is near-tied between two shifts.
+  std::vector<double> r(n);
+  for (Index k = 0; k < C; ++k)
+    for (Index f = 0; f < F; ++f) r[static_cast<std::size_t>(k) * F + (f + 77) % F] = h[static_cast<std::size_t>(k) * F + f];
+  for (std::size_t i = 0; i < n; i += 97) r[i] *= 1.001;
+  const auto m = check_pair(r, h, c, S, d);
+  CHECK((m.shift == 77 || m.shift == 77 + 180));
+}
+
 }  // namespace
 
 TEST_SUITE("histogram") {
+  TEST_CASE("fast and naive agree with one-sided empty cells, azimuth-uniform shapes and near-ties") {
+    std::mt19937 rng(11);
+    check_all_regimes(L1Distance{}, rng);
+    check_all_regimes(IntersectionDistance{}, rng);
+    check_all_regimes(L2Distance{}, rng);
+    check_all_regimes(ChiSquareDistance{}, rng);
+    // A policy without a merge bound (no marginal pruning: every shift is a candidate).
+    struct L1Plain {
+      static constexpr std::string_view name() { return "l1-plain"; }
+      double term(double x, double y) const { return std::abs(x - y); }
+      double finish(double s, double, double) const { return s; }
+    };
+    check_all_regimes(L1Plain{}, rng);
+    // Huge masses: the float estimate is not used, the double one must still be exact.
+    const std::array<Index, 3> c{3, 4, 6};
+    auto a = random_hist(3 * 4 * 6 * 5, rng), b = random_hist(3 * 4 * 6 * 5, rng);
+    for (auto& x : a) x *= 1e35;
+    for (auto& x : b) x *= 1e35;
+    check_pair(a, b, c, 5, L1Distance{});
+    // Odd coarse counts (rows padded to whole vectors) and one fine bin per coarse bin.
+    check_pair(random_hist(7 * 3 * 9 * 4, rng), random_hist(7 * 3 * 9 * 4, rng), {7, 3, 9}, 4, L1Distance{});
+    check_pair(random_hist(2 * 5 * 13, rng), random_hist(2 * 5 * 13, rng), {2, 5, 13}, 1, IntersectionDistance{});
+  }
+
+  TEST_CASE("a figure against a ball (azimuth-symmetric) and a tipped figure: fast = naive") {
+    ShapeHistogramOptions o;
+    o.grid.placement = GridPlacement::fixed_cell;
+    o.grid.cell_size = 0.03;
+    const auto fig = shape_histogram(test::figure(), SphericalBinning{}, o);
+    const auto ball = shape_histogram(test::translated(test::icosphere(3, 0.5), {0, 0, 1}), SphericalBinning{}, o);
+    const Eigen::Matrix3d tip = Eigen::AngleAxisd(1.2, Vector3::UnitX()).toRotationMatrix();
+    const auto tipped = shape_histogram(test::translated(test::rotated(test::figure(), tip), {0, 0, 1}), SphericalBinning{}, o);
+    for (const auto* a : {&fig, &ball, &tipped})
+      for (const auto* b : {&fig, &ball, &tipped}) {
+        if (a == b) continue;
+        const auto fast = rotation_distance(*a, *b);
+        const auto naive = rotation_distance_naive(*a, *b);
+        CHECK(fast.distance == naive.distance);
+        CHECK(fast.shift == naive.shift);
+        CHECK(fast.evaluated < 360);  // the estimates leave only a few canonical sums
+      }
+  }
+
   TEST_CASE("fast and naive rotation searches agree exactly on random histograms") {
     std::mt19937 rng(42);
     for (int trial = 0; trial < 3; ++trial) {

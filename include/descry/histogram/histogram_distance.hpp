@@ -19,6 +19,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "descry/core/error.hpp"
 #include "descry/core/types.hpp"
@@ -84,10 +85,9 @@ static_assert(MergeBoundedDistance<L1Distance> && MergeBoundedDistance<L2Distanc
 
 namespace detail {
 
-/// sum_i term(a_i, b_i) in a fixed order (4 interleaved accumulators, then ((s0+s1)+(s2+s3))),
-/// so that every caller summing the same pairs gets the same bits.
+/// The scalar form of term_sum (see there).
 template <class D>
-inline double term_sum(const double* a, const double* b, Index n, const D& d) {
+inline double term_sum_scalar(const double* a, const double* b, Index n, const D& d) {
   double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
   Index i = 0;
   for (; i + 4 <= n; i += 4) {
@@ -98,6 +98,55 @@ inline double term_sum(const double* a, const double* b, Index n, const D& d) {
   }
   for (; i < n; ++i) s0 += d.term(a[i], b[i]);
   return (s0 + s1) + (s2 + s3);
+}
+
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define DESCRY_TERM_SUM_AVX2 1
+/// term_sum of k |a - b| (k = 1: L1, k = 1/2: intersection) with the 4 accumulators as the lanes
+/// of one AVX2 register: lane by lane the same operations as term_sum_scalar, hence the same bits.
+[[gnu::target("avx2")]] inline double abs_diff_term_sum_avx2(const double* a, const double* b, Index n,
+                                                             double k) {
+  typedef double v4d __attribute__((vector_size(32)));
+  typedef long long v4l __attribute__((vector_size(32)));
+  const long long m = 0x7fffffffffffffffLL;
+  const v4l mask = {m, m, m, m};
+  const v4d kk = {k, k, k, k};
+  v4d acc = {0, 0, 0, 0};
+  Index i = 0;
+  for (; i + 4 <= n; i += 4) {
+    v4d x, y;
+    __builtin_memcpy(&x, a + i, sizeof x);
+    __builtin_memcpy(&y, b + i, sizeof y);
+    const v4d t = reinterpret_cast<v4d>(reinterpret_cast<v4l>(x - y) & mask);
+    acc += k == 1.0 ? t : kk * t;
+  }
+  double s0 = acc[0];
+  for (; i < n; ++i) s0 += k == 1.0 ? std::abs(a[i] - b[i]) : k * std::abs(a[i] - b[i]);
+  return (s0 + acc[1]) + (acc[2] + acc[3]);
+}
+/// Whether this CPU runs AVX2 code (cached: it cannot change while running).
+inline bool cpu_has_avx2() {
+  static const bool yes = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return yes;
+}
+#endif
+
+/// sum_i term(a_i, b_i) in a fixed order (4 interleaved accumulators, then ((s0+s1)+(s2+s3))),
+/// so that every caller summing the same pairs gets the same bits (L1 and intersection use one
+/// AVX2 register as the 4 accumulators where the CPU has it: the same operations lane by lane).
+template <class D>
+inline double term_sum(const double* a, const double* b, Index n, const D& d) {
+#ifdef DESCRY_TERM_SUM_AVX2
+  if constexpr (std::is_same_v<D, L1Distance>) {
+    if (cpu_has_avx2()) return abs_diff_term_sum_avx2(a, b, n, 1.0);
+  } else if constexpr (std::is_same_v<D, IntersectionDistance>) {
+    if (cpu_has_avx2()) return abs_diff_term_sum_avx2(a, b, n, 0.5);
+  }
+#endif
+  return term_sum_scalar(a, b, n, d);
 }
 
 inline double mass_of(std::span<const double> a) {

@@ -309,13 +309,38 @@ template <class T>
                                                               double limit) {
   return abs_diff_sum_until_body(a, b, n, start, limit);
 }
-/// Whether this CPU runs the avx2 clone (cached: the answer cannot change while running).
-inline bool cpu_has_avx2() {
-  static const bool yes = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return yes;
+#endif
+
+#ifdef DESCRY_HISTOGRAM_SIMD
+/// out[a] = sum_{ph < n} |c[ph + a] - o[ph]| for a < n (n % 4 == 0), accumulated in registers.
+[[gnu::always_inline]] inline void shifted_abs_sums_body(const double* c, const double* o, Index n, double* out) {
+  typedef double v4d __attribute__((vector_size(32)));
+  typedef long long v4l __attribute__((vector_size(32)));
+  const long long m = 0x7fffffffffffffffLL;
+  const v4l mask = {m, m, m, m};
+  for (Index a = 0; a < n; a += 8) {
+    v4d s0 = {}, s1 = {};
+    const bool two = a + 8 <= n;
+    for (Index ph = 0; ph < n; ++ph) {
+      const v4d b = {o[ph], o[ph], o[ph], o[ph]};
+      v4d x0;
+      __builtin_memcpy(&x0, c + ph + a, sizeof x0);
+      s0 += reinterpret_cast<v4d>(reinterpret_cast<v4l>(x0 - b) & mask);
+      if (two) {
+        v4d x1;
+        __builtin_memcpy(&x1, c + ph + a + 4, sizeof x1);
+        s1 += reinterpret_cast<v4d>(reinterpret_cast<v4l>(x1 - b) & mask);
+      }
+    }
+    __builtin_memcpy(out + a, &s0, sizeof s0);
+    if (two) __builtin_memcpy(out + a + 4, &s1, sizeof s1);
+  }
+}
+inline void shifted_abs_sums_default(const double* c, const double* o, Index n, double* out) {
+  shifted_abs_sums_body(c, o, n, out);
+}
+[[gnu::target("avx2")]] inline void shifted_abs_sums_avx2(const double* c, const double* o, Index n, double* out) {
+  shifted_abs_sums_body(c, o, n, out);
 }
 #endif
 
@@ -378,11 +403,36 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     const double factor = d.merge_factor(C);
     double lo = infinity;
     Index first = 0;
+    // Row phi of p meets row (phi - a) mod N of O_s. Summed over phi for all a at once (a
+    // vectorisable loop); the order differs from term_sum, which the slack of `limit` covers.
+    std::vector<double> acc(static_cast<std::size_t>(N));
+    const double* cm = p.coarse_marginal.data();
     for (Index s = 0; s < S; ++s) {
       const double* om = q.offset_marginal.data() + static_cast<std::size_t>(s) * N;
+      bool done = false;
+#ifdef DESCRY_HISTOGRAM_SIMD
+      if constexpr (detail::abs_diff_term<D>) {
+        if (N % 4 == 0) {
+          if (detail::cpu_has_avx2())
+            detail::shifted_abs_sums_avx2(cm, om, N, acc.data());
+          else
+            detail::shifted_abs_sums_default(cm, om, N, acc.data());
+          const double k = d.term(1.0, 0.0);
+          for (double& x : acc) x *= k;
+          done = true;
+        }
+      }
+#endif
+      if (!done) {
+        std::fill(acc.begin(), acc.end(), 0.0);
+        for (Index ph = 0; ph < N; ++ph) {
+          const double o = om[ph];
+          const double* c = cm + ph;
+          for (Index a = 0; a < N; ++a) acc[a] += d.term(c[a], o);
+        }
+      }
       for (Index a = 0; a < N; ++a) {
-        // Row phi of p meets row (phi - a) mod N of O_s.
-        const double v = factor * detail::term_sum(p.coarse_marginal.data() + a, om, N, d);
+        const double v = factor * acc[a];
         const Index n = S * a + s;
         lb[n] = v;
         if (v < lo || (v == lo && n < first)) {
