@@ -2,51 +2,26 @@
 // Runs the built `descry histogram` (path in env DESCRY_CLI, set by ctest).
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
-
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support/cli.hpp"
 #include "support/meshes.hpp"
 
 namespace {
-struct Run {
-  int status = -1;
-  std::string out;
-};
-Run run(const std::string& cmd) {
-  Run r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-std::string quoted(const std::filesystem::path& p) {
-  std::string s(1, '\'');  // built by append: GCC 12 warns (-Wrestrict) on "'" + s + "'"
-  s += p.string();
-  s += '\'';
-  return s;
-}
-std::string cli() {
-  const char* e = std::getenv("DESCRY_CLI");
-  if (!e) FAIL("DESCRY_CLI is not set (run through ctest, or export the path of the built descry)");
-  if (!std::filesystem::exists(e)) FAIL("DESCRY_CLI=" << e << " does not exist (build target descry_cli)");
-  return quoted(e);
-}
+using descry::test::cli_executable;
+using descry::test::CliRun;
+using descry::test::shell_quoted;
+// These cases check the error messages too: stderr is captured with stdout.
+CliRun run(const std::string& cmd) { return descry::test::run_command(cmd + " 2>&1"); }
 }  // namespace
 
 TEST_SUITE("histogram") {
   TEST_CASE("descry histogram --json") {
-    const std::string exe = cli();
-    const std::string mesh = quoted(descry::test::cgal_mesh("meshes/elephant.off"));
-    const Run r = run(exe + " histogram " + mesh + " --grid 40 --json");
+    const std::string exe = cli_executable();
+    const std::string mesh = shell_quoted(descry::test::cgal_mesh("meshes/elephant.off"));
+    const CliRun r = run(exe + " histogram " + mesh + " --grid 40 --json");
     REQUIRE(r.status == 0);
     const auto j = nlohmann::json::parse(r.out);
     CHECK(j["bins"] == nlohmann::json::array({5, 10, 20}));
@@ -58,7 +33,7 @@ TEST_SUITE("histogram") {
     for (const auto& x : j["histogram"]) sum += x.get<double>();
     CHECK(sum == doctest::Approx(1.0));
 
-    const Run s = run(exe + " histogram " + mesh + " --grid 32 --binning shell --bins 4,1,1 --rmax 0.2 --json");
+    const CliRun s = run(exe + " histogram " + mesh + " --grid 32 --binning shell --bins 4,1,1 --rmax 0.2 --json");
     REQUIRE(s.status == 0);
     const auto k = nlohmann::json::parse(s.out);
     CHECK(k["bins"] == nlohmann::json::array({4, 1, 1}));
@@ -67,16 +42,16 @@ TEST_SUITE("histogram") {
   }
 
   TEST_CASE("descry histogram: clear errors") {
-    const std::string exe = cli();
-    const Run r = run(exe + " histogram " + quoted(descry::test::cgal_mesh("meshes/elephant-with-holes.off")) +
+    const std::string exe = cli_executable();
+    const CliRun r = run(exe + " histogram " + shell_quoted(descry::test::cgal_mesh("meshes/elephant-with-holes.off")) +
                       " --grid 16");
     CHECK(r.status == 1);
     CHECK(r.out.find("--winding") != std::string::npos);
-    const Run w = run(exe + " histogram " + quoted(descry::test::cgal_mesh("meshes/open_cube.off")) +
+    const CliRun w = run(exe + " histogram " + shell_quoted(descry::test::cgal_mesh("meshes/open_cube.off")) +
                       " --grid 16 --winding --json");
     CHECK(w.status == 0);
     CHECK(w.out.find("\"inside_test\": \"winding\"") != std::string::npos);
-    const Run b = run(exe + " histogram " + quoted(descry::test::cgal_mesh("meshes/elephant.off")) + " --bins 5,10");
+    const CliRun b = run(exe + " histogram " + shell_quoted(descry::test::cgal_mesh("meshes/elephant.off")) + " --bins 5,10");
     CHECK(b.status == 1);
     CHECK(r.out.find("descry: error:") != std::string::npos);
   }

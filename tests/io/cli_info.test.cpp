@@ -2,55 +2,27 @@
 // Runs the built `descry` executable (path in env DESCRY_CLI, set by ctest) on real meshes.
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
-
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "support/cli.hpp"
 #include "support/meshes.hpp"
 #include "temp_dir.hpp"
 
 namespace {
-struct Run {
-  int status = -1;
-  std::string out;
-};
-/// Runs a shell command, capturing stdout (stderr redirected by the caller if wanted).
-Run run(const std::string& cmd) {
-  Run r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-// Built with += because GCC 12 warns falsely (-Wrestrict) on short chained operator+.
-std::string quoted(const std::filesystem::path& p) {
-  std::string s(1, '\'');
-  s += p.string();
-  s += '\'';
-  return s;
-}
-std::string cli() {
-  const char* e = std::getenv("DESCRY_CLI");
-  if (!e) FAIL("DESCRY_CLI is not set (run through ctest, or export the path of the built descry)");
-  if (!std::filesystem::exists(e)) FAIL("DESCRY_CLI=" << e << " does not exist (build target descry_cli)");
-  return quoted(e);
-}
+using descry::test::cli_executable;
+using descry::test::CliRun;
+using descry::test::shell_quoted;
+using descry::test::run_command;
 }  // namespace
 
 TEST_SUITE("io") {
   TEST_CASE("descry info --json on CGAL meshes") {
-    const std::string exe = cli();
+    const std::string exe = cli_executable();
     {
-      const Run r = run(exe + " info --json " + quoted(descry::test::cgal_mesh("meshes/elephant.off")));
+      const CliRun r = run_command(exe + " info --json " + shell_quoted(descry::test::cgal_mesh("meshes/elephant.off")));
       REQUIRE(r.status == 0);
       const auto j = nlohmann::json::parse(r.out);
       for (const char* key : {"vertices", "faces", "edges", "components", "boundary_loops", "euler_characteristic",
@@ -72,7 +44,7 @@ TEST_SUITE("io") {
       CHECK(j["bbox_max"][1].get<double>() == doctest::Approx(0.5));
     }
     {
-      const Run r = run(exe + " info --json " + quoted(descry::test::cgal_mesh("meshes/cube.off")));
+      const CliRun r = run_command(exe + " info --json " + shell_quoted(descry::test::cgal_mesh("meshes/cube.off")));
       REQUIRE(r.status == 0);
       const auto j = nlohmann::json::parse(r.out);
       CHECK(j["area"].get<double>() == doctest::Approx(24.0));  // [-1,1]^3
@@ -81,7 +53,7 @@ TEST_SUITE("io") {
       CHECK(j["euler_characteristic"] == 2);
     }
     {
-      const Run r = run(exe + " info --json " + quoted(descry::test::cgal_mesh("meshes/holes.off")));
+      const CliRun r = run_command(exe + " info --json " + shell_quoted(descry::test::cgal_mesh("meshes/holes.off")));
       REQUIRE(r.status == 0);
       const auto j = nlohmann::json::parse(r.out);
       CHECK(j["boundary_loops"] == 7);
@@ -90,15 +62,15 @@ TEST_SUITE("io") {
     }
   }
   TEST_CASE("descry info on a bad file: exit 1 and a one-line error") {
-    const std::string exe = cli();
+    const std::string exe = cli_executable();
     const auto bad = descry::test::write_bytes("bad_counts.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
-    const Run r = run(exe + " info --json " + quoted(bad) + " 2>&1");
+    const CliRun r = run_command(exe + " info --json " + shell_quoted(bad) + " 2>&1");
     CHECK(r.status == 1);
     CHECK(r.out.rfind("descry: error: ", 0) == 0);
     CHECK(r.out.find("line 6") != std::string::npos);
     CHECK(r.out.find("outside [0, 3)") != std::string::npos);
     CHECK(r.out.find('\n') == r.out.size() - 1);  // exactly one line
-    const Run missing = run(exe + " info " + quoted(descry::test::scratch_dir() / "nope.off") + " 2>&1");
+    const CliRun missing = run_command(exe + " info " + shell_quoted(descry::test::scratch_dir() / "nope.off") + " 2>&1");
     CHECK(missing.status == 1);
     CHECK(missing.out.find("file does not exist") != std::string::npos);
   }

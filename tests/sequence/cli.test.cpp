@@ -2,11 +2,7 @@
 // Runs the built `descry` executable (path in env DESCRY_CLI, set by ctest) on toy sequences.
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
-
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -16,36 +12,14 @@
 
 #include <descry/sequence/npy.hpp>
 
+#include "support/cli.hpp"
 #include "support/meshes.hpp"
 
 namespace {
-struct Run {
-  int status = -1;
-  std::string out;
-};
-Run run(const std::string& cmd) {
-  Run r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-std::string quoted(const std::filesystem::path& p) {
-  std::string s(1, '\'');
-  s += p.string();
-  s += '\'';
-  return s;
-}
-std::string cli() {
-  const char* e = std::getenv("DESCRY_CLI");
-  if (!e) FAIL("DESCRY_CLI is not set (run through ctest, or export the path of the built descry)");
-  if (!std::filesystem::exists(e)) FAIL("DESCRY_CLI=" << e << " does not exist (build target descry_cli)");
-  return quoted(e);
-}
+using descry::test::cli_executable;
+using descry::test::CliRun;
+using descry::test::shell_quoted;
+using descry::test::run_command;
 void write_off_frame(const std::filesystem::path& p, const descry::EigenMesh& m) {
   std::ofstream os(p);
   os.precision(17);
@@ -77,10 +51,10 @@ TEST_SUITE("sequence") {
     const auto root = std::filesystem::temp_directory_path() / "descry_test_sequence_cli";
     std::filesystem::remove_all(root);
     const auto a = toy_sequence(root, "A", 30, 0), b = toy_sequence(root, "B", 30, 7);
-    const std::string d = cli();
+    const std::string d = cli_executable();
     // matrix: symmetric self-similarity, npy readable, png written.
-    Run r = run(d + " matrix " + quoted(a) + " --descriptor extent --window 2 -o " + quoted(root / "S.npy") +
-                " --png " + quoted(root / "S.png") + " --json --quiet");
+    CliRun r = run_command(d + " matrix " + shell_quoted(a) + " --descriptor extent --window 2 -o " + shell_quoted(root / "S.npy") +
+                " --png " + shell_quoted(root / "S.png") + " --json --quiet");
     REQUIRE(r.status == 0);
     auto j = nlohmann::json::parse(r.out);
     CHECK(j["rows"] == 30);
@@ -92,7 +66,7 @@ TEST_SUITE("sequence") {
     CHECK(S(3, 23) < 1e-9);  // one period (20 frames) apart
     CHECK(std::filesystem::file_size(root / "S.png") > 30 * 30);
     // transitions A -> B: B(j) is A(j + 7).
-    r = run(d + " transitions " + quoted(a) + " " + quoted(b) + " --descriptor extent --window 2 --count 2 --margin 2 "
+    r = run_command(d + " transitions " + shell_quoted(a) + " " + shell_quoted(b) + " --descriptor extent --window 2 --count 2 --margin 2 "
                 "--separation 4 --json --quiet");
     REQUIRE(r.status == 0);
     j = nlohmann::json::parse(r.out);
@@ -102,13 +76,13 @@ TEST_SUITE("sequence") {
       CHECK(((i - k - 7) % 20 + 20) % 20 == 0);
     }
     // keyframes with a fixed count.
-    r = run(d + " keyframes " + quoted(a) + " --descriptor extent --count 4 --json --quiet");
+    r = run_command(d + " keyframes " + shell_quoted(a) + " --descriptor extent --count 4 --json --quiet");
     REQUIRE(r.status == 0);
     j = nlohmann::json::parse(r.out);
     CHECK(j["keyframes"].size() == 4);
     CHECK(j["rate_distortion"]["count"].size() == j["rate_distortion"]["distortion"].size());
     // query frame 5 of A in A: itself and one period later.
-    r = run(d + " query " + quoted(a) + " --frame 5 --descriptor extent --window 1 --threshold 0.05 --json --quiet");
+    r = run_command(d + " query " + shell_quoted(a) + " --frame 5 --descriptor extent --window 1 --threshold 0.05 --json --quiet");
     REQUIRE(r.status == 0);
     j = nlohmann::json::parse(r.out);
     CHECK(j["curve"].size() == 30);
@@ -116,14 +90,14 @@ TEST_SUITE("sequence") {
     CHECK(j["matches"][0]["frame"].get<int>() % 20 == 5);
     CHECK(j["matches"][1]["frame"].get<int>() % 20 == 5);
     // distance between two frames; errors are one line, exit 1.
-    r = run(d + " distance " + quoted(a / "frame_0000.off") + " " + quoted(a / "frame_0020.off") +
+    r = run_command(d + " distance " + shell_quoted(a / "frame_0000.off") + " " + shell_quoted(a / "frame_0020.off") +
             " --descriptor extent --json");
     REQUIRE(r.status == 0);
     CHECK(nlohmann::json::parse(r.out)["distance"].get<double>() < 1e-9);
-    r = run(d + " matrix " + quoted(a) + " --descriptor nope 2>&1");
+    r = run_command(d + " matrix " + shell_quoted(a) + " --descriptor nope 2>&1");
     CHECK(r.status == 1);
     CHECK(r.out.find("descry: error: unknown descriptor 'nope' (valid: ") == 0);
-    r = run(d + " query " + quoted(a) + " --frame 99 --descriptor extent 2>&1");
+    r = run_command(d + " query " + shell_quoted(a) + " --frame 99 --descriptor extent 2>&1");
     CHECK(r.status == 1);
     std::filesystem::remove_all(root);
   }
