@@ -35,6 +35,7 @@ TEST_SUITE("spectral") {
     const auto A = shifted_laplacian(m, 0.1);
     const SparseLdlt s(A, amd_ordering(A));
     CHECK(s.backend() == resolve_backend(LdltBackend::automatic));
+    CHECK_FALSE(SparseLdlt(A, amd_ordering(A), "t", LdltBackend::eigen).parallel_solve_available());
     if (!cholmod_available) CHECK_THROWS_AS(SparseLdlt(A, amd_ordering(A), "t", LdltBackend::cholmod), InvalidArgument);
   }
 
@@ -104,5 +105,24 @@ TEST_SUITE("spectral") {
     for (auto& t : th) t.join();
     for (int t = 0; t < kThreads; ++t) CHECK(worst[t] == 0.0);
     CHECK((A * serial[0] - rhs[0]).norm() < 1e-10 * rhs[0].norm() * (1.0 + serial[0].norm()));
+  }
+
+  TEST_CASE("SparseLdlt (CHOLMOD): the two-thread solve equals the one-thread solve, for any timing") {
+    if (!cholmod_available) return;
+    const auto m = test::icosphere(6);  // 40962 vertices: a factor large enough to split
+    const auto A = shifted_laplacian(m, 1e-3);
+    const SparseLdlt c(A, fill_reducing_ordering(A, m.V), "t", LdltBackend::cholmod);
+    REQUIRE(c.parallel_solve_available());
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), 0.0, 30.0).array().sin();
+    const Eigen::VectorXd x1 = c.solve(b, 1), x2 = c.solve(b, 2);
+    CHECK((x2 - x1).norm() < 1e-12 * x1.norm());
+    CHECK((A * x2 - b).norm() < 1e-10 * b.norm() * (1.0 + x2.norm()));
+    // Deterministic: repeated and concurrent two-thread solves are bitwise identical.
+    std::vector<Eigen::VectorXd> out(3);
+    std::vector<std::thread> th;
+    for (int t = 0; t < 3; ++t) th.emplace_back([&, t] { out[t] = c.solve(b, 2); });
+    for (auto& t : th) t.join();
+    for (const auto& o : out) CHECK((o - x2).cwiseAbs().maxCoeff() == 0.0);
+    CHECK_THROWS_AS(c.solve(Eigen::VectorXd::Zero(3)), InvalidArgument);
   }
 }

@@ -129,6 +129,10 @@ struct HeatMethodOptions {
   FillOrdering ordering = FillOrdering::automatic;
   /// Sparse Cholesky implementation (CHOLMOD when built in, else Eigen; linalg/sparse_ldlt.hpp).
   LdltBackend backend = LdltBackend::automatic;
+  /// Threads per back-substitution of a query (SparseLdlt::solve; CHOLMOD backend only): 0 = two
+  /// when the machine has two or more cores. Set 1 when many queries already run in parallel
+  /// (distance matrices), to avoid two threads per query.
+  int solve_threads = 0;
 };
 
 /// Heat-method geodesic distances on one mesh, prepared once (two or three sparse LDLT
@@ -153,6 +157,8 @@ class HeatMethod {
       throw InvalidArgument("heat_method: t_coef must be positive and finite");
     if (!(opts_.area_floor >= 0.0 && opts_.area_floor <= 0.1))
       throw InvalidArgument("heat_method: area_floor must be in [0, 0.1]");
+    if (opts_.solve_threads < 0) throw InvalidArgument("heat_method: solve_threads must be >= 0");
+    solve_threads_ = opts_.solve_threads > 0 ? opts_.solve_threads : (std::thread::hardware_concurrency() >= 2 ? 2 : 1);
     check_nonempty(mesh, "heat_method");
     check_mesh(mesh, "heat_method");
     nv_ = detail::mesh_num_vertices(mesh);
@@ -269,13 +275,13 @@ class HeatMethod {
     Eigen::VectorXd u;
     const bool use_dirichlet = heat_dirichlet_ && !source_on_boundary;
     if (use_dirichlet) {
-      Eigen::VectorXd ud = heat_dirichlet_->solve(delta);
+      Eigen::VectorXd ud = heat_dirichlet_->solve(delta, solve_threads_);
       if (opts_.boundary == HeatBoundary::average)
-        u = 0.5 * (heat_->solve(delta) + ud);
+        u = 0.5 * (heat_->solve(delta, solve_threads_) + ud);
       else
         u = std::move(ud);
     } else {
-      u = heat_->solve(delta);
+      u = heat_->solve(delta, solve_threads_);
     }
     // 2.-3. Normalised gradient and its integrated divergence.
     Eigen::VectorXd div = Eigen::VectorXd::Zero(nv_);
@@ -296,7 +302,7 @@ class HeatMethod {
     Eigen::VectorXd rhs = -div;
     for (Index i = 0; i < nv_; ++i)
       if (pinned_[i]) rhs[i] = 0.0;
-    Eigen::VectorXd phi = poisson_->solve(rhs);
+    Eigen::VectorXd phi = poisson_->solve(rhs, solve_threads_);
     // Shift per component so the minimum over its sources is 0; no source -> +inf.
     std::vector<double> shift(static_cast<std::size_t>(ncomp_), infinity);
     for (Index s : sources) shift[label_[s]] = std::min(shift[label_[s]], phi[s]);
@@ -334,6 +340,7 @@ class HeatMethod {
   }
 
   Options opts_;
+  int solve_threads_ = 1;
   Index nv_ = 0;
   double h_ = 0.0, t_ = 0.0;
   int ncomp_ = 0;

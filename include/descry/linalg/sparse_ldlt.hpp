@@ -19,10 +19,12 @@
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstring>
 #include <numeric>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -202,34 +204,144 @@ struct SupernodalFactor {
   std::vector<double> values;
   int max_rows = 0;
   double nonzeros = 0.0;  // of L without its diagonal (Eigen's convention)
+  /// Two-way split of the supernodal elimination tree for two-thread solves: bins[b] lists the
+  /// subtrees (first supernode, root supernode) of thread b; `top` the remaining supernodes
+  /// (ancestors of all of them), ascending. Empty bins: no useful split.
+  std::array<std::vector<std::pair<int, int>>, 2> bins;
+  std::vector<int> top;
 
-  /// In place: y <- L^{-T} L^{-1} y (y in pivot order).
-  void solve_permuted(double* y, double* work) const {
+  // One supernode of the forward solve L z = y; updates to rows at or beyond `own_end` (the
+  // column end of the subtree being solved) go to `far` instead of y.
+  void forward_node(int s, double* y, double* work, double* far, int own_end) const {
+    const int k1 = super[s], nc = super[s + 1] - k1, nr = pi[s + 1] - pi[s];
+    const Eigen::Map<const Eigen::MatrixXd> Ls(values.data() + px[s], nr, nc);
+    Eigen::Map<Eigen::VectorXd> z(y + k1, nc);
+    Ls.topRows(nc).triangularView<Eigen::Lower>().solveInPlace(z);
+    if (nr > nc) {
+      Eigen::Map<Eigen::VectorXd> w(work, nr - nc);
+      w.noalias() = Ls.bottomRows(nr - nc) * z;
+      const int* r = rows.data() + pi[s] + nc;
+      for (int i = 0; i < nr - nc; ++i) (r[i] < own_end ? y : far)[r[i]] -= w[i];
+    }
+  }
+  // One supernode of the backward solve L^T x = z (reads only rows already final).
+  void backward_node(int s, double* y, double* work) const {
+    const int k1 = super[s], nc = super[s + 1] - k1, nr = pi[s + 1] - pi[s];
+    const Eigen::Map<const Eigen::MatrixXd> Ls(values.data() + px[s], nr, nc);
+    Eigen::Map<Eigen::VectorXd> z(y + k1, nc);
+    if (nr > nc) {
+      Eigen::Map<Eigen::VectorXd> w(work, nr - nc);
+      const int* r = rows.data() + pi[s] + nc;
+      for (int i = 0; i < nr - nc; ++i) w[i] = y[r[i]];
+      z.noalias() -= Ls.bottomRows(nr - nc).transpose() * w;
+    }
+    Ls.topRows(nc).transpose().triangularView<Eigen::Upper>().solveInPlace(z);
+  }
+
+  /// In place: y <- L^{-T} L^{-1} y (y in pivot order), on one thread.
+  void solve_permuted(double* y) const {
+    std::vector<double> work(static_cast<std::size_t>(max_rows));
     const auto ns = static_cast<int>(super.size()) - 1;
+    const int n = static_cast<int>(perm.size());
+    for (int s = 0; s < ns; ++s) forward_node(s, y, work.data(), y, n);
+    for (int s = ns - 1; s >= 0; --s) backward_node(s, y, work.data());
+  }
+
+  /// The same on two threads: the two bins of subtrees in parallel, then the top separators
+  /// (forward); the reverse for the backward solve. Each bin writes only its own columns of y;
+  /// its updates of the top rows are accumulated privately and added after the join, in a
+  /// fixed order, so the result does not depend on thread timing.
+  void solve_permuted_parallel(double* y) const {
+    const int n = static_cast<int>(perm.size());
+    std::vector<double> far1(static_cast<std::size_t>(n), 0.0);
+    auto forward_bin = [&](int b, double* far) {
+      std::vector<double> work(static_cast<std::size_t>(max_rows));
+      for (const auto& [first, root] : bins[b])
+        for (int s = first; s <= root; ++s) forward_node(s, y, work.data(), far, super[root + 1]);
+    };
+    auto backward_bin = [&](int b) {
+      std::vector<double> work(static_cast<std::size_t>(max_rows));
+      for (auto it = bins[b].rbegin(); it != bins[b].rend(); ++it)
+        for (int s = it->second; s >= it->first; --s) backward_node(s, y, work.data());
+    };
+    std::vector<double> far0(static_cast<std::size_t>(n), 0.0);
+    {
+      std::thread helper(forward_bin, 1, far1.data());
+      forward_bin(0, far0.data());
+      helper.join();
+    }
+    std::vector<double> work(static_cast<std::size_t>(max_rows));
+    for (int s : top)
+      for (int k = super[s]; k < super[s + 1]; ++k) y[k] += far0[k] + far1[k];
+    for (int s : top) forward_node(s, y, work.data(), y, n);
+    for (auto it = top.rbegin(); it != top.rend(); ++it) backward_node(*it, y, work.data());
+    std::thread helper(backward_bin, 1);
+    backward_bin(0);
+    helper.join();
+  }
+
+  /// Builds `bins` and `top` from the supernodal elimination tree (post-ordered, so a subtree
+  /// is a contiguous range of supernodes ending at its root). Leaves bins empty when the two
+  /// halves would be unbalanced (lighter < 30% of the work) or the factor is small.
+  void plan_parallel_solve() {
+    const auto ns = static_cast<int>(super.size()) - 1;
+    const int n = static_cast<int>(perm.size());
+    bins[0].clear();
+    bins[1].clear();
+    top.clear();
+    // Below ~1.5M entries (~30K vertices) a solve takes ~1-2 ms and the second thread's
+    // start and the merge eat the gain (measured).
+    if (ns < 8 || values.size() < 1500000) return;
+    std::vector<int> col_super(static_cast<std::size_t>(n)), parent(static_cast<std::size_t>(ns), -1),
+        first(static_cast<std::size_t>(ns));
+    for (int s = 0; s < ns; ++s)
+      for (int k = super[s]; k < super[s + 1]; ++k) col_super[k] = s;
+    std::vector<double> work(static_cast<std::size_t>(ns));
+    std::vector<std::vector<int>> children(static_cast<std::size_t>(ns));
+    std::vector<int> roots;
     for (int s = 0; s < ns; ++s) {
-      const int k1 = super[s], nc = super[s + 1] - k1, nr = pi[s + 1] - pi[s];
-      const Eigen::Map<const Eigen::MatrixXd> Ls(values.data() + px[s], nr, nc);
-      Eigen::Map<Eigen::VectorXd> z(y + k1, nc);
-      Ls.topRows(nc).triangularView<Eigen::Lower>().solveInPlace(z);
-      if (nr > nc) {
-        Eigen::Map<Eigen::VectorXd> w(work, nr - nc);
-        w.noalias() = Ls.bottomRows(nr - nc) * z;
-        const int* r = rows.data() + pi[s] + nc;
-        for (int i = 0; i < nr - nc; ++i) y[r[i]] -= w[i];
-      }
+      const int nc = super[s + 1] - super[s], nr = pi[s + 1] - pi[s];
+      first[s] = s;
+      work[s] += static_cast<double>(nr) * nc;
+      if (nr > nc) parent[s] = col_super[rows[pi[s] + nc]];
     }
-    for (int s = ns - 1; s >= 0; --s) {
-      const int k1 = super[s], nc = super[s + 1] - k1, nr = pi[s + 1] - pi[s];
-      const Eigen::Map<const Eigen::MatrixXd> Ls(values.data() + px[s], nr, nc);
-      Eigen::Map<Eigen::VectorXd> z(y + k1, nc);
-      if (nr > nc) {
-        Eigen::Map<Eigen::VectorXd> w(work, nr - nc);
-        const int* r = rows.data() + pi[s] + nc;
-        for (int i = 0; i < nr - nc; ++i) w[i] = y[r[i]];
-        z.noalias() -= Ls.bottomRows(nr - nc).transpose() * w;
+    for (int s = 0; s < ns; ++s) {
+      if (parent[s] < 0) {
+        roots.push_back(s);
+        continue;
       }
-      Ls.topRows(nc).transpose().triangularView<Eigen::Upper>().solveInPlace(z);
+      work[parent[s]] += work[s];
+      first[parent[s]] = std::min(first[parent[s]], first[s]);
+      children[parent[s]].push_back(s);
     }
+    // Expand the heaviest subtree into its children while it outweighs the rest.
+    std::vector<int> frontier = roots;
+    std::vector<int> expanded;
+    for (int guard = 0; guard < 256; ++guard) {
+      double total = 0.0;
+      for (int s : frontier) total += work[s];
+      auto heavy = std::max_element(frontier.begin(), frontier.end(), [&](int x, int y) { return work[x] < work[y]; });
+      if (heavy == frontier.end() || work[*heavy] <= 0.5 * total || children[*heavy].empty()) break;
+      const int h = *heavy;
+      frontier.erase(heavy);
+      expanded.push_back(h);
+      for (int c : children[h]) frontier.push_back(c);
+    }
+    std::sort(frontier.begin(), frontier.end(), [&](int x, int y) { return work[x] > work[y]; });
+    std::array<double, 2> load{0.0, 0.0};
+    for (int s : frontier) {
+      const int b = load[0] <= load[1] ? 0 : 1;
+      load[b] += work[s];
+      bins[b].push_back({first[s], s});
+    }
+    if (std::min(load[0], load[1]) < 0.3 * (load[0] + load[1])) {
+      bins[0].clear();
+      bins[1].clear();
+      return;
+    }
+    for (auto& b : bins) std::sort(b.begin(), b.end());
+    top = std::move(expanded);
+    std::sort(top.begin(), top.end());
   }
 };
 
@@ -374,6 +486,7 @@ inline SupernodalFactor cholmod_supernodal(const Eigen::SparseMatrix<double>& A,
   F.values.assign(x, x + px[ns]);
   for (std::size_t s = 0; s < ns; ++s) F.max_rows = std::max(F.max_rows, pi[s + 1] - pi[s]);
   F.nonzeros = cm.c.lnz - static_cast<double>(n);
+  F.plan_parallel_solve();
   return F;
 }
 #endif
@@ -467,13 +580,20 @@ class SparseLdlt {
   /// The backend in use (never `automatic`).
   LdltBackend backend() const { return backend_; }
   /// x = A^{-1} b.
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+  /// \param threads 2 lets the CHOLMOD backend solve the two halves of its elimination tree
+  ///        on two threads (the caller's and one more) when the factor splits evenly and is large
+  ///        enough (~1.5-1.8x on 100K+ vertices); the result is the same for any thread timing.
+  ///        Ignored by the Eigen backend.
+  Eigen::VectorXd solve(const Eigen::VectorXd& b, int threads = 1) const {
+    if (b.size() != rows()) throw InvalidArgument("sparse_ldlt: right-hand side has the wrong size");
     if (backend_ == LdltBackend::cholmod) {
       const auto n = static_cast<Eigen::Index>(super_.perm.size());
       Eigen::VectorXd y(n), x(n);
-      std::vector<double> work(static_cast<std::size_t>(super_.max_rows));
       for (Eigen::Index k = 0; k < n; ++k) y[k] = b[super_.perm[static_cast<std::size_t>(k)]];
-      super_.solve_permuted(y.data(), work.data());
+      if (threads >= 2 && !super_.bins[0].empty())
+        super_.solve_permuted_parallel(y.data());
+      else
+        super_.solve_permuted(y.data());
       for (Eigen::Index k = 0; k < n; ++k) x[super_.perm[static_cast<std::size_t>(k)]] = y[k];
       return x;
     }
@@ -481,6 +601,9 @@ class SparseLdlt {
     const Eigen::VectorXd y = ldlt_.solve(pb);
     return P_.transpose() * y;
   }
+  /// True when solve(b, 2) really uses two threads (CHOLMOD backend, a large factor whose
+  /// elimination tree splits into two halves of comparable work).
+  bool parallel_solve_available() const { return backend_ == LdltBackend::cholmod && !super_.bins[0].empty(); }
   /// Number of non-zeros of the factor L below its diagonal (a measure of fill; the same count
   /// for both backends and one ordering).
   Eigen::Index factor_nonzeros() const {

@@ -36,6 +36,7 @@
 #include <memory>
 #include <numeric>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "descry/core/concepts.hpp"
@@ -82,6 +83,9 @@ struct LaplaceBeltramiOptions {
   FillOrdering ordering = FillOrdering::automatic;
   /// Sparse Cholesky implementation (CHOLMOD when built in, else Eigen; linalg/sparse_ldlt.hpp).
   LdltBackend backend = LdltBackend::automatic;
+  /// Threads per back-substitution (SparseLdlt::solve; CHOLMOD backend only): 0 = two when the
+  /// machine has two or more cores, 1 = the calling thread only.
+  int solve_threads = 0;
 };
 
 /// Result of laplace_beltrami_eigs().
@@ -156,8 +160,8 @@ struct KernelProjector {
 class DeflatedShiftInvertOp {
  public:
   using Scalar = double;
-  DeflatedShiftInvertOp(const SparseLdlt& ldlt, const KernelProjector& P)
-      : ldlt_(ldlt), P_(P), n_(static_cast<Eigen::Index>(P.label->size())) {}
+  DeflatedShiftInvertOp(const SparseLdlt& ldlt, const KernelProjector& P, int threads)
+      : ldlt_(ldlt), P_(P), n_(static_cast<Eigen::Index>(P.label->size())), threads_(threads) {}
   Eigen::Index rows() const { return n_; }
   Eigen::Index cols() const { return n_; }
   void set_shift(double) {}  // the shift is baked into the factorisation
@@ -165,7 +169,7 @@ class DeflatedShiftInvertOp {
     Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(x_in, n_);
     P_.project_dual(x.data());
     Eigen::Map<Eigen::VectorXd> y(y_out, n_);
-    y = ldlt_.solve(x);
+    y = ldlt_.solve(x, threads_);
     P_.project(y_out);
   }
 
@@ -173,6 +177,7 @@ class DeflatedShiftInvertOp {
   const SparseLdlt& ldlt_;
   const KernelProjector& P_;
   Eigen::Index n_;
+  int threads_;
 };
 
 /// Spectra operator y = R x for the diagonal mass matrix.
@@ -199,6 +204,7 @@ inline void check_lb_options(const LaplaceBeltramiOptions& o) {
   if (o.ncv < 0) throw InvalidArgument("laplace_beltrami_eigs: ncv must be >= 0");
   if (!(o.zero_tolerance >= 0.0)) throw InvalidArgument("laplace_beltrami_eigs: zero_tolerance must be >= 0");
   if (o.dense_max < 0) throw InvalidArgument("laplace_beltrami_eigs: dense_max must be >= 0");
+  if (o.solve_threads < 0) throw InvalidArgument("laplace_beltrami_eigs: solve_threads must be >= 0");
 }
 
 }  // namespace detail
@@ -356,7 +362,9 @@ class LaplaceBeltramiSolver {
     if (ncv <= nev) throw InvalidArgument("laplace_beltrami_eigs: ncv must exceed the number of non-zero eigenpairs");
     detail::KernelProjector P = proj_;
     P.W = W;
-    detail::DeflatedShiftInvertOp op(*ldlt_, P);
+    const int threads = opts_.solve_threads > 0 ? opts_.solve_threads
+                                                : (std::thread::hardware_concurrency() >= 2 ? 2 : 1);
+    detail::DeflatedShiftInvertOp op(*ldlt_, P, threads);
     detail::DiagonalProdOp Bop(area_);
     Spectra::SymGEigsShiftSolver<detail::DeflatedShiftInvertOp, detail::DiagonalProdOp, Spectra::GEigsMode::ShiftInvert>
         eigs(op, Bop, nev, ncv, sigma_);
