@@ -68,7 +68,8 @@ inline void run_mds(const MdsArgs& a) {
     // The canonical form itself: one [x, y, z] (metres) per row of cf.vertices, i.e. per mesh
     // vertex in vertex order.
     json pts = json::array();
-    for (Eigen::Index i = 0; i < cf.points.rows(); ++i) pts.push_back({cf.points(i, 0), cf.points(i, 1), cf.points(i, 2)});
+    for (Eigen::Index i = 0; i < cf.points.rows(); ++i)
+      pts.push_back({cf.points(i, 0), cf.points(i, 1), cf.points(i, 2)});
     j["points"] = std::move(pts);
     j["vertices"] = cf.points.rows();
     j["landmarks"] = cf.landmarks.size();
@@ -103,8 +104,9 @@ inline void register_cmd_mds(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("mds", "MDS canonical form (Elad & Kimmel): geodesic distances embedded in R^3 "
                                             "by classical or landmark MDS, centred on its principal axes");
   sub->add_option("mesh", args->mesh, "mesh file (one connected component)")->required();
-  sub->add_option("--landmarks", args->landmarks, "landmark MDS with N farthest-point landmarks (4 <= N <= #V); "
-                                                  "0 = full MDS; default: full up to 2000 vertices, else 150 landmarks")
+  sub->add_option("--landmarks", args->landmarks,
+                  "landmark MDS with N farthest-point landmarks (4 <= N <= #V); 0 = full MDS; default: full up to "
+                  "2000 vertices, else 150 landmarks")
       ->type_name("INT");
   sub->add_option("--backend", args->backend, "geodesic backend: fmm (default), dijkstra or heat");
   sub->add_option("-o,--output", args->output, "write the canonical form as a mesh (same faces), e.g. canonical.off");

@@ -25,7 +25,8 @@ Eigen::MatrixXd read_eigenvector_file(const std::filesystem::path& p, int k) {
   Eigen::MatrixXd Phi(static_cast<Eigen::Index>(lines.size()), k);
   for (std::size_t i = 0; i < lines.size(); ++i) {
     REQUIRE(lines[i].size() == static_cast<std::size_t>(k));
-    for (int c = 0; c < k; ++c) Phi(static_cast<Eigen::Index>(i), c) = std::stod(lines[i][static_cast<std::size_t>(c)]);
+    for (int c = 0; c < k; ++c)
+      Phi(static_cast<Eigen::Index>(i), c) = std::stod(lines[i][static_cast<std::size_t>(c)]);
   }
   return Phi;
 }
@@ -40,11 +41,12 @@ TEST_SUITE("cli") {
       CAPTURE(sub);
       const descry::EigenMesh s = descry::test::icosphere(sub, r);
       const auto file = tc::write_scratch_mesh("eig_sphere" + std::to_string(sub) + ".off", s);
-      const auto out = tc::cli_scratch_dir() / ("eig_sphere" + std::to_string(sub) + ".txt");
+      const auto out = descry::test::scratch_dir() / ("eig_sphere" + std::to_string(sub) + ".txt");
       const int k = 9;
       const auto j = tc::run_cli_json("eigen " + shell_quoted(file) + " --k 9 -o " + shell_quoted(out));
-      CHECK(tc::json_keys(j) == std::set<std::string>{"mesh", "vertices", "k", "mass", "eigenvalues", "converged",
-                                                      "zero_multiplicity", "components", "output"});
+      CHECK(tc::json_keys(j) == std::set<std::string>{"mesh", "vertices", "k", "mass", "eigenvalues",
+                                                      "converged", "zero_multiplicity", "components",
+                                                      "output"});
       CHECK(j["mesh"] == file.string());
       CHECK(j["vertices"] == num_vertices(s));
       CHECK(j["k"] == k);
@@ -56,17 +58,21 @@ TEST_SUITE("cli") {
       REQUIRE(j["eigenvalues"].size() == static_cast<std::size_t>(k));
       std::vector<double> lam;
       for (const auto& v : j["eigenvalues"]) lam.push_back(v.get<double>());
-      for (int i = 1; i < k; ++i) CHECK(lam[static_cast<std::size_t>(i)] >= lam[static_cast<std::size_t>(i - 1)]);
+      for (int i = 1; i < k; ++i)
+        CHECK(lam[static_cast<std::size_t>(i)] >= lam[static_cast<std::size_t>(i - 1)]);
       // 0, then l = 1 (x3) at 2/r^2, then l = 2 (x5) at 6/r^2; measured errors for l = 2: 2.3%
       // at 162 vertices, 0.6% at 642 (l = 1 is below 1e-4 on both).
       const double tol = sub == 2 ? 0.03 : 0.01;
       CHECK(std::abs(lam[0]) * 4 * std::numbers::pi * r * r < 1e-8);
-      for (int i = 1; i <= 3; ++i) CHECK(lam[static_cast<std::size_t>(i)] == doctest::Approx(2 / (r * r)).epsilon(tol));
-      for (int i = 4; i <= 8; ++i) CHECK(lam[static_cast<std::size_t>(i)] == doctest::Approx(6 / (r * r)).epsilon(tol));
+      for (int i = 1; i <= 3; ++i)
+        CHECK(lam[static_cast<std::size_t>(i)] == doctest::Approx(2 / (r * r)).epsilon(tol));
+      for (int i = 4; i <= 8; ++i)
+        CHECK(lam[static_cast<std::size_t>(i)] == doctest::Approx(6 / (r * r)).epsilon(tol));
 
       const descry::LaplaceBeltramiResult lib = descry::laplace_beltrami_eigs(s, {.k = k});
       for (int i = 0; i < k; ++i)
-        CHECK(lam[static_cast<std::size_t>(i)] == doctest::Approx(lib.eigenvalues[i]).epsilon(1e-12).scale(1e-12));
+        CHECK(lam[static_cast<std::size_t>(i)] ==
+              doctest::Approx(lib.eigenvalues[i]).epsilon(1e-12).scale(1e-12));
       const Eigen::MatrixXd Phi = read_eigenvector_file(out, k);
       REQUIRE(Phi.rows() == num_vertices(s));
       // Same deterministic sign convention; within an eigenspace (l = 1, 2) the basis is only
@@ -111,11 +117,13 @@ TEST_SUITE("cli") {
   TEST_CASE("descry eigen: bad input is one line, exit 1, naming the problem") {
     const auto file = tc::write_scratch_mesh("eig_tet.off", descry::test::tetrahedron());  // 4 vertices
     const std::string f = shell_quoted(file);
-    tc::check_cli_error("eigen " + shell_quoted(tc::cli_scratch_dir() / "missing.off"), "file does not exist");
+    tc::check_cli_error("eigen " + shell_quoted(descry::test::scratch_dir() / "missing.off"),
+                        "file does not exist");
     tc::check_cli_error("eigen " + f + " --k 0", "--k: '0' is not one integer >= 1");
     tc::check_cli_error("eigen " + f + " --k -2", "--k: '-2' is not one integer >= 1");
     tc::check_cli_error("eigen " + f + " --k three", "--k: 'three' is not a number");
     tc::check_cli_error("eigen " + f + " --k 5", "k = 5 outside [1, #V = 4]");
-    tc::check_cli_error("eigen " + f + " --mass cubic", "--mass: unknown mass 'cubic' (valid: voronoi, barycentric)");
+    tc::check_cli_error("eigen " + f + " --mass cubic",
+                        "--mass: unknown mass 'cubic' (valid: voronoi, barycentric)");
   }
 }

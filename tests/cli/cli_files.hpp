@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MPL-2.0
 #pragma once
-// Files for the CLI tests: generated meshes written to a per-process scratch folder (removed at
-// exit), output files read back, and the checks every failing command shares.
+// Files for the CLI tests: generated meshes written to the per-process scratch folder of
+// io/temp_dir.hpp (removed at exit), output files read back, and the checks every failing
+// command shares.
 
 #include <doctest/doctest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -20,30 +20,14 @@
 #include <descry/io/write_mesh.hpp>
 #include <descry/mesh/eigen_mesh.hpp>
 
+#include "io/temp_dir.hpp"
 #include "support/cli.hpp"
 
 namespace descry::test::cli {
 
-/// Folder unique to this process, created on first use and removed when the program ends.
-inline const std::filesystem::path& cli_scratch_dir() {
-  struct Dir {
-    std::filesystem::path path;
-    Dir() {
-      path = std::filesystem::temp_directory_path() / ("descry_cli_test_" + std::to_string(::getpid()));
-      std::filesystem::create_directories(path);
-    }
-    ~Dir() {
-      std::error_code ec;
-      std::filesystem::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
-
-/// Writes `mesh` to scratch/name (format by extension; coordinates round-trip exactly).
+/// Writes `mesh` to scratch_dir()/name (format by extension; coordinates round-trip exactly).
 inline std::filesystem::path write_scratch_mesh(const std::string& name, const EigenMesh& mesh) {
-  const auto p = cli_scratch_dir() / name;
+  const auto p = scratch_dir() / name;
   write_mesh(p.string(), mesh);
   return p;
 }

@@ -39,10 +39,10 @@ TEST_SUITE("cli") {
     const int n = 8;
     const descry::EigenMesh g = descry::test::grid(n, n);
     const auto file = tc::write_scratch_mesh("grid8.off", g);
-    const auto out = tc::cli_scratch_dir() / "grid8_dist.txt";
+    const auto out = descry::test::scratch_dir() / "grid8_dist.txt";
     const auto j = tc::run_cli_json("geodesic " + shell_quoted(file) + " --source 0 -o " + shell_quoted(out));
-    CHECK(tc::json_keys(j) ==
-          std::set<std::string>{"backend", "sources", "max", "mean", "vertices", "reachable", "seconds", "output"});
+    CHECK(tc::json_keys(j) == std::set<std::string>{"backend", "sources", "max", "mean", "vertices",
+                                                    "reachable", "seconds", "output"});
     CHECK(j["backend"] == "dijkstra");  // the default
     CHECK(j["sources"] == nlohmann::json::array({0}));
     CHECK(j["vertices"] == (n + 1) * (n + 1));
@@ -69,9 +69,9 @@ TEST_SUITE("cli") {
     const std::vector<descry::Index> src{0};
     for (const std::string name : {"dijkstra", "heat", "fmm"}) {
       CAPTURE(name);
-      const auto out = tc::cli_scratch_dir() / (std::string("sphere3_") + name + ".txt");
-      const auto j = tc::run_cli_json("geodesic " + shell_quoted(file) + " --source 0 --backend " + name + " -o " +
-                                      shell_quoted(out));
+      const auto out = descry::test::scratch_dir() / (std::string("sphere3_") + name + ".txt");
+      const auto j = tc::run_cli_json("geodesic " + shell_quoted(file) + " --source 0 --backend " + name +
+                                      " -o " + shell_quoted(out));
       CHECK(j["backend"] == name);
       CHECK(j["sources"] == nlohmann::json::array({0}));
       CHECK(j["vertices"] == nv);
@@ -80,8 +80,8 @@ TEST_SUITE("cli") {
       REQUIRE(d.size() == static_cast<std::size_t>(nv));
       // The CLI reads back the exact coordinates (shortest round-trip decimals) and prints 17
       // digits, so it reproduces the library's values.
-      const descry::VertexField lib = descry::visit_backend(
-          descry::parse_geodesic_method(name), s, [&](const auto& b) { return b.distance(src); });
+      const descry::VertexField lib = descry::visit_backend(descry::parse_geodesic_method(name), s,
+                                                            [&](const auto& b) { return b.distance(src); });
       double max_diff = 0, err = 0, mx = 0, sum = 0;
       for (descry::Index v = 0; v < nv; ++v) {
         max_diff = std::max(max_diff, std::abs(d[static_cast<std::size_t>(v)] - lib[v]));
@@ -107,10 +107,12 @@ TEST_SUITE("cli") {
   }
 
   TEST_CASE("descry geodesic: several sources, unreachable components and a radius") {
-    const descry::EigenMesh two = tc::disjoint_union(descry::test::grid(4, 4), descry::test::grid(3, 3), {5, 0, 0});
+    const descry::EigenMesh two =
+        tc::disjoint_union(descry::test::grid(4, 4), descry::test::grid(3, 3), {5, 0, 0});
     const auto file = tc::write_scratch_mesh("two_grids.off", two);
-    const auto out = tc::cli_scratch_dir() / "two_grids.txt";
-    const auto j = tc::run_cli_json("geodesic " + shell_quoted(file) + " --source 0,24 -o " + shell_quoted(out));
+    const auto out = descry::test::scratch_dir() / "two_grids.txt";
+    const auto j =
+        tc::run_cli_json("geodesic " + shell_quoted(file) + " --source 0,24 -o " + shell_quoted(out));
     CHECK(j["sources"] == nlohmann::json::array({0, 24}));
     CHECK(j["vertices"] == 25 + 16);
     CHECK(j["reachable"] == 25);  // the second grid has no source
@@ -130,8 +132,8 @@ TEST_SUITE("cli") {
     CHECK(j["max"].get<double>() == mx);
 
     const auto jr = tc::run_cli_json("geodesic " + shell_quoted(file) + " --source 0 --radius 0.3");
-    CHECK(tc::json_keys(jr) ==
-          std::set<std::string>{"backend", "sources", "max", "mean", "vertices", "reachable", "seconds", "radius"});
+    CHECK(tc::json_keys(jr) == std::set<std::string>{"backend", "sources", "max", "mean", "vertices",
+                                                     "reachable", "seconds", "radius"});
     CHECK(jr["radius"].get<double>() == 0.3);
     CHECK(jr["max"].get<double>() <= 0.3);
     // Within 0.3 of corner 0 on the 0.25-spaced grid: (0,0), (1,0), (0,1); (1,1) is at sqrt(2)/4.
@@ -141,8 +143,9 @@ TEST_SUITE("cli") {
   TEST_CASE("descry geodesic: bad input is one line, exit 1, naming the problem") {
     const auto file = tc::write_scratch_mesh("grid2.off", descry::test::grid(2, 2));  // 9 vertices
     const std::string f = shell_quoted(file);
-    tc::check_cli_error("geodesic " + shell_quoted(tc::cli_scratch_dir() / "missing.off") + " --source 0",
-                        "file does not exist");
+    tc::check_cli_error(
+        "geodesic " + shell_quoted(descry::test::scratch_dir() / "missing.off") + " --source 0",
+        "file does not exist");
     tc::check_cli_error("geodesic " + f + " --source 9", "source vertex 9 outside [0, 9)");
     tc::check_cli_error("geodesic " + f + " --source -1", "source vertex -1 outside [0, 9)");
     tc::check_cli_error("geodesic " + f + " --source 1,x", "--source: 'x' is not a number");

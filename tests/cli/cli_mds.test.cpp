@@ -23,7 +23,8 @@ Eigen::MatrixXd json_points(const nlohmann::json& pts) {
   Eigen::MatrixXd P(static_cast<Eigen::Index>(pts.size()), 3);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     REQUIRE(pts[i].size() == 3u);
-    for (int c = 0; c < 3; ++c) P(static_cast<Eigen::Index>(i), c) = pts[i][static_cast<std::size_t>(c)].get<double>();
+    for (int c = 0; c < 3; ++c)
+      P(static_cast<Eigen::Index>(i), c) = pts[i][static_cast<std::size_t>(c)].get<double>();
   }
   return P;
 }
@@ -36,12 +37,24 @@ TEST_SUITE("cli") {
     const auto file = tc::write_scratch_mesh("mds_tet.off", tet);
     for (const std::string name : {"dijkstra", "fmm"}) {  // both exact on edges; heat is not
       CAPTURE(name);
-      const auto out = tc::cli_scratch_dir() / (std::string("mds_tet_") + name + ".off");
-      const auto j = tc::run_cli_json("mds " + shell_quoted(file) + " --backend " + name + " -o " + shell_quoted(out));
+      const auto out = descry::test::scratch_dir() / (std::string("mds_tet_") + name + ".off");
+      const auto j =
+          tc::run_cli_json("mds " + shell_quoted(file) + " --backend " + name + " -o " + shell_quoted(out));
       const std::set<std::string> keys = tc::json_keys(j);
-      for (const char* k : {"points", "stress", "eigenvalues"}) CHECK_MESSAGE(keys.count(k) == 1, k);  // issue 6
-      std::set<std::string> all{"backend",      "method", "points", "vertices", "landmarks", "eigenvalues",
-                                "negative_eigenvalues", "stress", "strain", "non_euclidean", "seconds", "output"};
+      for (const char* k : {"points", "stress", "eigenvalues"})
+        CHECK_MESSAGE(keys.count(k) == 1, k);  // issue 6
+      std::set<std::string> all{"backend",
+                                "method",
+                                "points",
+                                "vertices",
+                                "landmarks",
+                                "eigenvalues",
+                                "negative_eigenvalues",
+                                "stress",
+                                "strain",
+                                "non_euclidean",
+                                "seconds",
+                                "output"};
       if (keys.count("negative_mass")) all.insert("negative_mass");  // only with the full spectrum
       CHECK(keys == all);
       CHECK(j["backend"] == name);
@@ -54,12 +67,14 @@ TEST_SUITE("cli") {
       for (const auto& l : j["eigenvalues"]) CHECK(l.get<double>() == doctest::Approx(4.0).epsilon(1e-9));
       CHECK(j["negative_eigenvalues"].empty());
       CHECK(j["stress"].get<double>() < 1e-9);
-      CHECK(j["strain"].get<double>() < 1e-6);  // measured 2e-8: eigenvector accuracy of the 3-fold eigenvalue
+      CHECK(j["strain"].get<double>() <
+            1e-6);  // measured 2e-8: eigenvector accuracy of the 3-fold eigenvalue
       CHECK(j["non_euclidean"].get<double>() < 1e-9);
       REQUIRE(j["points"].size() == 4u);
       const Eigen::MatrixXd P = json_points(j["points"]);
       for (int a = 0; a < 4; ++a)
-        for (int b = a + 1; b < 4; ++b) CHECK((P.row(a) - P.row(b)).norm() == doctest::Approx(2 * std::numbers::sqrt2));
+        for (int b = a + 1; b < 4; ++b)
+          CHECK((P.row(a) - P.row(b)).norm() == doctest::Approx(2 * std::numbers::sqrt2));
       CHECK(P.colwise().mean().norm() < 1e-12);
       // The -o mesh: the input's faces on the embedded points (exact decimal round trips).
       const descry::EigenMesh m = descry::read_mesh(out);
@@ -104,7 +119,8 @@ TEST_SUITE("cli") {
   TEST_CASE("descry mds: bad input is one line, exit 1, naming the problem") {
     const auto file = tc::write_scratch_mesh("mds_sphere1.off", descry::test::icosphere(1));  // 42 vertices
     const std::string f = shell_quoted(file);
-    tc::check_cli_error("mds " + shell_quoted(tc::cli_scratch_dir() / "missing.off"), "file does not exist");
+    tc::check_cli_error("mds " + shell_quoted(descry::test::scratch_dir() / "missing.off"),
+                        "file does not exist");
     tc::check_cli_error("mds " + f + " --backend geodesic",
                         "unknown geodesic backend 'geodesic' (valid: dijkstra, heat, fmm)");
     tc::check_cli_error("mds " + f + " --landmarks many", "--landmarks: 'many' is not a number");
