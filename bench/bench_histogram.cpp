@@ -11,6 +11,7 @@
 
 #include <descry/histogram/rotation_distance.hpp>
 #include <descry/histogram/shape_histogram_descriptor.hpp>
+#include <descry/synth/sequence.hpp>
 #include <descry/voxel/voxelize.hpp>
 
 #include "histogram/support.hpp"
@@ -392,6 +393,65 @@ void BM_RotationDistance_Naive(benchmark::State& st) {
   st.counters["pairs/s"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RotationDistance_Naive)->Unit(benchmark::kMillisecond);
+
+// Real use: all pairs (i < j) of a synthetic 3D video, a person walking and turning left
+// (50 frames at 25 fps, 1K-vertex meshes, N_g = 100 over each frame's bounding cube, 5 x 10 x 20
+// bins, 1 degree), as a transition or k-NN search over a sequence compares them.
+const std::vector<ShapeHistogramValue>& walk_sequence() {
+  static const std::vector<ShapeHistogramValue> db = [] {
+    synth::PersonModelOptions mo;
+    mo.vertices = 1000;
+    const auto model = synth::make_person_model(synth::person(0), mo);
+    synth::SequenceOptions so;
+    so.frames = 50;
+    const auto seq = synth::make_sequence(model, "walk-turn-left", so);
+    ShapeHistogramDescriptorOptions o;
+    o.histogram.grid.resolution = 100;
+    const ShapeHistogramDescriptor d(o);
+    std::vector<ShapeHistogramValue> out;
+    for (const auto& f : seq.frames) out.push_back(d.extract(f));
+    return out;
+  }();
+  return db;
+}
+
+template <Variant V>
+void BM_RotationDistance_WalkSequence(benchmark::State& st) {
+  const auto& db = walk_sequence();
+  std::size_t i = 0, j = 1;
+  std::int64_t pairs = 0, evaluated = 0;
+  for (auto _ : st) {
+    const auto m = search<V>(db[i].table, db[j].table, L1Distance{});
+    benchmark::DoNotOptimize(m.distance);
+    evaluated += m.evaluated;
+    ++pairs;
+    if (++j == db.size()) {
+      i = (i + 1) % (db.size() - 1);
+      j = i + 1;
+    }
+  }
+  st.counters["pairs/s"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate);
+  st.counters["rotations_summed/pair"] = double(evaluated) / double(std::max<std::int64_t>(1, pairs));
+}
+BENCHMARK_TEMPLATE(BM_RotationDistance_WalkSequence, After)->MinTime(1.0);
+BENCHMARK_TEMPLATE(BM_RotationDistance_WalkSequence, Before)->MinTime(1.0);
+
+void BM_RotationDistance_WalkSequenceNaive(benchmark::State& st) {
+  const auto& db = walk_sequence();
+  std::size_t i = 0;
+  std::int64_t pairs = 0;
+  for (auto _ : st) {
+    // Pairs (i, i + 1 + 7 i mod 49): a spread over the lags.
+    const auto& p = db[i % db.size()];
+    const auto& q = db[(i + 1 + (7 * i) % (db.size() - 1)) % db.size()];
+    benchmark::DoNotOptimize(
+        rotation_distance_naive(p.coarse, p.fine, q.fine, p.counts, p.fine_per_coarse, L1Distance{}).distance);
+    ++pairs;
+    ++i;
+  }
+  st.counters["pairs/s"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RotationDistance_WalkSequenceNaive)->Unit(benchmark::kMillisecond)->Iterations(20);
 
 void BM_LowerBound(benchmark::State& st) {
   const auto& db = database();

@@ -63,6 +63,12 @@ struct RotationTable {
   /// Whether cell c has a non-zero coarse (resp. fine) value at some azimuth (C values each):
   /// cells empty on one side add a shift-independent amount (rotation_distance).
   std::vector<std::uint8_t> coarse_nonzero, fine_nonzero;
+  /// The cells with fine_nonzero (increasing), and the O_s on them in single precision,
+  /// offsets_f[(s * N + phi) * K + k] with K = fine_cells_padded (zero-padded rows): the float
+  /// estimate of rotation_distance for L1 and intersection.
+  std::vector<Index> fine_cells;
+  Index fine_cells_padded = 0;
+  std::vector<float> offsets_f;
   /// Sums of |value| over the azimuth per cell: of SH (C) and of each O_s (S x C).
   std::vector<double> coarse_cell_abs, offset_cell_abs;
   /// Total mass (sum of SH*) and the larger of sum |SH| and sum |SH*|.
@@ -74,7 +80,7 @@ struct RotationTable {
     return 8 * (coarse_t.size() + offsets.size() + coarse_marginal.size() + offset_marginal.size() +
                 coarse_m0.size() + offset_m0.size() + cell_marginal.size() + coarse_cell_abs.size() +
                 offset_cell_abs.size()) +
-           coarse_nonzero.size() + fine_nonzero.size();
+           4 * (offsets_f.size() + fine_cells.size()) + coarse_nonzero.size() + fine_nonzero.size();
   }
 };
 
@@ -87,6 +93,12 @@ struct RotationMatch {
 };
 
 namespace detail {
+/// Cells per row of a compact block, padded so that N * K is a multiple of 8 (whole vectors).
+inline Index padded_cells(Index k, Index n) {
+  const Index pad = 8 / std::gcd(n, Index(8));
+  return (k + pad - 1) / pad * pad;
+}
+
 inline void check_layout(std::array<Index, 3> counts, Index sub, std::size_t coarse, std::size_t fine,
                          const char* who) {
   for (Index n : counts)
@@ -170,6 +182,14 @@ inline RotationTable make_rotation_table(std::span<const double> coarse, std::sp
       for (Index c = 0; c < C; ++c)
         t.offset_cell_abs[static_cast<std::size_t>(s) * C + c] +=
             std::abs(t.offsets[(static_cast<std::size_t>(s) * N + p) * C + c]);
+  for (Index c = 0; c < C; ++c)
+    if (t.fine_nonzero[c]) t.fine_cells.push_back(c);
+  t.fine_cells_padded = detail::padded_cells(static_cast<Index>(t.fine_cells.size()), N);
+  t.offsets_f.assign(static_cast<std::size_t>(S) * N * t.fine_cells_padded, 0.0f);
+  for (Index sp = 0; sp < S * N; ++sp)
+    for (std::size_t k = 0; k < t.fine_cells.size(); ++k)
+      t.offsets_f[static_cast<std::size_t>(sp) * t.fine_cells_padded + k] =
+          static_cast<float>(t.offsets[static_cast<std::size_t>(sp) * C + t.fine_cells[k]]);
   t.mass = detail::mass_of(fine);
   double ac = 0.0, af = 0.0;
   for (double x : coarse) ac += std::abs(x);
@@ -460,50 +480,21 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     for (Index n = 1; n < F; ++n) cand.push_back(n);
   }
   if (!cand.empty()) {
+    // Estimate every 6th candidate first: the distance varies slowly with the shift for real
+    // shapes, so this finds a near-best upper bound early and the later estimates exit sooner.
+    if (cand.size() > 2 * detail::few_candidates) {
+      std::vector<Index> reordered;
+      reordered.reserve(cand.size());
+      for (std::size_t i = 0; i < cand.size(); i += 6) reordered.push_back(cand[i]);
+      for (std::size_t i = 0; i < cand.size(); ++i)
+        if (i % 6 != 0) reordered.push_back(cand[i]);
+      cand.swap(reordered);
+    }
     // Many candidates (dissimilar shapes, or a shape nearly uniform in azimuth: the distance then
     // hardly depends on the shift). A cell that one side leaves empty over the whole azimuth adds
     // the same sum to every shift with the same sub-bin offset s (K_s below), so each candidate
     // is first estimated on the cells both sides occupy, gathered so that the A-row window of p
     // and the O_s block are contiguous: one flat sum of N * K terms per shift.
-    std::vector<Index> both, p_only, q_only;
-    for (Index c = 0; c < C; ++c) {
-      const bool hp = p.coarse_nonzero[c] != 0, hq = q.fine_nonzero[c] != 0;
-      if (hp && hq) both.push_back(c);
-      else if (hp) p_only.push_back(c);
-      else if (hq) q_only.push_back(c);
-    }
-    // Rows padded with zero pairs (term 0) to K, so that N * K is a multiple of 8 (whole vectors).
-    const Index K0 = static_cast<Index>(both.size()), pad = 8 / std::gcd(N, Index(8));
-    const Index K = (K0 + pad - 1) / pad * pad;
-    const std::size_t NK = static_cast<std::size_t>(N) * K;
-    std::vector<double> ks(static_cast<std::size_t>(S), 0.0);
-    double kp = 0.0;
-    if constexpr (detail::abs_diff_term<D>) {
-      // term(x, 0) = term(0, x) = k |x|: the per-cell sums of |x| are in the tables.
-      const double k = d.term(1.0, 0.0);
-      for (Index c : p_only) kp += p.coarse_cell_abs[c];
-      kp *= k;
-      if (!q_only.empty())
-        for (Index s = 0; s < S; ++s) {
-          double v = 0.0;
-          for (Index c : q_only) v += q.offset_cell_abs[static_cast<std::size_t>(s) * C + c];
-          ks[s] = k * v;
-        }
-    } else {
-      for (Index ph = 0; ph < N; ++ph) {
-        const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
-        for (Index c : p_only) kp += d.term(row[c], 0.0);
-      }
-      if (!q_only.empty())
-        for (Index s = 0; s < S; ++s) {
-          double v = 0.0;
-          for (Index ph = 0; ph < N; ++ph) {
-            const double* row = q.offsets.data() + (static_cast<std::size_t>(s) * N + ph) * C;
-            for (Index c : q_only) v += d.term(0.0, row[c]);
-          }
-          ks[s] = v;
-        }
-    }
     // Error analysis. The canonical sum and a double estimate add the same term values (empty
     // pairs give 0) in different orders: for m terms >= 0 they differ by at most 2 (m - 1) u
     // times the sum (u = 2^-53), so estimate > best (1 + slack) proves canonical > best.
@@ -512,21 +503,20 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     // inputs and the difference moves each |a - b| by at most 2.01 u_f (|a| + |b|), i.e. the sum
     // by 2.01 u_f (M_p + M_q) (M = absolute mass) plus 2^-149 per term for subnormals, and each
     // block of <= 256 terms is summed with relative error <= 256 u_f; doubled for safety below.
-    auto search = [&](auto zero) {
-      using T = decltype(zero);
-      std::vector<T> pk(2 * NK), ok(static_cast<std::size_t>(S) * NK);
+    // `cells` (K0 of them, rows padded to K) are the cells estimated, `ok` the S x N x K block of
+    // q's O_s on them, `kp + ks[s]` the sum over the other cells (one side empty).
+    auto search = [&](const auto* ok, const std::vector<Index>& cells, Index K, double kp,
+                      const std::vector<double>& ks) {
+      using T = std::remove_cv_t<std::remove_pointer_t<decltype(ok)>>;
+      const Index K0 = static_cast<Index>(cells.size());
+      const std::size_t NK = static_cast<std::size_t>(N) * K;
+      std::vector<T> pk(2 * NK);
       for (Index ph = 0; ph < N; ++ph) {
         const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
         T* dst = pk.data() + static_cast<std::size_t>(ph) * K;
-        for (Index k = 0; k < K0; ++k) dst[k] = static_cast<T>(row[both[k]]);
+        for (Index k = 0; k < K0; ++k) dst[k] = static_cast<T>(row[cells[k]]);
       }
       std::copy(pk.begin(), pk.begin() + static_cast<std::ptrdiff_t>(NK), pk.begin() + static_cast<std::ptrdiff_t>(NK));
-      for (Index s = 0; s < S; ++s)
-        for (Index ph = 0; ph < N; ++ph) {
-          const double* row = q.offsets.data() + (static_cast<std::size_t>(s) * N + ph) * C;
-          T* dst = ok.data() + static_cast<std::size_t>(s) * NK + static_cast<std::size_t>(ph) * K;
-          for (Index k = 0; k < K0; ++k) dst[k] = static_cast<T>(row[both[k]]);
-        }
       constexpr bool single = std::is_same_v<T, float>;
       const double uf = std::ldexp(1.0, -24);
       const double conv = single ? 2 * (2.01 * uf * (p.abs_mass + q.abs_mass) + double(NK) * std::ldexp(1.0, -149)) : 0.0;
@@ -542,7 +532,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         const Index s = n % S, a = n / S;
         const double limit = thr(U);
         const T* x = pk.data() + static_cast<std::size_t>(a) * K;
-        const T* y = ok.data() + static_cast<std::size_t>(s) * NK;
+        const T* y = ok + static_cast<std::size_t>(s) * NK;
         const double start = (kp + ks[s]) / k;
         double est;
         if constexpr (detail::abs_diff_term<D>)
@@ -560,14 +550,53 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         evaluate(n);
       }
     };
-    // Float needs finite float inputs; far from the histograms' range of masses <= 1.
+    bool done = false;
     if constexpr (detail::abs_diff_term<D>) {
-      if (p.abs_mass < 1e30 && q.abs_mass < 1e30)
-        search(float{});
-      else
-        search(double{});
-    } else {
-      search(double{});
+      // q's O_s in float on q's occupied cells are in its table; p's cells that q leaves empty
+      // add k * (their sum of |SH|) to every shift. Float needs finite float inputs (masses far
+      // below 1e30; histograms have mass <= 1).
+      if (p.abs_mass < 1e30 && q.abs_mass < 1e30 && !q.offsets_f.empty()) {
+        double kp = 0.0;
+        for (Index c = 0; c < C; ++c)
+          if (p.coarse_nonzero[c] && !q.fine_nonzero[c]) kp += p.coarse_cell_abs[c];
+        search(q.offsets_f.data(), q.fine_cells, q.fine_cells_padded, d.term(1.0, 0.0) * kp,
+               std::vector<double>(static_cast<std::size_t>(S), 0.0));
+        done = true;
+      }
+    }
+    if (!done) {
+      // Gathered per pair, in double, on the cells both sides occupy.
+      std::vector<Index> both, p_only, q_only;
+      for (Index c = 0; c < C; ++c) {
+        const bool hp = p.coarse_nonzero[c] != 0, hq = q.fine_nonzero[c] != 0;
+        if (hp && hq) both.push_back(c);
+        else if (hp) p_only.push_back(c);
+        else if (hq) q_only.push_back(c);
+      }
+      const Index K = detail::padded_cells(static_cast<Index>(both.size()), N);
+      const std::size_t NK = static_cast<std::size_t>(N) * K;
+      std::vector<double> ok(static_cast<std::size_t>(S) * NK), ks(static_cast<std::size_t>(S), 0.0);
+      for (Index s = 0; s < S; ++s)
+        for (Index ph = 0; ph < N; ++ph) {
+          const double* row = q.offsets.data() + (static_cast<std::size_t>(s) * N + ph) * C;
+          double* dst = ok.data() + static_cast<std::size_t>(s) * NK + static_cast<std::size_t>(ph) * K;
+          for (std::size_t k = 0; k < both.size(); ++k) dst[k] = row[both[k]];
+        }
+      double kp = 0.0;
+      for (Index ph = 0; ph < N; ++ph) {
+        const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
+        for (Index c : p_only) kp += d.term(row[c], 0.0);
+      }
+      if (!q_only.empty())
+        for (Index s = 0; s < S; ++s) {
+          double v = 0.0;
+          for (Index ph = 0; ph < N; ++ph) {
+            const double* row = q.offsets.data() + (static_cast<std::size_t>(s) * N + ph) * C;
+            for (Index c : q_only) v += d.term(0.0, row[c]);
+          }
+          ks[s] = v;
+        }
+      search(ok.data(), both, K, kp, ks);
     }
   }
   RotationMatch m;
