@@ -43,6 +43,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -255,10 +256,17 @@ class ColumnRasteriser {
     half_ = step_ / 2;
     scale_ = double(step_);
   }
-  std::int64_t snap(double cells) const { return static_cast<std::int64_t>(std::floor(cells * scale_ + 0.5)); }
+  /// Nearest lattice point, as floor(cells * 2^b + 1/2) (inline: std::floor is a library call
+  /// without SSE4.1, and |cells * 2^b| < 2^29 here).
+  std::int32_t snap(double cells) const {
+    const double t = cells * scale_ + 0.5;
+    const auto i = static_cast<std::int64_t>(t);
+    return static_cast<std::int32_t>(i - (double(i) > t ? 1 : 0));
+  }
 
+  /// A snapped projected vertex (16 bytes: |x|, |y| < 2^29) and its unsnapped height.
   struct P {
-    std::int64_t x, y;
+    std::int32_t x, y;
     double z;
   };
   struct Raw {
@@ -266,23 +274,43 @@ class ColumnRasteriser {
     Index delta;
     double z;
   };
+  /// Growable array of crossings written through a pointer (so that the coverage test need not
+  /// branch: every candidate centre is written, and the end advances only when covered).
+  struct RawBuffer {
+    std::unique_ptr<Raw[]> data;
+    std::size_t size = 0, capacity = 0;
+    explicit RawBuffer(std::size_t cap) : data(new Raw[cap]), capacity(cap) {}
+    Raw* room(std::size_t n) {
+      if (size + n > capacity) {
+        const std::size_t cap = std::max(size + n, 2 * capacity);
+        std::unique_ptr<Raw[]> d(new Raw[cap]);
+        std::copy(data.get(), data.get() + size, d.get());
+        data = std::move(d);
+        capacity = cap;
+      }
+      return data.get() + size;
+    }
+    const Raw* begin() const { return data.get(); }
+    const Raw* end() const { return data.get() + size; }
+  };
 
   /// Appends the crossings of triangle (a, b, c) (grid cell units, z unsnapped) with weight w
   /// (crossing delta = -w for an upward-facing triangle, +w for a downward-facing one).
-  [[gnu::always_inline]] inline void rasterise(const P& a0, const P& b0, const P& c0, Index w,
-                                               std::vector<Raw>& out) const {
-    const P& a = a0;
-    // Most triangles of a fine mesh cover no column centre: this early test is the hot path.
+  [[gnu::always_inline]] inline void rasterise(const P& a, const P& b0, const P& c0, Index w,
+                                               RawBuffer& out) const {
+    // Most triangles of a fine mesh cover no column centre: this early test is the hot path
+    // (one branch for both axes: it is unpredictable).
     const std::int64_t minx = std::min({a.x, b0.x, c0.x}), maxx = std::max({a.x, b0.x, c0.x});
-    // Column i has its centre at x = i * step + half.
-    const std::int64_t i0 = std::max<std::int64_t>(0, ceil_div(minx - half_, step_));
-    const std::int64_t i1 = std::min<std::int64_t>(nx_ - 1, floor_div(maxx - half_, step_));
-    if (i0 > i1) return;
     const std::int64_t miny = std::min({a.y, b0.y, c0.y}), maxy = std::max({a.y, b0.y, c0.y});
-    const std::int64_t j0 = std::max<std::int64_t>(0, ceil_div(miny - half_, step_));
-    const std::int64_t j1 = std::min<std::int64_t>(ny_ - 1, floor_div(maxy - half_, step_));
-    if (j0 > j1) return;
-    std::int64_t area = (b0.x - a.x) * (c0.y - a.y) - (b0.y - a.y) * (c0.x - a.x);
+    // Column i has its centre at x = i * step + half.
+    const std::int64_t i0 = std::max<std::int64_t>(0, ceil_div(minx - half_));
+    const std::int64_t i1 = std::min<std::int64_t>(nx_ - 1, floor_div(maxx - half_));
+    const std::int64_t j0 = std::max<std::int64_t>(0, ceil_div(miny - half_));
+    const std::int64_t j1 = std::min<std::int64_t>(ny_ - 1, floor_div(maxy - half_));
+    if ((i0 > i1) | (j0 > j1)) return;
+    const std::int64_t ax = a.x, ay = a.y;
+    std::int64_t area = (std::int64_t(b0.x) - ax) * (std::int64_t(c0.y) - ay) -
+                        (std::int64_t(b0.y) - ay) * (std::int64_t(c0.x) - ax);
     if (area == 0) return;
     Index delta = -w;
     const bool flip = area < 0;  // make (a, b, c) counter-clockwise
@@ -293,35 +321,37 @@ class ColumnRasteriser {
       delta = w;
     }
     // Edge functions E_uv(s) = cross(v - u, s - u) > 0 on the inner side; on the edge itself the
-    // centre is perturbed by (+eps, +eps^2): inside iff dy < 0, or dy == 0 and dx > 0.
+    // centre is perturbed by (+eps, +eps^2): inside iff dy < 0, or dy == 0 and dx > 0. Evaluated
+    // at the first candidate centre, then stepped along rows and columns (exact integers).
+    const std::int64_t sx0 = i0 * step_ + half_, sy0 = j0 * step_ + half_;
     struct Edge {
-      std::int64_t dx, dy, ox, oy, thr;
+      std::int64_t f, gx, gy, thr;  // value at (sx0, sy0), steps per column and per row
     };
-    auto make = [](const P& u, const P& v) {
-      const std::int64_t dx = v.x - u.x, dy = v.y - u.y;
-      return Edge{dx, dy, u.x, u.y, (dy < 0 || (dy == 0 && dx > 0)) ? 0 : 1};
+    auto make = [&](const P& u, const P& v) {
+      const std::int64_t dx = std::int64_t(v.x) - u.x, dy = std::int64_t(v.y) - u.y;
+      return Edge{dx * (sy0 - u.y) - dy * (sx0 - u.x), -dy * step_, dx * step_,
+                  (dy < 0 || (dy == 0 && dx > 0)) ? 0 : 1};
     };
     const Edge ea = make(b, c), eb = make(c, a), ec = make(a, b);  // opposite to a, b, c
-    const std::int64_t sx0 = i0 * step_ + half_;
-    for (std::int64_t j = j0; j <= j1; ++j) {
-      const std::int64_t sy = j * step_ + half_;
-      std::int64_t fa = ea.dx * (sy - ea.oy) - ea.dy * (sx0 - ea.ox);
-      std::int64_t fb = eb.dx * (sy - eb.oy) - eb.dy * (sx0 - eb.ox);
-      std::int64_t fc = ec.dx * (sy - ec.oy) - ec.dy * (sx0 - ec.ox);
-      const std::int64_t ga = -ea.dy * step_, gb = -eb.dy * step_, gc = -ec.dy * step_;
-      for (std::int64_t i = i0; i <= i1; ++i, fa += ga, fb += gb, fc += gc) {
-        if (fa >= ea.thr && fb >= eb.thr && fc >= ec.thr) {
-          const double z = (double(fa) * a.z + double(fb) * b.z + double(fc) * c.z) / double(area);
-          out.push_back({static_cast<Index>(j * nx_ + i), delta, z});
-        }
+    std::int64_t ra = ea.f, rb = eb.f, rc = ec.f;
+    Raw* o = out.room(static_cast<std::size_t>((i1 - i0 + 1) * (j1 - j0 + 1)));
+    Raw* const o0 = o;
+    const double inv_area = 1.0 / double(area);
+    for (std::int64_t j = j0; j <= j1; ++j, ra += ea.gy, rb += eb.gy, rc += ec.gy) {
+      std::int64_t fa = ra, fb = rb, fc = rc;
+      for (std::int64_t i = i0; i <= i1; ++i, fa += ea.gx, fb += eb.gx, fc += ec.gx) {
+        const bool covered = (fa >= ea.thr) & (fb >= eb.thr) & (fc >= ec.thr);
+        *o = {static_cast<Index>(j * nx_ + i), delta, (double(fa) * a.z + double(fb) * b.z + double(fc) * c.z) * inv_area};
+        o += covered ? 1 : 0;
       }
     }
+    out.size += static_cast<std::size_t>(o - o0);
   }
 
  private:
   // Division by step = 2^bits: arithmetic shifts (floor for negative values too, C++20).
-  std::int64_t floor_div(std::int64_t a, std::int64_t) const { return a >> bits_; }
-  std::int64_t ceil_div(std::int64_t a, std::int64_t) const { return -((-a) >> bits_); }
+  std::int64_t floor_div(std::int64_t a) const { return a >> bits_; }
+  std::int64_t ceil_div(std::int64_t a) const { return -((-a) >> bits_); }
 
   std::int64_t nx_, ny_;
   int bits_ = 20;
@@ -357,10 +387,11 @@ inline void emit_span(std::vector<VoxelSpan>& spans, std::int64_t& occupied, Ind
 
 /// First voxel index whose centre (k + 1/2) is >= z, clamped to [0, nz].
 inline Index first_centre_at_or_above(double z, Index nz) {
-  const double k = std::ceil(z - 0.5);
-  if (!(k > 0.0)) return 0;  // also catches NaN
-  if (k >= double(nz)) return nz;
-  return static_cast<Index>(k);
+  const double t = z - 0.5;
+  if (!(t > 0.0)) return 0;  // also catches NaN
+  if (t >= double(nz)) return nz;
+  const auto k = static_cast<Index>(t);  // ceil(t), inline (std::ceil is a call without SSE4.1)
+  return std::min(nz, k + (double(k) < t ? 1 : 0));
 }
 
 }  // namespace detail
@@ -408,8 +439,7 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
     const Vector3 u = to_cells(v);
     S[v] = {R.snap(u.x()), R.snap(u.y()), u.z()};
   }
-  std::vector<detail::ColumnRasteriser::Raw> raw;
-  raw.reserve(2 * static_cast<std::size_t>(grid.num_columns()) + 1024);
+  detail::ColumnRasteriser::RawBuffer raw(2 * static_cast<std::size_t>(grid.num_columns()) + 1024);
   detail::CycleHash cycle;
   for (Index f = 0; f < nf; ++f) {
     const std::array<Index, 3> t = face(mesh, f);
@@ -425,6 +455,8 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
     cycle.add_face(t, opts.fill);
     R.rasterise(S[t[0]], S[t[1]], S[t[2]], 1, raw);
   }
+  // Released now, so that the column tables below reuse its memory instead of new pages.
+  S = {};
 
   bool winding = opts.method == InsideTest::winding;
   if (!winding && !cycle.zero()) {
@@ -533,13 +565,12 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
   std::vector<Index> offset(ncols + 1, 0);
   for (const auto& r : raw) ++offset[static_cast<std::size_t>(r.col) + 1];
   for (std::size_t c = 0; c < ncols; ++c) offset[c + 1] += offset[c];
-  std::vector<detail::ColumnCrossing> cross(raw.size());
+  std::vector<detail::ColumnCrossing> cross(raw.size);
   {
     std::vector<Index> fill(offset.begin(), offset.end() - 1);
     for (const auto& r : raw) cross[fill[r.col]++] = {r.z, r.delta};
   }
-  raw.clear();
-  raw.shrink_to_fit();
+  raw = detail::ColumnRasteriser::RawBuffer(0);
 
   // Zone intervals per column (winding path).
   struct ZoneRun {
@@ -568,6 +599,7 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
 
   VoxelSpans out;
   out.grid = grid;
+  out.spans.reserve(cross.size() / 2 + 16);  // a closed surface: about two crossings per span
   out.crossings = static_cast<std::int64_t>(cross.size());
   out.used_winding = winding;
   const bool even_odd = !winding && opts.fill == FillRule::even_odd;
