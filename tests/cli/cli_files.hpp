@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 #pragma once
 // Files for the CLI tests: generated meshes written to the per-process scratch folder of
-// io/temp_dir.hpp (removed at exit), output files read back, and the checks every failing
+// support/temp_dir.hpp (removed at exit), output files read back, and the checks every failing
 // command shares.
 
 #include <doctest/doctest.h>
@@ -20,7 +20,7 @@
 #include <descry/io/write_mesh.hpp>
 #include <descry/mesh/eigen_mesh.hpp>
 
-#include "io/temp_dir.hpp"
+#include "support/temp_dir.hpp"
 #include "support/cli.hpp"
 
 namespace descry::test::cli {

@@ -13,7 +13,7 @@
 #include <descry/io/write_mesh.hpp>
 
 #include "support/meshes.hpp"
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace descry;
 

@@ -9,7 +9,7 @@
 
 #include "support/cli.hpp"
 #include "support/meshes.hpp"
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 
 namespace {
 using descry::test::cli_executable;

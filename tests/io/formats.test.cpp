@@ -12,7 +12,7 @@
 #include <descry/mesh/validate.hpp>
 
 #include "support/meshes.hpp"
-#include "temp_dir.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace descry;
 

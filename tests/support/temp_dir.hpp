@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MPL-2.0
 #pragma once
-// A per-process scratch folder for the I/O tests, removed at exit, and helpers writing bytes.
+// A per-process scratch folder for the tests, removed at exit, and helpers writing bytes.
 
 #include <unistd.h>
 
@@ -16,7 +16,7 @@ inline const std::filesystem::path& scratch_dir() {
   struct Dir {
     std::filesystem::path path;
     Dir() {
-      path = std::filesystem::temp_directory_path() / ("descry_io_test_" + std::to_string(::getpid()));
+      path = std::filesystem::temp_directory_path() / ("descry_test_" + std::to_string(::getpid()));
       std::filesystem::create_directories(path);
     }
     ~Dir() {
