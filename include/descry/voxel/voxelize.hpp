@@ -443,15 +443,20 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
   detail::CycleHash cycle;
   for (Index f = 0; f < nf; ++f) {
     const std::array<Index, 3> t = face(mesh, f);
-    for (int k = 0; k < 3; ++k)
-      if (t[k] < 0 || t[k] >= nv)
-        throw InvalidMeshError("voxelize: face " + std::to_string(f) + " has vertex index " + std::to_string(t[k]) +
-                                   " outside [0, " + std::to_string(nv) + ")",
-                               {f});
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+    // One (never taken) branch for all six checks; the message is worked out when it is.
+    const auto unv = static_cast<std::uint32_t>(nv);
+    const bool bad = (static_cast<std::uint32_t>(t[0]) >= unv) | (static_cast<std::uint32_t>(t[1]) >= unv) |
+                     (static_cast<std::uint32_t>(t[2]) >= unv) | (t[0] == t[1]) | (t[1] == t[2]) | (t[0] == t[2]);
+    if (bad) [[unlikely]] {
+      for (int k = 0; k < 3; ++k)
+        if (t[k] < 0 || t[k] >= nv)
+          throw InvalidMeshError("voxelize: face " + std::to_string(f) + " has vertex index " +
+                                     std::to_string(t[k]) + " outside [0, " + std::to_string(nv) + ")",
+                                 {f});
       throw InvalidMeshError("voxelize: face " + std::to_string(f) +
                                  " repeats a vertex (run drop_degenerate_faces first)",
                              {f});
+    }
     cycle.add_face(t, opts.fill);
     R.rasterise(S[t[0]], S[t[1]], S[t[2]], 1, raw);
   }
