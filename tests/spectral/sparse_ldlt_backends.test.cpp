@@ -33,8 +33,9 @@ TEST_SUITE("spectral") {
     CHECK(resolve_backend(LdltBackend::automatic) == (cholmod_available ? LdltBackend::cholmod : LdltBackend::eigen));
     const auto m = test::icosphere(2);
     const auto A = shifted_laplacian(m, 0.1);
+    // A small factor without dense blocks: automatic settles on Eigen even with CHOLMOD.
     const SparseLdlt s(A, amd_ordering(A));
-    CHECK(s.backend() == resolve_backend(LdltBackend::automatic));
+    CHECK(s.backend() == LdltBackend::eigen);
     CHECK_FALSE(SparseLdlt(A, amd_ordering(A), "t", LdltBackend::eigen).parallel_solve_available());
     if (!cholmod_available) CHECK_THROWS_AS(SparseLdlt(A, amd_ordering(A), "t", LdltBackend::cholmod), InvalidArgument);
   }
@@ -113,6 +114,8 @@ TEST_SUITE("spectral") {
     const auto A = shifted_laplacian(m, 1e-3);
     const SparseLdlt c(A, fill_reducing_ordering(A, m.V), "t", LdltBackend::cholmod);
     REQUIRE(c.parallel_solve_available());
+    // This one has dense blocks (~200 flops per entry): automatic picks CHOLMOD.
+    CHECK(SparseLdlt(A, fill_reducing_ordering(A, m.V)).backend() == LdltBackend::cholmod);
     const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), 0.0, 30.0).array().sin();
     const Eigen::VectorXd x1 = c.solve(b, 1), x2 = c.solve(b, 2);
     CHECK((x2 - x1).norm() < 1e-12 * x1.norm());

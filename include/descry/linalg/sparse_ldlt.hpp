@@ -14,6 +14,15 @@
 /// O(E log N). It does not win everywhere (AMD was better on CGAL's scanned meshes), so
 /// fill_reducing_ordering() predicts the factorisation cost of both and keeps the cheaper.
 /// Matrices sharing one pattern (the heat method's three) share one ordering.
+///
+/// **Backends** (LdltBackend). Built with SuiteSparse CHOLMOD (CMake option DESCRY_WITH_CHOLMOD,
+/// which defines DESCRY_HAS_CHOLMOD=1), SparseLdlt factors with CHOLMOD's supernodal LL^T and
+/// orders with CHOLMOD's AMD; otherwise, or on request, with Eigen's SimplicialLDLT. CHOLMOD is
+/// used only inside the constructor, each call with its own cholmod_common; the factor is then
+/// copied into plain arrays and solved by our own (const, reentrant) supernodal substitution,
+/// optionally on two threads. Its speed comes from the BLAS behind it: use an optimised one
+/// (Debian: libopenblas0-serial; the threaded libopenblas0-pthread keeps idle threads spinning
+/// after each factorisation, which measurably slowed the solves that follow on 2 cores).
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -23,6 +32,7 @@
 #include <cstddef>
 #include <cstring>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
@@ -177,7 +187,8 @@ inline SymmetricPermutation amd_ordering(const Eigen::SparseMatrix<double>& A) {
 
 /// Which sparse Cholesky implementation SparseLdlt factors with.
 enum class LdltBackend {
-  automatic,  ///< CHOLMOD when descry was built with it (DESCRY_HAS_CHOLMOD), else Eigen
+  automatic,  ///< CHOLMOD when built in (DESCRY_HAS_CHOLMOD) and the factor has dense blocks
+              ///< (SparseLdlt::kCholmodMinFlopsPerEntry), else Eigen; orderings by CHOLMOD's AMD
   eigen,      ///< Eigen's SimplicialLDLT (always available)
   cholmod     ///< SuiteSparse CHOLMOD, supernodal LL^T (InvalidArgument if not built in)
 };
@@ -185,7 +196,8 @@ enum class LdltBackend {
 /// True when descry was built with CHOLMOD (the CMake option DESCRY_WITH_CHOLMOD found it).
 inline constexpr bool cholmod_available = DESCRY_HAS_CHOLMOD != 0;
 
-/// The backend `automatic` resolves to, or `b` itself.
+/// The library `automatic` draws on (CHOLMOD when built in), or `b` itself. A SparseLdlt built
+/// with `automatic` may still settle on Eigen for a factor without dense blocks: see backend().
 constexpr LdltBackend resolve_backend(LdltBackend b) {
   if (b != LdltBackend::automatic) return b;
   return cholmod_available ? LdltBackend::cholmod : LdltBackend::eigen;
@@ -193,121 +205,104 @@ constexpr LdltBackend resolve_backend(LdltBackend b) {
 
 namespace detail {
 
-/// A supernodal factor L (L L^T = P A P^T) copied out of CHOLMOD: supernode s holds columns
-/// [super[s], super[s+1]) as a dense column-major block of pi[s+1] - pi[s] rows (the row indices
-/// are rows[pi[s] ...], the first ones being the block's own columns) stored at values[px[s]].
-/// Solving reads these arrays only, so it is const and thread-safe without any CHOLMOD state.
-struct SupernodalFactor {
+/// A factor P A P^T = L D L^T (L unit lower triangular, stored by columns without its diagonal)
+/// copied out of CHOLMOD's supernodal L L^T, with the exact zeros of CHOLMOD's relaxed
+/// supernodes dropped: the back-substitutions are memory-bound, and the plain column form
+/// solves as fast as Eigen's, while the dense supernodal blocks were slower on meshes whose
+/// supernodes are small (measured). Solving reads these arrays only: const and reentrant.
+struct CholmodFactor {
   std::vector<int> perm;  // perm[k] = original index of the k-th pivot
-  std::vector<int> super, pi, rows;
-  std::vector<std::size_t> px;
-  std::vector<double> values;
-  int max_rows = 0;
-  double nonzeros = 0.0;  // of L without its diagonal (Eigen's convention)
-  /// Two-way split of the supernodal elimination tree for two-thread solves: bins[b] lists the
-  /// subtrees (first supernode, root supernode) of thread b; `top` the remaining supernodes
-  /// (ancestors of all of them), ascending. Empty bins: no useful split.
+  std::vector<int> colptr, rowidx;
+  std::vector<double> val, inv_d;
+  double nonzeros = 0.0;  // structural non-zeros of L without its diagonal (Eigen's convention)
+  /// Two-way split of the elimination tree for two-thread solves (post-ordered: a subtree is a
+  /// contiguous range of columns ending at its root): bins[b] lists the column ranges
+  /// [begin, end) of thread b's subtrees, `top` the ranges of their common ancestors, ascending.
+  /// Empty bins: no useful split.
   std::array<std::vector<std::pair<int, int>>, 2> bins;
-  std::vector<int> top;
+  std::vector<std::pair<int, int>> top;
 
-  // One supernode of the forward solve L z = y; updates to rows at or beyond `own_end` (the
-  // column end of the subtree being solved) go to `far` instead of y.
-  void forward_node(int s, double* y, double* work, double* far, int own_end) const {
-    const int k1 = super[s], nc = super[s + 1] - k1, nr = pi[s + 1] - pi[s];
-    const Eigen::Map<const Eigen::MatrixXd> Ls(values.data() + px[s], nr, nc);
-    Eigen::Map<Eigen::VectorXd> z(y + k1, nc);
-    Ls.topRows(nc).triangularView<Eigen::Lower>().solveInPlace(z);
-    if (nr > nc) {
-      Eigen::Map<Eigen::VectorXd> w(work, nr - nc);
-      w.noalias() = Ls.bottomRows(nr - nc) * z;
-      const int* r = rows.data() + pi[s] + nc;
-      for (int i = 0; i < nr - nc; ++i) (r[i] < own_end ? y : far)[r[i]] -= w[i];
+  // Forward substitution of columns [begin, end); updates of rows at or beyond own_end go to far.
+  void forward(int begin, int end, double* y, double* far, int own_end) const {
+    for (int j = begin; j < end; ++j) {
+      const double yj = y[j];
+      if (yj == 0.0) continue;
+      for (int k = colptr[j]; k < colptr[j + 1]; ++k) {
+        const int r = rowidx[k];
+        (r < own_end ? y : far)[r] -= val[k] * yj;
+      }
     }
   }
-  // One supernode of the backward solve L^T x = z (reads only rows already final).
-  void backward_node(int s, double* y, double* work) const {
-    const int k1 = super[s], nc = super[s + 1] - k1, nr = pi[s + 1] - pi[s];
-    const Eigen::Map<const Eigen::MatrixXd> Ls(values.data() + px[s], nr, nc);
-    Eigen::Map<Eigen::VectorXd> z(y + k1, nc);
-    if (nr > nc) {
-      Eigen::Map<Eigen::VectorXd> w(work, nr - nc);
-      const int* r = rows.data() + pi[s] + nc;
-      for (int i = 0; i < nr - nc; ++i) w[i] = y[r[i]];
-      z.noalias() -= Ls.bottomRows(nr - nc).transpose() * w;
+  // Diagonal scaling and backward substitution of columns [begin, end), descending.
+  void backward(int begin, int end, double* y) const {
+    for (int j = end - 1; j >= begin; --j) {
+      double yj = y[j] * inv_d[j];
+      for (int k = colptr[j]; k < colptr[j + 1]; ++k) yj -= val[k] * y[rowidx[k]];
+      y[j] = yj;
     }
-    Ls.topRows(nc).transpose().triangularView<Eigen::Upper>().solveInPlace(z);
   }
 
-  /// In place: y <- L^{-T} L^{-1} y (y in pivot order), on one thread.
+  /// In place: y <- (L D L^T)^{-1} y (y in pivot order), on one thread.
   void solve_permuted(double* y) const {
-    std::vector<double> work(static_cast<std::size_t>(max_rows));
-    const auto ns = static_cast<int>(super.size()) - 1;
     const int n = static_cast<int>(perm.size());
-    for (int s = 0; s < ns; ++s) forward_node(s, y, work.data(), y, n);
-    for (int s = ns - 1; s >= 0; --s) backward_node(s, y, work.data());
+    forward(0, n, y, y, n);
+    backward(0, n, y);
   }
 
   /// The same on two threads: the two bins of subtrees in parallel, then the top separators
   /// (forward); the reverse for the backward solve. Each bin writes only its own columns of y;
-  /// its updates of the top rows are accumulated privately and added after the join, in a
-  /// fixed order, so the result does not depend on thread timing.
+  /// its updates of the top rows are accumulated privately and added after the join in a fixed
+  /// order, so the result does not depend on thread timing.
   void solve_permuted_parallel(double* y) const {
     const int n = static_cast<int>(perm.size());
-    std::vector<double> far1(static_cast<std::size_t>(n), 0.0);
+    std::vector<double> far0(static_cast<std::size_t>(n), 0.0), far1(static_cast<std::size_t>(n), 0.0);
     auto forward_bin = [&](int b, double* far) {
-      std::vector<double> work(static_cast<std::size_t>(max_rows));
-      for (const auto& [first, root] : bins[b])
-        for (int s = first; s <= root; ++s) forward_node(s, y, work.data(), far, super[root + 1]);
+      for (const auto& [begin, end] : bins[b]) forward(begin, end, y, far, end);
     };
     auto backward_bin = [&](int b) {
-      std::vector<double> work(static_cast<std::size_t>(max_rows));
-      for (auto it = bins[b].rbegin(); it != bins[b].rend(); ++it)
-        for (int s = it->second; s >= it->first; --s) backward_node(s, y, work.data());
+      for (auto it = bins[b].rbegin(); it != bins[b].rend(); ++it) backward(it->first, it->second, y);
     };
-    std::vector<double> far0(static_cast<std::size_t>(n), 0.0);
     {
       std::thread helper(forward_bin, 1, far1.data());
       forward_bin(0, far0.data());
       helper.join();
     }
-    std::vector<double> work(static_cast<std::size_t>(max_rows));
-    for (int s : top)
-      for (int k = super[s]; k < super[s + 1]; ++k) y[k] += far0[k] + far1[k];
-    for (int s : top) forward_node(s, y, work.data(), y, n);
-    for (auto it = top.rbegin(); it != top.rend(); ++it) backward_node(*it, y, work.data());
+    for (const auto& [begin, end] : top)
+      for (int k = begin; k < end; ++k) y[k] += far0[k] + far1[k];
+    for (const auto& [begin, end] : top) forward(begin, end, y, y, n);
+    for (auto it = top.rbegin(); it != top.rend(); ++it) backward(it->first, it->second, y);
     std::thread helper(backward_bin, 1);
     backward_bin(0);
     helper.join();
   }
 
-  /// Builds `bins` and `top` from the supernodal elimination tree (post-ordered, so a subtree
-  /// is a contiguous range of supernodes ending at its root). Leaves bins empty when the two
-  /// halves would be unbalanced (lighter < 30% of the work) or the factor is small.
-  void plan_parallel_solve() {
-    const auto ns = static_cast<int>(super.size()) - 1;
+  /// Builds `bins` and `top` from CHOLMOD's supernodal elimination tree (super, pi, rows as in
+  /// cholmod_factor). Leaves bins empty when the halves would be unbalanced (lighter < 30% of
+  /// the work) or the factor is small.
+  void plan_parallel_solve(int ns, const int* super, const int* pi, const int* rows) {
     const int n = static_cast<int>(perm.size());
     bins[0].clear();
     bins[1].clear();
     top.clear();
-    // Below ~1.5M entries (~30K vertices) a solve takes ~1-2 ms and the second thread's
-    // start and the merge eat the gain (measured).
-    if (ns < 8 || values.size() < 1500000) return;
+    // Below ~1.5M entries (~30K vertices) a solve takes ~1-2 ms and the second thread's start
+    // and the merge eat the gain (measured).
+    if (ns < 8 || val.size() < 1500000) return;
     std::vector<int> col_super(static_cast<std::size_t>(n)), parent(static_cast<std::size_t>(ns), -1),
         first(static_cast<std::size_t>(ns));
     for (int s = 0; s < ns; ++s)
       for (int k = super[s]; k < super[s + 1]; ++k) col_super[k] = s;
-    std::vector<double> work(static_cast<std::size_t>(ns));
+    std::vector<double> work(static_cast<std::size_t>(ns), 0.0);
     std::vector<std::vector<int>> children(static_cast<std::size_t>(ns));
-    std::vector<int> roots;
+    std::vector<int> frontier;
     for (int s = 0; s < ns; ++s) {
       const int nc = super[s + 1] - super[s], nr = pi[s + 1] - pi[s];
       first[s] = s;
-      work[s] += static_cast<double>(nr) * nc;
+      work[s] += colptr[super[s + 1]] - colptr[super[s]] + nc;
       if (nr > nc) parent[s] = col_super[rows[pi[s] + nc]];
     }
     for (int s = 0; s < ns; ++s) {
       if (parent[s] < 0) {
-        roots.push_back(s);
+        frontier.push_back(s);
         continue;
       }
       work[parent[s]] += work[s];
@@ -315,7 +310,6 @@ struct SupernodalFactor {
       children[parent[s]].push_back(s);
     }
     // Expand the heaviest subtree into its children while it outweighs the rest.
-    std::vector<int> frontier = roots;
     std::vector<int> expanded;
     for (int guard = 0; guard < 256; ++guard) {
       double total = 0.0;
@@ -332,16 +326,16 @@ struct SupernodalFactor {
     for (int s : frontier) {
       const int b = load[0] <= load[1] ? 0 : 1;
       load[b] += work[s];
-      bins[b].push_back({first[s], s});
+      bins[b].push_back({super[first[s]], super[s + 1]});
     }
     if (std::min(load[0], load[1]) < 0.3 * (load[0] + load[1])) {
       bins[0].clear();
       bins[1].clear();
       return;
     }
-    for (auto& b : bins) std::sort(b.begin(), b.end());
-    top = std::move(expanded);
-    std::sort(top.begin(), top.end());
+    for (auto& bin : bins) std::sort(bin.begin(), bin.end());
+    std::sort(expanded.begin(), expanded.end());
+    for (int s : expanded) top.push_back({super[s], super[s + 1]});
   }
 };
 
@@ -440,10 +434,14 @@ inline std::vector<int> cholmod_ordering(const Eigen::SparseMatrix<double>& A, s
 /// vertex eliminated k-th); CHOLMOD may post-order it (same fill). Every CHOLMOD object lives
 /// and dies inside this call, with its own cholmod_common, so concurrent calls are safe.
 /// \throws NumericalError if A is not positive definite; ResourceError if CHOLMOD runs out of memory.
-inline SupernodalFactor cholmod_supernodal(const Eigen::SparseMatrix<double>& A, std::vector<int> order,
-                                           const std::string& who) {
+/// With `min_flops_per_entry` > 0, returns nothing (before any numeric work) when CHOLMOD's
+/// analysis predicts fewer factorisation flops per entry of L than that: a factor without large
+/// dense blocks, where BLAS-3 gains little and Eigen's simplicial code is as fast.
+inline std::optional<CholmodFactor> cholmod_supernodal(const Eigen::SparseMatrix<double>& A, std::vector<int> order,
+                                                       const std::string& who, double min_flops_per_entry = 0.0) {
   CholmodSession cm;
-  cm.c.supernodal = CHOLMOD_SUPERNODAL;
+  cm.c.supernodal = min_flops_per_entry > 0.0 ? CHOLMOD_AUTO : CHOLMOD_SUPERNODAL;
+  if (min_flops_per_entry > 0.0) cm.c.supernodal_switch = min_flops_per_entry;
   cm.c.nmethods = 1;
   cm.c.method[0].ordering = CHOLMOD_GIVEN;
   Eigen::SparseMatrix<double> compressed;
@@ -459,10 +457,11 @@ inline SupernodalFactor cholmod_supernodal(const Eigen::SparseMatrix<double>& A,
       throw ResourceError(who + ": CHOLMOD ran out of memory (" + what + ")");
     throw NumericalError(who + ": CHOLMOD " + what + " failed (status " + std::to_string(cm.c.status) + ")");
   };
-  std::unique_lock<std::mutex> lock(cholmod_blas_mutex(), std::defer_lock);
-  if (!blas_is_reentrant()) lock.lock();
   cm.L = cholmod_analyze_p(&S, order.data(), nullptr, 0, &cm.c);
   if (!cm.L || cm.c.status < CHOLMOD_OK) fail("analysis");
+  if (!cm.L->is_super) return std::nullopt;  // only with min_flops_per_entry > 0
+  std::unique_lock<std::mutex> lock(cholmod_blas_mutex(), std::defer_lock);
+  if (!blas_is_reentrant()) lock.lock();
   const int ok = cholmod_factorize(&S, cm.L, &cm.c);
   if (cm.c.status == CHOLMOD_NOT_POSDEF || (ok && cm.L->minor < cm.L->n))
     throw NumericalError(who + ": sparse Cholesky factorisation failed (matrix not positive definite)");
@@ -470,23 +469,37 @@ inline SupernodalFactor cholmod_supernodal(const Eigen::SparseMatrix<double>& A,
   if (!cm.L->is_super || !cm.L->is_ll || cm.L->xtype != CHOLMOD_REAL) fail("factorisation (not a real supernodal factor)");
   if (lock.owns_lock()) lock.unlock();
   const cholmod_factor& L = *cm.L;
-  SupernodalFactor F;
-  const auto n = static_cast<std::size_t>(L.n), ns = L.nsuper;
+  CholmodFactor F;
+  const auto n = static_cast<std::size_t>(L.n);
+  const int ns = static_cast<int>(L.nsuper);
   const int* perm = static_cast<const int*>(L.Perm);
   const int* super = static_cast<const int*>(L.super);
   const int* pi = static_cast<const int*>(L.pi);
   const int* px = static_cast<const int*>(L.px);
   const int* srows = static_cast<const int*>(L.s);
-  F.perm.assign(perm, perm + n);
-  F.super.assign(super, super + ns + 1);
-  F.pi.assign(pi, pi + ns + 1);
-  F.px.assign(px, px + ns + 1);
-  F.rows.assign(srows, srows + pi[ns]);
   const double* x = static_cast<const double*>(L.x);
-  F.values.assign(x, x + px[ns]);
-  for (std::size_t s = 0; s < ns; ++s) F.max_rows = std::max(F.max_rows, pi[s + 1] - pi[s]);
-  F.nonzeros = cm.c.lnz - static_cast<double>(n);
-  F.plan_parallel_solve();
+  F.perm.assign(perm, perm + n);
+  F.colptr.assign(n + 1, 0);
+  F.inv_d.resize(n);
+  F.rowidx.reserve(static_cast<std::size_t>(cm.c.lnz));
+  F.val.reserve(static_cast<std::size_t>(cm.c.lnz));
+  for (int s = 0; s < ns; ++s) {
+    const int k1 = super[s], nc = super[s + 1] - k1, nr = pi[s + 1] - pi[s];
+    const double* block = x + px[s];  // nr x nc, column-major
+    for (int jj = 0; jj < nc; ++jj) {
+      const double ljj = block[static_cast<std::size_t>(jj) * nr + jj];
+      F.inv_d[static_cast<std::size_t>(k1 + jj)] = 1.0 / (ljj * ljj);
+      for (int ii = jj + 1; ii < nr; ++ii) {
+        const double v = block[static_cast<std::size_t>(jj) * nr + ii];
+        if (v == 0.0) continue;  // padding of a relaxed supernode
+        F.rowidx.push_back(srows[pi[s] + ii]);
+        F.val.push_back(v / ljj);
+      }
+      F.colptr[static_cast<std::size_t>(k1 + jj) + 1] = static_cast<int>(F.rowidx.size());
+    }
+  }
+  F.nonzeros = cm.c.lnz - static_cast<double>(n);  // structural count, as Eigen reports it
+  F.plan_parallel_solve(ns, super, pi, srows);
   return F;
 }
 #endif
@@ -559,8 +572,14 @@ class SparseLdlt {
 #if DESCRY_HAS_CHOLMOD
       std::vector<int> order(static_cast<std::size_t>(P.size()));
       for (Eigen::Index v = 0; v < P.size(); ++v) order[static_cast<std::size_t>(P.indices()[v])] = static_cast<int>(v);
-      super_ = detail::cholmod_supernodal(A, std::move(order), who);
-      return;
+      // `automatic` keeps CHOLMOD for factors with dense blocks only (see kCholmodMinFlopsPerEntry).
+      auto f = detail::cholmod_supernodal(A, std::move(order), who,
+                                          backend == LdltBackend::automatic ? kCholmodMinFlopsPerEntry : 0.0);
+      if (f) {
+        super_ = std::move(*f);
+        return;
+      }
+      backend_ = LdltBackend::eigen;
 #else
       throw InvalidArgument(std::string(who) + ": descry was built without CHOLMOD (DESCRY_WITH_CHOLMOD)");
 #endif
@@ -575,6 +594,13 @@ class SparseLdlt {
   }
   SparseLdlt(const SparseLdlt&) = delete;
   SparseLdlt& operator=(const SparseLdlt&) = delete;
+
+  /// With LdltBackend::automatic, CHOLMOD factors only when its analysis predicts at least this
+  /// many flops per entry of L (large, well-shaped meshes: icospheres of 40K+ vertices measured
+  /// ~200-500, where the supernodal factorisation was 2-4x faster); below it (CGAL's scanned
+  /// meshes up to 44K vertices: 60-90) Eigen's simplicial factorisation was as fast, and, unlike
+  /// CHOLMOD over a sequential BLAS, runs the heat method's two factorisations concurrently.
+  static constexpr double kCholmodMinFlopsPerEntry = 150.0;
 
   Eigen::Index rows() const { return P_.size(); }
   /// The backend in use (never `automatic`).
@@ -615,7 +641,7 @@ class SparseLdlt {
   SymmetricPermutation P_;
   LdltBackend backend_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_;
-  detail::SupernodalFactor super_;
+  detail::CholmodFactor super_;
 };
 
 }  // namespace descry
