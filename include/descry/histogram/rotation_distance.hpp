@@ -14,12 +14,27 @@
 /// where O_s (s = 0 .. S-1) are the S re-binnings of SH*(q) at sub-bin offset s, computed once per
 /// descriptor (`RotationTable`). Each rotation is then a cyclic shift by a coarse rows of O_s: a
 /// contiguous, vectorisable sum over the C = n0 * n1 cells of each azimuth row (phi-major layout).
-/// Rotations are pruned by two per-rotation lower bounds, on the azimuth marginals (N terms
-/// instead of N * C) and on the marginals over dimension 0 (N * n1 terms, r summed out), and by
-/// early exit once the partial sum exceeds the best so far; the rotation with the smallest bound
-/// is evaluated first. The row sums are added in the same order as the naive search
-/// adds them, so the minimum and its shift are bit-for-bit those of `rotation_distance_naive`
-/// (ties: the smallest shift).
+/// The minimum and its shift are bit-for-bit those of `rotation_distance_naive` (ties: the smallest
+/// shift), because every rotation that is not excluded by a proven bound is finally summed in the
+/// naive search's order (the "canonical" sum: row by row, term_sum per row). Exclusion, cheapest
+/// first:
+/// 1. the azimuth-marginal bound of every shift (N terms each, all coarse shifts of one s at once);
+///    the shift with the smallest bound is summed first and gives the best so far;
+/// 2. few remaining candidates (similar shapes): a second bound on the marginals over dimension 0
+///    (N * n1 terms), then canonical sums with early exit;
+/// 3. many candidates (dissimilar shapes, or a shape nearly uniform in azimuth, where the distance
+///    hardly depends on the shift and no marginal bound can separate the shifts): an *estimate* of
+///    every candidate, as one flat sum of N * K terms over the K cells that q occupies (rows of p
+///    gathered onto them; p's cells that q leaves empty add a constant), in float for L1 and
+///    intersection (twice the SIMD lanes), with early exit, every 6th candidate first. A rigorous
+///    rounding analysis (inputs and block sums in float, orders in double) turns an estimate into
+///    a proven lower and upper bound of the canonical sum; only the candidates whose estimate
+///    cannot be excluded are summed canonically, in increasing estimate (usually 1-3 per pair).
+/// Kernels use AVX2 where the CPU has it (runtime dispatch; the library is built for the base
+/// ISA) and 32-byte GCC vectors (SSE2 pairs) otherwise. A Lipschitz bound across shifts
+/// (|D(n+1) - D(n)| <= |R_{n+1} - R_n|) was measured and not used: with 1 degree bins voxel noise
+/// makes the step bound (about 0.04-0.08 in L1 for the bench shapes) as large as the whole range of
+/// D over the shifts for flat pairs (0.01 for a figure against a ball).
 ///
 /// `rotation_lower_bound` is rotation invariant (it compares the (r, theta) marginals, which no
 /// azimuth shift changes) and costs C terms: k-NN queries can skip a pair when it already exceeds
@@ -69,6 +84,8 @@ struct RotationTable {
   std::vector<Index> fine_cells;
   Index fine_cells_padded = 0;
   std::vector<float> offsets_f;
+  /// offset_m0 in single precision (the float estimate's first filter).
+  std::vector<float> offset_m0_f;
   /// Sums of |value| over the azimuth per cell: of SH (C) and of each O_s (S x C).
   std::vector<double> coarse_cell_abs, offset_cell_abs;
   /// Total mass (sum of SH*) and the larger of sum |SH| and sum |SH*|.
@@ -80,7 +97,7 @@ struct RotationTable {
     return 8 * (coarse_t.size() + offsets.size() + coarse_marginal.size() + offset_marginal.size() +
                 coarse_m0.size() + offset_m0.size() + cell_marginal.size() + coarse_cell_abs.size() +
                 offset_cell_abs.size()) +
-           4 * (offsets_f.size() + fine_cells.size()) + coarse_nonzero.size() + fine_nonzero.size();
+           4 * (offsets_f.size() + offset_m0_f.size() + fine_cells.size()) + coarse_nonzero.size() + fine_nonzero.size();
   }
 };
 
@@ -190,6 +207,7 @@ inline RotationTable make_rotation_table(std::span<const double> coarse, std::sp
     for (std::size_t k = 0; k < t.fine_cells.size(); ++k)
       t.offsets_f[static_cast<std::size_t>(sp) * t.fine_cells_padded + k] =
           static_cast<float>(t.offsets[static_cast<std::size_t>(sp) * C + t.fine_cells[k]]);
+  t.offset_m0_f.assign(t.offset_m0.begin(), t.offset_m0.end());
   t.mass = detail::mass_of(fine);
   double ac = 0.0, af = 0.0;
   for (double x : coarse) ac += std::abs(x);
@@ -505,8 +523,10 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     // block of <= 256 terms is summed with relative error <= 256 u_f; doubled for safety below.
     // `cells` (K0 of them, rows padded to K) are the cells estimated, `ok` the S x N x K block of
     // q's O_s on them, `kp + ks[s]` the sum over the other cells (one side empty).
+    // `m0q` (float, S x N x n1, or null) adds the bound on the marginals over dimension 0 as a
+    // first, cheaper filter (merge factor 1: abs_diff distances only).
     auto search = [&](const auto* ok, const std::vector<Index>& cells, Index K, double kp,
-                      const std::vector<double>& ks) {
+                      const std::vector<double>& ks, const float* m0q) {
       using T = std::remove_cv_t<std::remove_pointer_t<decltype(ok)>>;
       const Index K0 = static_cast<Index>(cells.size());
       const std::size_t NK = static_cast<std::size_t>(N) * K;
@@ -519,7 +539,8 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       std::copy(pk.begin(), pk.begin() + static_cast<std::ptrdiff_t>(NK), pk.begin() + static_cast<std::ptrdiff_t>(NK));
       constexpr bool single = std::is_same_v<T, float>;
       const double uf = std::ldexp(1.0, -24);
-      const double conv = single ? 2 * (2.01 * uf * (p.abs_mass + q.abs_mass) + double(NK) * std::ldexp(1.0, -149)) : 0.0;
+      const double conv =
+          single ? 2 * (2.01 * uf * (p.abs_mass + q.abs_mass) + double(NK + 2 * N * p.n1) * std::ldexp(1.0, -149)) : 0.0;
       const double block_rel = single ? 2 * 256 * uf : 0.0;
       const double k = detail::abs_diff_term<D> ? d.term(1.0, 0.0) : 1.0;  // term = k |a - b|, k a power of two
       // estimate above thr(U) => canonical sum above U; canonical sum <= upper(estimate).
@@ -528,9 +549,28 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       // Pass 1: estimates of all candidates, pruned against the best upper bound so far.
       double U = best_sum;
       std::vector<std::pair<double, Index>> kept;
+      const Index n1 = p.n1;
+      const std::size_t W = static_cast<std::size_t>(N) * n1;
+      std::vector<float> m0p(m0q ? 2 * W : 0);
+      std::size_t m0_tries = 0, m0_pruned = 0;
+      for (std::size_t i = 0; i < m0p.size(); ++i) m0p[i] = static_cast<float>(p.coarse_m0[i % W]);
       for (Index n : cand) {
         const Index s = n % S, a = n / S;
         const double limit = thr(U);
+        if constexpr (detail::abs_diff_term<D>) {
+          // The same error analysis holds for the marginals (a lower bound of the real sum).
+          // Adaptive: dropped once it has excluded fewer than 1 in 8 of 64 or more tries (flat
+          // pairs, where it costs 40% of an estimate and excludes nothing).
+          if (m0q && (m0_tries < 64 || 8 * m0_pruned >= m0_tries)) {
+            ++m0_tries;
+            if (detail::abs_diff_sum_until(m0p.data() + static_cast<std::size_t>(a) * n1,
+                                           m0q + static_cast<std::size_t>(s) * W, static_cast<Index>(W), 0.0,
+                                           limit) > limit) {
+              ++m0_pruned;
+              continue;
+            }
+          }
+        }
         const T* x = pk.data() + static_cast<std::size_t>(a) * K;
         const T* y = ok + static_cast<std::size_t>(s) * NK;
         const double start = (kp + ks[s]) / k;
@@ -560,7 +600,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         for (Index c = 0; c < C; ++c)
           if (p.coarse_nonzero[c] && !q.fine_nonzero[c]) kp += p.coarse_cell_abs[c];
         search(q.offsets_f.data(), q.fine_cells, q.fine_cells_padded, d.term(1.0, 0.0) * kp,
-               std::vector<double>(static_cast<std::size_t>(S), 0.0));
+               std::vector<double>(static_cast<std::size_t>(S), 0.0), C > p.n1 ? q.offset_m0_f.data() : nullptr);
         done = true;
       }
     }
@@ -596,7 +636,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
           }
           ks[s] = v;
         }
-      search(ok.data(), both, K, kp, ks);
+      search(ok.data(), both, K, kp, ks, static_cast<const float*>(nullptr));
     }
   }
   RotationMatch m;

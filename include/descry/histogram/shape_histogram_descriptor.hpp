@@ -14,8 +14,9 @@
 /// applying eq. 6, so it is symmetric and equals eq. 6 for one of the two orders; `match(a, b)`
 /// is eq. 6 exactly as written (p = a, q = b) and also returns the angle.
 ///
-/// Memory per value: 8 * C * N * (2 S + 2) bytes plus small parts, 304 KB for 5 x 10 x 20 bins at
-/// 1 degree (SH, SH*, and the 18 offset histograms of the rotation table).
+/// Memory per value: 8 * C * N * (2 S + 2) bytes plus 4 * S * N * (occupied cells) and small parts,
+/// 304 KB + at most 72 KB for 5 x 10 x 20 bins at 1 degree (SH, SH*, the 18 offset histograms of
+/// the rotation table and their single-precision copy on the occupied cells).
 
 #include <array>
 #include <cmath>
