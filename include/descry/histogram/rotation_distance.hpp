@@ -481,8 +481,13 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     }
     evaluate(first);
     const double limit = best_sum * (1.0 + 1e-9) + 1e-12;
-    for (Index n = 0; n < F; ++n)
-      if (n != first && lb[n] <= limit) cand.push_back(n);
+    cand.resize(static_cast<std::size_t>(F));
+    std::size_t nc = 0;
+    for (Index n = 0; n < F; ++n) {
+      cand[nc] = n;
+      nc += (n != first && lb[n] <= limit) ? 1 : 0;
+    }
+    cand.resize(nc);
     if (cand.size() <= detail::few_candidates) {
       // Similar shapes: few candidates; a second bound, then the canonical sums directly.
       for (Index n : cand) {
@@ -495,7 +500,8 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     }
   } else {
     evaluate(0);
-    for (Index n = 1; n < F; ++n) cand.push_back(n);
+    cand.resize(static_cast<std::size_t>(F - 1));
+    std::iota(cand.begin(), cand.end(), Index(1));
   }
   if (!cand.empty()) {
     // Estimate every 6th candidate first: the distance varies slowly with the shift for real
@@ -544,7 +550,8 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       const double block_rel = single ? 2 * 256 * uf : 0.0;
       const double k = detail::abs_diff_term<D> ? d.term(1.0, 0.0) : 1.0;  // term = k |a - b|, k a power of two
       // estimate above thr(U) => canonical sum above U; canonical sum <= upper(estimate).
-      auto thr = [&](double U) { return ((U * (1.0 + slack)) / k + conv) * (1.0 + block_rel); };
+      const double k_inv = 1.0 / k;  // exact: k is a power of two
+      auto thr = [&](double U) { return ((U * (1.0 + slack)) * k_inv + conv) * (1.0 + block_rel); };
       auto upper = [&](double e) { return k * (e * (1.0 + block_rel) + conv) * (1.0 + slack); };
       // Pass 1: estimates of all candidates, pruned against the best upper bound so far.
       double U = best_sum;
@@ -573,7 +580,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         }
         const T* x = pk.data() + static_cast<std::size_t>(a) * K;
         const T* y = ok + static_cast<std::size_t>(s) * NK;
-        const double start = (kp + ks[s]) / k;
+        const double start = (kp + ks[s]) * k_inv;
         double est;
         if constexpr (detail::abs_diff_term<D>)
           est = detail::abs_diff_sum_until(x, y, static_cast<Index>(NK), start, limit);
