@@ -11,8 +11,9 @@
 /// 3. Poisson: solve C phi = -div X (integrated divergence with the cotangent formula);
 /// 4. per connected component, shift phi so that its minimum over the sources is 0.
 ///
-/// Both matrices are factored once in the constructor (Eigen SimplicialLDLT over the cheaper of
-/// AMD and a geometric nested-dissection ordering, linalg/sparse_ldlt.hpp; concurrently by
+/// Both matrices are factored once in the constructor (SparseLdlt, linalg/sparse_ldlt.hpp:
+/// CHOLMOD's supernodal Cholesky where built in and worthwhile, else Eigen's SimplicialLDLT,
+/// over the cheaper of AMD and a geometric nested-dissection ordering; concurrently by
 /// default); a query costs two
 /// back-substitutions (three on a mesh with boundary) and O(F) work. C is singular (constants
 /// per component), so the Poisson matrix pins the lowest vertex of each component (its row and
@@ -129,10 +130,11 @@ struct HeatMethodOptions {
   FillOrdering ordering = FillOrdering::automatic;
   /// Sparse Cholesky implementation (CHOLMOD when built in, else Eigen; linalg/sparse_ldlt.hpp).
   LdltBackend backend = LdltBackend::automatic;
-  /// Threads per back-substitution of a query (SparseLdlt::solve; CHOLMOD backend only): 0 = two
-  /// when the machine has two or more cores. Set 1 when many queries already run in parallel
-  /// (distance matrices), to avoid two threads per query.
-  int solve_threads = 0;
+  /// Threads per back-substitution of a query (SparseLdlt::solve; CHOLMOD backend only): 1 = the
+  /// calling thread, 2 = split the elimination tree over two threads, 0 = two when the machine
+  /// has two or more cores. Default 1: queries are often run in parallel already (distance
+  /// matrices), and on a loaded 2-core machine the second thread did not pay.
+  int solve_threads = 1;
 };
 
 /// Heat-method geodesic distances on one mesh, prepared once (two or three sparse LDLT

@@ -9,8 +9,10 @@
 ///
 /// **Method.** Spectra's `SymGEigsShiftSolver` in shift-and-invert mode: Lanczos on
 /// (C - sigma R)^{-1} R in the R-inner product, with sigma a small negative shift (so C - sigma R is
-/// symmetric positive definite) factored once by Eigen's `SimplicialLDLT` over the cheaper of AMD
-/// and a geometric nested-dissection ordering (linalg/sparse_ldlt.hpp). The kernel of C is
+/// symmetric positive definite) factored once by SparseLdlt (linalg/sparse_ldlt.hpp: CHOLMOD's
+/// supernodal Cholesky where built in and worthwhile, else Eigen's `SimplicialLDLT`) over the
+/// cheaper of AMD and a geometric nested-dissection ordering; each Lanczos step is one
+/// back-substitution, on two threads for large factors (`solve_threads`). The kernel of C is
 /// known in closed form (one constant function per connected component), so it is *deflated*:
 /// the operator projects it out R-orthogonally, Lanczos only sees the non-zero spectrum, and
 /// the c zero eigenpairs are reported exactly as (0, 1_component / sqrt(area_component)). So a
@@ -75,17 +77,20 @@ struct LaplaceBeltramiOptions {
   double min_vertex_area = 0.0;
   /// Lanczos finds one vector per eigenspace, so on meshes with exact symmetries (icospheres,
   /// tori, grids) copies of a repeated eigenvalue can be missed. With this on, extra one-pair
-  /// passes with everything found deflated look for them (each pass costs about as much as the
-  /// first); each finds at most one missing copy, at most `max_passes` passes.
+  /// passes with everything found deflated look for them: first a short, loose screening pass
+  /// (about 8-13 solves, versus ~21 for the first pass at k = 3), and only if it finds a
+  /// candidate within 1e-4 of the k-th eigenvalue a full-accuracy pass; each finds at most one
+  /// missing copy, at most `max_passes` passes.
   bool verify_multiplicity = true;
   int max_passes = 16;
   /// Fill-reducing ordering of the factorisation (linalg/sparse_ldlt.hpp).
   FillOrdering ordering = FillOrdering::automatic;
   /// Sparse Cholesky implementation (CHOLMOD when built in, else Eigen; linalg/sparse_ldlt.hpp).
   LdltBackend backend = LdltBackend::automatic;
-  /// Threads per back-substitution (SparseLdlt::solve; CHOLMOD backend only): 0 = two when the
-  /// machine has two or more cores, 1 = the calling thread only.
-  int solve_threads = 0;
+  /// Threads per back-substitution (SparseLdlt::solve; CHOLMOD backend only): 1 = the calling
+  /// thread only, 2 = split the elimination tree over two threads, 0 = two when the machine has
+  /// two or more cores. Default 1: on a loaded 2-core machine the second thread did not pay.
+  int solve_threads = 1;
 };
 
 /// Result of laplace_beltrami_eigs().
