@@ -15,6 +15,11 @@ target_link_libraries(descry_test_main PUBLIC descry::descry doctest::doctest de
 target_include_directories(descry_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(descry_test_main PUBLIC DESCRY_CGAL_DATA_DEFAULT="${DESCRY_CGAL_DATA}")
 
+# A module whose sanitizer run is long is split into two ctests by source file (doctest's
+# --source-file filter), so that `ctest -j2` keeps both cores busy: <module>_1 runs the files
+# listed here, <module>_2 every other file of the module.
+set(descry_test_split_synth "*/body.test.cpp,*/shapes.test.cpp")
+
 file(GLOB descry_test_modules LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${descry_test_modules})
   if(IS_DIRECTORY ${dir} AND NOT dir MATCHES "/(support|install|data)$")
@@ -26,7 +31,16 @@ foreach(dir ${descry_test_modules})
       # One translation unit per module: the heavy Eigen/descry templates are instantiated once
       # per module instead of once per file, which halves the suite's build time.
       set_target_properties(test_${module} PROPERTIES UNITY_BUILD ${DESCRY_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 0)
-      add_test(NAME ${module} COMMAND test_${module})
+      if(DEFINED descry_test_split_${module})
+        add_test(NAME ${module}_1 COMMAND test_${module} --source-file=${descry_test_split_${module}})
+        add_test(NAME ${module}_2 COMMAND test_${module} --source-file-exclude=${descry_test_split_${module}})
+        set(module_tests ${module}_1 ${module}_2)
+        # Long ones first, so the other core works through the short modules meanwhile.
+        set_tests_properties(${module_tests} PROPERTIES COST 1000)
+      else()
+        add_test(NAME ${module} COMMAND test_${module})
+        set(module_tests ${module})
+      endif()
       # Modules that run the built `descry` (tests/support/cli.hpp) depend on it, so building
       # one test target alone builds it too; the others need not wait for it.
       set(runs_cli FALSE)
@@ -39,9 +53,9 @@ foreach(dir ${descry_test_modules})
       endforeach()
       if(DESCRY_BUILD_EXAMPLES AND runs_cli)
         add_dependencies(test_${module} descry_cli)
-        set_tests_properties(${module} PROPERTIES ENVIRONMENT "DESCRY_CLI=$<TARGET_FILE:descry_cli>")
+        set_tests_properties(${module_tests} PROPERTIES ENVIRONMENT "DESCRY_CLI=$<TARGET_FILE:descry_cli>")
       else()
-        set_tests_properties(${module} PROPERTIES ENVIRONMENT "DESCRY_CLI=$<TARGET_FILE_DIR:test_${module}>/descry")
+        set_tests_properties(${module_tests} PROPERTIES ENVIRONMENT "DESCRY_CLI=$<TARGET_FILE_DIR:test_${module}>/descry")
       endif()
     endif()
   endif()

@@ -97,7 +97,11 @@ TEST_SUITE("synth") {
 
   TEST_CASE("decimation reaches the exact target and keeps the topology") {
     PolygonizeOptions po;
+#if defined(__SANITIZE_ADDRESS__)
+    po.cell = 0.03;  // still ~2K vertices to decimate, at a third of the cost under ASan
+#else
     po.cell = 0.02;
+#endif
     const EigenMesh m = polygonize(ring(0.4, 0.12, 16), po);
     DecimateOptions d;
     d.target_vertices = 300;

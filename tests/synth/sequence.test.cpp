@@ -137,15 +137,16 @@ TEST_SUITE("synth") {
   TEST_CASE("unstructured frames: own connectivity and vertex count, still closed; ground truth kept") {
     const PersonModel& m = model(4);
     SequenceOptions o;
-    o.frames = 3;
+    // Every unstructured frame is polygonised anew (~15 s each under ASan at the finer cell).
+    o.frames = sanitized ? 2 : 3;
     o.unstructured = true;
     o.noise = 0.002;
-    o.mesh.max_cell = 0.03;
+    o.mesh.max_cell = sanitized ? 0.05 : 0.03;
     o.mesh.oversampling = 1;
     o.mesh.relax_iterations = 1;
     const Sequence s = make_sequence(m, "walk", o);
-    REQUIRE(s.frames.size() == 3);
-    CHECK(s.corresponded.size() == 3);
+    REQUIRE(s.frames.size() == std::size_t(o.frames));
+    CHECK(s.corresponded.size() == std::size_t(o.frames));
     bool any_differs = false;
     for (const EigenMesh& f : s.frames) {
       const SurfaceTopology t = surface_topology(f);
