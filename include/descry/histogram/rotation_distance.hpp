@@ -289,7 +289,7 @@ inline constexpr bool abs_diff_term = std::is_same_v<D, L1Distance> || std::is_s
 /// of <= 256 elements: each block is summed in T, the blocks in double.
 template <class T>
 [[gnu::always_inline]] inline double abs_diff_sum_until_body(const T* a, const T* b, Index n, double start,
-                                                             double limit) {
+                                                             double limit, Index block) {
   using I = std::conditional_t<sizeof(T) == 4, std::int32_t, std::int64_t>;
   typedef T vT __attribute__((vector_size(32)));
   typedef I vI __attribute__((vector_size(32)));
@@ -299,7 +299,7 @@ template <class T>
   double total = start;
   Index i = 0;
   while (i + step <= n) {
-    const Index end = std::min<Index>(n, i + 256) / step * step;
+    const Index end = std::min<Index>(n, i + std::max(block, step)) / step * step;
     vT s0 = {}, s1 = {}, s2 = {}, s3 = {};
     for (; i < end; i += step) {
       vT x0, y0, x1, y1, x2, y2, x3, y3;
@@ -339,13 +339,14 @@ template <class T>
   return total + double(w[0]);
 }
 template <class T>
-inline double abs_diff_sum_until_default(const T* a, const T* b, Index n, double start, double limit) {
-  return abs_diff_sum_until_body(a, b, n, start, limit);
+inline double abs_diff_sum_until_default(const T* a, const T* b, Index n, double start, double limit,
+                                         Index block) {
+  return abs_diff_sum_until_body(a, b, n, start, limit, block);
 }
 template <class T>
 [[gnu::target("avx2")]] inline double abs_diff_sum_until_avx2(const T* a, const T* b, Index n, double start,
-                                                              double limit) {
-  return abs_diff_sum_until_body(a, b, n, start, limit);
+                                                              double limit, Index block) {
+  return abs_diff_sum_until_body(a, b, n, start, limit, block);
 }
 #endif
 
@@ -382,18 +383,19 @@ inline void shifted_abs_sums_default(const double* c, const double* o, Index n, 
 }
 #endif
 
-/// sum |a_i - b_i| with early exit, T = float or double (vector kernel where available).
+/// sum |a_i - b_i| with early exit checked every `block` (<= 256) elements, T = float or double
+/// (vector kernel where available).
 template <class T>
-inline double abs_diff_sum_until(const T* a, const T* b, Index n, double start, double limit) {
+inline double abs_diff_sum_until(const T* a, const T* b, Index n, double start, double limit, Index block = 256) {
 #ifdef DESCRY_HISTOGRAM_SIMD
-  return cpu_has_avx2() ? abs_diff_sum_until_avx2(a, b, n, start, limit)
-                        : abs_diff_sum_until_default(a, b, n, start, limit);
+  return cpu_has_avx2() ? abs_diff_sum_until_avx2(a, b, n, start, limit, block)
+                        : abs_diff_sum_until_default(a, b, n, start, limit, block);
 #else
   double total = start;
-  for (Index i = 0; i < n; i += 256) {
-    T block = 0;
-    for (Index j = i; j < std::min<Index>(n, i + 256); ++j) block += std::abs(a[j] - b[j]);
-    total += double(block);
+  for (Index i = 0; i < n; i += block) {
+    T part = 0;
+    for (Index j = i; j < std::min<Index>(n, i + block); ++j) part += std::abs(a[j] - b[j]);
+    total += double(part);
     if (total > limit) return total;
   }
   return total;
@@ -572,7 +574,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
             ++m0_tries;
             if (detail::abs_diff_sum_until(m0p.data() + static_cast<std::size_t>(a) * n1,
                                            m0q + static_cast<std::size_t>(s) * W, static_cast<Index>(W), 0.0,
-                                           limit) > limit) {
+                                           limit, 64) > limit) {
               ++m0_pruned;
               continue;
             }
