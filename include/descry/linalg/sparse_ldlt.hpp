@@ -549,13 +549,14 @@ inline SymmetricPermutation fill_reducing_ordering(const Eigen::SparseMatrix<dou
 /// Sparse Cholesky (LDL^T with Eigen, supernodal LL^T with CHOLMOD) of P A P^T for a symmetric
 /// positive definite A, solving A x = b; an indefinite or singular A is an error.
 /// solve() is const and may run concurrently from several threads: the CHOLMOD backend keeps no
-/// CHOLMOD object after the constructor (the factor is copied into plain arrays and solved by
-/// our own supernodal triangular solves), so no cholmod_common is ever shared between threads.
+/// CHOLMOD object after the constructor (the factor is copied into plain column arrays and
+/// solved by our own substitutions), so no cholmod_common is ever shared between threads.
 ///
 /// Why two backends: CHOLMOD's supernodal factorisation does the dense parts of the factor
-/// (the separators of a surface mesh) with BLAS-3 kernels, several times faster than Eigen's
-/// simplicial code on 100K+ vertices with an optimised BLAS (OpenBLAS); with the reference
-/// BLAS it is not faster. Eigen's is the fallback when descry is built without CHOLMOD.
+/// (the separators of a surface mesh) with BLAS-3 kernels, 2-4x faster than Eigen's simplicial
+/// code on icospheres of 40K-160K vertices with OpenBLAS (measured; with the reference BLAS it
+/// is not faster). On factors without dense blocks it gains nothing, so `automatic` keeps
+/// Eigen there (kCholmodMinFlopsPerEntry). Eigen's is also the fallback without CHOLMOD.
 class SparseLdlt {
  public:
   /// \param A symmetric, both triangles or the lower one stored (the lower one is used).
