@@ -238,6 +238,43 @@ TEST_SUITE("voxel") {
     CHECK_FALSE(voxelize(test::icosphere(2), o, {InsideTest::automatic}).used_winding);
   }
 
+  TEST_CASE("closedness test of voxelize: every kind of unmatched edge is caught") {
+    VoxelGridOptions o;
+    o.resolution = 12;
+    const auto base = test::icosphere(2);
+    auto throws_open = [&](const EigenMesh& m) {
+      CHECK_FALSE(faces_form_cycle(m));
+      CHECK_THROWS_AS(voxelize(m, o), InvalidMeshError);
+      CHECK(voxelize(m, o, {InsideTest::automatic}).used_winding);
+    };
+    // One face flipped: its three edges are traversed twice in the same direction.
+    auto flipped = base;
+    std::swap(flipped.F(7, 1), flipped.F(7, 2));
+    throws_open(flipped);
+    // One face duplicated, one face removed, two faces removed far apart.
+    auto dup = base;
+    dup.F.conservativeResize(dup.F.rows() + 1, 3);
+    dup.F.row(dup.F.rows() - 1) = dup.F.row(3);
+    throws_open(dup);
+    for (int drop : {1, 2}) {
+      auto cut = base;
+      const Index n = num_faces(cut);
+      for (int k = 0; k < drop; ++k) cut.F.row(k * (n / 2)) = cut.F.row(n - 1 - k);
+      cut.F.conservativeResize(n - drop, 3);
+      throws_open(cut);
+    }
+    // Closed: two components, and a component listed twice with opposite orientations (its
+    // edges cancel; nonzero fill then sees winding 0 inside it).
+    const auto two = merged(base, translated(test::icosphere(1, 0.3), {3, 0, 0}));
+    CHECK(faces_form_cycle(two));
+    CHECK_NOTHROW(voxelize(two, o));
+    auto both = base;
+    both.F.conservativeResize(2 * base.F.rows(), 3);
+    for (Index f = 0; f < num_faces(base); ++f) both.F.row(base.F.rows() + f) << base.F(f, 0), base.F(f, 2), base.F(f, 1);
+    CHECK(faces_form_cycle(both));
+    CHECK(voxelize(both, o).occupied == 0);
+  }
+
   TEST_CASE("winding path: sphere with a hole matches the brute-force winding number") {
     const auto full = test::icosphere(2);
     const auto open = cut_top(full, 0.7);

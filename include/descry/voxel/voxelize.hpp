@@ -32,8 +32,10 @@
 ///
 /// **Choosing the path.** `InsideTest::closed` (default) checks in O(F), with no allocation, that
 /// the faces form a cycle: every undirected edge is used as often a->b as b->a (nonzero rule) or an
-/// even number of times (even-odd rule). This is tested by summing two 64-bit mixing hashes of the
-/// edges with signs (resp. xor), so an unmatched edge goes unnoticed only with probability ~2^-64.
+/// even number of times (even-odd rule). This is tested by summing a 64-bit antisymmetric hash of the
+/// directed edges (voxelize, nonzero rule: g(a) k(b) - g(b) k(a) from per-vertex hashes k, g;
+/// faces_form_cycle: a mixing hash of the edge signed by direction; even-odd rule: xor of it), so
+/// unmatched edges go unnoticed only by a hash accident (probability about 2^-60).
 /// An open mesh then throws InvalidMeshError naming the option to use; `InsideTest::automatic`
 /// falls back to the winding path instead. `is_closed_manifold` is the strict check (every edge in
 /// exactly two faces with opposite orientation) from `build_adjacency`.
@@ -256,6 +258,9 @@ class ColumnRasteriser {
     half_ = step_ / 2;
     scale_ = double(step_);
   }
+  /// Largest |coordinate| (cells) that this lattice represents exactly.
+  double reach() const { return std::ldexp(1.0, 29 - bits_) - 2.0; }
+
   /// Nearest lattice point, as floor(cells * 2^b + 1/2) (inline: std::floor is a library call
   /// without SSE4.1, and |cells * 2^b| < 2^29 here).
   std::int32_t snap(double cells) const {
@@ -264,10 +269,12 @@ class ColumnRasteriser {
     return static_cast<std::int32_t>(i - (double(i) > t ? 1 : 0));
   }
 
-  /// A snapped projected vertex (16 bytes: |x|, |y| < 2^29) and its unsnapped height.
+  /// A snapped projected vertex (|x|, |y| < 2^29), its unsnapped height, and a 64-bit hash of its
+  /// index (for the closedness test, read with the vertex).
   struct P {
     std::int32_t x, y;
     double z;
+    std::uint64_t key;
   };
   struct Raw {
     Index col;
@@ -417,30 +424,40 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
     const Vector3 p = position(mesh, v);
     return Vector3(((identity ? p : Vector3(grid.rotation * p)) - grid.origin) * inv_cell);
   };
-  // First pass: finiteness and the world bounding box; its corners bound |u| of every vertex.
-  Vector3 lo = Vector3::Constant(infinity), hi = Vector3::Constant(-infinity);
-  for (Index v = 0; v < nv; ++v) {
-    const Vector3 p = position(mesh, v);
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
-      throw InvalidMeshError("voxelize: vertex " + std::to_string(v) + " has a non-finite coordinate", {v});
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  double max_abs = 0.0;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Vector3 p((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(), (corner & 4) ? hi.z() : lo.z());
-    const Vector3 u = (grid.rotation * p - grid.origin) * inv_cell;
-    max_abs = std::max({max_abs, std::abs(u.x()), std::abs(u.y())});
-  }
-  // Cap apexes are means of vertices, so max_abs also bounds them.
-  detail::ColumnRasteriser R(grid, max_abs);
+  // One pass over the vertices: finiteness, cell coordinates and their snapped projection. The
+  // lattice resolution is first chosen for the grid itself; a vertex farther out than it can
+  // represent exactly triggers a second pass at the resolution of the true extent. Cap apexes are
+  // means of vertices, so that extent also bounds them.
+  detail::ColumnRasteriser R(grid, 0.0);
   std::vector<detail::ColumnRasteriser::P> S(static_cast<std::size_t>(nv));
-  for (Index v = 0; v < nv; ++v) {
-    const Vector3 u = to_cells(v);
-    S[v] = {R.snap(u.x()), R.snap(u.y()), u.z()};
+  double max_abs = 0.0;
+  {
+    const double reach = R.reach();
+    bool far = false;
+    for (Index v = 0; v < nv; ++v) {
+      const Vector3 p = position(mesh, v);
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+        throw InvalidMeshError("voxelize: vertex " + std::to_string(v) + " has a non-finite coordinate", {v});
+      const Vector3 u(((identity ? p : Vector3(grid.rotation * p)) - grid.origin) * inv_cell);
+      const double a = std::max(std::abs(u.x()), std::abs(u.y()));
+      max_abs = std::max(max_abs, a);
+      if (a < reach)
+        S[v] = {R.snap(u.x()), R.snap(u.y()), u.z(), detail::splitmix64(static_cast<std::uint64_t>(v))};
+      else
+        far = true;
+    }
+    if (far) {
+      R = detail::ColumnRasteriser(grid, max_abs);
+      for (Index v = 0; v < nv; ++v) {
+        const Vector3 u = to_cells(v);
+        S[v] = {R.snap(u.x()), R.snap(u.y()), u.z(), detail::splitmix64(static_cast<std::uint64_t>(v))};
+      }
+    }
   }
   detail::ColumnRasteriser::RawBuffer raw(2 * static_cast<std::size_t>(grid.num_columns()) + 1024);
-  detail::CycleHash cycle;
+  detail::CycleHash cycle;  // even-odd rule
+  std::uint64_t nonzero_hash = 0;
+  const bool even_odd_cycle = opts.fill == FillRule::even_odd;
   for (Index f = 0; f < nf; ++f) {
     const std::array<Index, 3> t = face(mesh, f);
     // One (never taken) branch for all six checks; the message is worked out when it is.
@@ -457,14 +474,21 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
                                  " repeats a vertex (run drop_degenerate_faces first)",
                              {f});
     }
-    cycle.add_face(t, opts.fill);
+    if (even_odd_cycle) {
+      cycle.add_face(t, opts.fill);
+    } else {
+      // Directed edge (u, v) adds g(u) k(v) - g(v) k(u) (k = the vertex hash, g = its high half):
+      // antisymmetric, so an edge traversed both ways cancels exactly; per face three products.
+      const std::uint64_t ka = S[t[0]].key, kb = S[t[1]].key, kc = S[t[2]].key;
+      nonzero_hash += (ka >> 32) * (kb - kc) + (kb >> 32) * (kc - ka) + (kc >> 32) * (ka - kb);
+    }
     R.rasterise(S[t[0]], S[t[1]], S[t[2]], 1, raw);
   }
   // Released now, so that the column tables below reuse its memory instead of new pages.
   S = {};
 
   bool winding = opts.method == InsideTest::winding;
-  if (!winding && !cycle.zero()) {
+  if (!winding && (even_odd_cycle ? !cycle.zero() : nonzero_hash != 0)) {
     if (opts.method == InsideTest::automatic) {
       winding = true;
     } else {
@@ -561,7 +585,7 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
     }
   }
   for (const Cap& c : caps) {
-    auto sp = [&](const Vector3& p) { return detail::ColumnRasteriser::P{R.snap(p.x()), R.snap(p.y()), p.z()}; };
+    auto sp = [&](const Vector3& p) { return detail::ColumnRasteriser::P{R.snap(p.x()), R.snap(p.y()), p.z(), 0}; };
     R.rasterise(sp(c.a), sp(c.b), sp(c.c), c.weight, raw);
   }
 
