@@ -107,6 +107,29 @@ TEST_SUITE("mesh") {
     CHECK(T.euler_characteristic == 2 + 2 + 1);
     CHECK(T.genus_of_closed_components == 0);
   }
+  TEST_CASE("vertex_components: one pass over faces, isolated vertices either way") {
+    // An isolated vertex between two components, and the second component's faces listed first:
+    // labels still follow each component's lowest vertex.
+    EigenMesh a = test::tetrahedron(), b = test::icosphere(1);
+    EigenMesh m;
+    m.V.resize(a.V.rows() + 1 + b.V.rows(), 3);
+    m.V << a.V, Eigen::RowVector3d(9, 9, 9), b.V;
+    m.F.resize(a.F.rows() + b.F.rows(), 3);
+    m.F << (b.F.array() + static_cast<Index>(a.V.rows() + 1)).matrix(), a.F;
+    const auto plain = vertex_components(m);
+    CHECK(plain.count == 2);
+    CHECK(plain.vertex_label[0] == 0);
+    CHECK(plain.vertex_label[4] == -1);
+    CHECK(plain.vertex_label[5] == 1);
+    CHECK(plain.vertex_label == connected_components(m).vertex_label);
+    const auto own = vertex_components(m, IsolatedVertices::own_component);
+    CHECK(own.count == 3);
+    CHECK(own.vertex_label[4] == 1);
+    for (Index v = 5; v < m.V.rows(); ++v) CHECK(own.vertex_label[v] == 2);
+    for (Index v = 0; v < 4; ++v) CHECK(own.vertex_label[v] == 0);
+    CHECK(vertex_components(EigenMesh{}).count == 0);
+  }
+
   TEST_CASE("non-manifold edge and bowtie vertex") {
     // Three triangles on edge (0,1).
     const auto fin = make({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
