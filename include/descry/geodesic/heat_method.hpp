@@ -51,6 +51,7 @@
 #include <exception>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "descry/core/concepts.hpp"
@@ -61,6 +62,7 @@
 #include "descry/linalg/mass_matrix.hpp"
 #include "descry/linalg/sparse_ldlt.hpp"
 #include "descry/mesh/check.hpp"
+#include "descry/mesh/topology.hpp"
 
 namespace descry {
 
@@ -186,7 +188,12 @@ class HeatMethod {
     t_ = opts_.t_coef * h_ * h_;
 
     // Components (for pinning, the shift and +inf) and boundary vertices.
-    label_ = detail::face_connected_components(mesh, &ncomp_);
+    {
+      // Isolated vertices are components of their own: every matrix row needs a label.
+      ConnectedComponents cc = vertex_components(mesh, IsolatedVertices::own_component);
+      ncomp_ = static_cast<int>(cc.count);
+      label_ = std::move(cc.vertex_label);
+    }
     boundary_ = detail::heat_boundary_vertices(mesh);
     has_boundary_ = std::find(boundary_.begin(), boundary_.end(), 1) != boundary_.end();
 

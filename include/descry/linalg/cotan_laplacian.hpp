@@ -264,34 +264,6 @@ inline std::pair<Index, bool> flip_to_delaunay(IntrinsicTriangulation& T, int ma
   return {static_cast<Index>(flips), true};
 }
 
-/// Connected components through shared face vertices (shared by the spectral and heat code): labels 0..c-1 in order of the lowest vertex.
-template <TriangleMesh M>
-std::vector<Index> face_connected_components(const M& mesh, int* count) {
-  const Index nv = num_vertices(mesh), nf = num_faces(mesh);
-  std::vector<Index> parent(static_cast<std::size_t>(nv));
-  std::iota(parent.begin(), parent.end(), Index{0});
-  auto find = [&](Index x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (Index f = 0; f < nf; ++f) {
-    const auto t = face(mesh, f);
-    for (int k = 1; k < 3; ++k) {
-      Index a = find(t[0]), b = find(t[k]);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
-  }
-  std::vector<Index> label(static_cast<std::size_t>(nv), -1);
-  int c = 0;
-  for (Index v = 0; v < nv; ++v) {
-    const Index r = find(v);
-    if (label[r] < 0) label[r] = c++;
-    label[v] = label[r];
-  }
-  *count = c;
-  return label;
-}
-
 inline void push_edge_weight(std::vector<Eigen::Triplet<double>>& trip, Index i, Index j, double w) {
   trip.emplace_back(i, j, -w);
   trip.emplace_back(j, i, -w);

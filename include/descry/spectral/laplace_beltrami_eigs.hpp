@@ -39,6 +39,7 @@
 #include <numeric>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "descry/core/concepts.hpp"
@@ -47,6 +48,7 @@
 #include "descry/linalg/cotan_laplacian.hpp"
 #include "descry/linalg/mass_matrix.hpp"
 #include "descry/linalg/sparse_ldlt.hpp"
+#include "descry/mesh/topology.hpp"
 
 namespace descry {
 
@@ -230,7 +232,12 @@ class LaplaceBeltramiSolver {
     C_ = cotan_laplacian(mesh, {.intrinsic_delaunay = opts_.intrinsic_delaunay});
     area_ = descry::vertex_areas(mesh, {.type = opts_.mass, .min_vertex_area = opts_.min_vertex_area});
     total_area_ = area_.sum();
-    label_ = detail::face_connected_components(mesh, &num_components_);
+    {
+      // Isolated vertices are components of their own: every matrix row needs a label.
+      ConnectedComponents cc = vertex_components(mesh, IsolatedVertices::own_component);
+      num_components_ = static_cast<int>(cc.count);
+      label_ = std::move(cc.vertex_label);
+    }
     proj_.label = &label_;
     proj_.area = &area_;
     proj_.comp_area.assign(static_cast<std::size_t>(num_components_), 0.0);
