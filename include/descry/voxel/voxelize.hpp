@@ -44,9 +44,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <numbers>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -429,7 +431,14 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
   // represent exactly triggers a second pass at the resolution of the true extent. Cap apexes are
   // means of vertices, so that extent also bounds them.
   detail::ColumnRasteriser R(grid, 0.0);
-  std::vector<detail::ColumnRasteriser::P> S(static_cast<std::size_t>(nv));
+  // The vertex table lives in a byte buffer that the sorted crossings reuse once it is no longer
+  // needed: one block of fresh pages instead of two (page faults are a tenth of the run time of a
+  // one-shot call at N_g = 200 when the allocator returns freed blocks to the system).
+  using VertexP = detail::ColumnRasteriser::P;
+  const std::size_t arena_bytes = sizeof(VertexP) * static_cast<std::size_t>(nv);
+  std::unique_ptr<std::byte[]> arena(new std::byte[arena_bytes]);
+  VertexP* const S = reinterpret_cast<VertexP*>(arena.get());
+  std::uninitialized_default_construct_n(S, static_cast<std::size_t>(nv));
   double max_abs = 0.0;
   {
     const double reach = R.reach();
@@ -484,8 +493,6 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
     }
     R.rasterise(S[t[0]], S[t[1]], S[t[2]], 1, raw);
   }
-  // Released now, so that the column tables below reuse its memory instead of new pages.
-  S = {};
 
   bool winding = opts.method == InsideTest::winding;
   if (!winding && (even_odd_cycle ? !cycle.zero() : nonzero_hash != 0)) {
@@ -594,11 +601,25 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
   std::vector<Index> offset(ncols + 1, 0);
   for (const auto& r : raw) ++offset[static_cast<std::size_t>(r.col) + 1];
   for (std::size_t c = 0; c < ncols; ++c) offset[c + 1] += offset[c];
-  std::vector<detail::ColumnCrossing> cross(raw.size);
-  {
-    std::vector<Index> fill(offset.begin(), offset.end() - 1);
-    for (const auto& r : raw) cross[fill[r.col]++] = {r.z, r.delta};
+  // Into the vertex table's storage when it is large enough (it is for any closed mesh of more
+  // than a few faces per crossing), placed backwards from each column's end (stable, no second
+  // offset array); offset[c + 1] then holds the start of column c and is shifted into place.
+  std::unique_ptr<detail::ColumnCrossing[]> own;
+  detail::ColumnCrossing* cross_data;
+  if (raw.size * sizeof(detail::ColumnCrossing) <= arena_bytes) {
+    cross_data = reinterpret_cast<detail::ColumnCrossing*>(arena.get());
+    std::uninitialized_default_construct_n(cross_data, raw.size);
+  } else {
+    own.reset(new detail::ColumnCrossing[raw.size]);
+    cross_data = own.get();
   }
+  for (const detail::ColumnRasteriser::Raw* r = raw.end(); r != raw.begin();) {
+    --r;
+    cross_data[--offset[static_cast<std::size_t>(r->col) + 1]] = {r->z, r->delta};
+  }
+  for (std::size_t c = 0; c < ncols; ++c) offset[c] = offset[c + 1];
+  offset[ncols] = static_cast<Index>(raw.size);
+  const std::span<detail::ColumnCrossing> cross(cross_data, raw.size);
   raw = detail::ColumnRasteriser::RawBuffer(0);
 
   // Zone intervals per column (winding path).
