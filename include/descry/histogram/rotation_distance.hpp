@@ -297,11 +297,14 @@ template <class T>
   vI mask;
   for (Index l = 0; l < L; ++l) mask[l] = std::numeric_limits<I>::max();
   double total = start;
+  const Index bl = std::max(block, step) / step * step;  // a whole number of 4-vector steps
   Index i = 0;
-  while (i + step <= n) {
-    const Index end = std::min<Index>(n, i + std::max(block, step)) / step * step;
+  while (i < n) {
+    // One horizontal reduction per block (the last block also takes the single vectors and the
+    // scalar rest): at most `bl` (<= 256) terms summed in T.
+    const Index end = std::min<Index>(n, i + bl);
     vT s0 = {}, s1 = {}, s2 = {}, s3 = {};
-    for (; i < end; i += step) {
+    for (; i + step <= end; i += step) {
       vT x0, y0, x1, y1, x2, y2, x3, y3;
       __builtin_memcpy(&x0, a + i, sizeof x0);
       __builtin_memcpy(&y0, b + i, sizeof y0);
@@ -316,27 +319,22 @@ template <class T>
       s2 += reinterpret_cast<vT>(reinterpret_cast<vI>(x2 - y2) & mask);
       s3 += reinterpret_cast<vT>(reinterpret_cast<vI>(x3 - y3) & mask);
     }
+    for (; i + L <= end; i += L) {
+      vT x, y;
+      __builtin_memcpy(&x, a + i, sizeof x);
+      __builtin_memcpy(&y, b + i, sizeof y);
+      s1 += reinterpret_cast<vT>(reinterpret_cast<vI>(x - y) & mask);
+    }
     vT v = (s0 + s1) + (s2 + s3);
     T w[L];
     __builtin_memcpy(w, &v, sizeof v);
+    for (; i < end; ++i) w[0] += std::abs(a[i] - b[i]);
     for (Index h = L / 2; h >= 1; h /= 2)
       for (Index l = 0; l < h; ++l) w[l] += w[l + h];
     total += double(w[0]);
     if (total > limit) return total;
   }
-  vT t = {};
-  for (; i + L <= n; i += L) {
-    vT x, y;
-    __builtin_memcpy(&x, a + i, sizeof x);
-    __builtin_memcpy(&y, b + i, sizeof y);
-    t += reinterpret_cast<vT>(reinterpret_cast<vI>(x - y) & mask);
-  }
-  T w[L];
-  __builtin_memcpy(w, &t, sizeof t);
-  for (; i < n; ++i) w[0] += std::abs(a[i] - b[i]);
-  for (Index h = L / 2; h >= 1; h /= 2)
-    for (Index l = 0; l < h; ++l) w[l] += w[l + h];
-  return total + double(w[0]);
+  return total;
 }
 template <class T>
 inline double abs_diff_sum_until_default(const T* a, const T* b, Index n, double start, double limit,
@@ -574,7 +572,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
             ++m0_tries;
             if (detail::abs_diff_sum_until(m0p.data() + static_cast<std::size_t>(a) * n1,
                                            m0q + static_cast<std::size_t>(s) * W, static_cast<Index>(W), 0.0,
-                                           limit, 64) > limit) {
+                                           limit) > limit) {
               ++m0_pruned;
               continue;
             }
