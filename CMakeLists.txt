@@ -10,6 +10,9 @@ option(DESCRY_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS_T
 option(DESCRY_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 option(DESCRY_WERROR "Treat warnings in descry's own code as errors" OFF)
 option(DESCRY_SANITIZE "Build tests and tools with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# CI builds the small examples and the benchmarks to prove they compile but runs neither; without
+# optimisation they build ~2.5x faster. Never for benchmark runs (scripts/bench.sh turns it off).
+option(DESCRY_UNOPTIMISED_EXTRAS "Compile small examples and benchmarks at -O0 (build check only)" OFF)
 option(DESCRY_HEADER_CHECK "Compile every public header on its own (a test target)" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 CONFIG REQUIRED)

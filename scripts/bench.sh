@@ -40,7 +40,8 @@ while [[ $# -gt 0 ]]; do
 done
 
 if [[ $do_build == 1 ]]; then
-  cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DDESCRY_WERROR=ON -DDESCRY_BUILD_BENCHMARKS=ON
+  cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DDESCRY_WERROR=ON -DDESCRY_BUILD_BENCHMARKS=ON \
+        -DDESCRY_UNOPTIMISED_EXTRAS=OFF
   # Only the benchmarks: the report needs nothing else.
   targets=()
   for src in bench/bench_*.cpp; do targets+=(--target "$(basename "$src" .cpp)"); done
@@ -48,6 +49,10 @@ if [[ $do_build == 1 ]]; then
 fi
 
 mkdir -p "$results"
+if [[ $do_run == 1 ]] && grep -q '^DESCRY_UNOPTIMISED_EXTRAS:BOOL=ON' "$build_dir/CMakeCache.txt" 2>/dev/null; then
+  echo "bench.sh: $build_dir was configured by scripts/test.sh with unoptimised benchmarks; run without --no-build" >&2
+  exit 2
+fi
 if [[ $do_run == 1 ]]; then
   {
     echo "date_utc=$(date -u +%Y-%m-%dT%H:%M:%SZ)"

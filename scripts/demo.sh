@@ -8,6 +8,6 @@ cd "$(dirname "$0")/.."
 jobs="${DESCRY_JOBS:-2}"
 
 scripts/setup.sh
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DDESCRY_WERROR=ON >/dev/null
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DDESCRY_WERROR=ON -DDESCRY_UNOPTIMISED_EXTRAS=OFF >/dev/null
 cmake --build build/release -j "$jobs" --target descry_cli example_demo
 build/release/bin/example_demo "${DESCRY_DEMO_OUT:-out/demo}"

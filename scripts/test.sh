@@ -9,7 +9,9 @@ jobs="${DESCRY_JOBS:-2}"
 
 scripts/setup.sh
 
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DDESCRY_WERROR=ON
+# Small examples and benchmarks are only compiled here, never run: at -O0 (the CLI and the tests
+# stay optimised). scripts/demo.sh and scripts/bench.sh switch it back off for their builds.
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DDESCRY_WERROR=ON -DDESCRY_UNOPTIMISED_EXTRAS=ON
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 
