@@ -208,7 +208,8 @@ class Body {
 ///   non-numeric or NaN/Inf coordinates, faces with fewer than 3 corners or indices outside
 ///   [0, #V), a missing vertex element or x/y/z property, and bytes after the last element.
 inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<memory>") {
-  using namespace ply_detail;
+  using ply_detail::Body, ply_detail::Element, ply_detail::Format, ply_detail::Property, ply_detail::Type,
+      ply_detail::What, ply_detail::is_integer, ply_detail::parse_type, ply_detail::size_of;
   using io_detail::quote;
   // --- header (always ASCII lines, \n or \r\n) ---
   std::size_t pos = 0;

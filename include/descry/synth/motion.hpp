@@ -65,7 +65,7 @@ struct MotionClip {
 };
 
 // --- Semantic joint-angle helpers (signs follow skeleton.hpp) -------------------------------
-namespace pose_helpers {
+namespace detail {
 /// Side: 0 = left, 1 = right.
 inline int jt(int left_joint, int side) {
   const int o = (left_joint >= l_hip ? 4 : 4);
@@ -95,7 +95,7 @@ inline double smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * (3 - 2 * x);
 }
-}  // namespace pose_helpers
+}  // namespace detail
 
 /// Parameters of the shared gait generator (angles in radians, lengths in metres relative to a
 /// 1.75 m person and scaled by height).
@@ -196,7 +196,6 @@ struct LegState {
 };
 
 inline LegState leg_state(const GaitStyle& g, double u) {
-  using pose_helpers::smoothstep;
   LegState L;
   const double d = g.duty;
   if (u < d) {
@@ -219,7 +218,6 @@ inline double wrap01(double x) { return x - std::floor(x); }
 
 /// Gait pose at time t (s) of a clip lasting T seconds; root x/y/heading are integrated by the caller.
 inline Pose gait_pose(const GaitStyle& g, double t, double& lift) {
-  using namespace pose_helpers;
   Pose p;
   const double phase = wrap01(g.cadence * t);
   const double ph[2] = {phase, wrap01(phase + 0.5)};
@@ -279,7 +277,6 @@ struct Key {
 };
 
 inline Pose blend_keys(const std::vector<Key>& keys, double t) {
-  using pose_helpers::smoothstep;
   if (t <= keys.front().t) return keys.front().pose;
   if (t >= keys.back().t) return keys.back().pose;
   std::size_t k = 0;
@@ -294,7 +291,6 @@ inline Pose blend_keys(const std::vector<Key>& keys, double t) {
 }
 
 inline Pose stand() {
-  using namespace pose_helpers;
   Pose p;
   for (int s = 0; s < 2; ++s) {
     shoulder_abduct(p, s, 0.12);
@@ -307,7 +303,6 @@ inline Pose stand() {
 
 /// Choreographed motions; t in seconds of a 4 s clip.
 inline Pose dance_pose(std::string_view n, double t, double& lift) {
-  using namespace pose_helpers;
   lift = 0;
   if (n == "vogue") {
     std::vector<Key> k;
@@ -482,7 +477,7 @@ inline MotionClip make_motion(const Skeleton& s, std::string_view name, const Mo
       lift *= scale;
       double h = 0;
       if (g.circle != 0) h = g.circle * t;
-      if (g.turn != 0) h = g.turn * pose_helpers::smoothstep((t / T - 0.3) / 0.4);
+      if (g.turn != 0) h = g.turn * detail::smoothstep((t / T - 0.3) / 0.4);
       if (f > 0) {
         const double v = g.stride * g.cadence * scale;
         const double hm = 0.5 * (heading + h);
