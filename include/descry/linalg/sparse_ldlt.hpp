@@ -386,9 +386,17 @@ struct CholmodSession {
   CholmodSession& operator=(const CholmodSession&) = delete;
 };
 
-/// A CHOLMOD view (no copy) of the lower triangle of a compressed column-major symmetric matrix:
-/// CHOLMOD reads only that triangle of a stype < 0 matrix.
-inline cholmod_sparse cholmod_lower_view(const Eigen::SparseMatrix<double>& M) {
+/// A CHOLMOD view of the lower triangle of a column-major symmetric matrix (CHOLMOD reads only
+/// that triangle of a stype < 0 matrix): no copy when A is compressed, else a compressed copy
+/// kept in `scratch`, which must outlive the view.
+inline cholmod_sparse cholmod_lower_view(const Eigen::SparseMatrix<double>& A, Eigen::SparseMatrix<double>& scratch) {
+  const Eigen::SparseMatrix<double>* m = &A;
+  if (!A.isCompressed()) {
+    scratch = A;
+    scratch.makeCompressed();
+    m = &scratch;
+  }
+  const Eigen::SparseMatrix<double>& M = *m;
   cholmod_sparse S{};
   S.nrow = S.ncol = static_cast<std::size_t>(M.rows());
   S.nzmax = static_cast<std::size_t>(M.nonZeros());
@@ -408,13 +416,7 @@ inline cholmod_sparse cholmod_lower_view(const Eigen::SparseMatrix<double>& M) {
 /// among `candidate` (if given) and its own AMD, by the smaller nnz(L). Symbolic only.
 inline std::vector<int> cholmod_ordering(const Eigen::SparseMatrix<double>& A, std::vector<int>* candidate) {
   Eigen::SparseMatrix<double> compressed;
-  const Eigen::SparseMatrix<double>* M = &A;
-  if (!A.isCompressed()) {
-    compressed = A;
-    compressed.makeCompressed();
-    M = &compressed;
-  }
-  cholmod_sparse S = cholmod_lower_view(*M);
+  cholmod_sparse S = cholmod_lower_view(A, compressed);
   CholmodSession cm;
   cm.c.supernodal = CHOLMOD_SIMPLICIAL;  // the ordering is all we want: skip supernodal symbolic
   cm.c.nmethods = candidate ? 2 : 1;
@@ -445,13 +447,7 @@ inline std::optional<CholmodFactor> cholmod_supernodal(const Eigen::SparseMatrix
   cm.c.nmethods = 1;
   cm.c.method[0].ordering = CHOLMOD_GIVEN;
   Eigen::SparseMatrix<double> compressed;
-  const Eigen::SparseMatrix<double>* M = &A;
-  if (!A.isCompressed()) {
-    compressed = A;
-    compressed.makeCompressed();
-    M = &compressed;
-  }
-  cholmod_sparse S = cholmod_lower_view(*M);
+  cholmod_sparse S = cholmod_lower_view(A, compressed);
   auto fail = [&](const char* what) {
     if (cm.c.status == CHOLMOD_OUT_OF_MEMORY || cm.c.status == CHOLMOD_TOO_LARGE)
       throw ResourceError(who + ": CHOLMOD ran out of memory (" + what + ")");
