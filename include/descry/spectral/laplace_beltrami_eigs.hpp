@@ -35,6 +35,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -362,11 +364,16 @@ class LaplaceBeltramiSolver {
     Eigen::MatrixXd vectors;
     Spectra::CompInfo info = Spectra::CompInfo::Successful;
     int iterations = 0, operations = 0;
+    bool clear = false;  // screening: even a pessimistic bound stays above the threshold
   };
 
   // One shift-invert Lanczos run for the nev smallest eigenpairs outside the kernel and W.
-  // ncv_hint > 0 and tol > 0 override the options (the cheap screening pass below).
-  LanczosPass lanczos_pass(int nev, const Eigen::MatrixXd* W, int ncv_hint = 0, double tol = 0.0) const {
+  // ncv_hint > 0 and tol > 0 override the options (the cheap screening pass below). First an
+  // unrestarted Lanczos that tests convergence after every step (krylov_pass); only if it has
+  // not converged within the basis size, Spectra's implicitly restarted solver from scratch.
+  // `candidate_below` > 0 lets the unrestarted pass stop early once a Ritz value is below it.
+  LanczosPass lanczos_pass(int nev, const Eigen::MatrixXd* W, int ncv_hint = 0, double tol = 0.0,
+                           double candidate_below = 0.0) const {
     const Index n = num_vertices();
     const Index room = n - num_components_ - (W ? static_cast<Index>(W->cols()) : 0);
     int ncv = ncv_hint > 0 ? ncv_hint : opts_.ncv > 0 ? opts_.ncv : std::max(2 * nev + 1, 20);
@@ -377,25 +384,140 @@ class LaplaceBeltramiSolver {
     const int threads = opts_.solve_threads > 0 ? opts_.solve_threads
                                                 : (std::thread::hardware_concurrency() >= 2 ? 2 : 1);
     detail::DeflatedShiftInvertOp op(*ldlt_, P, threads);
-    detail::DiagonalProdOp Bop(area_);
-    Spectra::SymGEigsShiftSolver<detail::DeflatedShiftInvertOp, detail::DiagonalProdOp, Spectra::GEigsMode::ShiftInvert>
-        eigs(op, Bop, nev, ncv, sigma_);
-    // A deterministic start vector with no component in the deflated space.
+    // A deterministic start vector with no component in the deflated space. Each extra pass
+    // (W given) draws a new one: deflating W from the first pass's vector would also remove
+    // its whole component in the eigenspace of a found eigenvalue, so a missing copy could
+    // then only grow out of rounding errors.
     Eigen::VectorXd v0(n);
-    for (Index i = 0; i < n; ++i) v0[i] = std::sin(1.0 + 12.9898 * i) + 0.5 * std::cos(78.233 * i);
+    if (!W || W->cols() == 0) {
+      for (Index i = 0; i < n; ++i) v0[i] = std::sin(1.0 + 12.9898 * i) + 0.5 * std::cos(78.233 * i);
+    } else {
+      const auto seed = static_cast<std::uint64_t>(W->cols());
+      for (Index i = 0; i < n; ++i) {
+        // splitmix64 of (seed, i), mapped to [-1, 1).
+        std::uint64_t z = (seed << 32) + static_cast<std::uint64_t>(i) + 0x9e3779b97f4a7c15ull;
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        z ^= z >> 31;
+        v0[i] = static_cast<double>(z >> 11) * (2.0 / 9007199254740992.0) - 1.0;
+      }
+    }
     Eigen::VectorXd Rv = area_.cwiseProduct(v0);
     P.project_dual(Rv.data());
     v0 = Rv.cwiseQuotient(area_);
-    eigs.init(v0.data());
-    eigs.compute(Spectra::SortRule::LargestMagn, opts_.max_iterations, tol > 0.0 ? tol : opts_.tolerance,
-                 Spectra::SortRule::SmallestAlge);
+    const double tolerance = tol > 0.0 ? tol : opts_.tolerance;
     LanczosPass out;
+    if (krylov_pass(op, v0, nev, ncv, tolerance, candidate_below, out)) return out;
+    const int wasted = out.operations;
+    detail::DiagonalProdOp Bop(area_);
+    Spectra::SymGEigsShiftSolver<detail::DeflatedShiftInvertOp, detail::DiagonalProdOp, Spectra::GEigsMode::ShiftInvert>
+        eigs(op, Bop, nev, ncv, sigma_);
+    eigs.init(v0.data());
+    eigs.compute(Spectra::SortRule::LargestMagn, opts_.max_iterations, tolerance, Spectra::SortRule::SmallestAlge);
+    out = LanczosPass{};
     out.info = eigs.info();
-    out.iterations = static_cast<int>(eigs.num_iterations());
-    out.operations = static_cast<int>(eigs.num_operations());
+    out.iterations = 1 + static_cast<int>(eigs.num_iterations());
+    out.operations = wasted + static_cast<int>(eigs.num_operations());
     out.values = eigs.eigenvalues().cwiseMax(0.0);
     out.vectors = eigs.eigenvectors();
     return out;
+  }
+
+  // Lanczos without restarts on the shift-inverted operator T = op R in the R-inner product,
+  // with full re-orthogonalisation (classical Gram-Schmidt, twice), checking after every step
+  // whether the nev largest Ritz values of T have converged by Spectra's criterion
+  // (|beta_j s_ji| < tol * max(eps^(2/3), |theta_i|)). Spectra tests only after filling its
+  // whole basis (ncv = 20 steps for k = 3) and then restarts; here the pass stops at the first
+  // step where the pairs have converged (12-16 steps on the benchmark meshes). Returns false
+  // (with the operations spent in `out`) if they have not within `max_steps`; true with the
+  // ascending eigenvalues lambda = 1/theta + sigma and R-orthonormal vectors otherwise. With
+  // candidate_below > 0 (screening, nev = 1) it also stops as soon as the smallest lambda
+  // estimate is below it (Ritz values of T only grow with the basis, so the estimate is an
+  // upper bound of the smallest eigenvalue outside the deflated space; the caller recomputes
+  // such a candidate), or clearly above it (see below); either way with the estimate.
+  bool krylov_pass(const detail::DeflatedShiftInvertOp& op, const Eigen::VectorXd& v0, int nev, int max_steps,
+                   double tol, double candidate_below, LanczosPass& out) const {
+    const Index n = num_vertices();
+    const double eps23 = std::pow(std::numeric_limits<double>::epsilon(), 2.0 / 3.0);
+    Eigen::MatrixXd V(n, max_steps);
+    Eigen::VectorXd alpha(max_steps), beta(max_steps);
+    Eigen::VectorXd v = v0, w(n), Rw(n), h;
+    double nrm = std::sqrt(v.dot(area_.cwiseProduct(v)));
+    if (!(nrm > 0.0) || !std::isfinite(nrm)) return false;
+    v /= nrm;
+    out.operations = 0;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> tri;
+    for (int j = 0; j < max_steps; ++j) {
+      V.col(j) = v;
+      Rw = area_.cwiseProduct(v);
+      op.perform_op(Rw.data(), w.data());
+      ++out.operations;
+      alpha[j] = 0.0;
+      for (int pass = 0; pass < 2; ++pass) {
+        Rw = area_.cwiseProduct(w);
+        h.noalias() = V.leftCols(j + 1).transpose() * Rw;
+        w.noalias() -= V.leftCols(j + 1) * h;
+        alpha[j] += h[j];
+      }
+      const double b = std::sqrt(std::max(0.0, w.dot(area_.cwiseProduct(w))));
+      beta[j] = b;
+      if (!std::isfinite(b)) return false;
+      if (j + 1 < nev) {
+        if (!(b > 0.0)) return false;  // invariant subspace too small: leave it to Spectra
+        v = w / b;
+        continue;
+      }
+      const int m = j + 1;
+      const Eigen::VectorXd d = alpha.head(m);
+      const Eigen::VectorXd e = beta.head(std::max(m - 1, 0));
+      if (m == 1) {
+        Eigen::MatrixXd T(1, 1);
+        T(0, 0) = d[0];
+        tri.compute(T);
+      } else {
+        tri.computeFromTridiagonal(d, e);
+      }
+      if (tri.info() != Eigen::Success) return false;
+      // Eigenvalues ascending: the wanted (largest theta) are the last nev.
+      const double theta_max = tri.eigenvalues()[m - 1];
+      const double tiny = 1e-14 * std::max(std::abs(theta_max), eps23);
+      bool converged = true;
+      for (int i = m - nev; i < m; ++i) {
+        const double theta = tri.eigenvalues()[i];
+        if (!(std::abs(b * tri.eigenvectors()(m - 1, i)) < tol * std::max(eps23, std::abs(theta)))) converged = false;
+      }
+      const bool invariant = !(b > tiny);
+      bool early = false;
+      if (candidate_below > 0.0 && theta_max > 0.0) {
+        // Screening: a candidate as soon as the estimate is below the threshold; clearly none
+        // once even a pessimistic error bound keeps it above: 10 r^2 / delta, the second-order
+        // bound r^2 / delta of a Ritz value with residual r and gap delta to the rest of the
+        // spectrum (estimated by the next Ritz value), ten times over.
+        early = 1.0 / theta_max + sigma_ < candidate_below;
+        const double r = std::abs(b * tri.eigenvectors()(m - 1, m - 1));
+        if (!early && m >= 3 && r < 0.1 * theta_max) {
+          const double delta = theta_max - tri.eigenvalues()[m - 2];
+          out.clear = delta > 0.0 && 1.0 / (theta_max + 10.0 * r * r / delta) + sigma_ > candidate_below;
+          early = out.clear;
+        }
+      }
+      if (converged || invariant || early) {
+        out.info = Spectra::CompInfo::Successful;
+        out.iterations = 1;
+        out.values.resize(nev);
+        out.vectors.resize(n, nev);
+        for (int q = 0; q < nev; ++q) {
+          const int i = m - 1 - q;  // largest theta first = smallest lambda first
+          const double theta = tri.eigenvalues()[i];
+          if (!(theta > 0.0)) return false;
+          out.values[q] = std::max(0.0, 1.0 / theta + sigma_);
+          out.vectors.col(q).noalias() = V.leftCols(m) * tri.eigenvectors().col(i);
+        }
+        return true;
+      }
+      v = w / b;
+    }
+    return false;
   }
 
   void solve_lanczos(int nev, std::vector<double>& vals, std::vector<Eigen::VectorXd>& vecs,
@@ -427,10 +549,15 @@ class LaplaceBeltramiSolver {
         // Screening: a short, loose pass. Its Ritz value is accurate to ~tol relative, so one
         // clearly above the k-th found eigenvalue means no copy is missing; only a candidate
         // near or below it is recomputed at full accuracy (symmetric meshes).
-        LanczosPass extra = lanczos_pass(1, &W, kScreenNcv, std::max(opts_.tolerance, kScreenTol));
+        // Only an eigenvalue below `accept` changes the result (a tie with the k-th is another
+        // vector of the same eigenspace). The unrestarted pass stops as soon as its estimate
+        // (an upper bound) is below it, or a pessimistic error bound keeps it clearly above.
+        const double accept = kth - 1e-9 * std::max(1.0, std::abs(kth));
+        LanczosPass extra = lanczos_pass(1, &W, kScreenNcv, std::max(opts_.tolerance, kScreenTol),
+                                         opts_.tolerance < kScreenTol ? accept : 0.0);
         res.iterations += extra.iterations;
         res.operations += extra.operations;
-        if (extra.info != Spectra::CompInfo::Successful || extra.values.size() == 0) break;
+        if (extra.info != Spectra::CompInfo::Successful || extra.values.size() == 0 || extra.clear) break;
         if (!(extra.values[0] < kth * (1.0 + kScreenMargin))) break;
         if (opts_.tolerance < kScreenTol) {
           extra = lanczos_pass(1, &W);
@@ -439,7 +566,7 @@ class LaplaceBeltramiSolver {
           if (extra.info != Spectra::CompInfo::Successful || extra.values.size() == 0) break;
         }
         const double lam = extra.values[0];
-        if (!(lam < kth - 1e-9 * std::max(1.0, std::abs(kth)))) break;
+        if (!(lam < accept)) break;
         fval.push_back(lam);
         W.conservativeResize(Eigen::NoChange, W.cols() + 1);
         W.col(W.cols() - 1) = extra.vectors.col(0);
@@ -457,7 +584,9 @@ class LaplaceBeltramiSolver {
   // Screening pass of verify_multiplicity: Krylov basis size, tolerance, and the relative margin
   // above the k-th eigenvalue within which a candidate is recomputed at full accuracy (about
   // 100x the screening tolerance: Ritz values of a loosely converged pass can be that far off).
-  static constexpr int kScreenNcv = 8;
+  // (The unrestarted pass needs 4-8 steps on the benchmark meshes; 12 leaves room before the
+  // restarted fallback.)
+  static constexpr int kScreenNcv = 12;
   static constexpr double kScreenTol = 1e-6, kScreenMargin = 1e-4;
 
   LaplaceBeltramiOptions opts_;
