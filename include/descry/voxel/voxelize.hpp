@@ -57,6 +57,7 @@
 #include "descry/core/error.hpp"
 #include "descry/mesh/adjacency.hpp"
 #include "descry/mesh/check.hpp"
+#include "descry/voxel/detail/open_mesh_winding.hpp"
 #include "descry/voxel/voxel_grid.hpp"
 
 namespace descry {
@@ -99,8 +100,15 @@ struct VoxelSpans {
   std::int64_t crossings = 0;
   /// True when the generalised winding number path was used.
   bool used_winding = false;
-  /// Voxel centres whose winding number was evaluated exactly (winding path only).
+  /// Winding path only: voxel centres at which the winding number was evaluated (a sum of cap
+  /// solid angles: the column solver's anchors and the centres next to cap crossings); every
+  /// other centre is decided by a bound. At most the zone centres, typically a few per column.
   std::int64_t winding_evaluations = 0;
+  /// Of winding_evaluations, those that took the reference per-voxel procedure (margin thinner
+  /// than the anchor's error bar, or a centre within rasterisation tolerance of a cap).
+  std::int64_t winding_reference_evaluations = 0;
+  /// Gradient-bound queries over column stretches (winding path).
+  std::int64_t winding_gradient_bounds = 0;
 
   /// Occupied volume in cubic metres (N_o * cell^3).
   double volume() const { return double(occupied) * grid.cell * grid.cell * grid.cell; }
@@ -244,6 +252,9 @@ namespace detail {
 struct ColumnCrossing {
   double z;
   Index delta;
+  /// 0 for a crossing of the mesh; for a cap crossing (winding path) the rasterisation tolerance
+  /// of its height in cells (the snapped cap triangle's height may differ from the true one by it).
+  float tol = 0.0f;
 };
 
 /// Fixed-point rasteriser of projected triangles onto column centres.
@@ -262,6 +273,8 @@ class ColumnRasteriser {
   }
   /// Largest |coordinate| (cells) that this lattice represents exactly.
   double reach() const { return std::ldexp(1.0, 29 - bits_) - 2.0; }
+  /// Lattice step in cells (a snapped coordinate is within half of it of the true one).
+  double lattice_step() const { return 1.0 / scale_; }
 
   /// Nearest lattice point, as floor(cells * 2^b + 1/2) (inline: std::floor is a library call
   /// without SSE4.1, and |cells * 2^b| < 2^29 here).
@@ -367,15 +380,6 @@ class ColumnRasteriser {
   std::int64_t step_ = 1, half_ = 0;
   double scale_ = 1.0;
 };
-
-/// Signed solid angle of triangle (a, b, c) seen from the origin (Van Oosterom & Strackee 1983):
-/// positive when the origin lies on the inner side of a counter-clockwise face.
-inline double solid_angle(const Vector3& a, const Vector3& b, const Vector3& c) {
-  const double la = a.norm(), lb = b.norm(), lc = c.norm();
-  const double num = a.dot(b.cross(c));
-  const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
-  return 2.0 * std::atan2(num, den);
-}
 
 /// Appends [kb, ke) to the spans of column (i, j), merging with the previous span when they touch.
 inline void emit_span(std::vector<VoxelSpan>& spans, std::int64_t& occupied, Index i, Index j, Index kb, Index ke) {
@@ -514,19 +518,15 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
   }
 
   // Boundary caps (winding path): a cone from the mean of each boundary component.
-  struct Cap {
-    Vector3 a, b, c;  // cell units
-    Index weight;
-  };
   struct Zone {
     Vector3 centre;  // cell units
     double radius;   // cell units
   };
-  std::vector<Cap> caps;
+  std::vector<detail::WindingCap> caps;
   std::vector<Zone> zones;
-  std::vector<Vector3> apex;
-  std::vector<std::size_t> cap_offset;
-  std::vector<double> cap_area, cap_radius;
+  std::unique_ptr<detail::CapWinding> cap_winding;
+  std::vector<float> cap_tol;  // per cap crossing, in rasterisation order
+  const std::size_t cap_raw_begin = raw.size;
   if (winding) {
     std::vector<Vector3> U(static_cast<std::size_t>(nv));
     for (Index v = 0; v < nv; ++v) U[v] = to_cells(v);
@@ -560,7 +560,7 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
       ++cnt[comp_of[v]];
     }
     const std::size_t ncomp = sum.size();
-    apex.resize(ncomp);
+    std::vector<Vector3> apex(ncomp);
     for (std::size_t k = 0; k < ncomp; ++k) apex[k] = sum[k] / double(cnt[k]);
     std::vector<double> area(ncomp, 0.0), radius(ncomp, 0.0);
     for (Index v = 0; v < nv; ++v)
@@ -570,12 +570,16 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
     for (std::size_t e = 0; e < be.size(); ++e) order[e] = e;
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t x, std::size_t y) { return comp_of[be[x].from] < comp_of[be[y].from]; });
-    cap_offset.assign(ncomp + 1, 0);
+    std::vector<std::size_t> cap_offset(ncomp + 1, 0);
+    std::vector<std::pair<Vector3, Vector3>> edges;
+    std::vector<Index> mult;
     for (std::size_t idx : order) {
       const auto& e = be[idx];
       const Index k = comp_of[e.from];
       // Edge from->to of S is cancelled by the cap triangle (apex, to, from).
       caps.push_back({apex[k], U[e.to], U[e.from], e.multiplicity});
+      edges.emplace_back(U[e.from], U[e.to]);
+      mult.push_back(e.multiplicity);
       ++cap_offset[static_cast<std::size_t>(k) + 1];
       area[k] += 0.5 * e.multiplicity * (U[e.to] - apex[k]).cross(U[e.from] - apex[k]).norm();
     }
@@ -585,15 +589,28 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
     double total_area = 0.0;
     for (double a : area) total_area += a;
     const double reach = std::sqrt(total_area / (4.0 * std::numbers::pi * 0.45));
-    for (std::size_t k = 0; k < ncomp; ++k) {
-      zones.push_back({apex[k], radius[k] + reach + 1.0});
-      cap_area.push_back(area[k]);
-      cap_radius.push_back(radius[k]);
+    for (std::size_t k = 0; k < ncomp; ++k) zones.push_back({apex[k], radius[k] + reach + 1.0});
+    // Rasterise the caps, each crossing with the tolerance of its height: snapping moves every
+    // projected vertex by at most half a lattice step h, which changes a barycentric coordinate by
+    // at most ~2 h P / A2 (P projected perimeter, A2 twice the projected area) and the height by 3
+    // such changes times the triangle's z range; 16 h P dz / A2 covers it with a factor > 2.
+    const double h = R.lattice_step();
+    for (const detail::WindingCap& c : caps) {
+      auto sp = [&](const Vector3& p) { return detail::ColumnRasteriser::P{R.snap(p.x()), R.snap(p.y()), p.z(), 0}; };
+      const std::size_t before = raw.size;
+      R.rasterise(sp(c.a), sp(c.b), sp(c.c), c.weight, raw);
+      if (raw.size == before) continue;
+      const double a2 = std::abs((c.b.x() - c.a.x()) * (c.c.y() - c.a.y()) - (c.b.y() - c.a.y()) * (c.c.x() - c.a.x()));
+      const double per = std::hypot(c.b.x() - c.a.x(), c.b.y() - c.a.y()) + std::hypot(c.c.x() - c.b.x(), c.c.y() - c.b.y()) +
+                         std::hypot(c.a.x() - c.c.x(), c.a.y() - c.c.y());
+      const double dz = std::max({c.a.z(), c.b.z(), c.c.z()}) - std::min({c.a.z(), c.b.z(), c.c.z()});
+      const double zmag = std::max({std::abs(c.a.z()), std::abs(c.b.z()), std::abs(c.c.z())});
+      double t = a2 > 8.0 * h * per ? 1e-7 + 1e-12 * zmag + 16.0 * h * per * dz / a2 : double(nz) + 2.0;
+      t = std::min(t, double(nz) + 2.0);
+      cap_tol.insert(cap_tol.end(), raw.size - before, static_cast<float>(t * (1.0 + 1e-6)));
     }
-  }
-  for (const Cap& c : caps) {
-    auto sp = [&](const Vector3& p) { return detail::ColumnRasteriser::P{R.snap(p.x()), R.snap(p.y()), p.z(), 0}; };
-    R.rasterise(sp(c.a), sp(c.b), sp(c.c), c.weight, raw);
+    cap_winding = std::make_unique<detail::CapWinding>(std::move(caps), std::move(cap_offset), std::move(apex),
+                                                        std::move(radius), std::move(area), edges, mult);
   }
 
   // Counting sort of the crossings by column.
@@ -613,9 +630,16 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
     own.reset(new detail::ColumnCrossing[raw.size]);
     cross_data = own.get();
   }
-  for (const detail::ColumnRasteriser::Raw* r = raw.end(); r != raw.begin();) {
-    --r;
-    cross_data[--offset[static_cast<std::size_t>(r->col) + 1]] = {r->z, r->delta};
+  {
+    const detail::ColumnRasteriser::Raw* const mesh_end = raw.begin() + cap_raw_begin;
+    for (const detail::ColumnRasteriser::Raw* r = raw.end(); r != mesh_end;) {
+      --r;
+      cross_data[--offset[static_cast<std::size_t>(r->col) + 1]] = {r->z, r->delta, cap_tol[static_cast<std::size_t>(r - mesh_end)]};
+    }
+    for (const detail::ColumnRasteriser::Raw* r = mesh_end; r != raw.begin();) {
+      --r;
+      cross_data[--offset[static_cast<std::size_t>(r->col) + 1]] = {r->z, r->delta, 0.0f};
+    }
   }
   for (std::size_t c = 0; c < ncols; ++c) offset[c] = offset[c + 1];
   offset[ncols] = static_cast<Index>(raw.size);
@@ -655,15 +679,17 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
   const bool even_odd = !winding && opts.fill == FillRule::even_odd;
   auto inside = [&](Index w) { return even_odd ? (w & 1) != 0 : w != 0; };
   std::vector<std::pair<Index, Index>> base;  // J != 0 runs of one column
-  std::vector<std::size_t> pending;
-  auto cap_winding = [&](std::size_t q, const Vector3& p) {
-    double w = 0.0;
-    for (std::size_t t = cap_offset[q]; t < cap_offset[q + 1]; ++t) {
-      const Cap& c = caps[t];
-      w += c.weight * detail::solid_angle(c.a - p, c.b - p, c.c - p);
-    }
-    return w / (4.0 * std::numbers::pi);
-  };
+  // Per-column scratch of the winding path (zone columns only).
+  std::vector<Index> col_J, col_js;
+  std::vector<std::uint8_t> col_special, col_label;
+  std::unique_ptr<detail::ColumnWinding> solver;
+  if (winding) {
+    col_J.resize(static_cast<std::size_t>(nz));
+    col_js.resize(static_cast<std::size_t>(nz));
+    col_special.resize(static_cast<std::size_t>(nz));
+    col_label.resize(static_cast<std::size_t>(nz));
+    solver = std::make_unique<detail::ColumnWinding>(*cap_winding);
+  }
   std::size_t zr = 0;
   for (std::size_t col = 0; col < ncols; ++col) {
     const Index lo = offset[col], hi = offset[col + 1];
@@ -696,46 +722,53 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
       for (const auto& [kb, ke] : base) detail::emit_span(out.spans, out.occupied, i, j, kb, ke);
       continue;
     }
-    // Winding path near holes: exact w_S = J - w_D at every centre of the zone runs.
-    Index cursor = 0;
-    auto emit_base = [&](Index upto) {
-      for (const auto& [kb, ke] : base)
-        detail::emit_span(out.spans, out.occupied, i, j, std::max(kb, cursor), std::min(ke, upto));
-    };
-    const auto* cp = first;
-    Index J = 0;
-    for (; zr < zone_runs.size() && static_cast<std::size_t>(zone_runs[zr].col) == col; ++zr) {
-      const Index k0 = std::max(zone_runs[zr].k0, cursor), k1 = zone_runs[zr].k1;
-      if (k0 >= k1) continue;
-      emit_base(k0);
-      for (Index k = k0; k < k1; ++k) {
+    // Winding path near holes: labels |w_S| > 1/2 of the zone centres from the column solver,
+    // J != 0 elsewhere. Crossing counts at every centre: all (J), of the mesh alone (js).
+    std::fill(col_label.begin(), col_label.end(), std::uint8_t(0));
+    for (const auto& [kb, ke] : base) std::fill(col_label.begin() + kb, col_label.begin() + ke, std::uint8_t(1));
+    std::fill(col_special.begin(), col_special.end(), std::uint8_t(0));
+    {
+      const auto* cp = first;
+      Index J = 0, js = 0;
+      for (Index k = 0; k < nz; ++k) {
         const double zc = k + 0.5;
-        while (cp < last && cp->z <= zc) J += (cp++)->delta;
-        const Vector3 p(i + 0.5, j + 0.5, zc);
-        // Exact solid angles of the caps that can matter (bound > 0.02); the others only through
-        // their bound |w_k| <= A_k / (4 pi (|p - c_k| - R_k)^2), evaluated too if still undecided.
-        double wd = 0.0, rest = 0.0;
-        pending.clear();
-        for (std::size_t q = 0; q + 1 < cap_offset.size(); ++q) {
-          const double gap = (p - apex[q]).norm() - cap_radius[q];
-          const double b = gap > 0.0 ? cap_area[q] / (4.0 * std::numbers::pi * gap * gap) : infinity;
-          if (b > 0.02) {
-            wd += cap_winding(q, p);
-          } else {
-            rest += b;
-            pending.push_back(q);
-          }
+        for (; cp < last && cp->z <= zc; ++cp) {
+          J += cp->delta;
+          if (cp->tol == 0.0f) js += cp->delta;
         }
-        const double margin = std::abs(double(J) - wd) - 0.5;
-        if (std::abs(margin) <= rest) {
-          for (std::size_t q : pending) wd += cap_winding(q, p);
-        }
-        ++out.winding_evaluations;
-        if (std::abs(double(J) - wd) > 0.5) detail::emit_span(out.spans, out.occupied, i, j, k, k + 1);
+        col_J[static_cast<std::size_t>(k)] = J;
+        col_js[static_cast<std::size_t>(k)] = js;
       }
-      cursor = k1;
+      for (const auto* p = first; p < last; ++p) {
+        if (p->tol == 0.0f) continue;
+        const double t = p->tol;
+        const Index ka = std::max<Index>(0, static_cast<Index>(std::ceil(p->z - t - 0.5)));
+        const Index kb = std::min<Index>(nz - 1, static_cast<Index>(std::floor(p->z + t - 0.5)));
+        for (Index k = ka; k <= kb; ++k) col_special[static_cast<std::size_t>(k)] = 1;
+      }
     }
-    emit_base(nz);
+    // Zone runs of this column, merged where they overlap or touch.
+    for (; zr < zone_runs.size() && static_cast<std::size_t>(zone_runs[zr].col) == col;) {
+      Index k0 = zone_runs[zr].k0, k1 = zone_runs[zr].k1;
+      for (++zr; zr < zone_runs.size() && static_cast<std::size_t>(zone_runs[zr].col) == col && zone_runs[zr].k0 <= k1; ++zr)
+        k1 = std::max(k1, zone_runs[zr].k1);
+      solver->solve(i, j, k0, k1, col_J.data(), col_js.data(), col_special.data(), col_label.data());
+    }
+    for (Index k = 0; k < nz;) {
+      if (!col_label[static_cast<std::size_t>(k)]) {
+        ++k;
+        continue;
+      }
+      Index e = k + 1;
+      while (e < nz && col_label[static_cast<std::size_t>(e)]) ++e;
+      detail::emit_span(out.spans, out.occupied, i, j, k, e);
+      k = e;
+    }
+  }
+  if (solver) {
+    out.winding_evaluations = solver->evaluations;
+    out.winding_reference_evaluations = solver->reference_calls;
+    out.winding_gradient_bounds = solver->gradient_bounds;
   }
   return out;
 }

@@ -1,0 +1,537 @@
+// SPDX-License-Identifier: MPL-2.0
+#pragma once
+
+/// \file
+/// Generalised winding number of an open mesh along grid columns, for voxelize's winding path
+/// (implementation detail; see voxelize.hpp for the method).
+///
+/// With S the mesh and D the cone caps closing its boundary loops, J (signed crossings of S + D
+/// below a point) and w_D (solid angle of D over 4 pi) give w_S = J - w_D exactly. Along a column,
+/// psi = w_S - J_S (J_S: crossings of S alone) is continuous: the jumps of w_S at S are those of
+/// J_S, and w_D's jumps at D are cancelled by J_D. Its derivative is that of w_S, whose gradient is
+/// the Biot-Savart field of the boundary curve dS (the solid angle is the magnetic scalar potential
+/// of a current loop): |grad w_S(p)| <= (1/4 pi) sum_e m_e int_e |dy| / |y - p|^2, a bound that
+/// needs only the boundary edges and stays small near the caps (a flat hole of radius R: 1/(2R)).
+/// ColumnWinding evaluates w_S exactly at a few voxel centres of a column ("anchors") and fills
+/// every centre whose value, propagated from the anchors with that bound, cannot reach +-1/2.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "descry/core/types.hpp"
+
+namespace descry::detail {
+
+/// One cap triangle (apex, b, c) of the cone closing a boundary loop, in cell units, weight = the
+/// multiplicity of its boundary edge.
+struct WindingCap {
+  Vector3 a, b, c;
+  Index weight;
+};
+
+/// Signed solid angle of triangle (a, b, c) seen from the origin (Van Oosterom & Strackee 1983):
+/// positive when the origin lies on the inner side of a counter-clockwise face.
+inline double solid_angle(const Vector3& a, const Vector3& b, const Vector3& c) {
+  const double la = a.norm(), lb = b.norm(), lc = c.norm();
+  const double num = a.dot(b.cross(c));
+  const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+  return 2.0 * std::atan2(num, den);
+}
+
+/// Squared distance between the vertical segment {(x, y, z) : za <= z <= zb} and segment [u, v].
+/// d^2(s) = |q_xy(s) - (x, y)|^2 + gap(q_z(s))^2 is convex in s, a quadratic on each of the (at
+/// most three) pieces where q(s) lies below, beside or above the segment: the minimum is at the
+/// clamped stationary point of one piece. The distance is recomputed at that point, so rounding
+/// can only overestimate it by a relative ~1e-8 (callers shrink it).
+inline double segment_column_distance2(const Vector3& u, const Vector3& v, double x, double y, double za,
+                                       double zb) {
+  const double wx = u.x() - x, wy = u.y() - y, dx = v.x() - u.x(), dy = v.y() - u.y(), dz = v.z() - u.z();
+  auto at = [&](double s) {
+    const double qx = wx + s * dx, qy = wy + s * dy, qz = u.z() + s * dz;
+    const double g = std::max({0.0, za - qz, qz - zb});
+    return qx * qx + qy * qy + g * g;
+  };
+  const double ah = dx * dx + dy * dy, bh = wx * dx + wy * dy;
+  // Minimum of alpha s^2 + 2 beta s (+ const) on [lo, hi], evaluated exactly there.
+  auto piece = [&](double lo, double hi, double alpha, double beta) {
+    lo = std::max(lo, 0.0);
+    hi = std::min(hi, 1.0);
+    if (!(lo <= hi)) return std::numeric_limits<double>::infinity();
+    const double s = alpha > 0.0 ? std::clamp(-beta / alpha, lo, hi) : (beta > 0.0 ? lo : hi);
+    return at(s);
+  };
+  if (std::abs(dz) <= 1e-300) return piece(0.0, 1.0, ah, bh);
+  const double c0 = za - u.z(), c1 = u.z() - zb;  // gap below: c0 - s dz; above: c1 + s dz
+  const double s1 = c0 / dz, s2 = -c1 / dz;       // q_z = za, q_z = zb
+  const double lo = std::min(s1, s2), hi = std::max(s1, s2);
+  const double a2 = ah + dz * dz;
+  const double below = bh - c0 * dz, above = bh + c1 * dz;
+  const double left = dz > 0.0 ? below : above, right = dz > 0.0 ? above : below;
+  return std::min({piece(-1.0, lo, a2, left), piece(lo, hi, ah, bh), piece(hi, 2.0, a2, right)});
+}
+
+/// The caps of an open mesh and its boundary edges, with the evaluations the column solver needs.
+class CapWinding {
+ public:
+  /// \param caps cap triangles grouped by boundary component (offset: CSR over components)
+  /// \param apex, radius, area per component: cone apex, max distance of a cap point from it,
+  ///        sum of |weight| * triangle area (all in cell units)
+  /// \param edges boundary edges (from, to) of the mesh in cell units with |multiplicity|
+  CapWinding(std::vector<WindingCap> caps, std::vector<std::size_t> offset, std::vector<Vector3> apex,
+             std::vector<double> radius, std::vector<double> area,
+             const std::vector<std::pair<Vector3, Vector3>>& edges, const std::vector<Index>& multiplicity)
+      : caps_(std::move(caps)),
+        offset_(std::move(offset)),
+        apex_(std::move(apex)),
+        radius_(std::move(radius)),
+        area_(std::move(area)) {
+    vector_area_.assign(apex_.size(), Vector3::Zero());
+    for (std::size_t q = 0; q < apex_.size(); ++q)
+      for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t) {
+        const WindingCap& c = caps_[t];
+        vector_area_[q] += 0.5 * double(c.weight) * (c.b - c.a).cross(c.c - c.a);
+      }
+    for (const Vector3& a : vector_area_) vector_norm_.push_back(a.norm());
+    build_edge_tree(edges, multiplicity);
+  }
+
+  std::size_t num_components() const { return apex_.size(); }
+
+  /// w_D of component q at p (cap triangles summed in order).
+  double component_winding(std::size_t q, const Vector3& p) const {
+    double w = 0.0;
+    for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t) {
+      const WindingCap& c = caps_[t];
+      w += c.weight * solid_angle(c.a - p, c.b - p, c.c - p);
+    }
+    return w / (4.0 * std::numbers::pi);
+  }
+
+  /// Bound |w_D of component q| <= A_q / (4 pi (|p - apex| - R)^2) (solid angle <= area / d^2).
+  double component_bound(std::size_t q, const Vector3& p) const {
+    const double gap = (p - apex_[q]).norm() - radius_[q];
+    return gap > 0.0 ? area_[q] / (4.0 * std::numbers::pi * gap * gap) : std::numeric_limits<double>::infinity();
+  }
+
+  /// The reference classification of voxel centre p with crossing count J: |J - w_D| > 1/2, the
+  /// caps whose bound exceeds 0.02 summed exactly, the others only if their bounds leave the
+  /// label open. This is the per-voxel evaluation of descry <= 0.x (bit for bit); the column
+  /// solver falls back to it wherever its own margin is too thin.
+  bool reference_label(const Vector3& p, Index J) const {
+    double wd = 0.0, rest = 0.0;
+    const std::size_t n = num_components();
+    for (std::size_t q = 0; q < n; ++q) {
+      const double b = component_bound(q, p);
+      if (b > 0.02)
+        wd += component_winding(q, p);
+      else
+        rest += b;
+    }
+    const double margin = std::abs(double(J) - wd) - 0.5;
+    if (std::abs(margin) <= rest)
+      for (std::size_t q = 0; q < n; ++q)
+        if (!(component_bound(q, p) > 0.02)) wd += component_winding(q, p);
+    return std::abs(double(J) - wd) > 0.5;
+  }
+
+  /// w_D at p with an error bar: components whose bound exceeds `threshold` exactly, the others
+  /// as 0 +- their bound.
+  struct Estimate {
+    double value, error;
+  };
+  /// A component is summed exactly unless its ball is well away from p, then taken as its dipole
+  /// term a_q . (c_q - p) / (4 pi |c_q - p|^3) (a_q its vector area, c_q the apex) with the error
+  /// A_q R_q / (2 pi g^3), g = |p - c_q| - R_q (first-order Taylor remainder of the kernel
+  /// (y - p) / |y - p|^3, whose Jacobian has norm <= 2 / g^3 over the cap), or as 0 +- its bound
+  /// A_q / (4 pi g^2) when that is smaller; approximations only while their error is < tolerance.
+  Estimate estimate(const Vector3& p, double tolerance) const {
+    Estimate e{0.0, 0.0};
+    for (std::size_t q = 0; q < num_components(); ++q) {
+      const Vector3 d = apex_[q] - p;
+      const double dist = d.norm(), gap = dist - radius_[q];
+      if (gap > 0.0) {
+        const double b = area_[q] / (4.0 * std::numbers::pi * gap * gap);
+        const double dipole_error = area_[q] * radius_[q] / (2.0 * std::numbers::pi * gap * gap * gap);
+        if (std::min(b, dipole_error) <= tolerance) {
+          if (dipole_error < b) {
+            e.value += vector_area_[q].dot(d) / (4.0 * std::numbers::pi * dist * dist * dist);
+            e.error += dipole_error * (1.0 + 1e-9);
+          } else {
+            e.error += b;
+          }
+          continue;
+        }
+      }
+      e.value += component_winding(q, p);
+    }
+    return e;
+  }
+
+  /// Upper bound of |w_D| on the vertical segment (x, y, za..zb): per component the smaller of
+  /// A / (4 pi g^2) and |a| / (4 pi d^2) + A R / (2 pi g^3) (d, g the distances of the segment from
+  /// the apex and from the cap's ball); infinite when the segment meets a cap's ball.
+  double value_bound(double x, double y, double za, double zb) const {
+    double s = 0.0;
+    for (std::size_t q = 0; q < num_components(); ++q) {
+      const Vector3& c = apex_[q];
+      const double dz = std::max({0.0, za - c.z(), c.z() - zb});
+      const double ex = c.x() - x, ey = c.y() - y;
+      const double d = std::sqrt(ex * ex + ey * ey + dz * dz), g = d - radius_[q];
+      if (!(g > 0.0)) return std::numeric_limits<double>::infinity();
+      const double plain = area_[q] / (g * g);
+      const double dipole = vector_norm_[q] / (d * d) + 2.0 * area_[q] * radius_[q] / (g * g * g);
+      s += std::min(plain, dipole);
+      if (s > 2.0 * std::numbers::pi) break;  // >= 1/2 already
+    }
+    return s / (4.0 * std::numbers::pi) * (1.0 + 1e-9);
+  }
+
+  /// Upper bound of |d w_S / dz| on the vertical segment (x, y, za..zb) (cell units): the
+  /// Biot-Savart bound over the boundary edges, per edge min(len / d^2, pi / d) / (4 pi) with d its
+  /// distance to the segment, per well-separated cluster of total length L at gap g from its ball
+  /// (radius r) L / (4 pi g^2), and L min(1 / g^2, 2 r / g^3) / (4 pi) for a cluster of whole
+  /// boundary loops (a closed cycle: the integral of dl times the kernel at the centre vanishes).
+  /// Infinite when the segment passes within 1e-5 cells of the boundary.
+  double gradient_bound(double x, double y, double za, double zb) const {
+    if (nodes_.empty()) return 0.0;
+    double g = 0.0;
+    std::size_t stack[64];
+    std::size_t top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const EdgeNode& n = nodes_[stack[--top]];
+      const double dzc = std::max({0.0, za - n.centre.z(), n.centre.z() - zb});
+      const double ex = n.centre.x() - x, ey = n.centre.y() - y;
+      const double dc = std::sqrt(ex * ex + ey * ey + dzc * dzc);
+      const double gap = dc - n.radius;
+      if (gap >= 1.5 * n.radius && gap > 0.0) {
+        g += n.closed ? n.length * std::min(1.0, 2.0 * n.radius / gap) / (gap * gap) : n.length / (gap * gap);
+        continue;
+      }
+      if (n.right == 0) {
+        for (std::size_t e = n.begin; e < n.end; ++e) {
+          const Edge& ed = edges_[e];
+          const double d = std::sqrt(segment_column_distance2(ed.u, ed.v, x, y, za, zb)) * (1.0 - 1e-6) - 1e-9;
+          if (!(d > 1e-5)) return std::numeric_limits<double>::infinity();
+          g += ed.weight * std::min(ed.length / (d * d), std::numbers::pi / d);
+        }
+        continue;
+      }
+      stack[top++] = n.right;
+      stack[top++] = n.left;
+    }
+    return g / (4.0 * std::numbers::pi);
+  }
+
+ private:
+  struct Edge {
+    Vector3 u, v;
+    double length, weight;
+  };
+  struct EdgeNode {
+    Vector3 centre = Vector3::Zero();
+    double radius = 0.0, length = 0.0;  // bounding ball of the edges; sum of |m| * edge length
+    std::size_t begin = 0, end = 0;     // edges_[begin, end) (leaves)
+    std::size_t left = 0, right = 0;    // children (right == 0: leaf)
+    bool closed = false;                // the edges form whole boundary loops
+  };
+
+  // Edges of each component contiguous (as the caps); the tree is over components first (every
+  // such node is a closed cycle), then over the edges of one component.
+  void build_edge_tree(const std::vector<std::pair<Vector3, Vector3>>& edges, const std::vector<Index>& mult) {
+    edges_.clear();
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      const auto& [u, v] = edges[e];
+      edges_.push_back({u, v, (v - u).norm(), double(std::abs(mult[e]))});
+    }
+    nodes_.clear();
+    std::vector<std::size_t> comps(apex_.size());
+    for (std::size_t q = 0; q < comps.size(); ++q) comps[q] = q;
+    if (!edges_.empty()) build_components(comps, 0, comps.size(), 0);
+  }
+
+  EdgeNode make_node(const std::vector<std::pair<std::size_t, std::size_t>>& ranges, bool closed) const {
+    Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    double len = 0.0;
+    for (const auto& [b, e] : ranges)
+      for (std::size_t i = b; i < e; ++i) {
+        lo = lo.cwiseMin(edges_[i].u).cwiseMin(edges_[i].v);
+        hi = hi.cwiseMax(edges_[i].u).cwiseMax(edges_[i].v);
+        len += edges_[i].weight * edges_[i].length;
+      }
+    const Vector3 c = 0.5 * (lo + hi);
+    double r = 0.0;
+    for (const auto& [b, e] : ranges)
+      for (std::size_t i = b; i < e; ++i) r = std::max({r, (edges_[i].u - c).norm(), (edges_[i].v - c).norm()});
+    EdgeNode n{};
+    n.centre = c;
+    n.radius = r * (1.0 + 1e-12) + 1e-12;
+    n.length = len;
+    n.closed = closed;
+    return n;
+  }
+
+  std::size_t build_components(std::vector<std::size_t>& comps, std::size_t b, std::size_t e, int depth) {
+    if (e - b == 1) return build_edges(offset_[comps[b]], offset_[comps[b] + 1], depth, true);
+    const std::size_t id = nodes_.size();
+    nodes_.push_back({});
+    std::vector<std::pair<std::size_t, std::size_t>> ranges;
+    Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (std::size_t i = b; i < e; ++i) {
+      ranges.emplace_back(offset_[comps[i]], offset_[comps[i] + 1]);
+      lo = lo.cwiseMin(apex_[comps[i]]);
+      hi = hi.cwiseMax(apex_[comps[i]]);
+    }
+    EdgeNode node = make_node(ranges, true);
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const std::size_t mid = b + (e - b) / 2;
+    std::nth_element(comps.begin() + static_cast<std::ptrdiff_t>(b), comps.begin() + static_cast<std::ptrdiff_t>(mid),
+                     comps.begin() + static_cast<std::ptrdiff_t>(e),
+                     [&](std::size_t x, std::size_t y) { return apex_[x][axis] < apex_[y][axis]; });
+    node.left = build_components(comps, b, mid, depth + 1);
+    node.right = build_components(comps, mid, e, depth + 1);
+    nodes_[id] = node;
+    return id;
+  }
+
+  // Median split on the longest axis of the edge midpoints; depth stays below 64 (the stack).
+  std::size_t build_edges(std::size_t b, std::size_t e, int depth, bool closed) {
+    const std::size_t id = nodes_.size();
+    nodes_.push_back({});
+    EdgeNode node = make_node({{b, e}}, closed);
+    node.begin = b;
+    node.end = e;
+    if (e - b > 4 && depth < 60) {
+      Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+      for (std::size_t i = b; i < e; ++i) {
+        lo = lo.cwiseMin(edges_[i].u + edges_[i].v);
+        hi = hi.cwiseMax(edges_[i].u + edges_[i].v);
+      }
+      int axis = 0;
+      (hi - lo).maxCoeff(&axis);
+      const std::size_t mid = b + (e - b) / 2;
+      std::nth_element(edges_.begin() + static_cast<std::ptrdiff_t>(b), edges_.begin() + static_cast<std::ptrdiff_t>(mid),
+                       edges_.begin() + static_cast<std::ptrdiff_t>(e), [axis](const Edge& x, const Edge& y) {
+                         return x.u[axis] + x.v[axis] < y.u[axis] + y.v[axis];
+                       });
+      node.left = build_edges(b, mid, depth + 1, false);
+      node.right = build_edges(mid, e, depth + 1, false);
+    }
+    nodes_[id] = node;
+    return id;
+  }
+
+  std::vector<WindingCap> caps_;
+  std::vector<std::size_t> offset_;
+  std::vector<Vector3> apex_;
+  std::vector<double> radius_, area_;
+  std::vector<Vector3> vector_area_;
+  std::vector<double> vector_norm_;
+  std::vector<Edge> edges_;
+  std::vector<EdgeNode> nodes_;
+};
+
+/// Classifies the voxel centres [k0, k1) of one column (i, j) by |w_S| > 1/2.
+/// Inputs per centre k (index into the column): J[k] all crossings (S and caps) at or below the
+/// centre, js[k] crossings of S alone, special[k] set where a cap crossing lies within its
+/// rasterisation tolerance of the centre (there J_D and w_D may disagree by rounding, so only the
+/// reference evaluation reproduces the per-voxel result). Writes label[k] for k in [k0, k1).
+///
+/// Anchors (centres evaluated exactly, error bar from far caps) bound every other centre k of a
+/// stretch between anchors a < b: w(k) in w(a) + js[k] - js[a] +- (e_a + |k - a| G) and likewise
+/// from b, G = gradient_bound of the stretch; a centre whose interval misses +-1/2 (by 1e-9) is
+/// decided, the others get a new anchor (nearest the predicted level crossing) and both halves
+/// are solved again. An anchor whose own margin is thinner than its error bar takes the
+/// reference label.
+class ColumnWinding {
+ public:
+  explicit ColumnWinding(const CapWinding& caps) : caps_(caps) {}
+
+  std::int64_t evaluations = 0;       ///< voxel centres whose w_S was evaluated (anchors, special)
+  std::int64_t reference_calls = 0;   ///< of which by the reference per-voxel procedure
+  std::int64_t gradient_bounds = 0;   ///< gradient_bound calls
+
+  void solve(Index i, Index j, Index k0, Index k1, const Index* J, const Index* js, const std::uint8_t* special,
+             std::uint8_t* label) {
+    const Index n = k1 - k0;
+    if (n <= 0) return;
+    value_.assign(static_cast<std::size_t>(n), 0.0);
+    error_.assign(static_cast<std::size_t>(n), 0.0);
+    done_.assign(static_cast<std::size_t>(n), 0);
+    x_ = i + 0.5;
+    y_ = j + 0.5;
+    k0_ = k0;
+    J_ = J;
+    js_ = js;
+    label_ = label;
+    for (Index k = k0; k < k1; ++k)
+      if (special[k]) {
+        ++evaluations;
+        ++reference_calls;
+        label[k] = caps_.reference_label(Vector3(x_, y_, k + 0.5), J[k]);
+        done_[static_cast<std::size_t>(k - k0)] = 2;  // labelled, not an anchor
+      }
+    // Where |w_D| < 1/2 on a whole stretch the label is J != 0 (|J - w_D| > 1/2 iff J != 0):
+    // bisect the run down to stretches of a few centres with a bound on |w_D|, and solve only
+    // the others (merged into runs) with anchors.
+    active_.clear();
+    refine_.clear();
+    refine_.push_back({k0, k1});
+    while (!refine_.empty()) {
+      const auto [a, b] = refine_.back();
+      refine_.pop_back();
+      ++value_bounds;
+      const double B = caps_.value_bound(x_, y_, a + 0.5, b - 0.5);
+      if (B < 0.5 - slack) {
+        for (Index k = a; k < b; ++k)
+          if (!done_[at(k)]) {
+            label[k] = J[k] != 0;
+            done_[at(k)] = 2;
+          }
+      } else if (b - a <= 4) {
+        if (!active_.empty() && active_.back().b == a)
+          active_.back().b = b;
+        else
+          active_.push_back({a, b});
+      } else {
+        const Index m = a + (b - a) / 2;
+        refine_.push_back({m, b});  // popped after [a, m): runs come out in order
+        refine_.push_back({a, m});
+      }
+    }
+    for (const Range& r : active_) solve_run(r.a, r.b);
+  }
+
+  std::int64_t value_bounds = 0;  ///< value_bound calls
+
+ private:
+  void solve_run(Index r0, Index r1) {
+    // First and last anchors: the outermost centres that are not labelled yet.
+    Index a = r0, b = r1 - 1;
+    while (a <= b && done_[at(a)]) ++a;
+    while (b >= a && done_[at(b)]) --b;
+    if (a > b) return;
+    anchor(a);
+    if (b == a) return;
+    anchor(b);
+    stack_.clear();
+    stack_.push_back({a, b});
+    while (!stack_.empty()) {
+      const auto [p, q] = stack_.back();
+      stack_.pop_back();
+      stretch(p, q);
+    }
+  }
+
+  static constexpr double slack = 1e-9;
+  static constexpr double anchor_tolerance = 5e-3;  // per-cap approximation error allowed
+
+  std::size_t at(Index k) const { return static_cast<std::size_t>(k - k0_); }
+
+  void anchor(Index k) {
+    ++evaluations;
+    const Vector3 p(x_, y_, k + 0.5);
+    const auto est = caps_.estimate(p, anchor_tolerance);
+    const double v = double(J_[k]) - est.value, e = est.error;
+    value_[at(k)] = v;
+    error_[at(k)] = e;
+    done_[at(k)] = 1;
+    const double lo = v - e - slack, hi = v + e + slack;
+    if (hi < -0.5 || lo > 0.5)
+      label_[k] = 1;
+    else if (lo > -0.5 && hi < 0.5)
+      label_[k] = 0;
+    else {
+      ++reference_calls;
+      label_[k] = caps_.reference_label(p, J_[k]);
+    }
+  }
+
+  void stretch(Index a, Index b) {
+    if (b - a <= 1) return;
+    ++gradient_bounds;
+    const double G = caps_.gradient_bound(x_, y_, a + 0.5, b + 0.5);
+    const double va = value_[at(a)], vb = value_[at(b)], ea = error_[at(a)] + slack, eb = error_[at(b)] + slack;
+    const Index ja = js_[a], jb = js_[b];
+    Index u0 = -1, u1 = -1;
+    for (Index k = a + 1; k < b; ++k) {
+      if (done_[at(k)]) continue;
+      bool decided = false;
+      if (G < std::numeric_limits<double>::infinity()) {
+        const double ra = ea + double(k - a) * G, rb = eb + double(b - k) * G;
+        const double ca = va + double(js_[k] - ja), cb = vb + double(js_[k] - jb);
+        const double lo = std::max(ca - ra, cb - rb), hi = std::min(ca + ra, cb + rb);
+        if (lo <= hi) {
+          if (hi < -0.5 || lo > 0.5) {
+            label_[k] = 1;
+            decided = true;
+          } else if (lo > -0.5 && hi < 0.5) {
+            label_[k] = 0;
+            decided = true;
+          }
+        }
+      }
+      if (decided) {
+        done_[at(k)] = 2;
+      } else {
+        if (u0 < 0) u0 = k;
+        u1 = k;
+      }
+    }
+    if (u0 < 0) return;
+    // Next anchor: where the linear interpolation of the continuous part psi = w - js between the
+    // two anchors puts |w| nearest 1/2, kept away from the ends of a long undecided range so that
+    // it shrinks geometrically; the midpoint when the bound is useless.
+    Index m = u0 + (u1 - u0) / 2;
+    if (G < std::numeric_limits<double>::infinity() && u1 > u0) {
+      const double pa = va - double(ja), pb = vb - double(jb);
+      double best = std::numeric_limits<double>::infinity();
+      for (Index k = u0; k <= u1; ++k) {
+        if (done_[at(k)]) continue;
+        const double psi = pa + (pb - pa) * double(k - a) / double(b - a);
+        const double d = std::abs(std::abs(double(js_[k]) + psi) - 0.5);
+        if (d < best) {
+          best = d;
+          m = k;
+        }
+      }
+      const Index guard = (u1 - u0) / 8;
+      m = std::clamp(m, u0 + guard, u1 - guard);
+    }
+    // Nearest centre to m in [u0, u1] that is not yet labelled (u0 and u1 are not).
+    for (Index d = 0;; ++d) {
+      if (m - d >= u0 && !done_[at(m - d)]) {
+        m = m - d;
+        break;
+      }
+      if (m + d <= u1 && !done_[at(m + d)]) {
+        m = m + d;
+        break;
+      }
+    }
+    anchor(m);
+    stack_.push_back({m, b});
+    stack_.push_back({a, m});
+  }
+
+  const CapWinding& caps_;
+  std::vector<double> value_, error_;
+  std::vector<std::uint8_t> done_;  // 0 open, 1 anchor, 2 labelled
+  struct Range {
+    Index a, b;
+  };
+  std::vector<Range> stack_, active_, refine_;
+  double x_ = 0.0, y_ = 0.0;
+  Index k0_ = 0;
+  const Index* J_ = nullptr;
+  const Index* js_ = nullptr;
+  std::uint8_t* label_ = nullptr;
+};
+
+}  // namespace descry::detail
