@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: MPL-2.0
+// The winding path's column solver against brute force (exact w_S of every mesh triangle at every
+// voxel centre, |w| > 1/2), and the bounds it rests on against exact values.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <descry/io/read_mesh.hpp>
+#include <descry/voxel/voxelize.hpp>
+
+#include "support/meshes.hpp"
+
+using namespace descry;
+
+namespace open_winding_test {
+
+double winding_at(const EigenMesh& m, const Vector3& p) {
+  double w = 0;
+  for (Index f = 0; f < num_faces(m); ++f)
+    w += detail::solid_angle(Vector3(m.V.row(m.F(f, 0))) - p, Vector3(m.V.row(m.F(f, 1))) - p,
+                             Vector3(m.V.row(m.F(f, 2))) - p);
+  return w / (4 * std::numbers::pi);
+}
+
+// Brute force: O(N^3 F).
+std::vector<std::uint8_t> reference(const EigenMesh& m, const VoxelGrid& g) {
+  std::vector<std::uint8_t> d(static_cast<std::size_t>(g.num_cells()), 0);
+  for (Index k = 0; k < g.dims[2]; ++k)
+    for (Index j = 0; j < g.dims[1]; ++j)
+      for (Index i = 0; i < g.dims[0]; ++i)
+        d[(static_cast<std::size_t>(k) * g.dims[1] + j) * g.dims[0] + i] = std::abs(winding_at(m, g.centre(i, j, k))) > 0.5;
+  return d;
+}
+
+std::size_t mismatches(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) n += a[i] != b[i];
+  return n;
+}
+
+EigenMesh keep_faces(const EigenMesh& m, const std::vector<Index>& keep) {
+  EigenMesh out;
+  out.V = m.V;
+  out.F.resize(static_cast<Eigen::Index>(keep.size()), 3);
+  for (std::size_t i = 0; i < keep.size(); ++i) out.F.row(static_cast<Eigen::Index>(i)) = m.F.row(keep[i]);
+  return out;
+}
+
+// Sphere with round holes around the given directions (faces whose centroid is within `angle`).
+EigenMesh holes_in_sphere(const EigenMesh& s, const std::vector<Vector3>& dirs, double angle) {
+  std::vector<Index> keep;
+  for (Index f = 0; f < num_faces(s); ++f) {
+    const Vector3 c = (Vector3(s.V.row(s.F(f, 0))) + Vector3(s.V.row(s.F(f, 1))) + Vector3(s.V.row(s.F(f, 2)))).normalized();
+    bool cut = false;
+    for (const Vector3& d : dirs) cut = cut || c.dot(d.normalized()) > std::cos(angle);
+    if (!cut) keep.push_back(f);
+  }
+  return keep_faces(s, keep);
+}
+
+void check_against_reference(const EigenMesh& m, const VoxelGrid& g) {
+  const auto v = voxelize(m, g, {InsideTest::winding});
+  CHECK(v.used_winding);
+  CHECK(mismatches(v.to_dense(), reference(m, g)) == 0);
+  // Every centre decided, most of them without an evaluation.
+  CHECK(v.winding_evaluations <= g.num_cells());
+  CHECK(v.winding_reference_evaluations <= v.winding_evaluations);
+}
+
+}  // namespace open_winding_test
+
+using open_winding_test::check_against_reference;
+using open_winding_test::holes_in_sphere;
+using open_winding_test::keep_faces;
+
+TEST_SUITE("voxel") {
+  TEST_CASE("winding path, column solver: spheres with one and several holes match brute force") {
+    const auto s = test::icosphere(2);
+    VoxelGridOptions o;
+    o.resolution = 20;
+    o.padding = 1;
+    const auto g = make_voxel_grid(s, o);
+    check_against_reference(holes_in_sphere(s, {{0, 0, 1}}, 0.6), g);
+    check_against_reference(holes_in_sphere(s, {{0, 0, 1}, {1, 0, 0}, {0, -1, -1}}, 0.5), g);
+    // Half a sphere: one hole as large as the sphere (its cap is the equator disk).
+    check_against_reference(holes_in_sphere(s, {{0.1, 0.2, 1}}, std::numbers::pi / 2), g);
+    // A rotated grid.
+    o.up = Vector3(0.3, -0.2, 1.0);
+    check_against_reference(holes_in_sphere(s, {{0, 0, 1}, {0, 1, 0}}, 0.7), make_voxel_grid(s, o));
+  }
+
+  TEST_CASE("winding path, column solver: cube missing a face, open cylinder, CGAL meshes with holes") {
+    const auto box = test::box(1.0, 1.0, 1.0);
+    // Drop the two triangles of one face (the faces whose vertices all have x = max).
+    std::vector<Index> keep;
+    const double xmax = box.V.col(0).maxCoeff();
+    for (Index f = 0; f < num_faces(box); ++f) {
+      bool on = true;
+      for (int c = 0; c < 3; ++c) on = on && box.V(box.F(f, c), 0) == xmax;
+      if (!on) keep.push_back(f);
+    }
+    REQUIRE(keep.size() + 2 == static_cast<std::size_t>(num_faces(box)));
+    const auto open_box = keep_faces(box, keep);
+    VoxelGridOptions o;
+    o.resolution = 17;
+    o.padding = 2;
+    // Tilted grid: no voxel centre on the missing face's plane, where w = 1/2 exactly.
+    o.up = Vector3(0.1, 0.05, 1.0);
+    check_against_reference(open_box, make_voxel_grid(open_box, o));
+    const auto tube = test::cylinder(24, 6, 0.5, 1.5);
+    o.resolution = 18;
+    check_against_reference(tube, make_voxel_grid(tube, o));
+    o = {};
+    o.resolution = 16;
+    const EigenMesh dt = read_mesh(test::cgal_mesh("meshes/double-torus-3-holes.off"));
+    check_against_reference(dt, make_voxel_grid(dt, o));
+    o.resolution = 12;
+    const EigenMesh el = read_mesh(test::cgal_mesh("meshes/elephant-with-holes.off"));
+    check_against_reference(el, make_voxel_grid(el, o));
+  }
+
+  TEST_CASE("winding path: far fewer evaluations than zone centres") {
+    const auto s = holes_in_sphere(test::icosphere(3), {{0, 0, 1}, {1, 0, 0}}, 0.5);
+    VoxelGridOptions o;
+    o.resolution = 48;
+    const auto v = voxelize(s, o, {InsideTest::winding});
+    CHECK(v.winding_evaluations > 0);
+    CHECK(v.winding_evaluations * 4 < std::int64_t(48) * 48 * 48);
+    // The volume is that of the sphere (two holes of ~6% area each are bridged), within 10%.
+    CHECK(v.volume() == doctest::Approx(4.0 / 3.0 * std::numbers::pi).epsilon(0.1));
+  }
+
+  TEST_CASE("cap bounds: estimate, |w_D| bound and gradient bound hold against exact values") {
+    // Caps of a sphere with two holes, built as voxelize builds them (cone from the loop mean).
+    const auto s = holes_in_sphere(test::icosphere(2), {{0, 0, 1}, {1, 1, 0}}, 0.6);
+    const auto be = boundary_edges(s);
+    REQUIRE_FALSE(be.empty());
+    // One component per hole: group by the hole direction of the edge.
+    std::vector<detail::WindingCap> caps;
+    std::vector<std::pair<Vector3, Vector3>> edges;
+    std::vector<Index> mult;
+    std::vector<std::size_t> offset{0};
+    std::vector<Vector3> apex;
+    std::vector<double> radius, area;
+    for (int hole = 0; hole < 2; ++hole) {
+      std::vector<BoundaryEdge> mine;
+      for (const auto& e : be) {
+        const bool top = s.V(e.from, 2) > 0.3;
+        if (top == (hole == 0)) mine.push_back(e);
+      }
+      Vector3 c = Vector3::Zero();
+      for (const auto& e : mine) c += Vector3(s.V.row(e.from));
+      c /= double(mine.size());
+      double r = 0, a = 0;
+      for (const auto& e : mine) {
+        const Vector3 u = s.V.row(e.from), v = s.V.row(e.to);
+        caps.push_back({c, v, u, e.multiplicity});
+        edges.emplace_back(u, v);
+        mult.push_back(e.multiplicity);
+        r = std::max(r, (u - c).norm());
+        a += 0.5 * (v - c).cross(u - c).norm();
+      }
+      offset.push_back(caps.size());
+      apex.push_back(c);
+      radius.push_back(r);
+      area.push_back(a);
+    }
+    const detail::CapWinding cw(caps, offset, apex, radius, area, edges, mult);
+    auto wd = [&](const Vector3& p) { return cw.component_winding(0, p) + cw.component_winding(1, p); };
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> U(-3.0, 3.0);
+    int far_estimates = 0;
+    for (int t = 0; t < 400; ++t) {
+      const Vector3 p(U(rng), U(rng), U(rng));
+      const double exact = wd(p);
+      for (double tol : {1e-4, 1e-2, 1.0}) {
+        const auto e = cw.estimate(p, tol);
+        CHECK(std::abs(e.value - exact) <= e.error + 1e-12);
+        far_estimates += e.error > 0;
+      }
+      const double zb = p.z() + std::abs(U(rng)) / 3;
+      const double B = cw.value_bound(p.x(), p.y(), p.z(), zb);
+      for (double z = p.z(); z <= zb; z += (zb - p.z()) / 8 + 1e-9)
+        CHECK(std::abs(wd(Vector3(p.x(), p.y(), z))) <= B + 1e-12);
+      // |dw/dz| <= G on the segment: central differences at 9 points (w_D is smooth off the caps;
+      // a difference across a cap shows as a jump of ~1, far above any bound, and is skipped).
+      const double G = cw.gradient_bound(p.x(), p.y(), p.z(), zb);
+      const double h = 1e-5;
+      for (double z = p.z(); z <= zb; z += (zb - p.z()) / 8 + 1e-9) {
+        const double d = (wd(Vector3(p.x(), p.y(), z + h)) - wd(Vector3(p.x(), p.y(), z - h))) / (2 * h);
+        if (std::abs(d) * 2 * h < 0.5) CHECK(std::abs(d) <= G * (1 + 1e-4) + 1e-6);
+      }
+    }
+    CHECK(far_estimates > 100);  // the dipole / bound branches were exercised
+    // The segment-to-segment distance against sampling.
+    for (int t = 0; t < 200; ++t) {
+      const Vector3 u(U(rng), U(rng), U(rng)), v(U(rng), U(rng), U(rng));
+      const double x = U(rng), y = U(rng), za = U(rng), zb = za + std::abs(U(rng));
+      const double d2 = detail::segment_column_distance2(u, v, x, y, za, zb);
+      double best = 1e300;
+      for (int a = 0; a <= 400; ++a) {
+        const Vector3 q = u + (v - u) * (a / 400.0);
+        const double z = std::clamp(q.z(), za, zb);
+        best = std::min(best, (q - Vector3(x, y, z)).squaredNorm());
+      }
+      CHECK(d2 <= best + 1e-12);
+      CHECK(d2 >= best - 0.05 * std::sqrt(best) - 1e-3);
+    }
+  }
+}
