@@ -129,3 +129,36 @@ TEST_SUITE("spectral") {
     CHECK_THROWS_AS(c.solve(Eigen::VectorXd::Zero(3)), InvalidArgument);
   }
 }
+
+TEST_SUITE("spectral") {
+  TEST_CASE("analyse_ordering: the predicted factor size is exact; an analysed ordering factors like a plain one") {
+    const auto m = test::torus(48, 20);
+    const auto C = cotan_laplacian(m);
+    const auto a = vertex_areas(m);
+    Eigen::SparseMatrix<double> A = C;
+    for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += 0.01 * a[i];
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 2.0);
+    for (const auto backend : {LdltBackend::eigen, LdltBackend::automatic}) {
+      for (const auto how : {FillOrdering::automatic, FillOrdering::amd, FillOrdering::nested_dissection}) {
+        const LdltOrdering o = analyse_ordering(A, m.V, how, backend);
+        const auto fill = ldlt_fill(A, o.P);
+        if (o.nonzeros >= 0.0) {
+          // CHOLMOD counts the diagonal, ldlt_fill does not.
+          const double diag = resolve_backend(backend) == LdltBackend::cholmod ? static_cast<double>(A.rows()) : 0.0;
+          CHECK(o.nonzeros == doctest::Approx(fill.first + diag));
+          CHECK(o.flops > 0.0);
+        }
+        // Without a reason to try nested dissection, automatic is AMD.
+        if (how == FillOrdering::automatic && o.flops_per_entry() >= 0.0 &&
+            o.flops_per_entry() < kNestedDissectionMinFlopsPerEntry)
+          CHECK(fill.first == doctest::Approx(ldlt_fill(A, analyse_ordering(A, m.V, FillOrdering::amd, backend).P).first));
+        const SparseLdlt s(A, o, "t", backend);
+        if (backend == LdltBackend::automatic && o.flops_per_entry() >= 0.0)
+          CHECK((s.backend() == LdltBackend::cholmod) == (o.flops_per_entry() >= SparseLdlt::kCholmodMinFlopsPerEntry));
+        const Eigen::VectorXd x = s.solve(b);
+        CHECK((A * x - b).norm() < 1e-10 * b.norm() * (1.0 + x.norm()));
+        CHECK((x - SparseLdlt(A, o.P, "t", LdltBackend::eigen).solve(b)).norm() < 1e-9 * x.norm());
+      }
+    }
+  }
+}

@@ -229,7 +229,8 @@ class HeatMethod {
     // One fill-reducing ordering for the common pattern (linalg/sparse_ldlt.hpp).
     VertexMatrix X(nv_, 3);
     for (Index i = 0; i < nv_; ++i) X.row(i) = Vector3(position(mesh, i)).transpose();
-    const SymmetricPermutation perm = fill_reducing_ordering(H, X, opts_.ordering, opts_.backend);
+    // Analysed once: the prediction also picks the backend for all three (same pattern).
+    const LdltOrdering perm = analyse_ordering(H, X, opts_.ordering, opts_.backend);
     struct Job {
       const Eigen::SparseMatrix<double>* matrix;
       std::unique_ptr<SparseLdlt>* out;

@@ -35,6 +35,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -412,24 +413,28 @@ inline cholmod_sparse cholmod_lower_view(const Eigen::SparseMatrix<double>& A, E
   return S;
 }
 
-/// Pivot order (order[k] = vertex eliminated k-th, post-ordered) chosen by CHOLMOD's analysis
-/// among `candidate` (if given) and its own AMD, by the smaller nnz(L). Symbolic only.
-inline std::vector<int> cholmod_ordering(const Eigen::SparseMatrix<double>& A, std::vector<int>* candidate) {
+/// CHOLMOD's symbolic analysis of A with one ordering: its AMD (`given` null) or the pivot
+/// order `given` (given[k] = vertex eliminated k-th).
+struct CholmodOrdering {
+  std::vector<int> order;  // order[k] = vertex eliminated k-th, post-ordered
+  double nonzeros = 0.0;   // predicted nnz(L) including the diagonal (CHOLMOD's lnz)
+  double flops = 0.0;      // predicted factorisation flops (CHOLMOD's fl)
+};
+inline CholmodOrdering cholmod_ordering(const Eigen::SparseMatrix<double>& A, const std::vector<int>* given) {
   Eigen::SparseMatrix<double> compressed;
   cholmod_sparse S = cholmod_lower_view(A, compressed);
   CholmodSession cm;
-  cm.c.supernodal = CHOLMOD_SIMPLICIAL;  // the ordering is all we want: skip supernodal symbolic
-  cm.c.nmethods = candidate ? 2 : 1;
-  cm.c.method[0].ordering = candidate ? CHOLMOD_GIVEN : CHOLMOD_AMD;
-  cm.c.method[1].ordering = CHOLMOD_AMD;
-  cm.L = cholmod_analyze_p(&S, candidate ? candidate->data() : nullptr, nullptr, 0, &cm.c);
+  cm.c.supernodal = CHOLMOD_SIMPLICIAL;  // the ordering and counts are all we want: skip supernodal symbolic
+  cm.c.nmethods = 1;
+  cm.c.method[0].ordering = given ? CHOLMOD_GIVEN : CHOLMOD_AMD;
+  cm.L = cholmod_analyze_p(&S, given ? const_cast<int*>(given->data()) : nullptr, nullptr, 0, &cm.c);
   if (!cm.L || cm.c.status < CHOLMOD_OK) {
     if (cm.c.status == CHOLMOD_OUT_OF_MEMORY || cm.c.status == CHOLMOD_TOO_LARGE)
       throw ResourceError("fill_reducing_ordering: CHOLMOD ran out of memory");
     throw NumericalError("fill_reducing_ordering: CHOLMOD analysis failed (status " + std::to_string(cm.c.status) + ")");
   }
   const int* perm = static_cast<const int*>(cm.L->Perm);
-  return std::vector<int>(perm, perm + cm.L->n);
+  return {std::vector<int>(perm, perm + cm.L->n), cm.c.lnz, cm.c.fl};
 }
 
 /// Supernodal Cholesky of P A P^T by CHOLMOD with the given pivot order `order` (order[k] = the
@@ -509,37 +514,82 @@ enum class FillOrdering {
   nested_dissection  ///< geometric nested dissection (nested_dissection_ordering)
 };
 
-/// The ordering chosen by `how` for a factorisation by `backend`. With `automatic`, the cheaper
-/// of AMD and geometric nested dissection: neither wins everywhere (on icospheres nested
-/// dissection factored ~2x faster; on CGAL's scanned meshes AMD had half the fill), and the
-/// choice costs less than one factorisation. For the Eigen backend the criterion is the
-/// predicted flops (ldlt_fill) against Eigen's AMD; for CHOLMOD it is CHOLMOD's own analysis
-/// (its AMD, ~4x faster than Eigen's port, and the smaller nnz(L)), post-ordered.
-inline SymmetricPermutation fill_reducing_ordering(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
-                                                   FillOrdering how = FillOrdering::automatic,
-                                                   LdltBackend backend = LdltBackend::automatic) {
+/// A fill-reducing ordering and the predicted cost of its factor.
+struct LdltOrdering {
+  /// P.indices()[v] = elimination position of vertex v.
+  SymmetricPermutation P;
+  /// Predicted entries of L (including its diagonal) and factorisation flops: CHOLMOD's
+  /// analysis for the CHOLMOD backend, ldlt_fill() for Eigen's (there only when `automatic`
+  /// had to compare); negative when not predicted.
+  double nonzeros = -1.0, flops = -1.0;
+  /// flops / nonzeros (large for factors with big dense blocks), or -1.
+  double flops_per_entry() const { return nonzeros > 0.0 && flops >= 0.0 ? flops / nonzeros : -1.0; }
+};
+
+/// FillOrdering::automatic tries nested dissection only when AMD's factor predicts at least
+/// this many flops per entry of L, i.e. has large dense separator blocks: only there did the
+/// geometric nested dissection ever win (measured: icospheres of 10K-164K vertices 143-489,
+/// where it had 7-30% less fill; CGAL's scanned meshes of 10K-44K vertices 47-87, where it
+/// had 1.4-2.2x the fill of AMD). Below it the second ordering and its analysis (a third of
+/// the ordering time) are skipped.
+inline constexpr double kNestedDissectionMinFlopsPerEntry = 110.0;
+
+/// The ordering chosen by `how` for a factorisation by `backend`, with its predicted cost.
+/// With `automatic`: AMD, and where its factor has dense blocks
+/// (kNestedDissectionMinFlopsPerEntry) also geometric nested dissection, keeping the one with
+/// the smaller factor: neither wins everywhere (on icospheres nested dissection factored ~2x
+/// faster; on CGAL's scanned meshes AMD had half the fill). For the Eigen backend the measure
+/// is ldlt_fill() over Eigen's AMD (flops); for CHOLMOD it is CHOLMOD's own analysis (its AMD,
+/// ~4x faster than Eigen's port; nnz(L)), post-ordered. The prediction lets SparseLdlt with
+/// the automatic backend pick CHOLMOD or Eigen without analysing the matrix again.
+/// 	hrows InvalidArgument on a size mismatch; ResourceError / NumericalError if CHOLMOD's
+///         analysis runs out of memory or fails.
+inline LdltOrdering analyse_ordering(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
+                                     FillOrdering how = FillOrdering::automatic,
+                                     LdltBackend backend = LdltBackend::automatic) {
+  if (A.rows() != A.cols() || X.rows() != A.rows()) throw InvalidArgument("fill_reducing_ordering: size mismatch");
 #if DESCRY_HAS_CHOLMOD
-  if (resolve_backend(backend) == LdltBackend::cholmod && how != FillOrdering::nested_dissection) {
-    if (A.rows() != A.cols() || X.rows() != A.rows()) throw InvalidArgument("fill_reducing_ordering: size mismatch");
-    std::vector<int> candidate;
-    if (how == FillOrdering::automatic) {
+  if (resolve_backend(backend) == LdltBackend::cholmod) {
+    auto to_result = [&](const detail::CholmodOrdering& o) {
+      LdltOrdering r{SymmetricPermutation(A.rows()), o.nonzeros, o.flops};
+      for (std::size_t k = 0; k < o.order.size(); ++k) r.P.indices()[o.order[k]] = static_cast<int>(k);
+      return r;
+    };
+    auto nd_order = [&] {
       const SymmetricPermutation nd = nested_dissection_ordering(A, X);
-      candidate.resize(static_cast<std::size_t>(nd.size()));
-      for (Eigen::Index v = 0; v < nd.size(); ++v) candidate[static_cast<std::size_t>(nd.indices()[v])] = static_cast<int>(v);
+      std::vector<int> order(static_cast<std::size_t>(nd.size()));
+      for (Eigen::Index v = 0; v < nd.size(); ++v) order[static_cast<std::size_t>(nd.indices()[v])] = static_cast<int>(v);
+      return order;
+    };
+    if (how == FillOrdering::nested_dissection) {
+      const std::vector<int> order = nd_order();
+      return to_result(detail::cholmod_ordering(A, &order));
     }
-    const std::vector<int> order = detail::cholmod_ordering(A, candidate.empty() ? nullptr : &candidate);
-    SymmetricPermutation P(A.rows());
-    for (std::size_t k = 0; k < order.size(); ++k) P.indices()[order[k]] = static_cast<int>(k);
-    return P;
+    const detail::CholmodOrdering amd = detail::cholmod_ordering(A, nullptr);
+    if (how == FillOrdering::amd || !(amd.flops >= kNestedDissectionMinFlopsPerEntry * amd.nonzeros))
+      return to_result(amd);
+    const std::vector<int> order = nd_order();
+    const detail::CholmodOrdering nd = detail::cholmod_ordering(A, &order);
+    return to_result(nd.nonzeros < amd.nonzeros ? nd : amd);
   }
 #else
   (void)backend;
 #endif
-  if (how == FillOrdering::amd) return amd_ordering(A);
-  SymmetricPermutation nd = nested_dissection_ordering(A, X);
-  if (how == FillOrdering::nested_dissection) return nd;
-  SymmetricPermutation amd = amd_ordering(A);
-  return ldlt_fill(A, nd).second <= ldlt_fill(A, amd).second ? nd : amd;
+  if (how == FillOrdering::amd) return {amd_ordering(A)};
+  if (how == FillOrdering::nested_dissection) return {nested_dissection_ordering(A, X)};
+  LdltOrdering amd{amd_ordering(A)};
+  std::tie(amd.nonzeros, amd.flops) = ldlt_fill(A, amd.P);
+  if (!(amd.flops >= kNestedDissectionMinFlopsPerEntry * amd.nonzeros)) return amd;
+  LdltOrdering nd{nested_dissection_ordering(A, X)};
+  std::tie(nd.nonzeros, nd.flops) = ldlt_fill(A, nd.P);
+  return nd.flops <= amd.flops ? nd : amd;
+}
+
+/// The permutation of analyse_ordering(A, X, how, backend).
+inline SymmetricPermutation fill_reducing_ordering(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
+                                                   FillOrdering how = FillOrdering::automatic,
+                                                   LdltBackend backend = LdltBackend::automatic) {
+  return analyse_ordering(A, X, how, backend).P;
 }
 
 /// Sparse Cholesky (LDL^T with Eigen, supernodal LL^T with CHOLMOD) of P A P^T for a symmetric
@@ -563,18 +613,37 @@ class SparseLdlt {
   SparseLdlt(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P, const char* who = "sparse_ldlt",
              LdltBackend backend = LdltBackend::automatic)
       : P_(P), backend_(resolve_backend(backend)) {
-    if (A.rows() != A.cols() || P.size() != A.rows())
+    init(A, who, backend, -1.0);
+  }
+  /// The same with an analysed ordering: with LdltBackend::automatic its predicted flops per
+  /// entry choose the backend directly (no second symbolic analysis by CHOLMOD); it should come
+  /// from analyse_ordering() for this A or a matrix with the same pattern.
+  SparseLdlt(const Eigen::SparseMatrix<double>& A, const LdltOrdering& ordering, const char* who = "sparse_ldlt",
+             LdltBackend backend = LdltBackend::automatic)
+      : P_(ordering.P), backend_(resolve_backend(backend)) {
+    init(A, who, backend, ordering.flops_per_entry());
+  }
+  SparseLdlt(const SparseLdlt&) = delete;
+  SparseLdlt& operator=(const SparseLdlt&) = delete;
+
+ private:
+  // flops_per_entry < 0: not predicted (CHOLMOD's analysis decides for `automatic`).
+  void init(const Eigen::SparseMatrix<double>& A, const char* who, LdltBackend backend, double flops_per_entry) {
+    if (A.rows() != A.cols() || P_.size() != A.rows())
       throw InvalidArgument(std::string(who) + ": matrix and permutation sizes differ");
     if (backend_ == LdltBackend::cholmod) {
 #if DESCRY_HAS_CHOLMOD
-      std::vector<int> order(static_cast<std::size_t>(P.size()));
-      for (Eigen::Index v = 0; v < P.size(); ++v) order[static_cast<std::size_t>(P.indices()[v])] = static_cast<int>(v);
       // `automatic` keeps CHOLMOD for factors with dense blocks only (see kCholmodMinFlopsPerEntry).
-      auto f = detail::cholmod_supernodal(A, std::move(order), who,
-                                          backend == LdltBackend::automatic ? kCholmodMinFlopsPerEntry : 0.0);
-      if (f) {
-        super_ = std::move(*f);
-        return;
+      const bool chooses = backend == LdltBackend::automatic;
+      if (!chooses || flops_per_entry < 0.0 || flops_per_entry >= kCholmodMinFlopsPerEntry) {
+        std::vector<int> order(static_cast<std::size_t>(P_.size()));
+        for (Eigen::Index v = 0; v < P_.size(); ++v) order[static_cast<std::size_t>(P_.indices()[v])] = static_cast<int>(v);
+        auto f = detail::cholmod_supernodal(A, std::move(order), who,
+                                            chooses && flops_per_entry < 0.0 ? kCholmodMinFlopsPerEntry : 0.0);
+        if (f) {
+          super_ = std::move(*f);
+          return;
+        }
       }
       backend_ = LdltBackend::eigen;
 #else
@@ -589,8 +658,8 @@ class SparseLdlt {
     if (ldlt_.info() != Eigen::Success || !(ldlt_.vectorD().array() > 0.0).all())
       throw NumericalError(std::string(who) + ": sparse LDL^T factorisation failed (matrix not positive definite)");
   }
-  SparseLdlt(const SparseLdlt&) = delete;
-  SparseLdlt& operator=(const SparseLdlt&) = delete;
+
+ public:
 
   /// With LdltBackend::automatic, CHOLMOD factors only when its analysis predicts at least this
   /// many flops per entry of L (large, well-shaped meshes: icospheres of 40K+ vertices measured

@@ -320,7 +320,7 @@ class LaplaceBeltramiSolver {
   void factor(const VertexMatrix& X) {
     Eigen::SparseMatrix<double> A = C_;
     for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= sigma_ * area_[i];
-    ldlt_ = std::make_unique<SparseLdlt>(A, fill_reducing_ordering(A, X, opts_.ordering, opts_.backend),
+    ldlt_ = std::make_unique<SparseLdlt>(A, analyse_ordering(A, X, opts_.ordering, opts_.backend),
                                          "laplace_beltrami_eigs (C - sigma R)", opts_.backend);
   }
 
