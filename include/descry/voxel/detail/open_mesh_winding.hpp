@@ -501,6 +501,8 @@ class ColumnWinding {
           m = k;
         }
       }
+      // No level crossing predicted near: the midpoint (the envelopes grow from both ends).
+      if (best > 0.25) m = u0 + (u1 - u0) / 2;
       const Index guard = (u1 - u0) / 8;
       m = std::clamp(m, u0 + guard, u1 - guard);
     }
