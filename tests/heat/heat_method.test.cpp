@@ -270,3 +270,20 @@ TEST_SUITE("heat") {
     CHECK_THROWS_AS(HeatMethod{empty}, InvalidMeshError);
   }
 }
+
+TEST_CASE("heat method: boundary vertices are exactly the endpoints of one-face edges") {
+  const auto g = descry::test::grid(5, 3);
+  const auto b = descry::detail::heat_boundary_vertices(g);
+  for (int j = 0; j <= 3; ++j)
+    for (int i = 0; i <= 5; ++i) CHECK(b[j * 6 + i] == ((i == 0 || i == 5 || j == 0 || j == 3) ? 1 : 0));
+  const auto s = descry::detail::heat_boundary_vertices(descry::test::icosphere(2));
+  CHECK(std::count(s.begin(), s.end(), 1) == 0);
+  // One face removed from a closed mesh: exactly its three corners become boundary.
+  auto m = descry::test::icosphere(1);
+  const descry::Index f0 = m.F(0, 0), f1 = m.F(0, 1), f2 = m.F(0, 2);
+  m.F.row(0) = m.F.row(m.F.rows() - 1);
+  m.F.conservativeResize(m.F.rows() - 1, 3);
+  const auto h = descry::detail::heat_boundary_vertices(m);
+  CHECK(std::count(h.begin(), h.end(), 1) == 3);
+  CHECK((h[f0] == 1 && h[f1] == 1 && h[f2] == 1));
+}

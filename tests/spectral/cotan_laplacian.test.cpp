@@ -155,6 +155,54 @@ TEST_SUITE("spectral") {
     CHECK((rs.C - cotan_laplacian(s)).norm() < 1e-10 * rs.C.norm());
   }
 
+  TEST_CASE("cotan Laplacian: direct assembly equals summed triplets (boundary, unreferenced vertex, intrinsic)") {
+    auto m = test::grid(7, 5);
+    m.V.conservativeResize(m.V.rows() + 1, 3);
+    m.V.row(m.V.rows() - 1) << 9.0, 9.0, 1.0;  // in no face: an empty column
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+    for (Index i = 0; i + 1 < m.V.rows(); ++i) m.V(i, 2) = jitter(rng);
+    for (const bool idt : {false, true}) {
+      const auto C = cotan_laplacian(m, {.intrinsic_delaunay = idt});
+      CHECK(C.isCompressed());
+      CHECK(C.col(m.V.rows() - 1).nonZeros() == 0);
+      // Reference without intrinsic flips: one triplet per corner pair, summed by Eigen.
+      if (!idt) {
+        std::vector<Eigen::Triplet<double>> t;
+        for (Index f = 0; f < m.F.rows(); ++f) {
+          const Vector3 p0 = m.V.row(m.F(f, 0)), p1 = m.V.row(m.F(f, 1)), p2 = m.V.row(m.F(f, 2));
+          const auto cot = face_cotangents(p0, p1, p2, 1e-10);
+          for (int k = 0; k < 3; ++k) {
+            const Index i = m.F(f, (k + 1) % 3), j = m.F(f, (k + 2) % 3);
+            const double w = 0.5 * cot[k];
+            t.emplace_back(i, j, -w);
+            t.emplace_back(j, i, -w);
+            t.emplace_back(i, i, w);
+            t.emplace_back(j, j, w);
+          }
+        }
+        Eigen::SparseMatrix<double> R(m.V.rows(), m.V.rows());
+        R.setFromTriplets(t.begin(), t.end());
+        REQUIRE(R.nonZeros() == C.nonZeros());
+        for (Eigen::Index c = 0; c < R.cols(); ++c) {
+          Eigen::SparseMatrix<double>::InnerIterator a(C, c), b(R, c);
+          for (; a && b; ++a, ++b) {
+            CHECK(a.row() == b.row());
+            CHECK(a.value() == doctest::Approx(b.value()).epsilon(1e-13).scale(1.0));
+          }
+          CHECK(!a);
+          CHECK(!b);
+        }
+      }
+      // Symmetric, rows sum to zero, rows sorted inside each column.
+      CHECK((Eigen::MatrixXd(C) - Eigen::MatrixXd(C).transpose()).cwiseAbs().maxCoeff() == 0.0);
+      CHECK((Eigen::MatrixXd(C) * Eigen::VectorXd::Ones(C.rows())).cwiseAbs().maxCoeff() < 1e-12);
+      for (Eigen::Index c = 0; c < C.cols(); ++c)
+        for (int k = C.outerIndexPtr()[c] + 1; k < C.outerIndexPtr()[c + 1]; ++k)
+          CHECK(C.innerIndexPtr()[k - 1] < C.innerIndexPtr()[k]);
+    }
+  }
+
   TEST_CASE("cotan Laplacian: invalid input throws") {
     EigenMesh empty;
     CHECK_THROWS_AS(cotan_laplacian(empty), InvalidMeshError);
