@@ -2,7 +2,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
+#include <utility>
 
 #include <descry/histogram/rotation_distance.hpp>
 
@@ -130,6 +132,82 @@ TEST_SUITE("histogram") {
     // Odd coarse counts (rows padded to whole vectors) and one fine bin per coarse bin.
     check_pair(random_hist(7 * 3 * 9 * 4, rng), random_hist(7 * 3 * 9 * 4, rng), {7, 3, 9}, 4, L1Distance{});
     check_pair(random_hist(2 * 5 * 13, rng), random_hist(2 * 5 * 13, rng), {2, 5, 13}, 1, IntersectionDistance{});
+  }
+
+  TEST_CASE("the 8-bit stage: saturated bytes, rounding half-points, other masses, ties within its error") {
+    // The first estimate quantises to bytes at 2^13 per unit of mass; its interval must stay
+    // proven whatever the values: bins above 255 / 2^13 (saturated), values on half-points of
+    // the byte grid, masses in another power-of-two bucket (the stage is skipped), and shifts
+    // whose distances differ by far less than the byte error (~0.01). It runs when the
+    // distance varies with the shift, as for real shapes: here each cell holds a bump in azimuth.
+    std::mt19937 rng(7);
+    const std::array<Index, 3> c{5, 10, 20};
+    const Index S = 18, F = 360, C = 50;
+    const std::size_t n = static_cast<std::size_t>(C) * F;
+    auto bumps = [&] {
+      std::uniform_real_distribution<double> U(0.0, 1.0);
+      std::vector<double> h(n, 0.0);
+      double total = 0;
+      for (Index k = 0; k < C; ++k) {
+        if (U(rng) < 0.4) continue;
+        const double amp = U(rng), mu = 2 * std::numbers::pi * U(rng);
+        for (Index f = 0; f < F; ++f)
+          total += h[static_cast<std::size_t>(k) * F + f] = amp * std::exp(4.0 * std::cos(2 * std::numbers::pi * f / F - mu));
+      }
+      for (auto& x : h) x /= total;
+      return h;
+    };
+    auto rotate = [&](const std::vector<double>& h, Index by) {
+      std::vector<double> r(n);
+      for (Index k = 0; k < C; ++k)
+        for (Index f = 0; f < F; ++f) r[static_cast<std::size_t>(k) * F + (f + by) % F] = h[static_cast<std::size_t>(k) * F + f];
+      return r;
+    };
+    const auto p = bumps(), q = bumps();
+    check_pair(p, q, c, S, L1Distance{});
+    check_pair(q, p, c, S, IntersectionDistance{});
+    // q = p rotated by 41 fine bins with noise far below a byte step (2^-13 / 18 per fine bin):
+    // the best shifts are closer than the stage's error, which must keep all of them.
+    auto r = rotate(p, 41);
+    std::uniform_real_distribution<double> tiny(-1e-7, 1e-7);
+    for (auto& x : r) x = x > 0 ? std::max(0.0, x * (1.0 + 100 * tiny(rng))) : 0.0;
+    const auto m = check_pair(p, r, c, S, L1Distance{});
+    CHECK(m.shift == F - 41);
+    const auto m2 = check_pair(r, p, c, S, IntersectionDistance{});
+    CHECK(m2.shift == 41);
+    // Two shifts tied within 1e-9: p against a copy of itself with a second, equal copy added
+    // at 180 degrees (each half the mass).
+    auto two = p;
+    const auto half = rotate(p, 180);
+    for (std::size_t i = 0; i < n; ++i) two[i] = 0.5 * (two[i] + half[i]);
+    check_pair(p, two, c, S, L1Distance{});
+    check_pair(two, p, c, S, L1Distance{});
+    // Saturated: a few fine bins hold a third of the mass (their coarse bins far above 255).
+    auto sp = p;
+    for (std::size_t i = 0; i < 6; ++i) sp[i * 3001 % n] += 0.06;
+    for (auto& x : sp) x /= 1.36;
+    check_pair(sp, rotate(q, 100), c, S, L1Distance{});
+    check_pair(rotate(p, 7), sp, c, S, IntersectionDistance{});
+    // Half-points: each coarse bin's mass moved into its first fine bin and rounded to an odd
+    // multiple of 2^-14, so that the coarse values (and O_0) lie on half-points of the byte
+    // grid (v * 2^13 = k + 1/2), where rounding errs most.
+    auto hp = p;
+    for (std::size_t b = 0; b < n; b += S) {
+      double v = 0;
+      for (Index t = 0; t < S; ++t) v += std::exchange(hp[b + t], 0.0);
+      if (v > 0) hp[b] = std::ldexp(2.0 * std::floor(v * 8192.0) + 1.0, -14);
+    }
+    check_pair(hp, r, c, S, L1Distance{});
+    check_pair(r, hp, c, S, L1Distance{});
+    // Another mass bucket on one side (0.6: 2^14 per unit, so the stage is skipped), and on
+    // both sides (masses 4: 2^11 per unit).
+    auto light = r;
+    for (auto& x : light) x *= 0.6;
+    check_pair(p, light, c, S, L1Distance{});
+    auto p4 = p, r4 = r;
+    for (auto& x : p4) x *= 4.0;
+    for (auto& x : r4) x *= 4.0;
+    CHECK(check_pair(p4, r4, c, S, L1Distance{}).shift == F - 41);
   }
 
   TEST_CASE("a figure against a ball (azimuth-symmetric) and a tipped figure: fast = naive") {

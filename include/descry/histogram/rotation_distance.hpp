@@ -23,7 +23,13 @@
 /// 2. few remaining candidates (similar shapes): a second bound on the marginals over dimension 0
 ///    (N * n1 terms), then canonical sums with early exit;
 /// 3. many candidates (dissimilar shapes, or a shape nearly uniform in azimuth, where the distance
-///    hardly depends on the shift and no marginal bound can separate the shifts): an *estimate* of
+///    hardly depends on the shift and no marginal bound can separate the shifts): for L1 and
+///    intersection, first an 8-bit estimate of every candidate (one PSADBW per 32 cells, on
+///    tables quantised once per descriptor), which the exact sums of the quantisation errors make
+///    a proven interval about 0.04 wide; it keeps the shifts within about that of the best (about
+///    15 of 360 on a walking person) and is skipped for a pair whose sampled estimates spread less
+///    than the interval (a shape uniform in azimuth). Then (in increasing 8-bit bound when few are
+///    left) an *estimate* of
 ///    every candidate, as one flat sum of N * K terms over the K cells that q occupies (rows of p
 ///    gathered onto them; p's cells that q leaves empty add a constant), in float for L1 and
 ///    intersection (twice the SIMD lanes), with early exit, every 6th candidate first. A rigorous
@@ -50,6 +56,10 @@
 #include <string>
 #include <type_traits>
 #include <vector>
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "descry/core/error.hpp"
 #include "descry/histogram/histogram_distance.hpp"
@@ -84,8 +94,25 @@ struct RotationTable {
   std::vector<Index> fine_cells;
   Index fine_cells_padded = 0;
   std::vector<float> offsets_f;
-  /// offset_m0 in single precision (the float estimate's first filter).
-  std::vector<float> offset_m0_f;
+  /// offset_m0 and coarse_m0 (twice in a row, 2 N n1 values) in single precision: the float
+  /// estimate's first filter.
+  std::vector<float> offset_m0_f, coarse_m0_f;
+  /// 8-bit copies for the first, cheapest estimate (sums of absolute byte differences): values
+  /// v quantised as Q(v) = clamp(round(v * scale8), 0, 255), with the exact quantisation errors
+  /// |v * scale8 - Q(v)| summed so that the estimate is a proven interval. scale8 is a power of
+  /// two set by the total mass (2^13 for mass 1), so histograms of similar mass share it; 0 when
+  /// the values are not all finite (the search then skips this stage).
+  double scale8 = 0.0;
+  /// SH rows on all cells, coarse_u8[phi * C + c] (N x C), and per cell the sum over the azimuth
+  /// of their quantisation errors (C values).
+  std::vector<std::uint8_t> coarse_u8;
+  std::vector<double> coarse_err8;
+  /// The O_s on the cells with fine_nonzero, offsets_u8[(s * N + phi) * K8 + k], K8 =
+  /// fine_cells_padded8 (zero-padded so that N * K8 is a multiple of 32), and per s the sum of
+  /// their quantisation errors (S values).
+  Index fine_cells_padded8 = 0;
+  std::vector<std::uint8_t> offsets_u8;
+  std::vector<double> offset_err8;
   /// Sums of |value| over the azimuth per cell: of SH (C) and of each O_s (S x C).
   std::vector<double> coarse_cell_abs, offset_cell_abs;
   /// Total mass (sum of SH*) and the larger of sum |SH| and sum |SH*|.
@@ -97,7 +124,8 @@ struct RotationTable {
     return 8 * (coarse_t.size() + offsets.size() + coarse_marginal.size() + offset_marginal.size() +
                 coarse_m0.size() + offset_m0.size() + cell_marginal.size() + coarse_cell_abs.size() +
                 offset_cell_abs.size()) +
-           4 * (offsets_f.size() + offset_m0_f.size() + fine_cells.size()) + coarse_nonzero.size() + fine_nonzero.size();
+           4 * (offsets_f.size() + offset_m0_f.size() + coarse_m0_f.size() + fine_cells.size()) + coarse_nonzero.size() +
+           fine_nonzero.size() + coarse_u8.size() + offsets_u8.size() + 8 * (coarse_err8.size() + offset_err8.size());
   }
 };
 
@@ -124,6 +152,15 @@ inline void check_layout(std::array<Index, 3> counts, Index sub, std::size_t coa
   const std::size_t C = static_cast<std::size_t>(counts[0]) * counts[1];
   if (coarse != C * counts[2] || fine != C * counts[2] * sub)
     throw InvalidArgument(std::string(who) + ": histogram sizes do not match the bin counts");
+}
+
+/// The 8-bit quantisation of the rotation table: Q(v) and its exact error |v * scale - Q(v)|
+/// (v * scale is exact: scale is a power of two).
+inline std::uint8_t quantise8(double v, double scale, double& err) {
+  const double y = v * scale;
+  const double q = std::clamp(std::nearbyint(y), 0.0, 255.0);
+  err += std::abs(y - q);
+  return static_cast<std::uint8_t>(q);
 }
 }  // namespace detail
 
@@ -208,11 +245,35 @@ inline RotationTable make_rotation_table(std::span<const double> coarse, std::sp
       t.offsets_f[static_cast<std::size_t>(sp) * t.fine_cells_padded + k] =
           static_cast<float>(t.offsets[static_cast<std::size_t>(sp) * C + t.fine_cells[k]]);
   t.offset_m0_f.assign(t.offset_m0.begin(), t.offset_m0.end());
+  t.coarse_m0_f.resize(2 * t.coarse_m0.size());
+  for (std::size_t i = 0; i < t.coarse_m0_f.size(); ++i)
+    t.coarse_m0_f[i] = static_cast<float>(t.coarse_m0[i % t.coarse_m0.size()]);
   t.mass = detail::mass_of(fine);
   double ac = 0.0, af = 0.0;
   for (double x : coarse) ac += std::abs(x);
   for (double x : fine) af += std::abs(x);
   t.abs_mass = std::max(ac, af);
+  // 8-bit tables (see scale8): 2^13 per unit of mass puts the largest bins of the paper's
+  // 1000-bin histograms (a few per cent of the voxels) near the top of the byte range.
+  if (std::isfinite(t.abs_mass) && t.abs_mass < 1e300 && t.mass > 0.0 && std::isfinite(t.mass)) {
+    t.scale8 = std::ldexp(1.0, 13 - static_cast<int>(std::lround(std::log2(t.mass))));
+    t.coarse_u8.resize(static_cast<std::size_t>(N) * C);
+    t.coarse_err8.assign(C, 0.0);
+    for (Index ph = 0; ph < N; ++ph)
+      for (Index c = 0; c < C; ++c)
+        t.coarse_u8[static_cast<std::size_t>(ph) * C + c] =
+            detail::quantise8(t.coarse_t[static_cast<std::size_t>(ph) * C + c], t.scale8, t.coarse_err8[c]);
+    const Index K0 = static_cast<Index>(t.fine_cells.size());
+    const Index pad8 = 32 / std::gcd(N, Index(32));
+    t.fine_cells_padded8 = (K0 + pad8 - 1) / pad8 * pad8;
+    t.offsets_u8.assign(static_cast<std::size_t>(S) * N * t.fine_cells_padded8, 0);
+    t.offset_err8.assign(S, 0.0);
+    for (Index s = 0; s < S; ++s)
+      for (Index ph = 0; ph < N; ++ph)
+        for (Index k = 0; k < K0; ++k)
+          t.offsets_u8[(static_cast<std::size_t>(s) * N + ph) * t.fine_cells_padded8 + k] = detail::quantise8(
+              t.offsets[(static_cast<std::size_t>(s) * N + ph) * C + t.fine_cells[k]], t.scale8, t.offset_err8[s]);
+  }
   return t;
 }
 
@@ -325,13 +386,21 @@ template <class T>
       __builtin_memcpy(&y, b + i, sizeof y);
       s1 += reinterpret_cast<vT>(reinterpret_cast<vI>(x - y) & mask);
     }
-    vT v = (s0 + s1) + (s2 + s3);
-    T w[L];
-    __builtin_memcpy(w, &v, sizeof v);
-    for (; i < end; ++i) w[0] += std::abs(a[i] - b[i]);
-    for (Index h = L / 2; h >= 1; h /= 2)
-      for (Index l = 0; l < h; ++l) w[l] += w[l + h];
-    total += double(w[0]);
+    // Horizontal sum in registers: a store and a scalar reload loop cost as much as the block
+    // itself for the short sums of the bound cascade (200 terms).
+    const vT v = (s0 + s1) + (s2 + s3);
+    typedef T hT __attribute__((vector_size(16)));
+    hT lo, hi;
+    __builtin_memcpy(&lo, &v, sizeof lo);
+    __builtin_memcpy(&hi, reinterpret_cast<const char*>(&v) + sizeof lo, sizeof hi);
+    const hT h = lo + hi;
+    T part;
+    if constexpr (sizeof(T) == 4)
+      part = (h[0] + h[2]) + (h[1] + h[3]);
+    else
+      part = h[0] + h[1];
+    for (; i < end; ++i) part += std::abs(a[i] - b[i]);
+    total += double(part);
     if (total > limit) return total;
   }
   return total;
@@ -378,6 +447,55 @@ inline void shifted_abs_sums_default(const double* c, const double* o, Index n, 
 }
 [[gnu::target("avx2")]] inline void shifted_abs_sums_avx2(const double* c, const double* o, Index n, double* out) {
   shifted_abs_sums_body(c, o, n, out);
+}
+#endif
+
+#if defined(DESCRY_HISTOGRAM_SIMD) && defined(__x86_64__)
+#define DESCRY_HISTOGRAM_SAD 1
+/// out[a] = sum_i |p[a * row + i] - q[i]| over n bytes (n % 32 == 0) for every a < count with
+/// want[a] (the others are left alone): PSADBW, 32 bytes per instruction.
+[[gnu::target("avx2")]] inline void byte_abs_diff_sums_avx2(const std::uint8_t* p, const std::uint8_t* q,
+                                                           std::size_t row, std::size_t n, const std::uint8_t* want,
+                                                           Index count, std::uint64_t* out) {
+  for (Index a = 0; a < count; ++a) {
+    if (!want[a]) continue;
+    const std::uint8_t* x = p + static_cast<std::size_t>(a) * row;
+    __m256i s0 = _mm256_setzero_si256(), s1 = _mm256_setzero_si256();
+    std::size_t i = 0;
+    for (; i + 64 <= n; i += 64) {
+      s0 = _mm256_add_epi64(s0, _mm256_sad_epu8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + i)),
+                                                _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + i))));
+      s1 = _mm256_add_epi64(s1, _mm256_sad_epu8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + i + 32)),
+                                                _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + i + 32))));
+    }
+    if (i < n)
+      s0 = _mm256_add_epi64(s0, _mm256_sad_epu8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + i)),
+                                                _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + i))));
+    s0 = _mm256_add_epi64(s0, s1);
+    const __m128i h = _mm_add_epi64(_mm256_castsi256_si128(s0), _mm256_extracti128_si256(s0, 1));
+    out[a] = static_cast<std::uint64_t>(_mm_cvtsi128_si64(h)) +
+             static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(h, h)));
+  }
+}
+inline void byte_abs_diff_sums_sse2(const std::uint8_t* p, const std::uint8_t* q, std::size_t row, std::size_t n,
+                                    const std::uint8_t* want, Index count, std::uint64_t* out) {
+  for (Index a = 0; a < count; ++a) {
+    if (!want[a]) continue;
+    const std::uint8_t* x = p + static_cast<std::size_t>(a) * row;
+    __m128i s0 = _mm_setzero_si128();
+    for (std::size_t i = 0; i < n; i += 16)
+      s0 = _mm_add_epi64(s0, _mm_sad_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(x + i)),
+                                          _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + i))));
+    out[a] = static_cast<std::uint64_t>(_mm_cvtsi128_si64(s0)) +
+             static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(s0, s0)));
+  }
+}
+inline void byte_abs_diff_sums(const std::uint8_t* p, const std::uint8_t* q, std::size_t row, std::size_t n,
+                               const std::uint8_t* want, Index count, std::uint64_t* out) {
+  if (cpu_has_avx2())
+    byte_abs_diff_sums_avx2(p, q, row, n, want, count, out);
+  else
+    byte_abs_diff_sums_sse2(p, q, row, n, want, count, out);
 }
 #endif
 
@@ -436,8 +554,9 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
   // Candidate shifts, increasing: those the azimuth-marginal bound cannot exclude.
   std::vector<Index> cand;
   cand.reserve(static_cast<std::size_t>(F));
+  std::vector<double> lb;  // azimuth-marginal bound of every shift (merge-bounded distances)
   if constexpr (MergeBoundedDistance<D>) {
-    std::vector<double> lb(static_cast<std::size_t>(F));
+    lb.resize(static_cast<std::size_t>(F));
     const double factor = d.merge_factor(C);
     double lo = infinity;
     Index first = 0;
@@ -532,17 +651,22 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     // `m0q` (float, S x N x n1, or null) adds the bound on the marginals over dimension 0 as a
     // first, cheaper filter (merge factor 1: abs_diff distances only).
     auto search = [&](const auto* ok, const std::vector<Index>& cells, Index K, double kp,
-                      const std::vector<double>& ks, const float* m0q) {
+                      const std::vector<double>& ks, const float* m0q, [[maybe_unused]] bool use8) {
       using T = std::remove_cv_t<std::remove_pointer_t<decltype(ok)>>;
       const Index K0 = static_cast<Index>(cells.size());
       const std::size_t NK = static_cast<std::size_t>(N) * K;
-      std::vector<T> pk(2 * NK);
-      for (Index ph = 0; ph < N; ++ph) {
-        const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
-        T* dst = pk.data() + static_cast<std::size_t>(ph) * K;
-        for (Index k = 0; k < K0; ++k) dst[k] = static_cast<T>(row[cells[k]]);
-      }
-      std::copy(pk.begin(), pk.begin() + static_cast<std::ptrdiff_t>(NK), pk.begin() + static_cast<std::ptrdiff_t>(NK));
+      // p's rows gathered onto the estimated cells, twice in a row (a cyclic shift is then an
+      // offset); gathered at the first estimate, since the cheaper bounds often exclude them all.
+      std::vector<T> pk;
+      auto gather_p = [&] {
+        pk.assign(2 * NK, T(0));
+        for (Index ph = 0; ph < N; ++ph) {
+          const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
+          T* dst = pk.data() + static_cast<std::size_t>(ph) * K;
+          T* dst2 = dst + NK;
+          for (Index k = 0; k < K0; ++k) dst[k] = dst2[k] = static_cast<T>(row[cells[k]]);
+        }
+      };
       constexpr bool single = std::is_same_v<T, float>;
       const double uf = std::ldexp(1.0, -24);
       const double conv =
@@ -553,24 +677,102 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       const double k_inv = 1.0 / k;  // exact: k is a power of two
       auto thr = [&](double U) { return ((U * (1.0 + slack)) * k_inv + conv) * (1.0 + block_rel); };
       auto upper = [&](double e) { return k * (e * (1.0 + block_rel) + conv) * (1.0 + slack); };
-      // Pass 1: estimates of all candidates, pruned against the best upper bound so far.
       double U = best_sum;
+      // An exact estimate (real arithmetic) above cut(U) proves the canonical sum above U.
+      auto cut = [&](double bound) { return bound * (1.0 + slack) * k_inv * (1.0 + 1e-12); };
+      // The candidates of pass 1, each with a proven lower bound of its exact estimate (-inf
+      // when pass 0 did not run); `sorted` when in increasing bound, so that pass 1 can stop.
+      std::vector<std::pair<double, Index>> todo;
+      bool sorted = false, used8 = false;
+#ifdef DESCRY_HISTOGRAM_SAD
+      // Pass 0 (float path): an 8-bit estimate of every candidate, one PSADBW per 32 terms,
+      // made a proven interval by the tables' exact quantisation errors: with E = the errors of
+      // p's gathered rows plus those of O_s,  |SAD - scale8 * (exact sum)| <= E.  About 0.01 per
+      // side for the paper's histograms, so it leaves the shifts within ~0.04 of the best
+      // (~15 of 360 on a walking person), at a quarter of the cost of the m0 bound it replaces.
+      if constexpr (single && detail::abs_diff_term<D>) {
+        if (use8) {
+          const Index K8 = q.fine_cells_padded8;
+          const std::size_t NK8 = static_cast<std::size_t>(N) * K8;
+          std::vector<std::uint8_t> pk8(2 * NK8, 0);
+          double ep = 0.0;
+          for (Index ph = 0; ph < N; ++ph) {
+            const std::uint8_t* row = p.coarse_u8.data() + static_cast<std::size_t>(ph) * C;
+            std::uint8_t* dst = pk8.data() + static_cast<std::size_t>(ph) * K8;
+            for (Index j = 0; j < K0; ++j) dst[j] = dst[j + NK8] = row[cells[j]];
+          }
+          for (Index j = 0; j < K0; ++j) ep += p.coarse_err8[cells[j]];
+          const double inv = 1.0 / p.scale8;  // exact: a power of two
+          const double start = kp * k_inv;    // ks is zero on this path
+          // Candidates by sub-bin offset s (the candidate list as a mask: no division, one call
+          // per s), all byte sums first, then the intervals.
+          std::vector<std::uint8_t> want(static_cast<std::size_t>(F), 0);
+          for (Index n : cand) want[static_cast<std::size_t>((n % S) * N + n / S)] = 1;
+          std::vector<std::uint64_t> sad(static_cast<std::size_t>(F));
+          // Offset s = 0 first, as a sample of the whole circle (N shifts 360 / N degrees apart):
+          // when its byte sums spread less than the interval width, the distance is too flat in
+          // the shift for this stage to exclude anything (a shape nearly uniform in azimuth).
+          detail::byte_abs_diff_sums(pk8.data(), q.offsets_u8.data(), K8, NK8, want.data(), N, sad.data());
+          std::uint64_t smin = std::numeric_limits<std::uint64_t>::max(), smax = 0;
+          for (Index a = 0; a < N; ++a)
+            if (want[static_cast<std::size_t>(a)]) {
+              smin = std::min(smin, sad[static_cast<std::size_t>(a)]);
+              smax = std::max(smax, sad[static_cast<std::size_t>(a)]);
+            }
+          used8 = smax >= smin && double(smax - smin) > 2.0 * (ep + q.offset_err8[0]);
+          for (Index s = 1; s < S && used8; ++s)
+            detail::byte_abs_diff_sums(pk8.data(), q.offsets_u8.data() + static_cast<std::size_t>(s) * NK8, K8, NK8,
+                                       want.data() + static_cast<std::size_t>(s) * N, N,
+                                       sad.data() + static_cast<std::size_t>(s) * N);
+          todo.reserve(used8 ? cand.size() : 0);
+          for (Index s = 0; s < S && used8; ++s) {
+            // The byte sums are exact; the rest is a few double operations (relative 1e-15).
+            const double e = (ep + q.offset_err8[static_cast<std::size_t>(s)]) * (1.0 + 1e-9);
+            for (Index a = 0; a < N; ++a) {
+              const std::size_t i = static_cast<std::size_t>(s * N + a);
+              if (!want[i]) continue;
+              const double x = double(sad[i]);
+              const double lo = (start + (x - e) * inv) * (1.0 - 1e-12);
+              const double hi = (start + (x + e) * inv) * (1.0 + 1e-12);
+              todo.emplace_back(lo, S * a + s);
+              U = std::min(U, k * hi * (1.0 + slack) * (1.0 + 1e-12));
+            }
+          }
+          std::erase_if(todo, [&](const auto& t) { return t.first > cut(U); });
+          if (used8 && todo.size() <= detail::few_candidates) {
+            std::sort(todo.begin(), todo.end());
+            sorted = true;
+          }
+        }
+      }
+#endif
+      if (!used8) {
+        todo.reserve(cand.size());
+        for (Index n : cand) todo.emplace_back(-infinity, n);
+      }
+      // Pass 1: float estimates, pruned against the best upper bound so far.
       std::vector<std::pair<double, Index>> kept;
       const Index n1 = p.n1;
       const std::size_t W = static_cast<std::size_t>(N) * n1;
-      std::vector<float> m0p(m0q ? 2 * W : 0);
       std::size_t m0_tries = 0, m0_pruned = 0;
-      for (std::size_t i = 0; i < m0p.size(); ++i) m0p[i] = static_cast<float>(p.coarse_m0[i % W]);
-      for (Index n : cand) {
+      for (const auto& [lo8, n] : todo) {
+        if (lo8 > cut(U)) {
+          if (sorted) break;
+          continue;
+        }
         const Index s = n % S, a = n / S;
+        // The azimuth bound again, now against the best upper bound so far (it was filtered
+        // against the first shift's sum only): free, and it spares a quarter of the m0 sums.
+        if constexpr (MergeBoundedDistance<D>)
+          if (lb[n] > U * (1.0 + 1e-9) + 1e-12) continue;
         const double limit = thr(U);
         if constexpr (detail::abs_diff_term<D>) {
           // The same error analysis holds for the marginals (a lower bound of the real sum).
           // Adaptive: dropped once it has excluded fewer than 1 in 8 of 64 or more tries (flat
           // pairs, where it costs 40% of an estimate and excludes nothing).
-          if (m0q && (m0_tries < 64 || 8 * m0_pruned >= m0_tries)) {
+          if (m0q && !sorted && (m0_tries < 64 || 8 * m0_pruned >= m0_tries)) {
             ++m0_tries;
-            if (detail::abs_diff_sum_until(m0p.data() + static_cast<std::size_t>(a) * n1,
+            if (detail::abs_diff_sum_until(p.coarse_m0_f.data() + static_cast<std::size_t>(a) * n1,
                                            m0q + static_cast<std::size_t>(s) * W, static_cast<Index>(W), 0.0,
                                            limit) > limit) {
               ++m0_pruned;
@@ -578,6 +780,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
             }
           }
         }
+        if (pk.empty()) gather_p();
         const T* x = pk.data() + static_cast<std::size_t>(a) * K;
         const T* y = ok + static_cast<std::size_t>(s) * NK;
         const double start = (kp + ks[s]) * k_inv;
@@ -606,8 +809,10 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         double kp = 0.0;
         for (Index c = 0; c < C; ++c)
           if (p.coarse_nonzero[c] && !q.fine_nonzero[c]) kp += p.coarse_cell_abs[c];
+        const bool use8 = p.scale8 > 0.0 && p.scale8 == q.scale8 && !q.offsets_u8.empty();
         search(q.offsets_f.data(), q.fine_cells, q.fine_cells_padded, d.term(1.0, 0.0) * kp,
-               std::vector<double>(static_cast<std::size_t>(S), 0.0), C > p.n1 ? q.offset_m0_f.data() : nullptr);
+               std::vector<double>(static_cast<std::size_t>(S), 0.0), C > p.n1 ? q.offset_m0_f.data() : nullptr,
+               use8);
         done = true;
       }
     }
@@ -643,7 +848,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
           }
           ks[s] = v;
         }
-      search(ok.data(), both, K, kp, ks, static_cast<const float*>(nullptr));
+      search(ok.data(), both, K, kp, ks, static_cast<const float*>(nullptr), false);
     }
   }
   RotationMatch m;
