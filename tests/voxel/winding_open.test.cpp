@@ -16,21 +16,36 @@ using namespace descry;
 
 namespace open_winding_test {
 
-double winding_at(const EigenMesh& m, const Vector3& p) {
-  double w = 0;
-  for (Index f = 0; f < num_faces(m); ++f)
-    w += detail::solid_angle(Vector3(m.V.row(m.F(f, 0))) - p, Vector3(m.V.row(m.F(f, 1))) - p,
-                             Vector3(m.V.row(m.F(f, 2))) - p);
-  return w / (4 * std::numbers::pi);
-}
-
-// Brute force: O(N^3 F).
+// Brute force: O(N^3 F), on plain arrays (an Eigen expression per triangle is slow in the
+// sanitiser build). Van Oosterom-Strackee per triangle, written out independently of the library.
 std::vector<std::uint8_t> reference(const EigenMesh& m, const VoxelGrid& g) {
+  std::vector<double> T;
+  for (Index f = 0; f < num_faces(m); ++f)
+    for (int c = 0; c < 3; ++c)
+      for (int a = 0; a < 3; ++a) T.push_back(m.V(m.F(f, c), a));
   std::vector<std::uint8_t> d(static_cast<std::size_t>(g.num_cells()), 0);
+  const double* t = T.data();
+  const std::size_t nf = T.size() / 9;
   for (Index k = 0; k < g.dims[2]; ++k)
     for (Index j = 0; j < g.dims[1]; ++j)
-      for (Index i = 0; i < g.dims[0]; ++i)
-        d[(static_cast<std::size_t>(k) * g.dims[1] + j) * g.dims[0] + i] = std::abs(winding_at(m, g.centre(i, j, k))) > 0.5;
+      for (Index i = 0; i < g.dims[0]; ++i) {
+        const Vector3 p = g.centre(i, j, k);
+        const double px = p.x(), py = p.y(), pz = p.z();
+        double w = 0;
+        for (std::size_t f = 0; f < nf; ++f) {
+          const double* q = t + 9 * f;
+          const double ax = q[0] - px, ay = q[1] - py, az = q[2] - pz;
+          const double bx = q[3] - px, by = q[4] - py, bz = q[5] - pz;
+          const double cx = q[6] - px, cy = q[7] - py, cz = q[8] - pz;
+          const double la = std::sqrt(ax * ax + ay * ay + az * az), lb = std::sqrt(bx * bx + by * by + bz * bz),
+                       lc = std::sqrt(cx * cx + cy * cy + cz * cz);
+          const double num = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
+          const double den = la * lb * lc + (ax * bx + ay * by + az * bz) * lc + (ax * cx + ay * cy + az * cz) * lb +
+                             (bx * cx + by * cy + bz * cz) * la;
+          w += 2.0 * std::atan2(num, den);
+        }
+        d[(static_cast<std::size_t>(k) * g.dims[1] + j) * g.dims[0] + i] = std::abs(w / (4 * std::numbers::pi)) > 0.5;
+      }
   return d;
 }
 
@@ -124,10 +139,10 @@ TEST_SUITE("voxel") {
   TEST_CASE("winding path: far fewer evaluations than zone centres") {
     const auto s = holes_in_sphere(test::icosphere(3), {{0, 0, 1}, {1, 0, 0}}, 0.5);
     VoxelGridOptions o;
-    o.resolution = 48;
+    o.resolution = 40;
     const auto v = voxelize(s, o, {InsideTest::winding});
     CHECK(v.winding_evaluations > 0);
-    CHECK(v.winding_evaluations * 4 < std::int64_t(48) * 48 * 48);
+    CHECK(v.winding_evaluations * 4 < std::int64_t(40) * 40 * 40);
     // The volume is that of the sphere (two holes of ~6% area each are bridged), within 10%.
     CHECK(v.volume() == doctest::Approx(4.0 / 3.0 * std::numbers::pi).epsilon(0.1));
   }
