@@ -452,14 +452,25 @@ class LaplaceBeltramiSolver {
       Rw = area_.cwiseProduct(v);
       op.perform_op(Rw.data(), w.data());
       ++out.operations;
-      alpha[j] = 0.0;
+      // The three-term recurrence, then one classical Gram-Schmidt pass against the whole
+      // basis, and a second one only if that pass removed much (norm down by 2x or more):
+      // each pass reads the basis twice, which on 40K+ vertices costs a third of a solve.
+      Rw = area_.cwiseProduct(w);
+      alpha[j] = Rw.dot(v);
+      w -= alpha[j] * v;
+      if (j > 0) w -= beta[j - 1] * V.col(j - 1);
+      double before = std::sqrt(std::max(0.0, w.dot(area_.cwiseProduct(w))));
       for (int pass = 0; pass < 2; ++pass) {
         Rw = area_.cwiseProduct(w);
         h.noalias() = V.leftCols(j + 1).transpose() * Rw;
         w.noalias() -= V.leftCols(j + 1) * h;
         alpha[j] += h[j];
+        const double after = std::sqrt(std::max(0.0, w.dot(area_.cwiseProduct(w))));
+        const bool enough = after > 0.5 * before;
+        before = after;
+        if (enough) break;
       }
-      const double b = std::sqrt(std::max(0.0, w.dot(area_.cwiseProduct(w))));
+      const double b = before;
       beta[j] = b;
       if (!std::isfinite(b)) return false;
       if (j + 1 < nev) {
