@@ -183,20 +183,24 @@ class HeatMethod {
     const Index nf = detail::mesh_num_faces(mesh);
 
     // Per-face geometry for the gradient and divergence.
-    faces_.resize(static_cast<std::size_t>(nf));
+    // Faces below the area floor carry no gradient and are not stored.
+    faces_.reserve(static_cast<std::size_t>(nf));
     double len_sum = 0.0;
     for (Index f = 0; f < nf; ++f) {
       const auto t = face(mesh, f);
-      FaceData& d = faces_[f];
-      d.v = {t[0], t[1], t[2]};
       const Vector3 p[3] = {position(mesh, t[0]), position(mesh, t[1]), position(mesh, t[2])};
-      for (int k = 0; k < 3; ++k) d.E[k] = p[(k + 2) % 3] - p[(k + 1) % 3];
-      for (int k = 0; k < 3; ++k) len_sum += d.E[k].norm();
+      Vector3 E[3];
+      for (int k = 0; k < 3; ++k) E[k] = p[(k + 2) % 3] - p[(k + 1) % 3];
+      for (int k = 0; k < 3; ++k) len_sum += E[k].norm();
       bool clamped = false;
-      d.cot = face_cotangents(p[0], p[1], p[2], opts_.area_floor, &clamped);
-      const Vector3 n = d.E[2].cross(-d.E[1]);  // (p1 - p0) x (p2 - p0) = 2 A N
-      d.valid = !clamped;
-      d.n_over_2a = clamped ? Vector3::Zero() : Vector3(n / n.squaredNorm());
+      face_cotangents(p[0], p[1], p[2], opts_.area_floor, &clamped);
+      if (clamped) continue;
+      const Vector3 n = E[2].cross(-E[1]);  // (p1 - p0) x (p2 - p0) = 2 A N
+      const Vector3 n_over_2a = n / n.squaredNorm();
+      FaceData& d = faces_.emplace_back();
+      d.v = {t[0], t[1], t[2]};
+      for (int k = 0; k < 3; ++k) d.G[k] = n_over_2a.cross(E[k]);
+      d.area = 0.5 * n.norm();
     }
     h_ = len_sum / (3.0 * nf);
     t_ = opts_.t_coef * h_ * h_;
@@ -309,18 +313,18 @@ class HeatMethod {
     }
     // 2.-3. Normalised gradient and its integrated divergence.
     Eigen::VectorXd div = Eigen::VectorXd::Zero(nv_);
+    // With G_k = grad phi_k the hat-function gradients, grad u = sum u_k G_k, and the cotangent
+    // divergence of the face's X at corner k, (cot_{k+2} E_{k+2} - cot_{k+1} E_{k+1}) . X / 2,
+    // is -area G_k . X: one 96-byte record per face instead of edges, normal and cotangents.
     for (const FaceData& d : faces_) {
-      if (!d.valid) continue;
       const double u0 = u[d.v[0]], u1 = u[d.v[1]], u2 = u[d.v[2]];
       const double s = std::max({std::abs(u0), std::abs(u1), std::abs(u2)});
       if (!(s > 0.0) || !std::isfinite(s)) continue;
-      const Vector3 g = d.n_over_2a.cross((u0 / s) * d.E[0] + (u1 / s) * d.E[1] + (u2 / s) * d.E[2]);
+      const Vector3 g = (u0 / s) * d.G[0] + (u1 / s) * d.G[1] + (u2 / s) * d.G[2];
       const double gn = g.norm();
       if (!(gn > 0.0) || !std::isfinite(gn)) continue;
-      const Vector3 X = -g / gn;
-      const double ex[3] = {d.E[0].dot(X), d.E[1].dot(X), d.E[2].dot(X)};
-      for (int k = 0; k < 3; ++k)
-        div[d.v[k]] += 0.5 * (d.cot[(k + 2) % 3] * ex[(k + 2) % 3] - d.cot[(k + 1) % 3] * ex[(k + 1) % 3]);
+      const double c = d.area / gn;  // X = -g / |g|, so -area G_k . X = c G_k . g
+      for (int k = 0; k < 3; ++k) div[d.v[k]] += c * d.G[k].dot(g);
     }
     // 4. Poisson C phi = -div X, pinned vertices at 0.
     Eigen::VectorXd rhs = -div;
@@ -345,10 +349,8 @@ class HeatMethod {
  private:
   struct FaceData {
     std::array<Index, 3> v{};
-    std::array<Vector3, 3> E;  // edge opposite corner k, p_{k+2} - p_{k+1}
-    std::array<double, 3> cot{};
-    Vector3 n_over_2a = Vector3::Zero();  // unit normal / (2 area)
-    bool valid = false;
+    std::array<Vector3, 3> G;  // gradient of corner k's hat function: N x E_k / (2 area)
+    double area = 0.0;
   };
 
   /// Row and column i of the symmetric M become e_i (pattern kept).

@@ -528,11 +528,13 @@ struct LdltOrdering {
 
 /// FillOrdering::automatic tries nested dissection only when AMD's factor predicts at least
 /// this many flops per entry of L, i.e. has large dense separator blocks: only there did the
-/// geometric nested dissection ever win (measured: icospheres of 10K-164K vertices 143-489,
-/// where it had 7-30% less fill; CGAL's scanned meshes of 10K-44K vertices 47-87, where it
-/// had 1.4-2.2x the fill of AMD). Below it the second ordering and its analysis (a third of
-/// the ordering time) are skipped.
-inline constexpr double kNestedDissectionMinFlopsPerEntry = 110.0;
+/// geometric nested dissection ever win (CHOLMOD's AMD, shift-inverted cotangent Laplacians,
+/// measured: icospheres of 10K/41K/164K vertices 143/266/489 flops per entry, where nested
+/// dissection needed 21/29/36% fewer flops; CGAL's scanned meshes of 0.5K-44K vertices 11-109,
+/// where it needed 1.1-4.9x the flops of AMD). Below it the second ordering and its analysis
+/// (about a third of the ordering time) are skipped. Not a clean divide: the 178K-vertex
+/// subdivided elephant has 180 and still loses (2x), so there both are computed.
+inline constexpr double kNestedDissectionMinFlopsPerEntry = 120.0;
 
 /// The ordering chosen by `how` for a factorisation by `backend`, with its predicted cost.
 /// With `automatic`: AMD, and where its factor has dense blocks
