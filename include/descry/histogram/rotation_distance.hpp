@@ -555,6 +555,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
   std::vector<Index> cand;
   cand.reserve(static_cast<std::size_t>(F));
   std::vector<double> lb;  // azimuth-marginal bound of every shift (merge-bounded distances)
+  std::vector<std::uint8_t> is_cand;  // whether shift S a + s is a candidate, at s * N + a (when lb is set)
   if constexpr (MergeBoundedDistance<D>) {
     lb.resize(static_cast<std::size_t>(F));
     const double factor = d.merge_factor(C);
@@ -601,11 +602,15 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     evaluate(first);
     const double limit = best_sum * (1.0 + 1e-9) + 1e-12;
     cand.resize(static_cast<std::size_t>(F));
+    is_cand.resize(static_cast<std::size_t>(F));
     std::size_t nc = 0;
-    for (Index n = 0; n < F; ++n) {
-      cand[nc] = n;
-      nc += (n != first && lb[n] <= limit) ? 1 : 0;
-    }
+    for (Index a = 0, n = 0; a < N; ++a)
+      for (Index s = 0; s < S; ++s, ++n) {  // n = S a + s, increasing
+        cand[nc] = n;
+        const bool c = n != first && lb[n] <= limit;
+        is_cand[static_cast<std::size_t>(s * N + a)] = c;
+        nc += c ? 1 : 0;
+      }
     cand.resize(nc);
     if (cand.size() <= detail::few_candidates) {
       // Similar shapes: few candidates; a second bound, then the canonical sums directly.
@@ -663,9 +668,9 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         for (Index ph = 0; ph < N; ++ph) {
           const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
           T* dst = pk.data() + static_cast<std::size_t>(ph) * K;
-          T* dst2 = dst + NK;
-          for (Index k = 0; k < K0; ++k) dst[k] = dst2[k] = static_cast<T>(row[cells[k]]);
+          for (Index j = 0; j < K0; ++j) dst[j] = static_cast<T>(row[cells[j]]);
         }
+        std::copy(pk.begin(), pk.begin() + static_cast<std::ptrdiff_t>(NK), pk.begin() + static_cast<std::ptrdiff_t>(NK));
       };
       constexpr bool single = std::is_same_v<T, float>;
       const double uf = std::ldexp(1.0, -24);
@@ -699,15 +704,15 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
           for (Index ph = 0; ph < N; ++ph) {
             const std::uint8_t* row = p.coarse_u8.data() + static_cast<std::size_t>(ph) * C;
             std::uint8_t* dst = pk8.data() + static_cast<std::size_t>(ph) * K8;
-            for (Index j = 0; j < K0; ++j) dst[j] = dst[j + NK8] = row[cells[j]];
+            for (Index j = 0; j < K0; ++j) dst[j] = row[cells[j]];
           }
+          std::copy(pk8.begin(), pk8.begin() + static_cast<std::ptrdiff_t>(NK8), pk8.begin() + static_cast<std::ptrdiff_t>(NK8));
           for (Index j = 0; j < K0; ++j) ep += p.coarse_err8[cells[j]];
           const double inv = 1.0 / p.scale8;  // exact: a power of two
           const double start = kp * k_inv;    // ks is zero on this path
           // Candidates by sub-bin offset s (the candidate list as a mask: no division, one call
           // per s), all byte sums first, then the intervals.
-          std::vector<std::uint8_t> want(static_cast<std::size_t>(F), 0);
-          for (Index n : cand) want[static_cast<std::size_t>((n % S) * N + n / S)] = 1;
+          const std::vector<std::uint8_t>& want = is_cand;
           std::vector<std::uint64_t> sad(static_cast<std::size_t>(F));
           // Offset s = 0 first, as a sample of the whole circle (N shifts 360 / N degrees apart):
           // when its byte sums spread less than the interval width, the distance is too flat in
@@ -724,21 +729,39 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
             detail::byte_abs_diff_sums(pk8.data(), q.offsets_u8.data() + static_cast<std::size_t>(s) * NK8, K8, NK8,
                                        want.data() + static_cast<std::size_t>(s) * N, N,
                                        sad.data() + static_cast<std::size_t>(s) * N);
-          todo.reserve(used8 ? cand.size() : 0);
+          // The byte sums are exact; the rest is a few double operations (relative 1e-15). The
+          // bounds grow with the byte sum: the best upper bound comes from each s's smallest sum.
+          std::vector<double> err(static_cast<std::size_t>(S));
           for (Index s = 0; s < S && used8; ++s) {
-            // The byte sums are exact; the rest is a few double operations (relative 1e-15).
-            const double e = (ep + q.offset_err8[static_cast<std::size_t>(s)]) * (1.0 + 1e-9);
+            err[static_cast<std::size_t>(s)] = (ep + q.offset_err8[static_cast<std::size_t>(s)]) * (1.0 + 1e-9);
+            std::uint64_t m = std::numeric_limits<std::uint64_t>::max();
             for (Index a = 0; a < N; ++a) {
               const std::size_t i = static_cast<std::size_t>(s * N + a);
-              if (!want[i]) continue;
-              const double x = double(sad[i]);
-              const double lo = (start + (x - e) * inv) * (1.0 - 1e-12);
-              const double hi = (start + (x + e) * inv) * (1.0 + 1e-12);
-              todo.emplace_back(lo, S * a + s);
-              U = std::min(U, k * hi * (1.0 + slack) * (1.0 + 1e-12));
+              if (want[i]) m = std::min(m, sad[i]);
+            }
+            if (m == std::numeric_limits<std::uint64_t>::max()) continue;
+            const double hi =
+                (start + (double(static_cast<std::int64_t>(m)) + err[static_cast<std::size_t>(s)]) * inv) * (1.0 + 1e-12);
+            U = std::min(U, k * hi * (1.0 + slack) * (1.0 + 1e-12));
+          }
+          const double c8 = cut(U);
+          for (Index s = 0; s < S && used8; ++s) {
+            // lo is non-decreasing in the byte sum (each operation is): the largest passing sum.
+            const double es = err[static_cast<std::size_t>(s)];
+            auto lo = [&](std::int64_t x) { return (start + (double(x) - es) * inv) * (1.0 - 1e-12); };
+            const double guess = std::floor((c8 - start) * p.scale8 + es);
+            if (!(guess > -1.0)) continue;  // no byte sum passes (or NaN)
+            constexpr std::int64_t cap = 4'000'000'000'000'000'000;  // above any byte sum
+            std::int64_t xmax = static_cast<std::int64_t>(std::min(guess, double(cap)));
+            while (xmax < cap && lo(xmax + 1) <= c8) ++xmax;
+            while (xmax >= 0 && lo(xmax) > c8) --xmax;
+            if (xmax < 0) continue;
+            for (Index a = 0; a < N; ++a) {
+              const std::size_t i = static_cast<std::size_t>(s * N + a);
+              if (want[i] && static_cast<std::int64_t>(sad[i]) <= xmax)
+                todo.emplace_back(lo(static_cast<std::int64_t>(sad[i])), S * a + s);
             }
           }
-          std::erase_if(todo, [&](const auto& t) { return t.first > cut(U); });
           if (used8 && todo.size() <= detail::few_candidates) {
             std::sort(todo.begin(), todo.end());
             sorted = true;
