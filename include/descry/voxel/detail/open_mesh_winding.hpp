@@ -16,6 +16,7 @@
 /// every centre whose value, propagated from the anchors with that bound, cannot reach +-1/2.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -97,6 +98,21 @@ class CapWinding {
         vector_area_[q] += 0.5 * double(c.weight) * (c.b - c.a).cross(c.c - c.a);
       }
     for (const Vector3& a : vector_area_) vector_norm_.push_back(a.norm());
+    // Distinct vertices per component (exact coordinate matches), triangles as local indices.
+    vert_offset_.push_back(0);
+    tri_.resize(caps_.size());
+    for (std::size_t q = 0; q < apex_.size(); ++q) {
+      const std::size_t base = verts_.size();
+      auto local = [&](const Vector3& x) {
+        for (std::size_t v = base; v < verts_.size(); ++v)
+          if (verts_[v] == x) return static_cast<std::uint32_t>(v - base);
+        verts_.push_back(x);
+        return static_cast<std::uint32_t>(verts_.size() - 1 - base);
+      };
+      for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t)
+        tri_[t] = {local(caps_[t].a), local(caps_[t].b), local(caps_[t].c)};
+      vert_offset_.push_back(verts_.size());
+    }
     build_edge_tree(edges, multiplicity);
   }
 
@@ -110,6 +126,55 @@ class CapWinding {
       w += c.weight * solid_angle(c.a - p, c.b - p, c.c - p);
     }
     return w / (4.0 * std::numbers::pi);
+  }
+
+  /// component_winding with few arctangents: sum_t atan2(n_t, d_t) is the argument of the product
+  /// of the d_t + i n_t as long as the partial sums stay in (-pi, pi). A factor with d > 0 adds an
+  /// angle in (-pi/2, pi/2), so factors are multiplied while the running product has a positive
+  /// real part, and taken out by one arctangent when it has not; a triangle with d <= 0 (a large
+  /// solid angle, close to p) takes its own. Equal to component_winding up to rounding (relative
+  /// 1e-15 per factor).
+  double component_winding_grouped(std::size_t q, const Vector3& p) const {
+    // Vectors from p to the component's distinct vertices, and their lengths, once.
+    const std::size_t v0 = vert_offset_[q], v1 = vert_offset_[q + 1];
+    rel_.resize(v1 - v0);
+    for (std::size_t v = v0; v < v1; ++v) {
+      const Vector3 r = verts_[v] - p;
+      rel_[v - v0] = {r.x(), r.y(), r.z(), r.norm()};
+    }
+    double total = 0.0;
+    double re = 1.0, im = 0.0;
+    for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t) {
+      const Rel& A = rel_[tri_[t][0]];
+      const Rel& B = rel_[tri_[t][1]];
+      const Rel& C = rel_[tri_[t][2]];
+      const double num = A.x * (B.y * C.z - B.z * C.y) + A.y * (B.z * C.x - B.x * C.z) + A.z * (B.x * C.y - B.y * C.x);
+      const double den = A.l * B.l * C.l + (A.x * B.x + A.y * B.y + A.z * B.z) * C.l +
+                         (A.x * C.x + A.y * C.y + A.z * C.z) * B.l + (B.x * C.x + B.y * C.y + B.z * C.z) * A.l;
+      const Index weight = caps_[t].weight;
+      if (weight != 1 || !(den > 0.0)) {
+        total += double(weight) * 2.0 * std::atan2(num, den);
+        continue;
+      }
+      // Invariant: the product's argument is the partial sum S, |S| < pi / 2 (re > 0); a factor
+      // with den > 0 adds less than pi / 2, so the new argument is still the sum; once it
+      // leaves (-pi / 2, pi / 2) it is taken out.
+      const double r2 = re * den - im * num, i2 = re * num + im * den;
+      re = r2;
+      im = i2;
+      const double mag = std::abs(re) + std::abs(im);
+      if (mag > 1e100 || mag < 1e-100) {
+        re /= mag;
+        im /= mag;
+      }
+      if (!(re > 0.0)) {
+        total += 2.0 * std::atan2(im, re);
+        re = 1.0;
+        im = 0.0;
+      }
+    }
+    if (im != 0.0) total += 2.0 * std::atan2(im, re);
+    return total / (4.0 * std::numbers::pi);
   }
 
   /// Bound |w_D of component q| <= A_q / (4 pi (|p - apex| - R)^2) (solid angle <= area / d^2).
@@ -167,7 +232,8 @@ class CapWinding {
           continue;
         }
       }
-      e.value += component_winding(q, p);
+      e.value += component_winding_grouped(q, p);
+      e.error += 1e-12 * double(offset_[q + 1] - offset_[q]);
     }
     return e;
   }
@@ -197,9 +263,16 @@ class CapWinding {
   /// (radius r) L / (4 pi g^2), and L min(1 / g^2, 2 r / g^3) / (4 pi) for a cluster of whole
   /// boundary loops (a closed cycle: the integral of dl times the kernel at the centre vanishes).
   /// Infinite when the segment passes within 1e-5 cells of the boundary.
-  double gradient_bound(double x, double y, double za, double zb) const {
-    if (nodes_.empty()) return 0.0;
-    double g = 0.0;
+  double gradient_bound(double x, double y, double za, double zb) const { return derivative_bounds(x, y, za, zb).first; }
+
+  /// (G, H): the gradient bound above and an upper bound of |d^2 w_S / dz^2| on the segment, by the
+  /// same tree: the kernel's derivative has norm <= 2 / r^3 (the second derivative of 1 / r), so
+  /// per edge 2 min(len / d^3, 2 / d^2) / (4 pi), per cluster 2 L / (4 pi g^3), and for whole loops
+  /// also 6 L r / (4 pi g^4) (the third derivative of 1 / r has norm <= 3! / r^4).
+  std::pair<double, double> derivative_bounds(double x, double y, double za, double zb) const {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    if (nodes_.empty()) return {0.0, 0.0};
+    double g = 0.0, h = 0.0;
     std::size_t stack[64];
     std::size_t top = 0;
     stack[top++] = 0;
@@ -210,22 +283,30 @@ class CapWinding {
       const double dc = std::sqrt(ex * ex + ey * ey + dzc * dzc);
       const double gap = dc - n.radius;
       if (gap >= 1.5 * n.radius && gap > 0.0) {
-        g += n.closed ? n.length * std::min(1.0, 2.0 * n.radius / gap) / (gap * gap) : n.length / (gap * gap);
+        const double g2 = gap * gap, g3 = g2 * gap;
+        if (n.closed) {
+          g += n.length * std::min(1.0 / g2, 2.0 * n.radius / g3);
+          h += n.length * std::min(2.0 / g3, 6.0 * n.radius / (g3 * gap));
+        } else {
+          g += n.length / g2;
+          h += 2.0 * n.length / g3;
+        }
         continue;
       }
       if (n.right == 0) {
         for (std::size_t e = n.begin; e < n.end; ++e) {
           const Edge& ed = edges_[e];
           const double d = std::sqrt(segment_column_distance2(ed.u, ed.v, x, y, za, zb)) * (1.0 - 1e-6) - 1e-9;
-          if (!(d > 1e-5)) return std::numeric_limits<double>::infinity();
+          if (!(d > 1e-5)) return {inf, inf};
           g += ed.weight * std::min(ed.length / (d * d), std::numbers::pi / d);
+          h += 2.0 * ed.weight * std::min(ed.length / (d * d * d), 2.0 / (d * d));
         }
         continue;
       }
       stack[top++] = n.right;
       stack[top++] = n.left;
     }
-    return g / (4.0 * std::numbers::pi);
+    return {g / (4.0 * std::numbers::pi), h / (4.0 * std::numbers::pi)};
   }
 
  private:
@@ -333,6 +414,13 @@ class CapWinding {
   std::vector<double> radius_, area_;
   std::vector<Vector3> vector_area_;
   std::vector<double> vector_norm_;
+  std::vector<Vector3> verts_;                       // distinct cap vertices, per component
+  std::vector<std::size_t> vert_offset_;
+  std::vector<std::array<std::uint32_t, 3>> tri_;    // cap triangles as local vertex indices
+  struct Rel {
+    double x, y, z, l;
+  };
+  mutable std::vector<Rel> rel_;                     // scratch of component_winding_grouped
   std::vector<Edge> edges_;
   std::vector<EdgeNode> nodes_;
 };
@@ -456,9 +544,12 @@ class ColumnWinding {
   void stretch(Index a, Index b) {
     if (b - a <= 1) return;
     ++gradient_bounds;
-    const double G = caps_.gradient_bound(x_, y_, a + 0.5, b + 0.5);
+    const auto [G, H] = caps_.derivative_bounds(x_, y_, a + 0.5, b + 0.5);
     const double va = value_[at(a)], vb = value_[at(b)], ea = error_[at(a)] + slack, eb = error_[at(b)] + slack;
     const Index ja = js_[a], jb = js_[b];
+    // Second order: psi = w - js lies within H (k - a)(b - k) / 2 of its chord between a and b.
+    const double pa = va - double(ja), pb = vb - double(jb), slope = (pb - pa) / double(b - a);
+    const double em = std::max(ea, eb);
     Index u0 = -1, u1 = -1;
     for (Index k = a + 1; k < b; ++k) {
       if (done_[at(k)]) continue;
@@ -466,7 +557,9 @@ class ColumnWinding {
       if (G < std::numeric_limits<double>::infinity()) {
         const double ra = ea + double(k - a) * G, rb = eb + double(b - k) * G;
         const double ca = va + double(js_[k] - ja), cb = vb + double(js_[k] - jb);
-        const double lo = std::max(ca - ra, cb - rb), hi = std::min(ca + ra, cb + rb);
+        const double cm = double(js_[k]) + pa + slope * double(k - a);
+        const double rm = em + 0.5 * H * double(k - a) * double(b - k);
+        const double lo = std::max({ca - ra, cb - rb, cm - rm}), hi = std::min({ca + ra, cb + rb, cm + rm});
         if (lo <= hi) {
           if (hi < -0.5 || lo > 0.5) {
             label_[k] = 1;
@@ -490,11 +583,10 @@ class ColumnWinding {
     // it shrinks geometrically; the midpoint when the bound is useless.
     Index m = u0 + (u1 - u0) / 2;
     if (G < std::numeric_limits<double>::infinity() && u1 > u0) {
-      const double pa = va - double(ja), pb = vb - double(jb);
       double best = std::numeric_limits<double>::infinity();
       for (Index k = u0; k <= u1; ++k) {
         if (done_[at(k)]) continue;
-        const double psi = pa + (pb - pa) * double(k - a) / double(b - a);
+        const double psi = pa + slope * double(k - a);
         const double d = std::abs(std::abs(double(js_[k]) + psi) - 0.5);
         if (d < best) {
           best = d;
