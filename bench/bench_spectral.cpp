@@ -2,7 +2,8 @@
 // Laplace-Beltrami and heat-method benchmarks against mesh size, with baselines measured in the
 // same run: scipy eigsh (bench/baseline_scipy_eigsh.py, if /usr/bin/python3 has scipy) for the
 // second eigenpair, and CGAL's Heat_method_3 (if libcgal-dev is installed) for the heat method.
-// A ratio table is printed after the Google Benchmark output.
+// A ratio table (wall times) is printed after the Google Benchmark output. The heat set-up
+// factors its matrices on two threads, so it is registered with UseRealTime (wall time).
 //
 // Meshes: icospheres at levels 5..7 (10K..164K vertices) and CGAL meshes from ~10K to ~180K
 // vertices (the largest is refined_elephant after one 1-to-4 midpoint subdivision).
@@ -158,10 +159,13 @@ void bm_factor_amd(benchmark::State& state, const std::string& fam) {
 // the constant); scipy's figure times eigsh only (factorisation + Lanczos), so this is conservative.
 void bm_eigs(benchmark::State& state, const std::string& fam) {
   const auto& m = family(fam)[state.range(0)];
+  int solves = 0;
   timed_loop(state, "eigs_k3", m, [&] {
     const auto r = descry::laplace_beltrami_eigs(m.mesh, {.k = 3, .mass = descry::MassType::barycentric});
+    solves = r.operations;
     benchmark::DoNotOptimize(r.eigenvalues.data());
   });
+  state.counters["solves"] = solves;  // back-substitutions of the Lanczos passes
 }
 
 // The same with the Eigen SimplicialLDLT backend (the only one before CHOLMOD): before/after.
@@ -302,13 +306,16 @@ void bm_cgal_query(benchmark::State& state, const std::string& fam) {
 void register_all() {
   for (const std::string fam : {"ico", "cgal"}) {
     const int count = fam == "ico" ? 3 : 4;
-    auto reg = [&](const std::string& name, void (*fn)(benchmark::State&, const std::string&), bool manual = false) {
+    // real_time: multi-threaded benchmarks are reported (and compared) in wall time.
+    auto reg = [&](const std::string& name, void (*fn)(benchmark::State&, const std::string&), bool manual = false,
+                   bool real_time = false) {
       auto* b = benchmark::RegisterBenchmark((name + "/" + fam).c_str(), [fn, fam](benchmark::State& s) { fn(s, fam); });
       b->DenseRange(0, count - 1)->Unit(benchmark::kMillisecond)->Complexity();
       if (manual)
         b->UseManualTime()->Iterations(1);
       else
         b->MinTime(0.3);
+      if (real_time) b->UseRealTime();
     };
     reg("assembly", bm_assembly);
     reg("factor_ldlt_descry", bm_factor);
@@ -316,11 +323,11 @@ void register_all() {
     reg("eigs_k3", bm_eigs);
     if (descry::cholmod_available) {
       reg("eigs_k3_eigen_backend", bm_eigs_eigen);
-      reg("heat_setup_eigen_backend", bm_heat_setup_eigen);
+      reg("heat_setup_eigen_backend", bm_heat_setup_eigen, false, true);
       reg("heat_per_source_eigen_backend", bm_heat_query_eigen);
     }
     reg("scipy_eigsh_k3", bm_scipy, true);
-    reg("heat_setup", bm_heat_setup);
+    reg("heat_setup", bm_heat_setup, false, true);
     reg("heat_setup_1thread", bm_heat_setup_1t);
     reg("heat_per_source", bm_heat_query);
 #ifdef DESCRY_BENCH_HAVE_CGAL

@@ -12,8 +12,10 @@
 /// icospheres of 40K..160K vertices this measured ~10-15% less fill and about 2x faster
 /// factorisation and solves than AMD (bench/bench_spectral.cpp), and the ordering itself costs
 /// O(E log N). It does not win everywhere (AMD was better on CGAL's scanned meshes), so
-/// fill_reducing_ordering() predicts the factorisation cost of both and keeps the cheaper.
-/// Matrices sharing one pattern (the heat method's three) share one ordering.
+/// analyse_ordering() computes it only where AMD's factor has dense blocks
+/// (kNestedDissectionMinFlopsPerEntry) and then keeps the cheaper of the two. The analysis
+/// also predicts the factor's size and flops, which SparseLdlt's automatic backend choice
+/// reuses. Matrices sharing one pattern (the heat method's three) share one ordering.
 ///
 /// **Backends** (LdltBackend). Built with SuiteSparse CHOLMOD (CMake option DESCRY_WITH_CHOLMOD,
 /// which defines DESCRY_HAS_CHOLMOD=1), SparseLdlt factors with CHOLMOD's supernodal LL^T and

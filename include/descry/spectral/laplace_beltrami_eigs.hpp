@@ -7,12 +7,15 @@
 /// the lumped mass (linalg/mass_matrix.hpp). On the unit sphere lambda_l = l (l + 1) with
 /// multiplicity 2 l + 1; eigenvalues are in 1/m^2 and scale as 1/length^2.
 ///
-/// **Method.** Spectra's `SymGEigsShiftSolver` in shift-and-invert mode: Lanczos on
-/// (C - sigma R)^{-1} R in the R-inner product, with sigma a small negative shift (so C - sigma R is
-/// symmetric positive definite) factored once by SparseLdlt (linalg/sparse_ldlt.hpp: CHOLMOD's
-/// supernodal Cholesky where built in and worthwhile, else Eigen's `SimplicialLDLT`) over the
-/// cheaper of AMD and a geometric nested-dissection ordering; each Lanczos step is one
-/// back-substitution, on two threads for large factors (`solve_threads`). The kernel of C is
+/// **Method.** Shift-and-invert Lanczos on (C - sigma R)^{-1} R in the R-inner product, with
+/// sigma a small negative shift (so C - sigma R is symmetric positive definite) factored once
+/// by SparseLdlt (linalg/sparse_ldlt.hpp: CHOLMOD's supernodal Cholesky where built in and
+/// worthwhile, else Eigen's `SimplicialLDLT`) over AMD or, where it pays, a geometric
+/// nested-dissection ordering; each Lanczos step is one back-substitution, on two threads for
+/// large factors (`solve_threads`). The Lanczos run is our own unrestarted one with full
+/// re-orthogonalisation, which tests Spectra's convergence criterion after every step and so
+/// stops after 12-20 steps on typical meshes (k = 3); only if it has not converged within the
+/// basis size `ncv` does Spectra's implicitly restarted `SymGEigsShiftSolver` take over. The kernel of C is
 /// known in closed form (one constant function per connected component), so it is *deflated*:
 /// the operator projects it out R-orthogonally, Lanczos only sees the non-zero spectrum, and
 /// the c zero eigenpairs are reported exactly as (0, 1_component / sqrt(area_component)). So a
@@ -81,10 +84,13 @@ struct LaplaceBeltramiOptions {
   double min_vertex_area = 0.0;
   /// Lanczos finds one vector per eigenspace, so on meshes with exact symmetries (icospheres,
   /// tori, grids) copies of a repeated eigenvalue can be missed. With this on, extra one-pair
-  /// passes with everything found deflated look for them: first a short, loose screening pass
-  /// (about 8-13 solves, versus ~21 for the first pass at k = 3), and only if it finds a
-  /// candidate within 1e-4 of the k-th eigenvalue a full-accuracy pass; each finds at most one
-  /// missing copy, at most `max_passes` passes.
+  /// passes with everything found deflated look for them, each from a fresh start vector: first
+  /// a short screening pass that stops once its estimate (an upper bound) is below the k-th
+  /// eigenvalue or a pessimistic error bound keeps it above (3-5 solves on the benchmark meshes,
+  /// versus 12-20 for the first pass at k = 3), and only for a candidate a full-accuracy pass;
+  /// each finds at most one missing copy, at most `max_passes` passes. Costs ~20-30% of the
+  /// Lanczos time on meshes without symmetry; off, a k-th eigenvalue of a symmetric mesh may
+  /// be a higher one.
   bool verify_multiplicity = true;
   int max_passes = 16;
   /// Fill-reducing ordering of the factorisation (linalg/sparse_ldlt.hpp).
