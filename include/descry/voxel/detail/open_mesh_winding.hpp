@@ -142,8 +142,9 @@ class CapWinding {
       const Vector3 r = verts_[v] - p;
       rel_[v - v0] = {r.x(), r.y(), r.z(), r.norm()};
     }
+    // Two independent products (even and odd triangles) halve the multiplication chain.
     double total = 0.0;
-    double re = 1.0, im = 0.0;
+    double re[2] = {1.0, 1.0}, im[2] = {0.0, 0.0};
     for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t) {
       const Rel& A = rel_[tri_[t][0]];
       const Rel& B = rel_[tri_[t][1]];
@@ -156,24 +157,26 @@ class CapWinding {
         total += double(weight) * 2.0 * std::atan2(num, den);
         continue;
       }
-      // Invariant: the product's argument is the partial sum S, |S| < pi / 2 (re > 0); a factor
+      // Invariant per product: its argument is its partial sum S, |S| < pi / 2 (re > 0); a factor
       // with den > 0 adds less than pi / 2, so the new argument is still the sum; once it
       // leaves (-pi / 2, pi / 2) it is taken out.
-      const double r2 = re * den - im * num, i2 = re * num + im * den;
-      re = r2;
-      im = i2;
-      const double mag = std::abs(re) + std::abs(im);
+      const int s = static_cast<int>(t & 1);
+      const double r2 = re[s] * den - im[s] * num, i2 = re[s] * num + im[s] * den;
+      re[s] = r2;
+      im[s] = i2;
+      const double mag = std::abs(r2) + std::abs(i2);
       if (mag > 1e100 || mag < 1e-100) {
-        re /= mag;
-        im /= mag;
+        re[s] /= mag;
+        im[s] /= mag;
       }
-      if (!(re > 0.0)) {
-        total += 2.0 * std::atan2(im, re);
-        re = 1.0;
-        im = 0.0;
+      if (!(re[s] > 0.0)) {
+        total += 2.0 * std::atan2(im[s], re[s]);
+        re[s] = 1.0;
+        im[s] = 0.0;
       }
     }
-    if (im != 0.0) total += 2.0 * std::atan2(im, re);
+    for (int s = 0; s < 2; ++s)
+      if (im[s] != 0.0) total += 2.0 * std::atan2(im[s], re[s]);
     return total / (4.0 * std::numbers::pi);
   }
 
@@ -525,20 +528,29 @@ class ColumnWinding {
   void anchor(Index k) {
     ++evaluations;
     const Vector3 p(x_, y_, k + 0.5);
-    const auto est = caps_.estimate(p, anchor_tolerance);
-    const double v = double(J_[k]) - est.value, e = est.error;
+    auto est = caps_.estimate(p, anchor_tolerance);
+    double v = double(J_[k]) - est.value, e = est.error;
+    auto decide = [&]() -> int {
+      const double lo = v - e - slack, hi = v + e + slack;
+      if (hi < -0.5 || lo > 0.5) return 1;
+      if (lo > -0.5 && hi < 0.5) return 0;
+      return -1;
+    };
+    int lab = decide();
+    if (lab < 0 && e > 1e-9) {  // a thin margin: every cap exactly (error bar ~1e-12 per triangle)
+      est = caps_.estimate(p, 0.0);
+      v = double(J_[k]) - est.value;
+      e = est.error;
+      lab = decide();
+    }
     value_[at(k)] = v;
     error_[at(k)] = e;
     done_[at(k)] = 1;
-    const double lo = v - e - slack, hi = v + e + slack;
-    if (hi < -0.5 || lo > 0.5)
-      label_[k] = 1;
-    else if (lo > -0.5 && hi < 0.5)
-      label_[k] = 0;
-    else {
+    if (lab < 0) {
       ++reference_calls;
-      label_[k] = caps_.reference_label(p, J_[k]);
+      lab = caps_.reference_label(p, J_[k]);
     }
+    label_[k] = static_cast<std::uint8_t>(lab);
   }
 
   void stretch(Index a, Index b) {
@@ -551,6 +563,7 @@ class ColumnWinding {
     const double pa = va - double(ja), pb = vb - double(jb), slope = (pb - pa) / double(b - a);
     const double em = std::max(ea, eb);
     Index u0 = -1, u1 = -1;
+    bool any = false;
     for (Index k = a + 1; k < b; ++k) {
       if (done_[at(k)]) continue;
       bool decided = false;
@@ -572,6 +585,7 @@ class ColumnWinding {
       }
       if (decided) {
         done_[at(k)] = 2;
+        any = true;
       } else {
         if (u0 < 0) u0 = k;
         u1 = k;
@@ -581,8 +595,10 @@ class ColumnWinding {
     // Next anchor: where the linear interpolation of the continuous part psi = w - js between the
     // two anchors puts |w| nearest 1/2, kept away from the ends of a long undecided range so that
     // it shrinks geometrically; the midpoint when the bound is useless.
+    // Nothing decided: the bounds are spoilt by part of the stretch (near the boundary curve), so
+    // bisect to isolate it.
     Index m = u0 + (u1 - u0) / 2;
-    if (G < std::numeric_limits<double>::infinity() && u1 > u0) {
+    if (any && G < std::numeric_limits<double>::infinity() && u1 > u0) {
       double best = std::numeric_limits<double>::infinity();
       for (Index k = u0; k <= u1; ++k) {
         if (done_[at(k)]) continue;
