@@ -25,10 +25,30 @@
 /// cycle and its winding number J is the signed crossing count above. The generalised winding
 /// number of S is then exactly w_S(p) = J(p) - w_D(p), where w_D is the solid angle of the small cap
 /// triangles over 4 pi. Since |w_D(p)| <= area(D_k) / (4 pi (|p - c_k| - R_k)^2), w_D only matters
-/// (can reach 1/2) inside a ball around each hole; there every voxel centre is evaluated exactly
-/// (Van Oosterom-Strackee solid angles over the B cap triangles) and classified by |w_S| > 1/2, and
-/// everywhere else J != 0 decides. Cost O(N_g^2 + F + crossings + V_zone * B), V_zone = voxel
-/// centres within the holes' influence balls (radius about R_k + 0.84 sqrt(area_k)).
+/// (can reach 1/2) inside a ball around each hole ("zones", radius R_k + sqrt(sum_k area_k /
+/// (4 pi 0.45))); everywhere else J != 0 decides. Inside the zones each column is solved by
+/// detail::ColumnWinding (detail/open_mesh_winding.hpp), which evaluates w_S only at a few voxel
+/// centres and decides the others by rigorous bounds:
+/// - stretches where a bound on |w_D| (per cap: area / distance^2, or its dipole term plus the
+///   first-order remainder) stays below 1/2 take J != 0, as outside the zones;
+/// - elsewhere psi = w_S - J_S (J_S the crossings of S alone) is continuous along the column (w_D's
+///   jumps at D are J_D's) and its z-derivatives are bounded by the Biot-Savart integrals of the
+///   boundary curve (grad w_S is the field of a unit current along dS: |grad w_S| <= (1/4 pi) sum_e
+///   int_e |dl| / r^2, |d2 w_S / dz2| <= (1/4 pi) sum_e int_e 2 |dl| / r^3, tighter for whole loops
+///   seen from afar), so between two evaluated centres ("anchors") every centre lies in an interval
+///   (first order from each anchor, second order about their chord); a centre whose interval misses
+///   +-1/2 by more than 1e-9 is decided, the others get new anchors (at the predicted level
+///   crossing, or bisecting) until all are decided;
+/// - an anchor is evaluated with far caps as dipoles (error bar from the Taylor remainder), then, if
+///   its margin is thinner, with every cap triangle exact, then by the per-voxel procedure of
+///   earlier versions (CapWinding::reference_label); centres within the rasterisation tolerance of a
+///   cap crossing (where the rasterised J_D and the exact w_D may disagree) always take the latter.
+/// The labels are therefore those of evaluating |J - w_D| > 1/2 at every zone centre, except where
+/// that evaluation's own rounding exceeds 1e-9 (w_S within ~1e-9 of +-1/2 and the old sum off by
+/// more than that: not seen in tests or benchmarks). Cost O(N_g^2 + F + crossings + A * (B + E)),
+/// A = anchors (VoxelSpans::winding_evaluations: a few per zone column, more near the boundary
+/// curves and where w_S stays close to 1/2), B cap triangles, E boundary edges (tree over loops
+/// and edges).
 ///
 /// **Choosing the path.** `InsideTest::closed` (default) checks in O(F), with no allocation, that
 /// the faces form a cycle: every undirected edge is used as often a->b as b->a (nonzero rule) or an

@@ -15,6 +15,7 @@
 /// ColumnWinding evaluates w_S exactly at a few voxel centres of a column ("anchors") and fills
 /// every centre whose value, propagated from the anchors with that bound, cannot reach +-1/2.
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -22,6 +23,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "descry/core/types.hpp"
@@ -188,7 +190,7 @@ class CapWinding {
 
   /// The reference classification of voxel centre p with crossing count J: |J - w_D| > 1/2, the
   /// caps whose bound exceeds 0.02 summed exactly, the others only if their bounds leave the
-  /// label open. This is the per-voxel evaluation of descry <= 0.x (bit for bit); the column
+  /// label open. This is the per-voxel evaluation of earlier versions (bit for bit); the column
   /// solver falls back to it wherever its own margin is too thin.
   bool reference_label(const Vector3& p, Index J) const {
     double wd = 0.0, rest = 0.0;
