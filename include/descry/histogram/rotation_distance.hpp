@@ -79,6 +79,9 @@ struct RotationTable {
   /// Azimuth marginals: of SH, stored twice in a row (2N values, so that a cyclic shift is an
   /// offset), and of each O_s (S x N).
   std::vector<double> coarse_marginal, offset_marginal;
+  /// The same in single precision (the first bound of L1 and intersection): coarse_marginal_f
+  /// zero-padded to 2N + 8 values.
+  std::vector<float> coarse_marginal_f, offset_marginal_f;
   /// Marginals over dimension 0 (r for the spherical binning), n1 values per azimuth row:
   /// of SH (N x n1) and of each O_s (S x N x n1): a second, tighter per-rotation bound.
   Index n1 = 1;
@@ -121,7 +124,8 @@ struct RotationTable {
   Index fine_bins() const { return coarse_phi * sub; }
   /// Bytes held (for memory planning: 8 * C * N * (S + 1) + small).
   std::size_t bytes() const {
-    return 8 * (coarse_t.size() + offsets.size() + coarse_marginal.size() + offset_marginal.size() +
+    return 4 * (coarse_marginal_f.size() + offset_marginal_f.size()) +
+           8 * (coarse_t.size() + offsets.size() + coarse_marginal.size() + offset_marginal.size() +
                 coarse_m0.size() + offset_m0.size() + cell_marginal.size() + coarse_cell_abs.size() +
                 offset_cell_abs.size()) +
            4 * (offsets_f.size() + offset_m0_f.size() + coarse_m0_f.size() + fine_cells.size()) + coarse_nonzero.size() +
@@ -204,6 +208,9 @@ inline RotationTable make_rotation_table(std::span<const double> coarse, std::sp
     for (Index p = 0; p < N; ++p)
       for (Index c = 0; c < C; ++c)
         t.offset_marginal[static_cast<std::size_t>(s) * N + p] += t.offsets[(static_cast<std::size_t>(s) * N + p) * C + c];
+  t.coarse_marginal_f.assign(t.coarse_marginal.begin(), t.coarse_marginal.end());
+  t.coarse_marginal_f.resize(t.coarse_marginal.size() + 8, 0.0f);
+  t.offset_marginal_f.assign(t.offset_marginal.begin(), t.offset_marginal.end());
   for (Index c = 0; c < C; ++c)
     for (Index f = 0; f < F; ++f) t.cell_marginal[c] += fine[static_cast<std::size_t>(c) * F + f];
   // Marginals over dimension 0: cell c = l0 * n1 + l1.
@@ -448,6 +455,38 @@ inline void shifted_abs_sums_default(const double* c, const double* o, Index n, 
 [[gnu::target("avx2")]] inline void shifted_abs_sums_avx2(const double* c, const double* o, Index n, double* out) {
   shifted_abs_sums_body(c, o, n, out);
 }
+/// The same in float, 8 shifts per vector, any n: c holds 2 n + 8 values (zero-padded) and out
+/// n + 8 (the values past n are meaningless).
+[[gnu::always_inline]] inline void shifted_abs_sums_f_body(const float* c, const float* o, Index n, float* out) {
+  typedef float v8f __attribute__((vector_size(32)));
+  typedef int v8i __attribute__((vector_size(32)));
+  const int m = 0x7fffffff;
+  const v8i mask = {m, m, m, m, m, m, m, m};
+  for (Index a = 0; a < n; a += 16) {
+    v8f s0 = {}, s1 = {};
+    const bool two = a + 8 < n;
+    for (Index ph = 0; ph < n; ++ph) {
+      const float v = o[ph];
+      const v8f b = {v, v, v, v, v, v, v, v};
+      v8f x0;
+      __builtin_memcpy(&x0, c + ph + a, sizeof x0);
+      s0 += reinterpret_cast<v8f>(reinterpret_cast<v8i>(x0 - b) & mask);
+      if (two) {
+        v8f x1;
+        __builtin_memcpy(&x1, c + ph + a + 8, sizeof x1);
+        s1 += reinterpret_cast<v8f>(reinterpret_cast<v8i>(x1 - b) & mask);
+      }
+    }
+    __builtin_memcpy(out + a, &s0, sizeof s0);
+    if (two) __builtin_memcpy(out + a + 8, &s1, sizeof s1);
+  }
+}
+inline void shifted_abs_sums_f_default(const float* c, const float* o, Index n, float* out) {
+  shifted_abs_sums_f_body(c, o, n, out);
+}
+[[gnu::target("avx2")]] inline void shifted_abs_sums_f_avx2(const float* c, const float* o, Index n, float* out) {
+  shifted_abs_sums_f_body(c, o, n, out);
+}
 #endif
 
 #if defined(DESCRY_HISTOGRAM_SIMD) && defined(__x86_64__)
@@ -565,12 +604,35 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     // vectorisable loop); the order differs from term_sum, which the slack of `limit` covers.
     std::vector<double> acc(static_cast<std::size_t>(N));
     const double* cm = p.coarse_marginal.data();
+#ifdef DESCRY_HISTOGRAM_SIMD
+    // L1 and intersection: in float, 8 shifts per vector, made a proven lower bound again by
+    // removing the float error: inputs rounded (u |c| + u |o| per term, at most u (M_p + M_q)
+    // in all), N terms summed per lane (relative (N + 4) u), 2^-149 per term for subnormals.
+    const bool single = detail::abs_diff_term<D> && p.abs_mass < 1e30 && q.abs_mass < 1e30 &&
+                        p.coarse_marginal_f.size() == 2 * static_cast<std::size_t>(N) + 8 &&
+                        q.offset_marginal_f.size() == static_cast<std::size_t>(S) * N;
+    std::vector<float> accf(single ? static_cast<std::size_t>(N) + 8 : 0);
+    const double uf = std::ldexp(1.0, -24);
+    const double f_rel = 1.0 - double(N + 4) * uf,
+                 f_abs = 1.01 * uf * (p.abs_mass + q.abs_mass) + double(N) * std::ldexp(1.0, -149);
+#endif
     for (Index s = 0; s < S; ++s) {
       const double* om = q.offset_marginal.data() + static_cast<std::size_t>(s) * N;
       bool done = false;
 #ifdef DESCRY_HISTOGRAM_SIMD
+      if (single) {
+        const float* omf = q.offset_marginal_f.data() + static_cast<std::size_t>(s) * N;
+        if (detail::cpu_has_avx2())
+          detail::shifted_abs_sums_f_avx2(p.coarse_marginal_f.data(), omf, N, accf.data());
+        else
+          detail::shifted_abs_sums_f_default(p.coarse_marginal_f.data(), omf, N, accf.data());
+        const double k = d.term(1.0, 0.0);
+        for (Index a = 0; a < N; ++a)
+          acc[static_cast<std::size_t>(a)] = k * std::max(0.0, double(accf[static_cast<std::size_t>(a)]) * f_rel - f_abs);
+        done = true;
+      }
       if constexpr (detail::abs_diff_term<D>) {
-        if (N % 4 == 0) {
+        if (!done && N % 4 == 0) {
           if (detail::cpu_has_avx2())
             detail::shifted_abs_sums_avx2(cm, om, N, acc.data());
           else
