@@ -296,7 +296,7 @@ inline void register_cmd_synth(CLI::App& app) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.6f", all_max);
     j += "  ],\n  \"max_ground_truth\": " + std::string(buf) + "\n}\n";
-    synth::detail::write_text(root / "database.json", j);
+    synth::write_text(root / "database.json", j);
     json out;
     out["output"] = da->out;
     out["people"] = da->people;
@@ -371,8 +371,8 @@ inline void register_cmd_synth(CLI::App& app) {
       js += "    {\"file\": \"" + files[k] + "\", \"class\": \"" + c + "\"}" + (k + 1 < n ? ",\n" : "\n");
     }
     js += "  ]\n}\n";
-    synth::detail::write_text(root / "classes.csv", csv);
-    synth::detail::write_text(root / "classes.json", js);
+    synth::write_text(root / "classes.csv", csv);
+    synth::write_text(root / "classes.json", js);
     json out;
     out["output"] = ha->out;
     out["classes"] = cls.size();

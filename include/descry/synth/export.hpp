@@ -63,6 +63,10 @@ inline std::string json_quote(const std::string& s) {
   }
   return q + "\"";
 }
+}  // namespace detail
+
+/// Writes `text` to the file `p` (created or truncated; bytes as given, no newline conversion).
+/// \throws IoError naming the file if it cannot be opened or the write fails (disk full).
 inline void write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
   if (!out) throw IoError(p.string(), "", "cannot open for writing");
@@ -70,7 +74,6 @@ inline void write_text(const std::filesystem::path& p, const std::string& text) 
   out.close();
   if (!out) throw IoError(p.string(), "", "write failed (disk full?)");
 }
-}  // namespace detail
 
 /// What goes into a sequence folder besides the frames.
 struct SequenceExport {
@@ -156,7 +159,7 @@ inline Eigen::MatrixXd write_sequence(const Sequence& s, const SequenceExport& i
     j += a + 1 < D.rows() ? "],\n" : "]\n";
   }
   j += "    ]\n  }\n}\n";
-  detail::write_text(dir / "sequence.json", j);
+  write_text(dir / "sequence.json", j);
   return D;
 }
 
