@@ -7,7 +7,8 @@ Usage: baseline_scipy_eigsh.py MESH.off [K]
 Builds the cotangent stiffness C and the barycentric lumped mass R with numpy (not timed), then
 times scipy.sparse.linalg.eigsh(C, k=K, M=R, sigma=-1e-6 / area, which='LM') -- shift-invert
 Lanczos (ARPACK) over a sparse LU (SuperLU) of C - sigma R, the same problem descry solves.
-Prints one JSON line: {"seconds": ..., "eigenvalues": [...], "vertices": N}.
+Prints one JSON line: {"seconds": ..., "cpu_seconds": ..., "eigenvalues": [...], "vertices": N}
+(cpu_seconds: process CPU time of the same call, less sensitive to a loaded machine).
 Needs python3-numpy and python3-scipy (Debian).
 """
 import json
@@ -71,9 +72,11 @@ def main():
     V, F = read_off(path)
     C, R, total = cotan_and_mass(V, F)
     t0 = time.perf_counter()
+    c0 = time.process_time()
     vals, _ = sla.eigsh(C, k=k, M=R, sigma=-1e-6 / total, which="LM")
     t1 = time.perf_counter()
-    print(json.dumps({"seconds": t1 - t0, "eigenvalues": sorted(vals.tolist()), "vertices": int(V.shape[0])}))
+    c1 = time.process_time()
+    print(json.dumps({"seconds": t1 - t0, "cpu_seconds": c1 - c0, "eigenvalues": sorted(vals.tolist()), "vertices": int(V.shape[0])}))
 
 
 if __name__ == "__main__":

@@ -236,7 +236,7 @@ void bm_scipy(benchmark::State& state, const std::string& fam) {
   descry::write_mesh(off, m.mesh);
   const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string cmd = python + " " + script.string() + " " + off.string() + " 3 2>/dev/null";
-  double total = 0.0;
+  double total = 0.0, cpu_total = 0.0;
   std::int64_t n = 0;
   for (auto _ : state) {
     std::string out;
@@ -253,8 +253,13 @@ void bm_scipy(benchmark::State& state, const std::string& fam) {
     const double s = std::stod(out.substr(pos + 11));
     state.SetIterationTime(s);
     total += s;
+    const auto cpos = out.find("\"cpu_seconds\": ");
+    if (cpos != std::string::npos) cpu_total += std::stod(out.substr(cpos + 15));
     ++n;
   }
+  // scipy's own process CPU time (one thread), to compare with descry's CPU time when the
+  // machine is loaded and wall times drift.
+  if (n) state.counters["cpu_ms"] = 1e3 * cpu_total / static_cast<double>(n);
   std::filesystem::remove(off);
   state.SetComplexityN(descry::num_vertices(m.mesh));
   if (n) record("scipy_eigsh_k3", m, total / static_cast<double>(n));
