@@ -210,6 +210,39 @@ TEST_SUITE("histogram") {
     CHECK(check_pair(p4, r4, c, S, L1Distance{}).shift == F - 41);
   }
 
+  TEST_CASE("the 16-bit stage (nearly flat distances): sides at other scales, near-ties") {
+    // A shape against a nearly uniform one: the distance varies with the shift by little more
+    // than the byte error, so the 15-bit stage runs, and the two sides have different word
+    // scales (one is shifted right, with its extra error bounded by its non-zero count).
+    std::mt19937 rng(5);
+    const std::array<Index, 3> c{4, 5, 12};
+    const Index S = 6, F = 72, C = 20;
+    const std::size_t n = static_cast<std::size_t>(C) * F;
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    int trials = 0;
+    for (int t = 0; t < 60; ++t) {
+      std::vector<double> shape(n, 0.0), flat(n, 0.0);
+      double ms = 0, mf = 0;
+      const double eps = std::ldexp(1.0, -6 - t % 8);  // relative ripple of the flat side
+      for (Index k = 0; k < C; ++k) {
+        const double amp = U(rng), mu = 2 * std::numbers::pi * U(rng), base = U(rng) < 0.2 ? 0.0 : U(rng);
+        for (Index f = 0; f < F; ++f) {
+          const std::size_t i = static_cast<std::size_t>(k) * F + f;
+          ms += shape[i] = amp * std::exp(3.0 * std::cos(2 * std::numbers::pi * f / F - mu));
+          mf += flat[i] = base * (1.0 + eps * (U(rng) - 0.5));
+        }
+      }
+      for (auto& x : shape) x /= ms;
+      for (auto& x : flat) x /= mf;
+      const auto a = check_pair(shape, flat, c, S, L1Distance{});
+      const auto b = check_pair(flat, shape, c, S, t % 2 ? L1Distance{} : L1Distance{});
+      CHECK(a.shift >= 0);
+      CHECK(b.shift >= 0);
+      ++trials;
+    }
+    CHECK(trials == 60);
+  }
+
   TEST_CASE("a figure against a ball (azimuth-symmetric) and a tipped figure: fast = naive") {
     ShapeHistogramOptions o;
     o.grid.placement = GridPlacement::fixed_cell;

@@ -27,8 +27,10 @@
 ///    intersection, first an 8-bit estimate of every candidate (one PSADBW per 32 cells, on
 ///    tables quantised once per descriptor), which the exact sums of the quantisation errors make
 ///    a proven interval about 0.04 wide; it keeps the shifts within about that of the best (about
-///    15 of 360 on a walking person) and is skipped for a pair whose sampled estimates spread less
-///    than the interval (a shape uniform in azimuth). Then (in increasing 8-bit bound when few are
+///    15 of 360 on a walking person); for a pair whose sampled estimates spread less than that
+///    interval (a shape nearly uniform in azimuth) the same with 15-bit words instead (an
+///    interval about 1e-3 wide, each side at its own power-of-two scale, the finer one shifted
+///    down with the extra error bounded by its count of non-zero words). Then (in increasing 8-bit bound when few are
 ///    left) an *estimate* of
 ///    every candidate, as one flat sum of N * K terms over the K cells that q occupies (rows of p
 ///    gathered onto them; p's cells that q leaves empty add a constant), in float for L1 and
@@ -116,6 +118,17 @@ struct RotationTable {
   Index fine_cells_padded8 = 0;
   std::vector<std::uint8_t> offsets_u8;
   std::vector<double> offset_err8;
+  /// The same with 15-bit words, for the stage used instead when the distance is too flat in the
+  /// shift for bytes: scale16 is the largest power of two that keeps every value <= 32767 (no
+  /// saturation); a pair with two scales brings the finer side down by a right shift, whose
+  /// extra error (< 1 per non-zero word) is bounded with the counts of non-zero words. Rows
+  /// padded so that N * fine_cells_padded16 is a multiple of 16; empty when unusable.
+  double scale16 = 0.0;
+  std::vector<std::uint16_t> coarse_u16;
+  std::vector<double> coarse_err16, coarse_nnz16;
+  Index fine_cells_padded16 = 0;
+  std::vector<std::uint16_t> offsets_u16;
+  std::vector<double> offset_err16, offset_nnz16;
   /// Sums of |value| over the azimuth per cell: of SH (C) and of each O_s (S x C).
   std::vector<double> coarse_cell_abs, offset_cell_abs;
   /// Total mass (sum of SH*) and the larger of sum |SH| and sum |SH*|.
@@ -129,7 +142,9 @@ struct RotationTable {
                 coarse_m0.size() + offset_m0.size() + cell_marginal.size() + coarse_cell_abs.size() +
                 offset_cell_abs.size()) +
            4 * (offsets_f.size() + offset_m0_f.size() + coarse_m0_f.size() + fine_cells.size()) + coarse_nonzero.size() +
-           fine_nonzero.size() + coarse_u8.size() + offsets_u8.size() + 8 * (coarse_err8.size() + offset_err8.size());
+           fine_nonzero.size() + coarse_u8.size() + offsets_u8.size() + 2 * (coarse_u16.size() + offsets_u16.size()) +
+           8 * (coarse_err8.size() + offset_err8.size() + coarse_err16.size() + offset_err16.size() +
+                coarse_nnz16.size() + offset_nnz16.size());
   }
 };
 
@@ -158,13 +173,15 @@ inline void check_layout(std::array<Index, 3> counts, Index sub, std::size_t coa
     throw InvalidArgument(std::string(who) + ": histogram sizes do not match the bin counts");
 }
 
-/// The 8-bit quantisation of the rotation table: Q(v) and its exact error |v * scale - Q(v)|
-/// (v * scale is exact: scale is a power of two).
-inline std::uint8_t quantise8(double v, double scale, double& err) {
+/// The integer quantisation of the rotation table: Q(v) = clamp(round(v * scale), 0, top), adding
+/// its exact error |v * scale - Q(v)| to err (v * scale is exact: scale is a power of two).
+template <class Q>
+inline Q quantise(double v, double scale, double top, double& err, double& nnz) {
   const double y = v * scale;
-  const double q = std::clamp(std::nearbyint(y), 0.0, 255.0);
+  const double q = std::clamp(std::nearbyint(y), 0.0, top);
   err += std::abs(y - q);
-  return static_cast<std::uint8_t>(q);
+  nnz += q != 0.0 ? 1.0 : 0.0;
+  return static_cast<Q>(q);
 }
 }  // namespace detail
 
@@ -264,22 +281,48 @@ inline RotationTable make_rotation_table(std::span<const double> coarse, std::sp
   // 1000-bin histograms (a few per cent of the voxels) near the top of the byte range.
   if (std::isfinite(t.abs_mass) && t.abs_mass < 1e300 && t.mass > 0.0 && std::isfinite(t.mass)) {
     t.scale8 = std::ldexp(1.0, 13 - static_cast<int>(std::lround(std::log2(t.mass))));
-    t.coarse_u8.resize(static_cast<std::size_t>(N) * C);
-    t.coarse_err8.assign(C, 0.0);
-    for (Index ph = 0; ph < N; ++ph)
-      for (Index c = 0; c < C; ++c)
-        t.coarse_u8[static_cast<std::size_t>(ph) * C + c] =
-            detail::quantise8(t.coarse_t[static_cast<std::size_t>(ph) * C + c], t.scale8, t.coarse_err8[c]);
     const Index K0 = static_cast<Index>(t.fine_cells.size());
-    const Index pad8 = 32 / std::gcd(N, Index(32));
-    t.fine_cells_padded8 = (K0 + pad8 - 1) / pad8 * pad8;
-    t.offsets_u8.assign(static_cast<std::size_t>(S) * N * t.fine_cells_padded8, 0);
-    t.offset_err8.assign(S, 0.0);
-    for (Index s = 0; s < S; ++s)
+    auto quantise_all = [&](auto& rows, std::vector<double>& rows_err, std::vector<double>& rows_nnz, auto& offs,
+                            std::vector<double>& offs_err, std::vector<double>& offs_nnz, Index& padded, Index lanes,
+                            double scale, double top) {
+      using Q = typename std::remove_reference_t<decltype(rows)>::value_type;
+      rows.resize(static_cast<std::size_t>(N) * C);
+      rows_err.assign(C, 0.0);
+      rows_nnz.assign(C, 0.0);
       for (Index ph = 0; ph < N; ++ph)
-        for (Index k = 0; k < K0; ++k)
-          t.offsets_u8[(static_cast<std::size_t>(s) * N + ph) * t.fine_cells_padded8 + k] = detail::quantise8(
-              t.offsets[(static_cast<std::size_t>(s) * N + ph) * C + t.fine_cells[k]], t.scale8, t.offset_err8[s]);
+        for (Index c = 0; c < C; ++c)
+          rows[static_cast<std::size_t>(ph) * C + c] = detail::quantise<Q>(
+              t.coarse_t[static_cast<std::size_t>(ph) * C + c], scale, top, rows_err[c], rows_nnz[c]);
+      const Index pad = lanes / std::gcd(N, lanes);
+      padded = (K0 + pad - 1) / pad * pad;
+      offs.assign(static_cast<std::size_t>(S) * N * padded, 0);
+      offs_err.assign(S, 0.0);
+      offs_nnz.assign(S, 0.0);
+      for (Index s = 0; s < S; ++s)
+        for (Index ph = 0; ph < N; ++ph)
+          for (Index k = 0; k < K0; ++k)
+            offs[(static_cast<std::size_t>(s) * N + ph) * padded + k] =
+                detail::quantise<Q>(t.offsets[(static_cast<std::size_t>(s) * N + ph) * C + t.fine_cells[k]], scale, top,
+                                    offs_err[s], offs_nnz[s]);
+    };
+    std::vector<double> nnz_rows, nnz_offs;  // not needed for bytes (one scale per mass bucket)
+    quantise_all(t.coarse_u8, t.coarse_err8, nnz_rows, t.offsets_u8, t.offset_err8, nnz_offs, t.fine_cells_padded8, 32,
+                 t.scale8, 255.0);
+    double top = 0.0;
+    for (double v : t.coarse_t) top = std::max(top, v);
+    for (double v : t.offsets) top = std::max(top, v);
+    if (top > 0.0 && top < 1e300) {
+      const int e = std::clamp(static_cast<int>(std::floor(std::log2(32767.0 / top))), -900, 900);
+      t.scale16 = std::ldexp(1.0, e);
+      while (top * t.scale16 > 32767.0) t.scale16 /= 2;  // log2 rounding
+      quantise_all(t.coarse_u16, t.coarse_err16, t.coarse_nnz16, t.offsets_u16, t.offset_err16, t.offset_nnz16,
+                   t.fine_cells_padded16, 16, t.scale16, 32767.0);
+      if (static_cast<std::int64_t>(N) * t.fine_cells_padded16 >= 65536) {  // its 32-bit sums could overflow
+        t.coarse_u16.clear();
+        t.offsets_u16.clear();
+        t.scale16 = 0.0;
+      }
+    }
   }
   return t;
 }
@@ -529,6 +572,64 @@ inline void byte_abs_diff_sums_sse2(const std::uint8_t* p, const std::uint8_t* q
              static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(s0, s0)));
   }
 }
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256i word_abs_diff_step_avx2(const std::uint16_t* x,
+                                                                                 const std::uint16_t* q, __m256i acc,
+                                                                                 __m256i ones, __m128i shift) {
+  const __m256i u = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x));
+  const __m256i v = _mm256_srl_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(q)), shift);
+  const __m256i d = _mm256_or_si256(_mm256_subs_epu16(u, v), _mm256_subs_epu16(v, u));
+  return _mm256_add_epi32(acc, _mm256_madd_epi16(d, ones));
+}
+/// The same over n 15-bit words (n % 16 == 0), q's words shifted right by `qshift` bits:
+/// |x - y| from two saturating subtractions, pairs summed into 32-bit lanes by PMADDWD (no
+/// overflow: n * 32767 < 2^31 for n < 65536).
+[[gnu::target("avx2")]] inline void word_abs_diff_sums_avx2(const std::uint16_t* p, const std::uint16_t* q,
+                                                           std::size_t row, std::size_t n, const std::uint8_t* want,
+                                                           Index count, std::uint64_t* out, int qshift) {
+  const __m256i ones = _mm256_set1_epi16(1);
+  const __m128i shift = _mm_cvtsi32_si128(qshift);
+  for (Index a = 0; a < count; ++a) {
+    if (!want[a]) continue;
+    const std::uint16_t* x = p + static_cast<std::size_t>(a) * row;
+    __m256i s0 = _mm256_setzero_si256(), s1 = _mm256_setzero_si256();
+    std::size_t i = 0;
+    for (; i + 32 <= n; i += 32) {
+      s0 = word_abs_diff_step_avx2(x + i, q + i, s0, ones, shift);
+      s1 = word_abs_diff_step_avx2(x + i + 16, q + i + 16, s1, ones, shift);
+    }
+    if (i < n) s0 = word_abs_diff_step_avx2(x + i, q + i, s0, ones, shift);
+    s0 = _mm256_add_epi32(s0, s1);
+    __m128i h = _mm_add_epi32(_mm256_castsi256_si128(s0), _mm256_extracti128_si256(s0, 1));
+    h = _mm_add_epi32(h, _mm_unpackhi_epi64(h, h));
+    h = _mm_add_epi32(h, _mm_srli_si128(h, 4));
+    out[a] = static_cast<std::uint32_t>(_mm_cvtsi128_si32(h));
+  }
+}
+inline void word_abs_diff_sums_sse2(const std::uint16_t* p, const std::uint16_t* q, std::size_t row, std::size_t n,
+                                    const std::uint8_t* want, Index count, std::uint64_t* out, int qshift) {
+  const __m128i ones = _mm_set1_epi16(1);
+  const __m128i shift = _mm_cvtsi32_si128(qshift);
+  for (Index a = 0; a < count; ++a) {
+    if (!want[a]) continue;
+    const std::uint16_t* x = p + static_cast<std::size_t>(a) * row;
+    __m128i s0 = _mm_setzero_si128();
+    for (std::size_t i = 0; i < n; i += 8) {
+      const __m128i u = _mm_loadu_si128(reinterpret_cast<const __m128i*>(x + i));
+      const __m128i v = _mm_srl_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q + i)), shift);
+      s0 = _mm_add_epi32(s0, _mm_madd_epi16(_mm_or_si128(_mm_subs_epu16(u, v), _mm_subs_epu16(v, u)), ones));
+    }
+    s0 = _mm_add_epi32(s0, _mm_unpackhi_epi64(s0, s0));
+    s0 = _mm_add_epi32(s0, _mm_srli_si128(s0, 4));
+    out[a] = static_cast<std::uint32_t>(_mm_cvtsi128_si32(s0));
+  }
+}
+inline void word_abs_diff_sums(const std::uint16_t* p, const std::uint16_t* q, std::size_t row, std::size_t n,
+                               const std::uint8_t* want, Index count, std::uint64_t* out, int qshift) {
+  if (cpu_has_avx2())
+    word_abs_diff_sums_avx2(p, q, row, n, want, count, out, qshift);
+  else
+    word_abs_diff_sums_sse2(p, q, row, n, want, count, out, qshift);
+}
 inline void byte_abs_diff_sums(const std::uint8_t* p, const std::uint8_t* q, std::size_t row, std::size_t n,
                                const std::uint8_t* want, Index count, std::uint64_t* out) {
   if (cpu_has_avx2())
@@ -757,77 +858,102 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       // p's gathered rows plus those of O_s,  |SAD - scale8 * (exact sum)| <= E.  About 0.01 per
       // side for the paper's histograms, so it leaves the shifts within ~0.04 of the best
       // (~15 of 360 on a walking person), at a quarter of the cost of the m0 bound it replaces.
-      if constexpr (single && detail::abs_diff_term<D>) {
-        if (use8) {
-          const Index K8 = q.fine_cells_padded8;
-          const std::size_t NK8 = static_cast<std::size_t>(N) * K8;
-          std::vector<std::uint8_t> pk8(2 * NK8, 0);
-          double ep = 0.0;
-          for (Index ph = 0; ph < N; ++ph) {
-            const std::uint8_t* row = p.coarse_u8.data() + static_cast<std::size_t>(ph) * C;
-            std::uint8_t* dst = pk8.data() + static_cast<std::size_t>(ph) * K8;
-            for (Index j = 0; j < K0; ++j) dst[j] = row[cells[j]];
-          }
-          std::copy(pk8.begin(), pk8.begin() + static_cast<std::ptrdiff_t>(NK8), pk8.begin() + static_cast<std::ptrdiff_t>(NK8));
-          for (Index j = 0; j < K0; ++j) ep += p.coarse_err8[cells[j]];
-          const double inv = 1.0 / p.scale8;  // exact: a power of two
-          const double start = kp * k_inv;    // ks is zero on this path
-          // Candidates by sub-bin offset s (the candidate list as a mask: no division, one call
-          // per s), all byte sums first, then the intervals.
-          const std::vector<std::uint8_t>& want = is_cand;
-          std::vector<std::uint64_t> sad(static_cast<std::size_t>(F));
-          // Offset s = 0 first, as a sample of the whole circle (N shifts 360 / N degrees apart):
-          // when its byte sums spread less than the interval width, the distance is too flat in
-          // the shift for this stage to exclude anything (a shape nearly uniform in azimuth).
-          detail::byte_abs_diff_sums(pk8.data(), q.offsets_u8.data(), K8, NK8, want.data(), N, sad.data());
+      // When the distance is too flat in the shift for that (a shape nearly uniform in azimuth),
+      // the same with 15-bit words (E 256 times smaller, half the speed of bytes).
+      // Returns false (and does nothing) when `probe` finds offset s = 0's sums spread less than
+      // the interval width: N shifts 360 / N degrees apart, a sample of the whole circle.
+      // Either side may be brought to a coarser scale by a right shift of `pshift` / `qshift` bits
+      // (16-bit stage): its error is then err / 2^t plus < 1 per non-zero value (`*_nnz`).
+      auto quantised_stage = [&](const auto* p_rows, const double* p_err, const double* p_nnz, int pshift,
+                                 const auto* q_off, const double* q_err, const double* q_nnz, int qshift, Index Kq,
+                                 double scale, auto kernel, bool probe) {
+        using Q = std::remove_cv_t<std::remove_pointer_t<decltype(p_rows)>>;
+        const std::size_t NKq = static_cast<std::size_t>(N) * Kq;
+        std::vector<Q> pq(2 * NKq, 0);
+        double ep = 0.0;
+        for (Index ph = 0; ph < N; ++ph) {
+          const Q* row = p_rows + static_cast<std::size_t>(ph) * C;
+          Q* dst = pq.data() + static_cast<std::size_t>(ph) * Kq;
+          for (Index j = 0; j < K0; ++j) dst[j] = static_cast<Q>(row[cells[j]] >> pshift);
+        }
+        std::copy(pq.begin(), pq.begin() + static_cast<std::ptrdiff_t>(NKq), pq.begin() + static_cast<std::ptrdiff_t>(NKq));
+        const double pdiv = std::ldexp(1.0, -pshift), qdiv = std::ldexp(1.0, -qshift);
+        for (Index j = 0; j < K0; ++j)
+          ep += p_err[cells[j]] * pdiv + (pshift > 0 ? p_nnz[cells[j]] * (1.0 - pdiv) : 0.0);
+        auto eq = [&](Index s) { return q_err[s] * qdiv + (qshift > 0 ? q_nnz[s] * (1.0 - qdiv) : 0.0); };
+        const double inv = 1.0 / scale;  // exact: a power of two
+        const double start = kp * k_inv;  // ks is zero on this path
+        // Candidates by sub-bin offset s (the candidate list as a mask: no division, one call
+        // per s), all integer sums first, then the intervals.
+        const std::vector<std::uint8_t>& want = is_cand;
+        std::vector<std::uint64_t> sum(static_cast<std::size_t>(F));
+        kernel(pq.data(), q_off, Kq, NKq, want.data(), N, sum.data());
+        if (probe) {
           std::uint64_t smin = std::numeric_limits<std::uint64_t>::max(), smax = 0;
           for (Index a = 0; a < N; ++a)
             if (want[static_cast<std::size_t>(a)]) {
-              smin = std::min(smin, sad[static_cast<std::size_t>(a)]);
-              smax = std::max(smax, sad[static_cast<std::size_t>(a)]);
+              smin = std::min(smin, sum[static_cast<std::size_t>(a)]);
+              smax = std::max(smax, sum[static_cast<std::size_t>(a)]);
             }
-          used8 = smax >= smin && double(smax - smin) > 2.0 * (ep + q.offset_err8[0]);
-          for (Index s = 1; s < S && used8; ++s)
-            detail::byte_abs_diff_sums(pk8.data(), q.offsets_u8.data() + static_cast<std::size_t>(s) * NK8, K8, NK8,
-                                       want.data() + static_cast<std::size_t>(s) * N, N,
-                                       sad.data() + static_cast<std::size_t>(s) * N);
-          // The byte sums are exact; the rest is a few double operations (relative 1e-15). The
-          // bounds grow with the byte sum: the best upper bound comes from each s's smallest sum.
-          std::vector<double> err(static_cast<std::size_t>(S));
-          for (Index s = 0; s < S && used8; ++s) {
-            err[static_cast<std::size_t>(s)] = (ep + q.offset_err8[static_cast<std::size_t>(s)]) * (1.0 + 1e-9);
-            std::uint64_t m = std::numeric_limits<std::uint64_t>::max();
-            for (Index a = 0; a < N; ++a) {
-              const std::size_t i = static_cast<std::size_t>(s * N + a);
-              if (want[i]) m = std::min(m, sad[i]);
-            }
-            if (m == std::numeric_limits<std::uint64_t>::max()) continue;
-            const double hi =
-                (start + (double(static_cast<std::int64_t>(m)) + err[static_cast<std::size_t>(s)]) * inv) * (1.0 + 1e-12);
-            U = std::min(U, k * hi * (1.0 + slack) * (1.0 + 1e-12));
+          if (!(smax >= smin && double(smax - smin) > 2.0 * (ep + eq(0)))) return false;
+        }
+        for (Index s = 1; s < S; ++s)
+          kernel(pq.data(), q_off + static_cast<std::size_t>(s) * NKq, Kq, NKq, want.data() + static_cast<std::size_t>(s) * N,
+                 N, sum.data() + static_cast<std::size_t>(s) * N);
+        // The integer sums are exact; the rest is a few double operations (relative 1e-15).
+        // The bounds grow with the sum: the best upper bound comes from each s's smallest sum.
+        std::vector<double> err(static_cast<std::size_t>(S));
+        for (Index s = 0; s < S; ++s) {
+          err[static_cast<std::size_t>(s)] = (ep + eq(s)) * (1.0 + 1e-9);
+          std::uint64_t m = std::numeric_limits<std::uint64_t>::max();
+          for (Index a = 0; a < N; ++a) {
+            const std::size_t i = static_cast<std::size_t>(s * N + a);
+            if (want[i]) m = std::min(m, sum[i]);
           }
-          const double c8 = cut(U);
-          for (Index s = 0; s < S && used8; ++s) {
-            // lo is non-decreasing in the byte sum (each operation is): the largest passing sum.
-            const double es = err[static_cast<std::size_t>(s)];
-            auto lo = [&](std::int64_t x) { return (start + (double(x) - es) * inv) * (1.0 - 1e-12); };
-            const double guess = std::floor((c8 - start) * p.scale8 + es);
-            if (!(guess > -1.0)) continue;  // no byte sum passes (or NaN)
-            constexpr std::int64_t cap = 4'000'000'000'000'000'000;  // above any byte sum
-            std::int64_t xmax = static_cast<std::int64_t>(std::min(guess, double(cap)));
-            while (xmax < cap && lo(xmax + 1) <= c8) ++xmax;
-            while (xmax >= 0 && lo(xmax) > c8) --xmax;
-            if (xmax < 0) continue;
-            for (Index a = 0; a < N; ++a) {
-              const std::size_t i = static_cast<std::size_t>(s * N + a);
-              if (want[i] && static_cast<std::int64_t>(sad[i]) <= xmax)
-                todo.emplace_back(lo(static_cast<std::int64_t>(sad[i])), S * a + s);
-            }
+          if (m == std::numeric_limits<std::uint64_t>::max()) continue;
+          const double hi =
+              (start + (double(static_cast<std::int64_t>(m)) + err[static_cast<std::size_t>(s)]) * inv) * (1.0 + 1e-12);
+          U = std::min(U, k * hi * (1.0 + slack) * (1.0 + 1e-12));
+        }
+        const double cq = cut(U);
+        for (Index s = 0; s < S; ++s) {
+          // lo is non-decreasing in the sum (each operation is): the largest passing sum.
+          const double es = err[static_cast<std::size_t>(s)];
+          auto lo = [&](std::int64_t x) { return (start + (double(x) - es) * inv) * (1.0 - 1e-12); };
+          const double guess = std::floor((cq - start) * scale + es);
+          if (!(guess > -1.0)) continue;  // no sum passes (or NaN)
+          constexpr std::int64_t cap = 4'000'000'000'000'000'000;  // above any sum
+          std::int64_t xmax = static_cast<std::int64_t>(std::min(guess, double(cap)));
+          while (xmax < cap && lo(xmax + 1) <= cq) ++xmax;
+          while (xmax >= 0 && lo(xmax) > cq) --xmax;
+          if (xmax < 0) continue;
+          for (Index a = 0; a < N; ++a) {
+            const std::size_t i = static_cast<std::size_t>(s * N + a);
+            if (want[i] && static_cast<std::int64_t>(sum[i]) <= xmax)
+              todo.emplace_back(lo(static_cast<std::int64_t>(sum[i])), S * a + s);
           }
-          if (used8 && todo.size() <= detail::few_candidates) {
-            std::sort(todo.begin(), todo.end());
-            sorted = true;
-          }
+        }
+        if (todo.size() <= detail::few_candidates) {
+          std::sort(todo.begin(), todo.end());
+          sorted = true;
+        }
+        return true;
+      };
+      if constexpr (single && detail::abs_diff_term<D>) {
+        if (use8)
+          used8 = quantised_stage(p.coarse_u8.data(), p.coarse_err8.data(), nullptr, 0, q.offsets_u8.data(),
+                                  q.offset_err8.data(), nullptr, 0, q.fine_cells_padded8, p.scale8,
+                                  detail::byte_abs_diff_sums, true);
+        const int gap = p.scale16 > 0.0 && q.scale16 > 0.0 ? std::ilogb(p.scale16) - std::ilogb(q.scale16) : 99;
+        if (!used8 && std::abs(gap) <= 12 && !q.offsets_u16.empty() && !p.coarse_u16.empty()) {
+          const int qs = std::max(0, -gap);
+          auto words = [qs](const std::uint16_t* x, const std::uint16_t* y, std::size_t row, std::size_t n,
+                            const std::uint8_t* want, Index count, std::uint64_t* out) {
+            detail::word_abs_diff_sums(x, y, row, n, want, count, out, qs);
+          };
+          used8 = quantised_stage(p.coarse_u16.data(), p.coarse_err16.data(), p.coarse_nnz16.data(), std::max(0, gap),
+                                  q.offsets_u16.data(), q.offset_err16.data(), q.offset_nnz16.data(), qs,
+                                  q.fine_cells_padded16, std::min(p.scale16, q.scale16), words, false);
         }
       }
 #endif
@@ -894,7 +1020,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         double kp = 0.0;
         for (Index c = 0; c < C; ++c)
           if (p.coarse_nonzero[c] && !q.fine_nonzero[c]) kp += p.coarse_cell_abs[c];
-        const bool use8 = p.scale8 > 0.0 && p.scale8 == q.scale8 && !q.offsets_u8.empty();
+        const bool use8 = p.scale8 > 0.0 && p.scale8 == q.scale8 && !q.offsets_u8.empty() && !p.coarse_u8.empty();
         search(q.offsets_f.data(), q.fine_cells, q.fine_cells_padded, d.term(1.0, 0.0) * kp,
                std::vector<double>(static_cast<std::size_t>(S), 0.0), C > p.n1 ? q.offset_m0_f.data() : nullptr,
                use8);
