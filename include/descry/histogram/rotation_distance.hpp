@@ -30,9 +30,8 @@
 ///    15 of 360 on a walking person); for a pair whose sampled estimates spread less than that
 ///    interval (a shape nearly uniform in azimuth) the same with 15-bit words instead (an
 ///    interval about 1e-3 wide, each side at its own power-of-two scale, the finer one shifted
-///    down with the extra error bounded by its count of non-zero words). Then (in increasing 8-bit bound when few are
-///    left) an *estimate* of
-///    every candidate, as one flat sum of N * K terms over the K cells that q occupies (rows of p
+///    down with the extra error bounded by its count of non-zero words). Then (in increasing
+///    integer bound when few are left) an *estimate* of every candidate, as one flat sum of N * K terms over the K cells that q occupies (rows of p
 ///    gathered onto them; p's cells that q leaves empty add a constant), in float for L1 and
 ///    intersection (twice the SIMD lanes), with early exit, every 6th candidate first. A rigorous
 ///    rounding analysis (inputs and block sums in float, orders in double) turns an estimate into
