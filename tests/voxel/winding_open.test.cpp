@@ -149,7 +149,8 @@ TEST_SUITE("voxel") {
 
   TEST_CASE("cap bounds: estimate, |w_D| bound and gradient bound hold against exact values") {
     // Caps of a sphere with two holes, built as voxelize builds them (cone from the loop mean).
-    const auto s = holes_in_sphere(test::icosphere(2), {{0, 0, 1}, {1, 1, 0}}, 0.6);
+    // icosphere(3): holes of more than 24 edges, so the piece trees of large caps are exercised.
+    const auto s = holes_in_sphere(test::icosphere(3), {{0, 0, 1}, {1, 1, 0}}, 0.6);
     const auto be = boundary_edges(s);
     REQUIRE_FALSE(be.empty());
     // One component per hole: group by the hole direction of the edge.
