@@ -632,7 +632,8 @@ class SparseLdlt {
 
  private:
   // flops_per_entry < 0: not predicted (CHOLMOD's analysis decides for `automatic`).
-  void init(const Eigen::SparseMatrix<double>& A, const char* who, LdltBackend backend, double flops_per_entry) {
+  void init(const Eigen::SparseMatrix<double>& A, const char* who, [[maybe_unused]] LdltBackend backend,
+            [[maybe_unused]] double flops_per_entry) {
     if (A.rows() != A.cols() || P_.size() != A.rows())
       throw InvalidArgument(std::string(who) + ": matrix and permutation sizes differ");
     if (backend_ == LdltBackend::cholmod) {
