@@ -243,6 +243,27 @@ def machine(build, contexts, info):
         f"total {info.get('total_seconds', '?')} s for all binaries",
         f"- Load: before `{info.get('uptime_before', '?').strip()}`; after `{info.get('uptime_after', '?').strip()}`",
     ]
+    # Binaries whose JSON is newer than the suite run (re-run alone after later commits).
+    import datetime as _dt
+
+    def _when(text):
+        try:
+            return _dt.datetime.fromisoformat(str(text).replace("Z", "+00:00"))
+        except ValueError:
+            return None
+
+    start = _when(info.get("date_utc", ""))
+    end = start + _dt.timedelta(seconds=float(info.get("total_seconds", 0)) + 60) if start else None
+    later = []
+    for binary, c in sorted(contexts.items()):
+        when = _when(c.get("date", ""))
+        date = when.strftime("%Y-%m-%d %H:%M") if when else ""
+        if when and end and when > end:
+            load = c.get("load_avg") or []
+            later.append(f"{binary} at {date} UTC" + (f" (load {load[0]:.2f})" if load else ""))
+    if later:
+        lines.append("- Re-run alone after the suite run (their tables and ratios come from these runs): " +
+                     ", ".join(later))
     return "\n".join(lines)
 
 
@@ -462,6 +483,10 @@ BASELINES = [
      r"^BM_RotationDistance_WalkSequence<After>(?P<key>)$", r"^BM_RotationDistance_WalkSequenceNaive(?P<key>)$"),
     ("bench_histogram", "rotation distance: this search / the previous one (same run)",
      r"^BM_RotationDistance_(?P<key>\w+)<After>$", r"^BM_RotationDistance_(?P<key>\w+)<Before>$"),
+    ("bench_winding", "open-mesh voxelisation: column solver / previous per-voxel evaluation",
+     r"^BM_WindingVoxelize<Solver>/(?P<key>mesh:\d+/grid:\d+)$", r"^BM_WindingVoxelize<OldPerVoxel>/(?P<key>mesh:\d+/grid:\d+)$"),
+    ("bench_winding", "open-mesh voxelisation: column solver / closed path on the capped mesh",
+     r"^BM_WindingVoxelize<Solver>/(?P<key>mesh:\d+/grid:\d+)$", r"^BM_WindingVoxelize<ClosedPath>/(?P<key>mesh:\d+/grid:\d+)$"),
     ("bench_reeb", "Reeb builder / bare edge table (adjacency)", r"^BM_ReebBuild/(?P<key>mesh:\d+)/R:6$",
      r"^BM_Adjacency/(?P<key>mesh:\d+)$"),
     ("bench_graph_descriptors", "SRG dissimilarity: assignment / all-pairs sum (eq. 6)",
