@@ -463,6 +463,7 @@ void BM_WindingVoxelize(benchmark::State& st) {
   st.counters["faces"] = double(num_faces(M == ClosedPath ? c.closed : c.open));
   st.counters["evaluations"] = double(v.winding_evaluations);
   st.counters["reference_evals"] = double(v.winding_reference_evaluations);
+  st.counters["gradient_bounds"] = double(v.winding_gradient_bounds);
   if constexpr (M == Solver) {
     // The labels must be those of the per-voxel evaluation (checked once, outside the timing, at
     // the grids where the old method is affordable).

@@ -225,4 +225,78 @@ TEST_SUITE("voxel") {
       CHECK(d2 >= best - 0.05 * std::sqrt(best) - 1e-3);
     }
   }
+
+  TEST_CASE("cap bounds: seven holes, estimate (far, near, exact) and |w_D| bound against exact values") {
+    // Sphere with 7 holes, points near and far (the dipole / area branches of far caps), and the
+    // vectorised exact sum (tolerance 0) against the plain one.
+    const std::vector<Vector3> dirs{{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}, {1, 1, 1}};
+    const auto s = holes_in_sphere(test::icosphere(2), dirs, 0.35);
+    const auto be = boundary_edges(s);
+    REQUIRE_FALSE(be.empty());
+    std::vector<detail::WindingCap> caps;
+    std::vector<std::pair<Vector3, Vector3>> edges;
+    std::vector<Index> mult;
+    std::vector<std::size_t> offset{0};
+    std::vector<Vector3> apex;
+    std::vector<double> radius, area;
+    for (std::size_t hole = 0; hole < dirs.size(); ++hole) {
+      // An edge belongs to the hole whose direction is nearest to its first vertex.
+      std::vector<BoundaryEdge> mine;
+      for (const auto& e : be) {
+        const Vector3 u = Vector3(s.V.row(e.from)).normalized();
+        std::size_t best = 0;
+        for (std::size_t h = 1; h < dirs.size(); ++h)
+          if (u.dot(dirs[h].normalized()) > u.dot(dirs[best].normalized())) best = h;
+        if (best == hole) mine.push_back(e);
+      }
+      REQUIRE_FALSE(mine.empty());
+      Vector3 c = Vector3::Zero();
+      for (const auto& e : mine) c += Vector3(s.V.row(e.from));
+      c /= double(mine.size());
+      double r = 0, a = 0;
+      for (const auto& e : mine) {
+        const Vector3 u = s.V.row(e.from), v = s.V.row(e.to);
+        caps.push_back({c, v, u, e.multiplicity});
+        edges.emplace_back(u, v);
+        mult.push_back(e.multiplicity);
+        r = std::max(r, (u - c).norm());
+        a += 0.5 * (v - c).cross(u - c).norm();
+      }
+      offset.push_back(caps.size());
+      apex.push_back(c);
+      radius.push_back(r);
+      area.push_back(a);
+    }
+    const detail::CapWinding cw(caps, offset, apex, radius, area, edges, mult);
+    REQUIRE(cw.num_components() == dirs.size());
+    auto wd = [&](const Vector3& p) {
+      double w = 0;
+      for (std::size_t q = 0; q < cw.num_components(); ++q) w += cw.component_winding(q, p);
+      return w;
+    };
+    std::mt19937 rng(11);
+    int approximated = 0;
+    for (double range : {1.5, 4.0, 12.0}) {
+      std::uniform_real_distribution<double> U(-range, range);
+      for (int t = 0; t < 150; ++t) {
+        const Vector3 p(U(rng), U(rng), U(rng));
+        const double exact = wd(p);
+        for (double tol : {1e-4, 1e-2, 1.0}) {
+          const auto e = cw.estimate(p, tol);
+          CHECK(std::abs(e.value - exact) <= e.error + 1e-12);
+          approximated += e.error > 1e-9;
+        }
+        CHECK(std::abs(cw.estimate(p, 0.0).value - exact) <= 1e-11);
+        const double zb = p.z() + std::abs(U(rng)) / 3;
+        const double B = cw.value_bound(p.x(), p.y(), p.z(), zb);
+        for (double z = p.z(); z <= zb; z += (zb - p.z()) / 8 + 1e-9)
+          CHECK(std::abs(wd(Vector3(p.x(), p.y(), z))) <= B + 1e-12);
+      }
+    }
+    CHECK(approximated > 100);
+    // Far away the bound is small and the whole cluster is taken at once: still >= |w_D|.
+    const Vector3 far(30.0, -20.0, 10.0);
+    CHECK(cw.value_bound(far.x(), far.y(), far.z(), far.z() + 1.0) < 0.01);
+    CHECK(std::abs(wd(far)) <= cw.value_bound(far.x(), far.y(), far.z(), far.z() + 1.0));
+  }
 }

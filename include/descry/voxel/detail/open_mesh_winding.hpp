@@ -25,6 +25,9 @@
 #include <numbers>
 #include <utility>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "descry/core/types.hpp"
 
@@ -100,20 +103,19 @@ class CapWinding {
         vector_area_[q] += 0.5 * double(c.weight) * (c.b - c.a).cross(c.c - c.a);
       }
     for (const Vector3& a : vector_area_) vector_norm_.push_back(a.norm());
-    // Distinct vertices per component (exact coordinate matches), triangles as local indices.
-    vert_offset_.push_back(0);
-    tri_.resize(caps_.size());
-    for (std::size_t q = 0; q < apex_.size(); ++q) {
-      const std::size_t base = verts_.size();
-      auto local = [&](const Vector3& x) {
-        for (std::size_t v = base; v < verts_.size(); ++v)
-          if (verts_[v] == x) return static_cast<std::uint32_t>(v - base);
-        verts_.push_back(x);
-        return static_cast<std::uint32_t>(verts_.size() - 1 - base);
-      };
-      for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t)
-        tri_[t] = {local(caps_[t].a), local(caps_[t].b), local(caps_[t].c)};
-      vert_offset_.push_back(verts_.size());
+    // Coordinates of the triangles' other two corners as a structure of arrays for the
+    // vectorised evaluation, which takes the apex from apex_ (checked here: every cap triangle of
+    // component q starts at apex_[q], as voxelize builds them; else the plain sum is used).
+    for (std::size_t q = 0; q < apex_.size(); ++q)
+      for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t) apex_shared_ = apex_shared_ && caps_[t].a == apex_[q];
+    for (const WindingCap& c : caps_) {
+      soa_bx_.push_back(c.b.x());
+      soa_by_.push_back(c.b.y());
+      soa_bz_.push_back(c.b.z());
+      soa_cx_.push_back(c.c.x());
+      soa_cy_.push_back(c.c.y());
+      soa_cz_.push_back(c.c.z());
+      soa_weight_.push_back(c.weight);
     }
     build_edge_tree(edges, multiplicity);
   }
@@ -135,26 +137,68 @@ class CapWinding {
   /// angle in (-pi/2, pi/2), so factors are multiplied while the running product has a positive
   /// real part, and taken out by one arctangent when it has not; a triangle with d <= 0 (a large
   /// solid angle, close to p) takes its own. Equal to component_winding up to rounding (relative
-  /// 1e-15 per factor).
+  /// 1e-15 per factor). Numerators and denominators are computed first, two triangles per SSE2
+  /// step; four independent products (triangle index mod 4) shorten the multiplication chain.
   double component_winding_grouped(std::size_t q, const Vector3& p) const {
-    // Vectors from p to the component's distinct vertices, and their lengths, once.
-    const std::size_t v0 = vert_offset_[q], v1 = vert_offset_[q + 1];
-    rel_.resize(v1 - v0);
-    for (std::size_t v = v0; v < v1; ++v) {
-      const Vector3 r = verts_[v] - p;
-      rel_[v - v0] = {r.x(), r.y(), r.z(), r.norm()};
+    if (!apex_shared_) return component_winding(q, p);
+    // The numerators and denominators first, in a loop without branches over the triangles'
+    // coordinates (structure of arrays: it vectorises); the cone's apex is shared by all.
+    const std::size_t t0 = offset_[q], t1 = offset_[q + 1], n = t1 - t0;
+    num_.resize(n);
+    den_.resize(n);
+    const Vector3 A = apex_[q] - p;
+    const double ax = A.x(), ay = A.y(), az = A.z(), la = A.norm();
+    const double px = p.x(), py = p.y(), pz = p.z();
+    const double* const bx = soa_bx_.data() + t0;
+    const double* const by = soa_by_.data() + t0;
+    const double* const bz = soa_bz_.data() + t0;
+    const double* const cx = soa_cx_.data() + t0;
+    const double* const cy = soa_cy_.data() + t0;
+    const double* const cz = soa_cz_.data() + t0;
+    double* const nu = num_.data();
+    double* const de = den_.data();
+    std::size_t i0 = 0;
+#if defined(__SSE2__)
+    // Two triangles per step (SSE2 is part of x86-64).
+    {
+      const __m128d Px = _mm_set1_pd(px), Py = _mm_set1_pd(py), Pz = _mm_set1_pd(pz);
+      const __m128d Ax = _mm_set1_pd(ax), Ay = _mm_set1_pd(ay), Az = _mm_set1_pd(az), La = _mm_set1_pd(la);
+      for (; i0 + 2 <= n; i0 += 2) {
+        const __m128d Bx = _mm_sub_pd(_mm_loadu_pd(bx + i0), Px), By = _mm_sub_pd(_mm_loadu_pd(by + i0), Py),
+                      Bz = _mm_sub_pd(_mm_loadu_pd(bz + i0), Pz);
+        const __m128d Cx = _mm_sub_pd(_mm_loadu_pd(cx + i0), Px), Cy = _mm_sub_pd(_mm_loadu_pd(cy + i0), Py),
+                      Cz = _mm_sub_pd(_mm_loadu_pd(cz + i0), Pz);
+        const __m128d lb = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(Bx, Bx), _mm_mul_pd(By, By)), _mm_mul_pd(Bz, Bz)));
+        const __m128d lc = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(Cx, Cx), _mm_mul_pd(Cy, Cy)), _mm_mul_pd(Cz, Cz)));
+        const __m128d kx = _mm_sub_pd(_mm_mul_pd(By, Cz), _mm_mul_pd(Bz, Cy));
+        const __m128d ky = _mm_sub_pd(_mm_mul_pd(Bz, Cx), _mm_mul_pd(Bx, Cz));
+        const __m128d kz = _mm_sub_pd(_mm_mul_pd(Bx, Cy), _mm_mul_pd(By, Cx));
+        const __m128d nm = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, kx), _mm_mul_pd(Ay, ky)), _mm_mul_pd(Az, kz));
+        const __m128d ab = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, Bx), _mm_mul_pd(Ay, By)), _mm_mul_pd(Az, Bz));
+        const __m128d ac = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, Cx), _mm_mul_pd(Ay, Cy)), _mm_mul_pd(Az, Cz));
+        const __m128d bc = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Bx, Cx), _mm_mul_pd(By, Cy)), _mm_mul_pd(Bz, Cz));
+        const __m128d dn = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_mul_pd(La, lb), lc), _mm_mul_pd(ab, lc)),
+                                      _mm_add_pd(_mm_mul_pd(ac, lb), _mm_mul_pd(bc, La)));
+        _mm_storeu_pd(nu + i0, nm);
+        _mm_storeu_pd(de + i0, dn);
+      }
     }
-    // Two independent products (even and odd triangles) halve the multiplication chain.
+#endif
+    for (std::size_t i = i0; i < n; ++i) {
+      const double Bx = bx[i] - px, By = by[i] - py, Bz = bz[i] - pz;
+      const double Cx = cx[i] - px, Cy = cy[i] - py, Cz = cz[i] - pz;
+      const double lb = sqrt_nonneg(Bx * Bx + By * By + Bz * Bz), lc = sqrt_nonneg(Cx * Cx + Cy * Cy + Cz * Cz);
+      nu[i] = ax * (By * Cz - Bz * Cy) + ay * (Bz * Cx - Bx * Cz) + az * (Bx * Cy - By * Cx);
+      de[i] = la * lb * lc + (ax * Bx + ay * By + az * Bz) * lc + (ax * Cx + ay * Cy + az * Cz) * lb +
+              (Bx * Cx + By * Cy + Bz * Cz) * la;
+    }
+    // Four independent products (triangle index mod 4) shorten the multiplication chain.
     double total = 0.0;
-    double re[2] = {1.0, 1.0}, im[2] = {0.0, 0.0};
-    for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t) {
-      const Rel& A = rel_[tri_[t][0]];
-      const Rel& B = rel_[tri_[t][1]];
-      const Rel& C = rel_[tri_[t][2]];
-      const double num = A.x * (B.y * C.z - B.z * C.y) + A.y * (B.z * C.x - B.x * C.z) + A.z * (B.x * C.y - B.y * C.x);
-      const double den = A.l * B.l * C.l + (A.x * B.x + A.y * B.y + A.z * B.z) * C.l +
-                         (A.x * C.x + A.y * C.y + A.z * C.z) * B.l + (B.x * C.x + B.y * C.y + B.z * C.z) * A.l;
-      const Index weight = caps_[t].weight;
+    double re[4] = {1.0, 1.0, 1.0, 1.0}, im[4] = {0.0, 0.0, 0.0, 0.0};
+    const Index* const wt = soa_weight_.data() + t0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double num = nu[i], den = de[i];
+      const Index weight = wt[i];
       if (weight != 1 || !(den > 0.0)) {
         total += double(weight) * 2.0 * std::atan2(num, den);
         continue;
@@ -162,7 +206,7 @@ class CapWinding {
       // Invariant per product: its argument is its partial sum S, |S| < pi / 2 (re > 0); a factor
       // with den > 0 adds less than pi / 2, so the new argument is still the sum; once it
       // leaves (-pi / 2, pi / 2) it is taken out.
-      const int s = static_cast<int>(t & 1);
+      const int s = static_cast<int>(i & 3);
       const double r2 = re[s] * den - im[s] * num, i2 = re[s] * num + im[s] * den;
       re[s] = r2;
       im[s] = i2;
@@ -177,7 +221,7 @@ class CapWinding {
         im[s] = 0.0;
       }
     }
-    for (int s = 0; s < 2; ++s)
+    for (int s = 0; s < 4; ++s)
       if (im[s] != 0.0) total += 2.0 * std::atan2(im[s], re[s]);
     return total / (4.0 * std::numbers::pi);
   }
@@ -419,13 +463,20 @@ class CapWinding {
   std::vector<double> radius_, area_;
   std::vector<Vector3> vector_area_;
   std::vector<double> vector_norm_;
-  std::vector<Vector3> verts_;                       // distinct cap vertices, per component
-  std::vector<std::size_t> vert_offset_;
-  std::vector<std::array<std::uint32_t, 3>> tri_;    // cap triangles as local vertex indices
-  struct Rel {
-    double x, y, z, l;
-  };
-  mutable std::vector<Rel> rel_;                     // scratch of component_winding_grouped
+  bool apex_shared_ = true;  // every cap triangle (a, b, c) of component q has a == apex_[q]
+  std::vector<double> soa_bx_, soa_by_, soa_bz_, soa_cx_, soa_cy_, soa_cz_;  // cap triangles' b, c
+  std::vector<Index> soa_weight_;
+  mutable std::vector<double> num_, den_;            // scratch of component_winding_grouped
+
+  // sqrt of a value >= 0 (a sum of squares) without the errno path of std::sqrt, which keeps
+  // the compiler from vectorising a loop that calls it.
+  static double sqrt_nonneg(double x) {
+#if defined(__GNUC__)
+    return __builtin_sqrt(x);
+#else
+    return std::sqrt(x);
+#endif
+  }
   std::vector<Edge> edges_;
   std::vector<EdgeNode> nodes_;
 };
