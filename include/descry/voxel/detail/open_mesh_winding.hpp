@@ -138,7 +138,8 @@ class CapWinding {
   /// real part, and taken out by one arctangent when it has not; a triangle with d <= 0 (a large
   /// solid angle, close to p) takes its own. Equal to component_winding up to rounding (relative
   /// 1e-15 per factor). Numerators and denominators are computed first, two triangles per SSE2
-  /// step; four independent products (triangle index mod 4) shorten the multiplication chain.
+  /// step; four independent products (triangle index mod 4) shorten the multiplication chain and
+  /// are joined in pairs at the end.
   double component_winding_grouped(std::size_t q, const Vector3& p) const {
     if (!apex_shared_) return component_winding(q, p);
     // The numerators and denominators first, in a loop without branches over the triangles'
@@ -221,8 +222,12 @@ class CapWinding {
         im[s] = 0.0;
       }
     }
-    for (int s = 0; s < 4; ++s)
-      if (im[s] != 0.0) total += 2.0 * std::atan2(im[s], re[s]);
+    // Each product ends with a positive real part (argument in (-pi/2, pi/2)), so the product of
+    // two has the exact sum of their arguments in (-pi, pi): two arctangents for the four.
+    for (int s = 0; s < 4; s += 2) {
+      const double r = re[s] * re[s + 1] - im[s] * im[s + 1], i = re[s] * im[s + 1] + im[s] * re[s + 1];
+      if (i != 0.0 || r < 0.0) total += 2.0 * std::atan2(i, r);
+    }
     return total / (4.0 * std::numbers::pi);
   }
 
