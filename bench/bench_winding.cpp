@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -438,6 +439,12 @@ const Case& mesh_case(int id) {
 
 enum Method { Solver, OldPerVoxel, ClosedPath };
 
+// DESCRY_BENCH_LARGE=1: every per-voxel baseline and label check (see old_cases).
+bool large() {
+  const char* e = std::getenv("DESCRY_BENCH_LARGE");
+  return e && std::string(e) != "0" && std::string(e) != "";
+}
+
 template <Method M>
 void BM_WindingVoxelize(benchmark::State& st) {
   const Case& c = mesh_case(static_cast<int>(st.range(0)));
@@ -467,7 +474,7 @@ void BM_WindingVoxelize(benchmark::State& st) {
   if constexpr (M == Solver) {
     // The labels must be those of the per-voxel evaluation (checked once, outside the timing, at
     // the grids where the old method is affordable).
-    if (st.range(1) <= 128) {
+    if (st.range(1) <= (large() ? 128 : 64)) {
       const auto ref = legacy::voxelize_exact_per_voxel(c.open, g, {InsideTest::winding});
       st.counters["same_as_old"] = ref.spans == v.spans ? 1.0 : 0.0;
     }
@@ -481,8 +488,14 @@ void cases(benchmark::internal::Benchmark* b) {
     for (int n : {64, 128, 200}) b->Args({m, n});
   b->Unit(benchmark::kMillisecond);
 }
+// The per-voxel baseline takes 20-90 s per mesh at N_g = 200 (200 s in all): by default only the
+// elephant there, so that the whole suite stays within ~10 minutes; DESCRY_BENCH_LARGE=1 runs all.
 void old_cases(benchmark::internal::Benchmark* b) {
-  cases(b);
+  b->ArgNames({"mesh", "grid"});
+  for (int m = 0; m < 4; ++m)
+    for (int n : {64, 128, 200})
+      if (n < 200 || m == 0 || large()) b->Args({m, n});
+  b->Unit(benchmark::kMillisecond);
   b->Iterations(1);  // seconds per call at N_g = 200
 }
 
