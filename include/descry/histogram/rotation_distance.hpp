@@ -467,38 +467,8 @@ template <class T>
 #endif
 
 #ifdef DESCRY_HISTOGRAM_SIMD
-/// out[a] = sum_{ph < n} |c[ph + a] - o[ph]| for a < n (n % 4 == 0), accumulated in registers.
-[[gnu::always_inline]] inline void shifted_abs_sums_body(const double* c, const double* o, Index n, double* out) {
-  typedef double v4d __attribute__((vector_size(32)));
-  typedef long long v4l __attribute__((vector_size(32)));
-  const long long m = 0x7fffffffffffffffLL;
-  const v4l mask = {m, m, m, m};
-  for (Index a = 0; a < n; a += 8) {
-    v4d s0 = {}, s1 = {};
-    const bool two = a + 8 <= n;
-    for (Index ph = 0; ph < n; ++ph) {
-      const v4d b = {o[ph], o[ph], o[ph], o[ph]};
-      v4d x0;
-      __builtin_memcpy(&x0, c + ph + a, sizeof x0);
-      s0 += reinterpret_cast<v4d>(reinterpret_cast<v4l>(x0 - b) & mask);
-      if (two) {
-        v4d x1;
-        __builtin_memcpy(&x1, c + ph + a + 4, sizeof x1);
-        s1 += reinterpret_cast<v4d>(reinterpret_cast<v4l>(x1 - b) & mask);
-      }
-    }
-    __builtin_memcpy(out + a, &s0, sizeof s0);
-    if (two) __builtin_memcpy(out + a + 4, &s1, sizeof s1);
-  }
-}
-inline void shifted_abs_sums_default(const double* c, const double* o, Index n, double* out) {
-  shifted_abs_sums_body(c, o, n, out);
-}
-[[gnu::target("avx2")]] inline void shifted_abs_sums_avx2(const double* c, const double* o, Index n, double* out) {
-  shifted_abs_sums_body(c, o, n, out);
-}
-/// The same in float, 8 shifts per vector, any n: c holds 2 n + 8 values (zero-padded) and out
-/// n + 8 (the values past n are meaningless).
+/// out[a] = sum_{ph < n} |c[ph + a] - o[ph]| for a < n, in float, 8 shifts per vector, accumulated in
+/// registers: c holds 2 n + 8 values (zero-padded) and out n + 8 (the values past n are meaningless).
 [[gnu::always_inline]] inline void shifted_abs_sums_f_body(const float* c, const float* o, Index n, float* out) {
   typedef float v8f __attribute__((vector_size(32)));
   typedef int v8i __attribute__((vector_size(32)));
@@ -730,17 +700,6 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         for (Index a = 0; a < N; ++a)
           acc[static_cast<std::size_t>(a)] = k * std::max(0.0, double(accf[static_cast<std::size_t>(a)]) * f_rel - f_abs);
         done = true;
-      }
-      if constexpr (detail::abs_diff_term<D>) {
-        if (!done && N % 4 == 0) {
-          if (detail::cpu_has_avx2())
-            detail::shifted_abs_sums_avx2(cm, om, N, acc.data());
-          else
-            detail::shifted_abs_sums_default(cm, om, N, acc.data());
-          const double k = d.term(1.0, 0.0);
-          for (double& x : acc) x *= k;
-          done = true;
-        }
       }
 #endif
       if (!done) {
