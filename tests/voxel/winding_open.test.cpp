@@ -84,8 +84,45 @@ void check_against_reference(const EigenMesh& m, const VoxelGrid& g) {
   CHECK(v.winding_reference_evaluations <= v.winding_evaluations);
 }
 
+/// The caps of `s` as voxelize builds them (a cone from each loop's mean), one component per
+/// group: hole_of(edge) names the group (0 .. holes-1) of each boundary edge.
+template <class HoleOf>
+detail::CapWinding caps_by_hole(const EigenMesh& s, const std::vector<BoundaryEdge>& be, std::size_t holes,
+                                HoleOf hole_of) {
+  std::vector<detail::WindingCap> caps;
+  std::vector<std::pair<Vector3, Vector3>> edges;
+  std::vector<Index> mult;
+  std::vector<std::size_t> offset{0};
+  std::vector<Vector3> apex;
+  std::vector<double> radius, area;
+  for (std::size_t hole = 0; hole < holes; ++hole) {
+    std::vector<BoundaryEdge> mine;
+    for (const auto& e : be)
+      if (hole_of(e) == hole) mine.push_back(e);
+    REQUIRE_FALSE(mine.empty());
+    Vector3 c = Vector3::Zero();
+    for (const auto& e : mine) c += Vector3(s.V.row(e.from));
+    c /= double(mine.size());
+    double r = 0, a = 0;
+    for (const auto& e : mine) {
+      const Vector3 u = s.V.row(e.from), v = s.V.row(e.to);
+      caps.push_back({c, v, u, e.multiplicity});
+      edges.emplace_back(u, v);
+      mult.push_back(e.multiplicity);
+      r = std::max(r, (u - c).norm());
+      a += 0.5 * (v - c).cross(u - c).norm();
+    }
+    offset.push_back(caps.size());
+    apex.push_back(c);
+    radius.push_back(r);
+    area.push_back(a);
+  }
+  return detail::CapWinding(caps, offset, apex, radius, area, edges, mult);
+}
+
 }  // namespace open_winding_test
 
+using open_winding_test::caps_by_hole;
 using open_winding_test::check_against_reference;
 using open_winding_test::holes_in_sphere;
 using open_winding_test::keep_faces;
@@ -154,36 +191,9 @@ TEST_SUITE("voxel") {
     const auto be = boundary_edges(s);
     REQUIRE_FALSE(be.empty());
     // One component per hole: group by the hole direction of the edge.
-    std::vector<detail::WindingCap> caps;
-    std::vector<std::pair<Vector3, Vector3>> edges;
-    std::vector<Index> mult;
-    std::vector<std::size_t> offset{0};
-    std::vector<Vector3> apex;
-    std::vector<double> radius, area;
-    for (int hole = 0; hole < 2; ++hole) {
-      std::vector<BoundaryEdge> mine;
-      for (const auto& e : be) {
-        const bool top = s.V(e.from, 2) > 0.3;
-        if (top == (hole == 0)) mine.push_back(e);
-      }
-      Vector3 c = Vector3::Zero();
-      for (const auto& e : mine) c += Vector3(s.V.row(e.from));
-      c /= double(mine.size());
-      double r = 0, a = 0;
-      for (const auto& e : mine) {
-        const Vector3 u = s.V.row(e.from), v = s.V.row(e.to);
-        caps.push_back({c, v, u, e.multiplicity});
-        edges.emplace_back(u, v);
-        mult.push_back(e.multiplicity);
-        r = std::max(r, (u - c).norm());
-        a += 0.5 * (v - c).cross(u - c).norm();
-      }
-      offset.push_back(caps.size());
-      apex.push_back(c);
-      radius.push_back(r);
-      area.push_back(a);
-    }
-    const detail::CapWinding cw(caps, offset, apex, radius, area, edges, mult);
+    const detail::CapWinding cw = caps_by_hole(s, be, 2, [&](const BoundaryEdge& e) -> std::size_t {
+      return s.V(e.from, 2) > 0.3 ? 0 : 1;
+    });
     auto wd = [&](const Vector3& p) { return cw.component_winding(0, p) + cw.component_winding(1, p); };
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> U(-3.0, 3.0);
@@ -233,41 +243,14 @@ TEST_SUITE("voxel") {
     const auto s = holes_in_sphere(test::icosphere(2), dirs, 0.35);
     const auto be = boundary_edges(s);
     REQUIRE_FALSE(be.empty());
-    std::vector<detail::WindingCap> caps;
-    std::vector<std::pair<Vector3, Vector3>> edges;
-    std::vector<Index> mult;
-    std::vector<std::size_t> offset{0};
-    std::vector<Vector3> apex;
-    std::vector<double> radius, area;
-    for (std::size_t hole = 0; hole < dirs.size(); ++hole) {
-      // An edge belongs to the hole whose direction is nearest to its first vertex.
-      std::vector<BoundaryEdge> mine;
-      for (const auto& e : be) {
-        const Vector3 u = Vector3(s.V.row(e.from)).normalized();
-        std::size_t best = 0;
-        for (std::size_t h = 1; h < dirs.size(); ++h)
-          if (u.dot(dirs[h].normalized()) > u.dot(dirs[best].normalized())) best = h;
-        if (best == hole) mine.push_back(e);
-      }
-      REQUIRE_FALSE(mine.empty());
-      Vector3 c = Vector3::Zero();
-      for (const auto& e : mine) c += Vector3(s.V.row(e.from));
-      c /= double(mine.size());
-      double r = 0, a = 0;
-      for (const auto& e : mine) {
-        const Vector3 u = s.V.row(e.from), v = s.V.row(e.to);
-        caps.push_back({c, v, u, e.multiplicity});
-        edges.emplace_back(u, v);
-        mult.push_back(e.multiplicity);
-        r = std::max(r, (u - c).norm());
-        a += 0.5 * (v - c).cross(u - c).norm();
-      }
-      offset.push_back(caps.size());
-      apex.push_back(c);
-      radius.push_back(r);
-      area.push_back(a);
-    }
-    const detail::CapWinding cw(caps, offset, apex, radius, area, edges, mult);
+    // An edge belongs to the hole whose direction is nearest to its first vertex.
+    const detail::CapWinding cw = caps_by_hole(s, be, dirs.size(), [&](const BoundaryEdge& e) {
+      const Vector3 u = Vector3(s.V.row(e.from)).normalized();
+      std::size_t best = 0;
+      for (std::size_t h = 1; h < dirs.size(); ++h)
+        if (u.dot(dirs[h].normalized()) > u.dot(dirs[best].normalized())) best = h;
+      return best;
+    });
     REQUIRE(cw.num_components() == dirs.size());
     auto wd = [&](const Vector3& p) {
       double w = 0;
