@@ -20,20 +20,26 @@
 /// first:
 /// 1. the azimuth-marginal bound of every shift (N terms each, all coarse shifts of one s at once);
 ///    the shift with the smallest bound is summed first and gives the best so far;
-/// 2. few remaining candidates (similar shapes): a second bound on the marginals over dimension 0
-///    (N * n1 terms), then canonical sums with early exit;
+/// 2. few remaining candidates (similar shapes) and a distance other than L1 / intersection: a
+///    second bound on the marginals over dimension 0 (N * n1 terms), then canonical sums with
+///    early exit (L1 and intersection go to the float estimates of 3 directly);
 /// 3. many candidates (dissimilar shapes, or a shape nearly uniform in azimuth, where the distance
 ///    hardly depends on the shift and no marginal bound can separate the shifts): for L1 and
-///    intersection, first an 8-bit estimate of every candidate (one PSADBW per 32 cells, on
-///    tables quantised once per descriptor), which the exact sums of the quantisation errors make
-///    a proven interval about 0.04 wide; it keeps the shifts within about that of the best (about
-///    15 of 360 on a walking person); for a pair whose sampled estimates spread less than that
-///    interval (a shape nearly uniform in azimuth) the same with 15-bit words instead (an
+///    intersection, first a byte estimate of every candidate (one PSADBW per 32 cells) in q's
+///    byte windows (an offset per cell, a power-of-two scale per table; p's rows are quantised
+///    into them per pair). Values outside a window are clamped with their exact excess, and with
+///    the exact sums of the rounding errors each byte sum is a proven interval: about 0.02 wide
+///    for a person, 1e-3 against a ball (its cells vary little in azimuth, so its windows are
+///    narrow and its scale fine). It keeps the shifts within about that of the best (about 9 of
+///    360 on a walking person). For a pair whose sampled byte sums spread less than their
+///    interval (p nearly uniform in azimuth, q not) the same with 15-bit words instead (an
 ///    interval about 1e-3 wide, each side at its own power-of-two scale, the finer one shifted
-///    down with the extra error bounded by its count of non-zero words). Then (in increasing
-///    integer bound when few are left) an *estimate* of every candidate, as one flat sum of N * K terms over the K cells that q occupies (rows of p
-///    gathered onto them; p's cells that q leaves empty add a constant), in float for L1 and
-///    intersection (twice the SIMD lanes), with early exit, every 6th candidate first. A rigorous
+///    down with the extra error bounded by its count of non-zero words). Then, in increasing
+///    integer lower bound (so that the first estimates give a near-best upper bound and the loop
+///    stops at the first bound above it), an *estimate* of every remaining candidate, as one flat
+///    sum of N * K terms over the K cells that q occupies (rows of p gathered onto them; p's cells
+///    that q leaves empty add a constant), in float for L1 and intersection (twice the SIMD
+///    lanes), with early exit (without a pass 0: every 6th candidate first). A rigorous
 ///    rounding analysis (inputs and block sums in float, orders in double) turns an estimate into
 ///    a proven lower and upper bound of the canonical sum; only the candidates whose estimate
 ///    cannot be excluded are summed canonically, in increasing estimate (usually 1-3 per pair).
@@ -101,22 +107,26 @@ struct RotationTable {
   /// offset_m0 and coarse_m0 (twice in a row, 2 N n1 values) in single precision: the float
   /// estimate's first filter.
   std::vector<float> offset_m0_f, coarse_m0_f;
-  /// 8-bit copies for the first, cheapest estimate (sums of absolute byte differences): values
-  /// v quantised as Q(v) = clamp(round(v * scale8), 0, 255), with the exact quantisation errors
-  /// |v * scale8 - Q(v)| summed so that the estimate is a proven interval. scale8 is a power of
-  /// two set by the total mass (2^13 for mass 1), so histograms of similar mass share it; 0 when
-  /// the values are not all finite (the search then skips this stage).
+  /// 8-bit copy of the O_s for the first, cheapest estimate (sums of absolute byte differences),
+  /// in a byte window per cell: with b_k = window_base8[k] (an integer, floor of the cell's
+  /// smallest O_s value times scale8), a value v of cell fine_cells[k] is quantised as
+  /// Q(v) = clamp(round(v * scale8 - b_k), 0, 255). Both sides of a pair are quantised in q's
+  /// windows (p's rows per pair), so that a cell whose values vary little (a shape nearly uniform
+  /// in azimuth) gets a fine scale. A value outside the window is clamped, and its distance to
+  /// the window (the excess) is exact: |x - y| is the clamped difference plus both excesses
+  /// except when both lie above the window (then up to twice the smaller excess less), so the
+  /// byte sum plus the excesses, with the exact sums of the rounding errors, is a proven interval.
+  /// scale8 is the largest power of two whose excess stays below the rounding errors; 0 when the
+  /// values are not all finite (the search then skips this stage).
   double scale8 = 0.0;
-  /// SH rows on all cells, coarse_u8[phi * C + c] (N x C), and per cell the sum over the azimuth
-  /// of their quantisation errors (C values).
-  std::vector<std::uint8_t> coarse_u8;
-  std::vector<double> coarse_err8;
-  /// The O_s on the cells with fine_nonzero, offsets_u8[(s * N + phi) * K8 + k], K8 =
-  /// fine_cells_padded8 (zero-padded so that N * K8 is a multiple of 32), and per s the sum of
-  /// their quantisation errors (S values).
-  Index fine_cells_padded8 = 0;
+  std::vector<double> window_base8;
+  /// offsets_u8[s * offset_stride8 + phi * K0 + k] (K0 = fine_cells.size(); each s block
+  /// zero-padded to offset_stride8, a multiple of 32), and per s the sums of their rounding
+  /// errors (in-window values) and of their excess over the window (S values each); per cell the
+  /// largest excess sum over the azimuth of any O_s (K0 values).
+  Index offset_stride8 = 0;
   std::vector<std::uint8_t> offsets_u8;
-  std::vector<double> offset_err8;
+  std::vector<double> offset_err8, offset_exc8, cell_exc8;
   /// The same with 15-bit words, for the stage used instead when the distance is too flat in the
   /// shift for bytes: scale16 is the largest power of two that keeps every value <= 32767 (no
   /// saturation); a pair with two scales brings the finer side down by a right shift, whose
@@ -141,8 +151,9 @@ struct RotationTable {
                 coarse_m0.size() + offset_m0.size() + cell_marginal.size() + coarse_cell_abs.size() +
                 offset_cell_abs.size()) +
            4 * (offsets_f.size() + offset_m0_f.size() + coarse_m0_f.size() + fine_cells.size()) + coarse_nonzero.size() +
-           fine_nonzero.size() + coarse_u8.size() + offsets_u8.size() + 2 * (coarse_u16.size() + offsets_u16.size()) +
-           8 * (coarse_err8.size() + offset_err8.size() + coarse_err16.size() + offset_err16.size() +
+           fine_nonzero.size() + offsets_u8.size() + 2 * (coarse_u16.size() + offsets_u16.size()) +
+           8 * (window_base8.size() + offset_err8.size() + offset_exc8.size() + cell_exc8.size() +
+                coarse_err16.size() + offset_err16.size() +
                 coarse_nnz16.size() + offset_nnz16.size());
   }
 };
@@ -181,6 +192,94 @@ inline Q quantise(double v, double scale, double top, double& err, double& nnz) 
   err += std::abs(y - q);
   nnz += q != 0.0 ? 1.0 : 0.0;
   return static_cast<Q>(q);
+}
+}  // namespace detail
+
+namespace detail {
+/// round(z) for 0 <= z < 2^51 (to nearest even, the default rounding mode): exact, and cheaper
+/// than nearbyint on the base ISA.
+inline double round_small(double z) {
+  constexpr double magic = 6755399441055744.0;  // 1.5 * 2^52
+  return (z + magic) - magic;
+}
+
+/// The byte windows of RotationTable::scale8 (see there): for nonnegative finite values only.
+inline void make_byte_windows(RotationTable& t, Index K0) {
+  const Index N = t.coarse_phi, S = t.sub, C = t.cells;
+  t.scale8 = 0.0;
+  if (K0 == 0) return;
+  double vmax = 0.0, rmax = 0.0;
+  bool ok = true;
+  for (double v : t.coarse_t) ok = ok && v >= 0.0 && v < 1e300;
+  std::vector<double> lo(static_cast<std::size_t>(K0), infinity), hi(static_cast<std::size_t>(K0), 0.0);
+  for (Index sp = 0; sp < S * N; ++sp)
+    for (Index k = 0; k < K0; ++k) {
+      const double v = t.offsets[static_cast<std::size_t>(sp) * C + t.fine_cells[k]];
+      ok = ok && v >= 0.0 && v < 1e300;
+      lo[k] = std::min(lo[k], v);
+      hi[k] = std::max(hi[k], v);
+    }
+  if (!ok) return;
+  for (Index k = 0; k < K0; ++k) {
+    vmax = std::max(vmax, hi[k]);
+    rmax = std::max(rmax, hi[k] - lo[k]);
+  }
+  if (!(vmax > 0.0)) return;
+  // v * 2^e stays below 2^40 (z = v * scale - base and its rounding are then exact).
+  const int e_cap = std::min(900, static_cast<int>(std::floor(std::log2(std::ldexp(1.0, 40) / vmax))));
+  int e = rmax > 0.0 ? std::min(e_cap, static_cast<int>(std::floor(std::log2(254.0 / rmax)))) : e_cap;
+  e = std::max(e, -900);
+  while (e > -900 && rmax * std::ldexp(1.0, e) > 254.0) --e;  // log2 rounding
+  const std::size_t NK = static_cast<std::size_t>(N) * K0;
+  t.offset_stride8 = static_cast<Index>((NK + 31) / 32 * 32);
+  // Finer scales saturate the widest cells: taken while their excess stays below the rounding
+  // errors (measured: 2^13-2^14 for a person, 2^18 for a ball, as against 2^12 unsaturated).
+  auto fill = [&](int ex, bool store) {
+    const double sc = std::ldexp(1.0, ex);
+    double err = 0.0, exc = 0.0;
+    if (store) {
+      t.window_base8.resize(static_cast<std::size_t>(K0));
+      for (Index k = 0; k < K0; ++k) t.window_base8[k] = std::floor(lo[k] * sc);
+      t.offsets_u8.assign(static_cast<std::size_t>(S) * t.offset_stride8, 0);
+      t.offset_err8.assign(static_cast<std::size_t>(S), 0.0);
+      t.offset_exc8.assign(static_cast<std::size_t>(S), 0.0);
+      t.cell_exc8.assign(static_cast<std::size_t>(K0), 0.0);
+    }
+    std::vector<double> cell(static_cast<std::size_t>(K0));
+    for (Index s = 0; s < S; ++s) {
+      double es = 0.0, xs = 0.0;
+      std::fill(cell.begin(), cell.end(), 0.0);
+      for (Index ph = 0; ph < N; ++ph)
+        for (Index k = 0; k < K0; ++k) {
+          const double v = t.offsets[(static_cast<std::size_t>(s) * N + ph) * C + t.fine_cells[k]];
+          const double z = v * sc - std::floor(lo[k] * sc);  // >= 0, exact
+          double qv;
+          if (z > 255.0) {
+            qv = 255.0;
+            xs += z - 255.0;
+            cell[k] += z - 255.0;
+          } else {
+            qv = round_small(z);
+            es += std::abs(z - qv);
+          }
+          if (store)
+            t.offsets_u8[static_cast<std::size_t>(s) * t.offset_stride8 + static_cast<std::size_t>(ph) * K0 + k] =
+                static_cast<std::uint8_t>(qv);
+        }
+      err += es;
+      exc += xs;
+      if (store) {
+        t.offset_err8[s] = es;
+        t.offset_exc8[s] = xs;
+        for (Index k = 0; k < K0; ++k) t.cell_exc8[k] = std::max(t.cell_exc8[k], cell[k]);
+      }
+    }
+    return exc <= err;
+  };
+  const int e0 = e;
+  while (e < e_cap && e < e0 + 12 && fill(e + 1, false)) ++e;
+  fill(e, true);
+  t.scale8 = std::ldexp(1.0, e);
 }
 }  // namespace detail
 
@@ -276,10 +375,7 @@ inline RotationTable make_rotation_table(std::span<const double> coarse, std::sp
   for (double x : coarse) ac += std::abs(x);
   for (double x : fine) af += std::abs(x);
   t.abs_mass = std::max(ac, af);
-  // 8-bit tables (see scale8): 2^13 per unit of mass puts the largest bins of the paper's
-  // 1000-bin histograms (a few per cent of the voxels) near the top of the byte range.
   if (std::isfinite(t.abs_mass) && t.abs_mass < 1e300 && t.mass > 0.0 && std::isfinite(t.mass)) {
-    t.scale8 = std::ldexp(1.0, 13 - static_cast<int>(std::lround(std::log2(t.mass))));
     const Index K0 = static_cast<Index>(t.fine_cells.size());
     auto quantise_all = [&](auto& rows, std::vector<double>& rows_err, std::vector<double>& rows_nnz, auto& offs,
                             std::vector<double>& offs_err, std::vector<double>& offs_nnz, Index& padded, Index lanes,
@@ -304,9 +400,7 @@ inline RotationTable make_rotation_table(std::span<const double> coarse, std::sp
                 detail::quantise<Q>(t.offsets[(static_cast<std::size_t>(s) * N + ph) * C + t.fine_cells[k]], scale, top,
                                     offs_err[s], offs_nnz[s]);
     };
-    std::vector<double> nnz_rows, nnz_offs;  // not needed for bytes (one scale per mass bucket)
-    quantise_all(t.coarse_u8, t.coarse_err8, nnz_rows, t.offsets_u8, t.offset_err8, nnz_offs, t.fine_cells_padded8, 32,
-                 t.scale8, 255.0);
+    detail::make_byte_windows(t, K0);
     double top = 0.0;
     for (double v : t.coarse_t) top = std::max(top, v);
     for (double v : t.offsets) top = std::max(top, v);
@@ -503,43 +597,65 @@ inline void shifted_abs_sums_f_default(const float* c, const float* o, Index n, 
 
 #if defined(DESCRY_HISTOGRAM_SIMD) && defined(__x86_64__)
 #define DESCRY_HISTOGRAM_SAD 1
-/// out[a] = sum_i |p[a * row + i] - q[i]| over n bytes (n % 32 == 0) for every a < count with
-/// want[a] (the others are left alone): PSADBW, 32 bytes per instruction.
-[[gnu::target("avx2")]] inline void byte_abs_diff_sums_avx2(const std::uint8_t* p, const std::uint8_t* q,
-                                                           std::size_t row, std::size_t n, const std::uint8_t* want,
-                                                           Index count, std::uint64_t* out) {
+/// 32 bytes 0xff then 32 zeros: the 32 bytes from tail_mask + 32 - r keep the first r (1..32).
+inline constexpr std::uint8_t tail_mask[64] = {
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255};
+/// out[a] = sum_i |p[a * row + i] - q[i]| over i < n for every a < count with want[a] (the others
+/// are left alone), reading n8 = n rounded up to 32 bytes of both (q zero-padded there; p's
+/// bytes past n are masked off): PSADBW, 32 bytes per instruction.
+[[gnu::target("avx2")]] inline void window_sad_avx2(const std::uint8_t* p, const std::uint8_t* q, std::size_t row,
+                                                   std::size_t n, const std::uint8_t* want, Index count,
+                                                   std::uint64_t* out) {
+  const std::size_t n8 = (n + 31) / 32 * 32, last = n8 - 32;
+  const __m256i mask = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tail_mask + 32 - (n - last)));
+  const __m256i ql = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + last));
   for (Index a = 0; a < count; ++a) {
     if (!want[a]) continue;
     const std::uint8_t* x = p + static_cast<std::size_t>(a) * row;
-    __m256i s0 = _mm256_setzero_si256(), s1 = _mm256_setzero_si256();
+    __m256i s0 = _mm256_sad_epu8(_mm256_and_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + last)), mask), ql);
+    __m256i s1 = _mm256_setzero_si256();
     std::size_t i = 0;
-    for (; i + 64 <= n; i += 64) {
+    for (; i + 64 <= last; i += 64) {
       s0 = _mm256_add_epi64(s0, _mm256_sad_epu8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + i)),
                                                 _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + i))));
       s1 = _mm256_add_epi64(s1, _mm256_sad_epu8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + i + 32)),
                                                 _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + i + 32))));
     }
-    if (i < n)
+    if (i < last)
       s0 = _mm256_add_epi64(s0, _mm256_sad_epu8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + i)),
                                                 _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + i))));
     s0 = _mm256_add_epi64(s0, s1);
     const __m128i h = _mm_add_epi64(_mm256_castsi256_si128(s0), _mm256_extracti128_si256(s0, 1));
-    out[a] = static_cast<std::uint64_t>(_mm_cvtsi128_si64(h)) +
-             static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(h, h)));
+    out[a] = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_add_epi64(h, _mm_unpackhi_epi64(h, h))));
   }
 }
-inline void byte_abs_diff_sums_sse2(const std::uint8_t* p, const std::uint8_t* q, std::size_t row, std::size_t n,
-                                    const std::uint8_t* want, Index count, std::uint64_t* out) {
+inline void window_sad_sse2(const std::uint8_t* p, const std::uint8_t* q, std::size_t row, std::size_t n,
+                            const std::uint8_t* want, Index count, std::uint64_t* out) {
+  const std::size_t n8 = (n + 31) / 32 * 32, last = n8 - 32;
+  const std::uint8_t* m = tail_mask + 32 - (n - last);
+  const __m128i m0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(m)),
+                m1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(m + 16));
   for (Index a = 0; a < count; ++a) {
     if (!want[a]) continue;
     const std::uint8_t* x = p + static_cast<std::size_t>(a) * row;
-    __m128i s0 = _mm_setzero_si128();
-    for (std::size_t i = 0; i < n; i += 16)
+    __m128i s0 = _mm_add_epi64(
+        _mm_sad_epu8(_mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(x + last)), m0),
+                     _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + last))),
+        _mm_sad_epu8(_mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(x + last + 16)), m1),
+                     _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + last + 16))));
+    for (std::size_t i = 0; i < last; i += 16)
       s0 = _mm_add_epi64(s0, _mm_sad_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(x + i)),
                                           _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + i))));
-    out[a] = static_cast<std::uint64_t>(_mm_cvtsi128_si64(s0)) +
-             static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(s0, s0)));
+    out[a] = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_add_epi64(s0, _mm_unpackhi_epi64(s0, s0))));
   }
+}
+inline void window_sad(const std::uint8_t* p, const std::uint8_t* q, std::size_t row, std::size_t n,
+                       const std::uint8_t* want, Index count, std::uint64_t* out) {
+  if (cpu_has_avx2())
+    window_sad_avx2(p, q, row, n, want, count, out);
+  else
+    window_sad_sse2(p, q, row, n, want, count, out);
 }
 [[gnu::target("avx2"), gnu::always_inline]] inline __m256i word_abs_diff_step_avx2(const std::uint16_t* x,
                                                                                  const std::uint16_t* q, __m256i acc,
@@ -599,13 +715,6 @@ inline void word_abs_diff_sums(const std::uint16_t* p, const std::uint16_t* q, s
   else
     word_abs_diff_sums_sse2(p, q, row, n, want, count, out, qshift);
 }
-inline void byte_abs_diff_sums(const std::uint8_t* p, const std::uint8_t* q, std::size_t row, std::size_t n,
-                               const std::uint8_t* want, Index count, std::uint64_t* out) {
-  if (cpu_has_avx2())
-    byte_abs_diff_sums_avx2(p, q, row, n, want, count, out);
-  else
-    byte_abs_diff_sums_sse2(p, q, row, n, want, count, out);
-}
 #endif
 
 /// sum |a_i - b_i| with early exit checked every `block` (<= 256) elements, T = float or double
@@ -663,8 +772,19 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
   // Candidate shifts, increasing: those the azimuth-marginal bound cannot exclude.
   std::vector<Index> cand;
   cand.reserve(static_cast<std::size_t>(F));
-  std::vector<double> lb;  // azimuth-marginal bound of every shift (merge-bounded distances)
-  std::vector<std::uint8_t> is_cand;  // whether shift S a + s is a candidate, at s * N + a (when lb is set)
+  // Azimuth-marginal bound of every shift S a + s, at s * N + a (merge-bounded distances), and
+  // whether that shift is a candidate (the same order).
+  std::vector<double> lb;
+  std::vector<std::uint8_t> is_cand;
+  std::size_t nc = 0;  // candidates
+  auto build_cand = [&] {  // the list, increasing
+    cand.clear();
+    for (Index a = 0; a < N; ++a)
+      for (Index s = 0; s < S; ++s)
+        if (is_cand[static_cast<std::size_t>(s * N + a)]) cand.push_back(S * a + s);
+  };
+  // L1 and intersection with masses far below 1e30 (float inputs): the float estimates below.
+  const bool float_path = detail::abs_diff_term<D> && p.abs_mass < 1e30 && q.abs_mass < 1e30 && !q.offsets_f.empty();
   if constexpr (MergeBoundedDistance<D>) {
     lb.resize(static_cast<std::size_t>(F));
     const double factor = d.merge_factor(C);
@@ -713,7 +833,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       for (Index a = 0; a < N; ++a) {
         const double v = factor * acc[a];
         const Index n = S * a + s;
-        lb[n] = v;
+        lb[static_cast<std::size_t>(s * N + a)] = v;
         if (v < lo || (v == lo && n < first)) {
           lo = v;
           first = n;
@@ -722,43 +842,28 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     }
     evaluate(first);
     const double limit = best_sum * (1.0 + 1e-9) + 1e-12;
-    cand.resize(static_cast<std::size_t>(F));
     is_cand.resize(static_cast<std::size_t>(F));
-    std::size_t nc = 0;
-    for (Index a = 0, n = 0; a < N; ++a)
-      for (Index s = 0; s < S; ++s, ++n) {  // n = S a + s, increasing
-        cand[nc] = n;
-        const bool c = n != first && lb[n] <= limit;
-        is_cand[static_cast<std::size_t>(s * N + a)] = c;
-        nc += c ? 1 : 0;
-      }
-    cand.resize(nc);
-    if (cand.size() <= detail::few_candidates) {
+    for (std::size_t i = 0; i < is_cand.size(); ++i) is_cand[i] = lb[i] <= limit;
+    is_cand[static_cast<std::size_t>((first % S) * N + first / S)] = 0;
+    for (std::uint8_t c : is_cand) nc += c;
+    if (nc <= detail::few_candidates && !float_path) {
       // Similar shapes: few candidates; a second bound, then the canonical sums directly.
+      build_cand();
       for (Index n : cand) {
         const double lim = best_sum * (1.0 + 1e-9) + 1e-12;
-        if (lb[n] > lim) continue;
+        if (lb[static_cast<std::size_t>((n % S) * N + n / S)] > lim) continue;
         if (C > p.n1 && detail::m0_bound_exceeds(p, q, n, lim, d)) continue;
         evaluate(n);
       }
-      cand.clear();
+      nc = 0;
     }
   } else {
     evaluate(0);
     cand.resize(static_cast<std::size_t>(F - 1));
     std::iota(cand.begin(), cand.end(), Index(1));
+    nc = cand.size();
   }
-  if (!cand.empty()) {
-    // Estimate every 6th candidate first: the distance varies slowly with the shift for real
-    // shapes, so this finds a near-best upper bound early and the later estimates exit sooner.
-    if (cand.size() > 2 * detail::few_candidates) {
-      std::vector<Index> reordered;
-      reordered.reserve(cand.size());
-      for (std::size_t i = 0; i < cand.size(); i += 6) reordered.push_back(cand[i]);
-      for (std::size_t i = 0; i < cand.size(); ++i)
-        if (i % 6 != 0) reordered.push_back(cand[i]);
-      cand.swap(reordered);
-    }
+  if (nc > 0) {
     // Many candidates (dissimilar shapes, or a shape nearly uniform in azimuth: the distance then
     // hardly depends on the shift). A cell that one side leaves empty over the whole azimuth adds
     // the same sum to every shift with the same sub-bin offset s (K_s below), so each candidate
@@ -811,20 +916,113 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       std::vector<std::pair<double, Index>> todo;
       bool sorted = false, used8 = false;
 #ifdef DESCRY_HISTOGRAM_SAD
-      // Pass 0 (float path): an 8-bit estimate of every candidate, one PSADBW per 32 terms,
-      // made a proven interval by the tables' exact quantisation errors: with E = the errors of
-      // p's gathered rows plus those of O_s,  |SAD - scale8 * (exact sum)| <= E.  About 0.01 per
-      // side for the paper's histograms, so it leaves the shifts within ~0.04 of the best
-      // (~15 of 360 on a walking person), at a quarter of the cost of the m0 bound it replaces.
-      // When the distance is too flat in the shift for that (a shape nearly uniform in azimuth),
-      // the same with 15-bit words (E 256 times smaller, half the speed of bytes).
-      // Returns false (and does nothing) when `probe` finds offset s = 0's sums spread less than
-      // the interval width: N shifts 360 / N degrees apart, a sample of the whole circle.
-      // Either side may be brought to a coarser scale by a right shift of `pshift` / `qshift` bits
-      // (16-bit stage): its error is then err / 2^t plus < 1 per non-zero value (`*_nnz`).
+      // The exact integer sums `sum` of the candidates (the mask is_cand, s-major) at `scale` (a
+      // power of two) become proven intervals of the exact estimate: with x the sum of shift
+      // S a + s, it lies in [start + (x + lo_off[s]) / scale, start + (x + hi_off[s]) / scale].
+      // The best upper bound updates U; the shifts whose lower end passes cut(U) go to `todo`,
+      // sorted by it. The integer sums are exact; the rest is a few double operations, covered by
+      // the relative 1e-12 and the absolute (x + |lo_off|) 1e-15 / scale.
+      std::vector<std::uint64_t> sums(static_cast<std::size_t>(F));  // the integer sums of pass 0
+      auto intervals = [&](const std::vector<std::uint64_t>& sum, const std::vector<double>& lo_off,
+                           const std::vector<double>& hi_off, double scale) {
+        const double inv = 1.0 / scale;  // exact: a power of two
+        const double start = kp * k_inv;  // ks is zero on this path
+        const std::vector<std::uint8_t>& want = is_cand;
+        // The bounds grow with the sum: the best upper bound comes from each s's smallest sum.
+        for (Index s = 0; s < S; ++s) {
+          std::uint64_t m = std::numeric_limits<std::uint64_t>::max();
+          for (Index a = 0; a < N; ++a) {
+            const std::size_t i = static_cast<std::size_t>(s * N + a);
+            if (want[i]) m = std::min(m, sum[i]);
+          }
+          if (m == std::numeric_limits<std::uint64_t>::max()) continue;
+          const double hi = (start + (double(static_cast<std::int64_t>(m)) + hi_off[static_cast<std::size_t>(s)]) * inv) *
+                            (1.0 + 1e-12);
+          U = std::min(U, k * hi * (1.0 + slack) * (1.0 + 1e-12));
+        }
+        const double cq = cut(U);
+        for (Index s = 0; s < S; ++s) {
+          // lo is non-decreasing in the sum (each operation is): the largest passing sum.
+          const double off = lo_off[static_cast<std::size_t>(s)];
+          auto lo = [&](std::int64_t x) {
+            const double dx = double(x);
+            return (start + (dx + off) * inv) * (1.0 - 1e-12) - (dx + std::abs(off)) * inv * 1e-15;
+          };
+          const double guess = std::floor((cq - start) * scale - off);
+          if (!(guess > -1.0)) continue;  // no sum passes (or NaN)
+          constexpr std::int64_t cap = 4'000'000'000'000'000'000;  // above any sum
+          std::int64_t xmax = static_cast<std::int64_t>(std::min(guess, double(cap)));
+          while (xmax < cap && lo(xmax + 1) <= cq) ++xmax;
+          while (xmax >= 0 && lo(xmax) > cq) --xmax;
+          if (xmax < 0) continue;
+          for (Index a = 0; a < N; ++a) {
+            const std::size_t i = static_cast<std::size_t>(s * N + a);
+            if (want[i] && static_cast<std::int64_t>(sum[i]) <= xmax)
+              todo.emplace_back(lo(static_cast<std::int64_t>(sum[i])), S * a + s);
+          }
+        }
+        std::sort(todo.begin(), todo.end());
+        sorted = true;
+      };
+      // Pass 0 (float path, L1 and intersection): a byte estimate of every candidate in q's byte
+      // windows (RotationTable::scale8), one PSADBW per 32 terms. p's rows are quantised here in
+      // q's windows; with R = the rounding errors of both sides, X = their excesses over the
+      // windows and B = sum over cells of min(p's excess above the window, q's largest), the
+      // exact estimate times scale8 lies in [SAD + X - R - 2B, SAD + X + R]. Returns false (and
+      // does nothing) when offset s = 0's sums spread less than that width (N shifts 360 / N
+      // degrees apart, a sample of the whole circle): the 15-bit stage then runs instead.
+      auto window_stage = [&]() -> bool {
+        const double sc = q.scale8;
+        const std::size_t NK0 = static_cast<std::size_t>(N) * K0;
+        std::vector<std::uint8_t> pb(2 * NK0 + 32, 0);
+        double rp = 0.0, xp = 0.0, b = 0.0;
+        std::vector<double> high(static_cast<std::size_t>(K0), 0.0);
+        // Branch-free (clamped values have no rounding error: the window ends are integers).
+        for (Index ph = 0; ph < N; ++ph) {
+          const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
+          std::uint8_t* dst = pb.data() + static_cast<std::size_t>(ph) * K0;
+          for (Index j = 0; j < K0; ++j) {
+            const double z = row[cells[j]] * sc - q.window_base8[j];
+            const double zc = std::min(std::max(z, 0.0), 255.0), qv = detail::round_small(zc);
+            const double over = std::max(z - 255.0, 0.0);
+            xp += std::max(-z, 0.0) + over;
+            high[j] += over;
+            rp += std::abs(zc - qv);
+            dst[j] = static_cast<std::uint8_t>(qv);
+          }
+        }
+        std::copy(pb.begin(), pb.begin() + static_cast<std::ptrdiff_t>(NK0), pb.begin() + static_cast<std::ptrdiff_t>(NK0));
+        for (Index j = 0; j < K0; ++j) b += std::min(high[j], q.cell_exc8[j]);
+        std::vector<double> lo_off(static_cast<std::size_t>(S)), hi_off(static_cast<std::size_t>(S));
+        for (Index s = 0; s < S; ++s) {
+          const double x = xp + q.offset_exc8[s], r = rp + q.offset_err8[s];
+          lo_off[static_cast<std::size_t>(s)] = x * (1.0 - 1e-9) - (r + 2.0 * b) * (1.0 + 1e-9) - 1e-290;
+          hi_off[static_cast<std::size_t>(s)] = (x + r) * (1.0 + 1e-9) + 1e-290;
+        }
+        const std::size_t stride = static_cast<std::size_t>(q.offset_stride8);
+        std::vector<std::uint64_t>& sum = sums;
+        detail::window_sad(pb.data(), q.offsets_u8.data(), static_cast<std::size_t>(K0), NK0, is_cand.data(), N, sum.data());
+        std::uint64_t smin = std::numeric_limits<std::uint64_t>::max(), smax = 0;
+        for (Index a = 0; a < N; ++a)
+          if (is_cand[static_cast<std::size_t>(a)]) {
+            smin = std::min(smin, sum[static_cast<std::size_t>(a)]);
+            smax = std::max(smax, sum[static_cast<std::size_t>(a)]);
+          }
+        if (!(smax >= smin && double(smax - smin) > hi_off[0] - lo_off[0])) return false;
+        for (Index s = 1; s < S; ++s)
+          detail::window_sad(pb.data(), q.offsets_u8.data() + static_cast<std::size_t>(s) * stride,
+                             static_cast<std::size_t>(K0), NK0, is_cand.data() + static_cast<std::size_t>(s) * N, N,
+                             sum.data() + static_cast<std::size_t>(s) * N);
+        intervals(sum, lo_off, hi_off, sc);
+        return true;
+      };
+      // The 15-bit stage, for a pair too flat in the shift for bytes: every candidate's sum of
+      // absolute word differences, each side at its own power-of-two scale, either one brought
+      // to the coarser scale by a right shift of `pshift` / `qshift` bits: its error is then
+      // err / 2^t plus < 1 per non-zero value (`*_nnz`), since the shift truncates.
       auto quantised_stage = [&](const auto* p_rows, const double* p_err, const double* p_nnz, int pshift,
                                  const auto* q_off, const double* q_err, const double* q_nnz, int qshift, Index Kq,
-                                 double scale, auto kernel, bool probe) {
+                                 double scale, auto kernel) {
         using Q = std::remove_cv_t<std::remove_pointer_t<decltype(p_rows)>>;
         const std::size_t NKq = static_cast<std::size_t>(N) * Kq;
         std::vector<Q> pq(2 * NKq, 0);
@@ -839,71 +1037,26 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         for (Index j = 0; j < K0; ++j)
           ep += p_err[cells[j]] * pdiv + (pshift > 0 ? p_nnz[cells[j]] * (1.0 - pdiv) : 0.0);
         auto eq = [&](Index s) { return q_err[s] * qdiv + (qshift > 0 ? q_nnz[s] * (1.0 - qdiv) : 0.0); };
-        const double inv = 1.0 / scale;  // exact: a power of two
-        const double start = kp * k_inv;  // ks is zero on this path
         // Candidates by sub-bin offset s (the candidate list as a mask: no division, one call
         // per s), all integer sums first, then the intervals.
         const std::vector<std::uint8_t>& want = is_cand;
-        std::vector<std::uint64_t> sum(static_cast<std::size_t>(F));
-        kernel(pq.data(), q_off, Kq, NKq, want.data(), N, sum.data());
-        if (probe) {
-          std::uint64_t smin = std::numeric_limits<std::uint64_t>::max(), smax = 0;
-          for (Index a = 0; a < N; ++a)
-            if (want[static_cast<std::size_t>(a)]) {
-              smin = std::min(smin, sum[static_cast<std::size_t>(a)]);
-              smax = std::max(smax, sum[static_cast<std::size_t>(a)]);
-            }
-          if (!(smax >= smin && double(smax - smin) > 2.0 * (ep + eq(0)))) return false;
-        }
-        for (Index s = 1; s < S; ++s)
+        std::vector<std::uint64_t>& sum = sums;
+        for (Index s = 0; s < S; ++s)
           kernel(pq.data(), q_off + static_cast<std::size_t>(s) * NKq, Kq, NKq, want.data() + static_cast<std::size_t>(s) * N,
                  N, sum.data() + static_cast<std::size_t>(s) * N);
-        // The integer sums are exact; the rest is a few double operations (relative 1e-15).
-        // The bounds grow with the sum: the best upper bound comes from each s's smallest sum.
-        std::vector<double> err(static_cast<std::size_t>(S));
+        std::vector<double> lo_off(static_cast<std::size_t>(S)), hi_off(static_cast<std::size_t>(S));
         for (Index s = 0; s < S; ++s) {
-          err[static_cast<std::size_t>(s)] = (ep + eq(s)) * (1.0 + 1e-9);
-          std::uint64_t m = std::numeric_limits<std::uint64_t>::max();
-          for (Index a = 0; a < N; ++a) {
-            const std::size_t i = static_cast<std::size_t>(s * N + a);
-            if (want[i]) m = std::min(m, sum[i]);
-          }
-          if (m == std::numeric_limits<std::uint64_t>::max()) continue;
-          const double hi =
-              (start + (double(static_cast<std::int64_t>(m)) + err[static_cast<std::size_t>(s)]) * inv) * (1.0 + 1e-12);
-          U = std::min(U, k * hi * (1.0 + slack) * (1.0 + 1e-12));
+          const double e = (ep + eq(s)) * (1.0 + 1e-9);
+          lo_off[static_cast<std::size_t>(s)] = -e;
+          hi_off[static_cast<std::size_t>(s)] = e;
         }
-        const double cq = cut(U);
-        for (Index s = 0; s < S; ++s) {
-          // lo is non-decreasing in the sum (each operation is): the largest passing sum.
-          const double es = err[static_cast<std::size_t>(s)];
-          auto lo = [&](std::int64_t x) { return (start + (double(x) - es) * inv) * (1.0 - 1e-12); };
-          const double guess = std::floor((cq - start) * scale + es);
-          if (!(guess > -1.0)) continue;  // no sum passes (or NaN)
-          constexpr std::int64_t cap = 4'000'000'000'000'000'000;  // above any sum
-          std::int64_t xmax = static_cast<std::int64_t>(std::min(guess, double(cap)));
-          while (xmax < cap && lo(xmax + 1) <= cq) ++xmax;
-          while (xmax >= 0 && lo(xmax) > cq) --xmax;
-          if (xmax < 0) continue;
-          for (Index a = 0; a < N; ++a) {
-            const std::size_t i = static_cast<std::size_t>(s * N + a);
-            if (want[i] && static_cast<std::int64_t>(sum[i]) <= xmax)
-              todo.emplace_back(lo(static_cast<std::int64_t>(sum[i])), S * a + s);
-          }
-        }
-        if (todo.size() <= detail::few_candidates) {
-          std::sort(todo.begin(), todo.end());
-          sorted = true;
-        }
+        intervals(sum, lo_off, hi_off, scale);
         return true;
       };
       if constexpr (single && detail::abs_diff_term<D>) {
-        if (use8)
-          used8 = quantised_stage(p.coarse_u8.data(), p.coarse_err8.data(), nullptr, 0, q.offsets_u8.data(),
-                                  q.offset_err8.data(), nullptr, 0, q.fine_cells_padded8, p.scale8,
-                                  detail::byte_abs_diff_sums, true);
+        if (use8 && nc > detail::few_candidates) used8 = window_stage();
         const int gap = p.scale16 > 0.0 && q.scale16 > 0.0 ? std::ilogb(p.scale16) - std::ilogb(q.scale16) : 99;
-        if (!used8 && std::abs(gap) <= 12 && !q.offsets_u16.empty() && !p.coarse_u16.empty()) {
+        if (!used8 && nc > detail::few_candidates && std::abs(gap) <= 12 && !q.offsets_u16.empty() && !p.coarse_u16.empty()) {
           const int qs = std::max(0, -gap);
           auto words = [qs](const std::uint16_t* x, const std::uint16_t* y, std::size_t row, std::size_t n,
                             const std::uint8_t* want, Index count, std::uint64_t* out) {
@@ -911,13 +1064,21 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
           };
           used8 = quantised_stage(p.coarse_u16.data(), p.coarse_err16.data(), p.coarse_nnz16.data(), std::max(0, gap),
                                   q.offsets_u16.data(), q.offset_err16.data(), q.offset_nnz16.data(), qs,
-                                  q.fine_cells_padded16, std::min(p.scale16, q.scale16), words, false);
+                                  q.fine_cells_padded16, std::min(p.scale16, q.scale16), words);
         }
       }
 #endif
       if (!used8) {
+        // Estimate every 6th candidate first: the distance varies slowly with the shift for
+        // real shapes, so this finds a near-best upper bound early and the later estimates exit
+        // sooner.
+        if (cand.empty()) build_cand();
         todo.reserve(cand.size());
-        for (Index n : cand) todo.emplace_back(-infinity, n);
+        const std::size_t step = cand.size() > 2 * detail::few_candidates ? 6 : 1;
+        for (std::size_t i = 0; i < cand.size(); i += step) todo.emplace_back(-infinity, cand[i]);
+        if (step > 1)
+          for (std::size_t i = 0; i < cand.size(); ++i)
+            if (i % step != 0) todo.emplace_back(-infinity, cand[i]);
       }
       // Pass 1: float estimates, pruned against the best upper bound so far.
       std::vector<std::pair<double, Index>> kept;
@@ -933,7 +1094,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         // The azimuth bound again, now against the best upper bound so far (it was filtered
         // against the first shift's sum only): free, and it spares a quarter of the m0 sums.
         if constexpr (MergeBoundedDistance<D>)
-          if (lb[n] > U * (1.0 + 1e-9) + 1e-12) continue;
+          if (lb[static_cast<std::size_t>(s * N + a)] > U * (1.0 + 1e-9) + 1e-12) continue;
         const double limit = thr(U);
         if constexpr (detail::abs_diff_term<D>) {
           // The same error analysis holds for the marginals (a lower bound of the real sum).
@@ -974,11 +1135,13 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       // q's O_s in float on q's occupied cells are in its table; p's cells that q leaves empty
       // add k * (their sum of |SH|) to every shift. Float needs finite float inputs (masses far
       // below 1e30; histograms have mass <= 1).
-      if (p.abs_mass < 1e30 && q.abs_mass < 1e30 && !q.offsets_f.empty()) {
+      if (float_path) {
         double kp = 0.0;
         for (Index c = 0; c < C; ++c)
           if (p.coarse_nonzero[c] && !q.fine_nonzero[c]) kp += p.coarse_cell_abs[c];
-        const bool use8 = p.scale8 > 0.0 && p.scale8 == q.scale8 && !q.offsets_u8.empty() && !p.coarse_u8.empty();
+        // p's rows are quantised in q's byte windows: both nonnegative and finite, and p's values
+        // times q's scale far from overflow.
+        const bool use8 = p.scale8 > 0.0 && q.scale8 > 0.0 && !q.offsets_u8.empty() && p.abs_mass * q.scale8 < 1e290;
         search(q.offsets_f.data(), q.fine_cells, q.fine_cells_padded, d.term(1.0, 0.0) * kp,
                std::vector<double>(static_cast<std::size_t>(S), 0.0), C > p.n1 ? q.offset_m0_f.data() : nullptr,
                use8);
