@@ -471,6 +471,7 @@ void BM_WindingVoxelize(benchmark::State& st) {
   st.counters["evaluations"] = double(v.winding_evaluations);
   st.counters["reference_evals"] = double(v.winding_reference_evaluations);
   st.counters["gradient_bounds"] = double(v.winding_gradient_bounds);
+  st.counters["box_evals"] = double(v.winding_box_evaluations);
   if constexpr (M == Solver) {
     // The labels must be those of the per-voxel evaluation (checked once, outside the timing, at
     // the grids where the old method is affordable).

@@ -26,9 +26,16 @@
 /// number of S is then exactly w_S(p) = J(p) - w_D(p), where w_D is the solid angle of the small cap
 /// triangles over 4 pi. Since |w_D(p)| <= area(D_k) / (4 pi (|p - c_k| - R_k)^2), w_D only matters
 /// (can reach 1/2) inside a ball around each hole ("zones", radius R_k + sqrt(sum_k area_k /
-/// (4 pi 0.45))); everywhere else J != 0 decides. Inside the zones each column is solved by
-/// detail::ColumnWinding (detail/open_mesh_winding.hpp), which evaluates w_S only at a few voxel
-/// centres and decides the others by rigorous bounds:
+/// (4 pi 0.45))); everywhere else J != 0 decides. Inside the zones, boxes of up to 8^3 centres are
+/// tried first (detail::BoxWinding): in a ball that meets no cap triangle w_D is harmonic, so its
+/// value and exact gradient at the ball's centre (the Biot-Savart field of the boundary edges in
+/// closed form) and a bound H of its Hessian there give w_D(p) within e + e_g |p - c| +
+/// H |p - c|^2 / 2 of the linear prediction, which decides every centre whose J -+ 1/2 it misses
+/// (boxes are split into octants down to 2^3 while centres stay open). This shares one evaluation
+/// between the centres of a box in all three directions; the rest of each zone run (near the
+/// boundary curves, the caps and the level set |w_S| = 1/2) is solved by detail::ColumnWinding
+/// (detail/open_mesh_winding.hpp), which evaluates w_S only at a few voxel centres and decides the
+/// others by rigorous bounds:
 /// - stretches where a bound on |w_D| (per cap: area / distance^2, or its dipole term plus the
 ///   first-order remainder) stays below 1/2 take J != 0, as outside the zones;
 /// - elsewhere psi = w_S - J_S (J_S the crossings of S alone) is continuous along the column (w_D's
@@ -120,15 +127,19 @@ struct VoxelSpans {
   std::int64_t crossings = 0;
   /// True when the generalised winding number path was used.
   bool used_winding = false;
-  /// Winding path only: voxel centres at which the winding number was evaluated (a sum of cap
-  /// solid angles: the column solver's anchors and the centres next to cap crossings); every
-  /// other centre is decided by a bound. At most the zone centres, typically a few per column.
+  /// Winding path only: points at which the winding number was evaluated (a sum of cap solid
+  /// angles: box centres, the column solver's anchors and the centres next to cap crossings);
+  /// every other centre is decided by a bound. At most the zone centres, typically one or two per
+  /// zone column.
   std::int64_t winding_evaluations = 0;
   /// Of winding_evaluations, those that took the reference per-voxel procedure (margin thinner
   /// than the anchor's error bar, or a centre within rasterisation tolerance of a cap).
   std::int64_t winding_reference_evaluations = 0;
   /// Gradient-bound queries over column stretches (winding path).
   std::int64_t winding_gradient_bounds = 0;
+  /// Of winding_evaluations, those at the centres of boxes of voxels (value and gradient of the
+  /// winding number of the caps there decide the box's centres; winding path).
+  std::int64_t winding_box_evaluations = 0;
 
   /// Occupied volume in cubic metres (N_o * cell^3).
   double volume() const { return double(occupied) * grid.cell * grid.cell * grid.cell; }
@@ -699,32 +710,16 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
   const bool even_odd = !winding && opts.fill == FillRule::even_odd;
   auto inside = [&](Index w) { return even_odd ? (w & 1) != 0 : w != 0; };
   std::vector<std::pair<Index, Index>> base;  // J != 0 runs of one column
-  // Per-column scratch of the winding path (zone columns only).
-  std::vector<Index> col_J, col_js;
-  std::vector<std::uint8_t> col_special, col_label;
-  std::unique_ptr<detail::ColumnWinding> solver;
-  if (winding) {
-    col_J.resize(static_cast<std::size_t>(nz));
-    col_js.resize(static_cast<std::size_t>(nz));
-    col_special.resize(static_cast<std::size_t>(nz));
-    col_label.resize(static_cast<std::size_t>(nz));
-    solver = std::make_unique<detail::ColumnWinding>(*cap_winding);
-  }
-  std::size_t zr = 0;
-  for (std::size_t col = 0; col < ncols; ++col) {
-    const Index lo = offset[col], hi = offset[col + 1];
-    const bool has_zone = zr < zone_runs.size() && static_cast<std::size_t>(zone_runs[zr].col) == col;
-    if (lo == hi && !has_zone) continue;
-    auto* first = cross.data() + lo;
-    auto* last = cross.data() + hi;
-    if (hi - lo <= 16) {  // insertion sort: most columns have 2-6 crossings
+  // Sorts the crossings of column `col` by height and fills `base` with its inside runs.
+  auto column_base = [&](std::size_t col) {
+    auto* first = cross.data() + offset[col];
+    auto* last = cross.data() + offset[col + 1];
+    if (last - first <= 16) {  // insertion sort: most columns have 2-6 crossings
       for (auto* p = first + 1; p < last; ++p)
         for (auto* q = p; q > first && q->z < (q - 1)->z; --q) std::swap(*q, *(q - 1));
     } else {
       std::sort(first, last, [](const auto& a, const auto& b) { return a.z < b.z; });
     }
-    const Index i = static_cast<Index>(col % static_cast<std::size_t>(nx));
-    const Index j = static_cast<Index>(col / static_cast<std::size_t>(nx));
     base.clear();
     Index w = 0;
     double zin = 0.0;
@@ -738,58 +733,130 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
         if (kb < ke) base.emplace_back(kb, ke);
       }
     }
-    if (!has_zone) {
+  };
+  if (!winding) {
+    for (std::size_t col = 0; col < ncols; ++col) {
+      if (offset[col] == offset[col + 1]) continue;
+      column_base(col);
+      const Index i = static_cast<Index>(col % static_cast<std::size_t>(nx));
+      const Index j = static_cast<Index>(col / static_cast<std::size_t>(nx));
       for (const auto& [kb, ke] : base) detail::emit_span(out.spans, out.occupied, i, j, kb, ke);
-      continue;
     }
-    // Winding path near holes: labels |w_S| > 1/2 of the zone centres from the column solver,
-    // J != 0 elsewhere. Crossing counts at every centre: all (J), of the mesh alone (js).
-    std::fill(col_label.begin(), col_label.end(), std::uint8_t(0));
-    for (const auto& [kb, ke] : base) std::fill(col_label.begin() + kb, col_label.begin() + ke, std::uint8_t(1));
-    std::fill(col_special.begin(), col_special.end(), std::uint8_t(0));
-    {
-      const auto* cp = first;
-      Index J = 0, js = 0;
-      for (Index k = 0; k < nz; ++k) {
-        const double zc = k + 0.5;
-        for (; cp < last && cp->z <= zc; ++cp) {
-          J += cp->delta;
-          if (cp->tol == 0.0f) js += cp->delta;
+    return out;
+  }
+
+  // Winding path, by slabs of `side` rows: (a) per zone column the crossing counts at every centre
+  // (all: J, of the mesh alone: js), the centres near a cap crossing (special), the labels J != 0
+  // and the zone centres to decide; (b) boxes decide what they can (detail::BoxWinding); (c) the
+  // column solver decides the rest of every zone run, and the spans are emitted row by row.
+  constexpr Index side = 8;
+  const std::size_t slab_size = static_cast<std::size_t>(side) * static_cast<std::size_t>(nx) * static_cast<std::size_t>(nz);
+  std::vector<Index> slab_J(slab_size), slab_js(slab_size);
+  std::vector<std::uint8_t> slab_special(slab_size), slab_label(slab_size), slab_state(slab_size);
+  struct SlabRun {
+    Index i, jj, k0, k1;
+  };
+  std::vector<SlabRun> runs;
+  std::vector<std::uint8_t> col_zone(static_cast<std::size_t>(side) * static_cast<std::size_t>(nx));
+  detail::ColumnWinding solver(*cap_winding);
+  detail::BoxWinding boxes(*cap_winding);
+  std::size_t zr = 0;
+  for (Index j0 = 0; j0 < ny; j0 += side) {
+    const Index rows = std::min(side, ny - j0);
+    runs.clear();
+    bool any_zone = false;
+    // (a)
+    for (Index jj = 0; jj < rows; ++jj)
+      for (Index i = 0; i < nx; ++i) {
+        const std::size_t col = static_cast<std::size_t>(j0 + jj) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+        const std::size_t lc = static_cast<std::size_t>(jj) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+        const bool has_zone = zr < zone_runs.size() && static_cast<std::size_t>(zone_runs[zr].col) == col;
+        col_zone[lc] = has_zone;
+        if (!has_zone) continue;
+        any_zone = true;
+        column_base(col);
+        const std::size_t o = lc * static_cast<std::size_t>(nz);
+        Index* const cJ = slab_J.data() + o;
+        Index* const cjs = slab_js.data() + o;
+        std::uint8_t* const csp = slab_special.data() + o;
+        std::uint8_t* const clab = slab_label.data() + o;
+        std::uint8_t* const cst = slab_state.data() + o;
+        std::fill(clab, clab + nz, std::uint8_t(0));
+        for (const auto& [kb, ke] : base) std::fill(clab + kb, clab + ke, std::uint8_t(1));
+        std::fill(csp, csp + nz, std::uint8_t(0));
+        std::fill(cst, cst + nz, std::uint8_t(0));
+        const auto* first = cross.data() + offset[col];
+        const auto* last = cross.data() + offset[col + 1];
+        {
+          const auto* cp = first;
+          Index J = 0, js = 0;
+          for (Index k = 0; k < nz; ++k) {
+            const double zc = k + 0.5;
+            for (; cp < last && cp->z <= zc; ++cp) {
+              J += cp->delta;
+              if (cp->tol == 0.0f) js += cp->delta;
+            }
+            cJ[k] = J;
+            cjs[k] = js;
+          }
+          for (const auto* p = first; p < last; ++p) {
+            if (p->tol == 0.0f) continue;
+            const double t = p->tol;
+            const Index ka = std::max<Index>(0, static_cast<Index>(std::ceil(p->z - t - 0.5)));
+            const Index kb = std::min<Index>(nz - 1, static_cast<Index>(std::floor(p->z + t - 0.5)));
+            for (Index k = ka; k <= kb; ++k) csp[k] = 1;
+          }
         }
-        col_J[static_cast<std::size_t>(k)] = J;
-        col_js[static_cast<std::size_t>(k)] = js;
+        // Zone runs of this column, merged where they overlap or touch.
+        for (; zr < zone_runs.size() && static_cast<std::size_t>(zone_runs[zr].col) == col;) {
+          Index k0 = zone_runs[zr].k0, k1 = zone_runs[zr].k1;
+          for (++zr; zr < zone_runs.size() && static_cast<std::size_t>(zone_runs[zr].col) == col && zone_runs[zr].k0 <= k1; ++zr)
+            k1 = std::max(k1, zone_runs[zr].k1);
+          runs.push_back({i, jj, k0, k1});
+          std::fill(cst + k0, cst + k1, std::uint8_t(1));
+        }
       }
-      for (const auto* p = first; p < last; ++p) {
-        if (p->tol == 0.0f) continue;
-        const double t = p->tol;
-        const Index ka = std::max<Index>(0, static_cast<Index>(std::ceil(p->z - t - 0.5)));
-        const Index kb = std::min<Index>(nz - 1, static_cast<Index>(std::floor(p->z + t - 0.5)));
-        for (Index k = ka; k <= kb; ++k) col_special[static_cast<std::size_t>(k)] = 1;
+    // (b)
+    if (any_zone)
+      boxes.solve(nx, nz, j0, rows, side, slab_J.data(), slab_special.data(), slab_state.data(), slab_label.data());
+    // (c)
+    std::size_t r = 0;
+    for (Index jj = 0; jj < rows; ++jj)
+      for (Index i = 0; i < nx; ++i) {
+        const Index j = j0 + jj;
+        const std::size_t col = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+        const std::size_t lc = static_cast<std::size_t>(jj) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+        if (!col_zone[lc]) {
+          if (offset[col] == offset[col + 1]) continue;
+          column_base(col);
+          for (const auto& [kb, ke] : base) detail::emit_span(out.spans, out.occupied, i, j, kb, ke);
+          continue;
+        }
+        const std::size_t o = lc * static_cast<std::size_t>(nz);
+        std::uint8_t* const clab = slab_label.data() + o;
+        std::uint8_t* const cst = slab_state.data() + o;
+        for (; r < runs.size() && runs[r].jj == jj && runs[r].i == i; ++r) {
+          // Decided by a box (state 2) becomes the solver's `decided` mask.
+          for (Index k = runs[r].k0; k < runs[r].k1; ++k) cst[k] = cst[k] == 2 ? 1 : 0;
+          solver.solve(i, j, runs[r].k0, runs[r].k1, slab_J.data() + o, slab_js.data() + o, slab_special.data() + o, clab,
+                       cst);
+        }
+        for (Index k = 0; k < nz;) {
+          if (!clab[k]) {
+            ++k;
+            continue;
+          }
+          Index e = k + 1;
+          while (e < nz && clab[e]) ++e;
+          detail::emit_span(out.spans, out.occupied, i, j, k, e);
+          k = e;
+        }
       }
-    }
-    // Zone runs of this column, merged where they overlap or touch.
-    for (; zr < zone_runs.size() && static_cast<std::size_t>(zone_runs[zr].col) == col;) {
-      Index k0 = zone_runs[zr].k0, k1 = zone_runs[zr].k1;
-      for (++zr; zr < zone_runs.size() && static_cast<std::size_t>(zone_runs[zr].col) == col && zone_runs[zr].k0 <= k1; ++zr)
-        k1 = std::max(k1, zone_runs[zr].k1);
-      solver->solve(i, j, k0, k1, col_J.data(), col_js.data(), col_special.data(), col_label.data());
-    }
-    for (Index k = 0; k < nz;) {
-      if (!col_label[static_cast<std::size_t>(k)]) {
-        ++k;
-        continue;
-      }
-      Index e = k + 1;
-      while (e < nz && col_label[static_cast<std::size_t>(e)]) ++e;
-      detail::emit_span(out.spans, out.occupied, i, j, k, e);
-      k = e;
-    }
   }
-  if (solver) {
-    out.winding_evaluations = solver->evaluations;
-    out.winding_reference_evaluations = solver->reference_calls;
-    out.winding_gradient_bounds = solver->gradient_bounds;
-  }
+  out.winding_evaluations = solver.evaluations + boxes.evaluations;
+  out.winding_box_evaluations = boxes.evaluations;
+  out.winding_reference_evaluations = solver.reference_calls;
+  out.winding_gradient_bounds = solver.gradient_bounds;
   return out;
 }
 

@@ -81,6 +81,30 @@ inline double segment_column_distance2(const Vector3& u, const Vector3& v, doubl
   return std::min({piece(-1.0, lo, a2, left), piece(lo, hi, ah, bh), piece(hi, 2.0, a2, right)});
 }
 
+/// Squared distance from p to segment [u, v].
+inline double point_segment_distance2(const Vector3& p, const Vector3& u, const Vector3& v) {
+  const Vector3 d = v - u, w = p - u;
+  const double dd = d.squaredNorm();
+  const double t = dd > 0.0 ? std::clamp(w.dot(d) / dd, 0.0, 1.0) : 0.0;
+  return (w - t * d).squaredNorm();
+}
+
+/// Squared distance from p to triangle (a, b, c): the nearest point of the plane when it lies
+/// inside (barycentric test), else the nearest point of the three edges.
+inline double point_triangle_distance2(const Vector3& p, const Vector3& a, const Vector3& b, const Vector3& c) {
+  const Vector3 ab = b - a, ac = c - a, n = ab.cross(ac);
+  const double nn = n.squaredNorm();
+  if (nn > 0.0) {
+    const Vector3 ap = p - a;
+    const double s = ap.cross(ac).dot(n) / nn, t = ab.cross(ap).dot(n) / nn;
+    if (s >= 0.0 && t >= 0.0 && s + t <= 1.0) {
+      const double h = ap.dot(n);
+      return h * h / nn;
+    }
+  }
+  return std::min({point_segment_distance2(p, a, b), point_segment_distance2(p, b, c), point_segment_distance2(p, c, a)});
+}
+
 /// The caps of an open mesh and its boundary edges, with the evaluations the column solver needs.
 class CapWinding {
  public:
@@ -103,6 +127,8 @@ class CapWinding {
         vector_area_[q] += 0.5 * double(c.weight) * (c.b - c.a).cross(c.c - c.a);
       }
     for (const Vector3& a : vector_area_) vector_norm_.push_back(a.norm());
+    for (double a : area_) total_area_ += a;
+    if (!(total_area_ > 0.0)) total_area_ = 1.0;
     // Coordinates of the triangles' other two corners as a structure of arrays for the
     // vectorised evaluation, which takes the apex from apex_ (checked here: every cap triangle of
     // component q starts at apex_[q], as voxelize builds them; else the plain sum is used).
@@ -311,6 +337,108 @@ class CapWinding {
     return s / (4.0 * std::numbers::pi) * (1.0 + 1e-9);
   }
 
+  /// Upper bound of |w_D| on the ball (c, rho): value_bound with the distances of the ball.
+  double value_bound_ball(const Vector3& c, double rho) const {
+    double s = 0.0;
+    for (std::size_t q = 0; q < num_components(); ++q) {
+      const double d = (apex_[q] - c).norm() - rho, g = d - radius_[q];
+      if (!(g > 0.0)) return std::numeric_limits<double>::infinity();
+      const double plain = area_[q] / (g * g);
+      const double dipole = vector_norm_[q] / (d * d) + 2.0 * area_[q] * radius_[q] / (g * g * g);
+      s += std::min(plain, dipole);
+      if (s > 2.0 * std::numbers::pi) break;  // >= 1/2 already
+    }
+    return s / (4.0 * std::numbers::pi) * (1.0 + 1e-9);
+  }
+
+  /// True unless the ball (c, rho) is certainly disjoint from every cap triangle (w_D is smooth
+  /// there): a component is skipped when its ball is out of reach, its triangles when their
+  /// distance to c exceeds rho (with a relative safety margin of 1e-9).
+  bool ball_meets_caps(const Vector3& c, double rho) const {
+    const double reach = rho * (1.0 + 1e-9) + 1e-9;
+    for (std::size_t q = 0; q < num_components(); ++q) {
+      if ((apex_[q] - c).norm() > radius_[q] * (1.0 + 1e-9) + reach) continue;
+      for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t) {
+        const WindingCap& cp = caps_[t];
+        if (point_triangle_distance2(c, cp.a, cp.b, cp.c) <= reach * reach) return true;
+      }
+    }
+    return false;
+  }
+
+  /// Gradient of w_D at p (cell units) with an error bar: grad w_D is the Biot-Savart field of
+  /// the boundary edges, per edge (from u to v, a = u - p, b = v - p) m (b x a) (|a| + |b|) /
+  /// (|a| |b| (|a| |b| + a . b)) / (4 pi) (the closed form of int dl x r / |r|^3, written without
+  /// the cancellation of the textbook form). A component whose ball is far from p is taken as its
+  /// dipole field, grad (a . d / |d|^3) / (4 pi) with d = c - p (a its vector area, c the apex),
+  /// when the first-order remainder 6 A R / (4 pi g^4) (the kernel's second derivative has norm
+  /// <= 6 / r^4 over the cap; g the gap to its ball) is at most tolerance * A / (sum of A); the
+  /// others are summed exactly (error bar: their rounding). Sets `error` to the sum of both;
+  /// infinite within 1e-6 cells of an edge.
+  Vector3 gradient(const Vector3& p, double tolerance, double& error) const {
+    Vector3 g = Vector3::Zero();
+    double err = 0.0, rounding = 0.0;
+    for (std::size_t q = 0; q < num_components(); ++q) {
+      const Vector3 d = apex_[q] - p;
+      const double dist = d.norm(), gap = dist - radius_[q];
+      if (gap > 0.0) {
+        const double g2 = gap * gap;
+        const double e = 6.0 * area_[q] * radius_[q] / (4.0 * std::numbers::pi * g2 * g2) * (1.0 + 1e-9);
+        if (e <= tolerance * area_[q] / total_area_) {
+          const double r2 = dist * dist, r3 = r2 * dist;
+          g += (-vector_area_[q] / r3 + (3.0 * vector_area_[q].dot(d) / (r3 * r2)) * d) / (4.0 * std::numbers::pi);
+          err += e;
+          continue;
+        }
+      }
+      if (!edge_field(offset_[q], offset_[q + 1], p, g, rounding)) {
+        error = std::numeric_limits<double>::infinity();
+        return Vector3::Zero();
+      }
+    }
+    error = err + rounding + 1e-300;
+    return g;
+  }
+
+  /// Upper bound of the norm of the Hessian of w_D (equivalently of w_S) on the ball (c, rho), by
+  /// the tree of derivative_bounds (its second-derivative terms, which bound every directional
+  /// second derivative). Infinite when the ball comes within 1e-5 cells of the boundary.
+  double hessian_bound_ball(const Vector3& c, double rho) const {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    if (nodes_.empty()) return 0.0;
+    double h = 0.0;
+    std::size_t stack[64];
+    std::size_t top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const EdgeNode& n = nodes_[stack[--top]];
+      const double dc = (n.centre - c).norm() - rho;
+      const double gap = dc - n.radius;
+      if (gap >= 1.5 * n.radius && gap > 0.0) {
+        const double g3 = gap * gap * gap;
+        if (n.closed) {
+          const double gc = dc - n.cover;
+          h += gc > 0.0 ? std::min(2.0 * n.length / g3, 6.0 * n.lr / (gc * gc * gc * gc)) : 2.0 * n.length / g3;
+        } else {
+          h += 2.0 * n.length / g3;
+        }
+        continue;
+      }
+      if (n.right == 0) {
+        for (std::size_t e = n.begin; e < n.end; ++e) {
+          const Edge& ed = edges_[e];
+          const double d = std::sqrt(point_segment_distance2(c, ed.u, ed.v)) * (1.0 - 1e-9) - rho - 1e-9;
+          if (!(d > 1e-5)) return inf;
+          h += 2.0 * ed.weight * std::min(ed.length / (d * d * d), 2.0 / (d * d));
+        }
+        continue;
+      }
+      stack[top++] = n.right;
+      stack[top++] = n.left;
+    }
+    return h / (4.0 * std::numbers::pi) * (1.0 + 1e-9);
+  }
+
   /// Upper bound of |d w_S / dz| on the vertical segment (x, y, za..zb) (cell units): the
   /// Biot-Savart bound over the boundary edges, per edge min(len / d^2, pi / d) / (4 pi) with d its
   /// distance to the segment, per well-separated cluster of total length L at gap g from its ball
@@ -339,8 +467,12 @@ class CapWinding {
       if (gap >= 1.5 * n.radius && gap > 0.0) {
         const double g2 = gap * gap, g3 = g2 * gap;
         if (n.closed) {
-          g += n.length * std::min(1.0 / g2, 2.0 * n.radius / g3);
-          h += n.length * std::min(2.0 / g3, 6.0 * n.radius / (g3 * gap));
+          // Each loop's own radius, not the cluster's: sum over loops of L_i 2 r_i / g_i^3 with
+          // every loop's ball inside the ball of radius `cover` (g_i >= dc - cover).
+          const double gc = dc - n.cover;
+          const double gc3 = gc > 0.0 ? gc * gc * gc : 0.0;
+          g += gc > 0.0 ? std::min(n.length / g2, 2.0 * n.lr / gc3) : n.length / g2;
+          h += gc > 0.0 ? std::min(2.0 * n.length / g3, 6.0 * n.lr / (gc3 * gc)) : 2.0 * n.length / g3;
         } else {
           g += n.length / g2;
           h += 2.0 * n.length / g3;
@@ -374,6 +506,9 @@ class CapWinding {
     std::size_t begin = 0, end = 0;     // edges_[begin, end) (leaves)
     std::size_t left = 0, right = 0;    // children (right == 0: leaf)
     bool closed = false;                // the edges form whole boundary loops
+    // Closed nodes: sum over their loops of length * loop radius (about the loop's own centre),
+    // and the radius of a ball about `centre` containing every loop's ball.
+    double lr = 0.0, cover = 0.0;
   };
 
   // Edges of each component contiguous (as the caps); the tree is over components first (every
@@ -383,6 +518,14 @@ class CapWinding {
     for (std::size_t e = 0; e < edges.size(); ++e) {
       const auto& [u, v] = edges[e];
       edges_.push_back({u, v, (v - u).norm(), double(std::abs(mult[e]))});
+      // Signed multiplicity for the field: an edge traversed m times carries m times the current.
+      eu_x_.push_back(u.x());
+      eu_y_.push_back(u.y());
+      eu_z_.push_back(u.z());
+      ev_x_.push_back(v.x());
+      ev_y_.push_back(v.y());
+      ev_z_.push_back(v.z());
+      e_w_.push_back(double(mult[e]));
     }
     nodes_.clear();
     std::vector<std::size_t> comps(apex_.size());
@@ -431,6 +574,10 @@ class CapWinding {
                      [&](std::size_t x, std::size_t y) { return apex_[x][axis] < apex_[y][axis]; });
     node.left = build_components(comps, b, mid, depth + 1);
     node.right = build_components(comps, mid, e, depth + 1);
+    const EdgeNode &l = nodes_[node.left], &r = nodes_[node.right];
+    node.lr = l.lr + r.lr;
+    node.cover = std::max({node.radius, (l.centre - node.centre).norm() + l.cover, (r.centre - node.centre).norm() + r.cover}) *
+                 (1.0 + 1e-12);
     nodes_[id] = node;
     return id;
   }
@@ -442,6 +589,8 @@ class CapWinding {
     EdgeNode node = make_node({{b, e}}, closed);
     node.begin = b;
     node.end = e;
+    node.lr = node.length * node.radius;
+    node.cover = node.radius;
     if (e - b > 4 && depth < 60) {
       Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
       for (std::size_t i = b; i < e; ++i) {
@@ -468,6 +617,7 @@ class CapWinding {
   std::vector<double> radius_, area_;
   std::vector<Vector3> vector_area_;
   std::vector<double> vector_norm_;
+  double total_area_ = 0.0;
   bool apex_shared_ = true;  // every cap triangle (a, b, c) of component q has a == apex_[q]
   std::vector<double> soa_bx_, soa_by_, soa_bz_, soa_cx_, soa_cy_, soa_cz_;  // cap triangles' b, c
   std::vector<Index> soa_weight_;
@@ -482,8 +632,77 @@ class CapWinding {
     return std::sqrt(x);
 #endif
   }
+  // Adds the field (1 / 4 pi) sum of m (b x a) (|a| + |b|) / (|a| |b| (|a| |b| + a . b)) of the
+  // edges [e0, e1) at p to g and a bound of its rounding error to `rounding`; false within 1e-6
+  // cells of an edge. Two edges per SSE2 step, no branch in the loop (degenerate terms are found
+  // by the minimum margin afterwards).
+  bool edge_field(std::size_t e0, std::size_t e1, const Vector3& p, Vector3& g, double& rounding) const {
+    const double px = p.x(), py = p.y(), pz = p.z();
+    double gx = 0.0, gy = 0.0, gz = 0.0, mag = 0.0, worst = std::numeric_limits<double>::infinity();
+    std::size_t e = e0;
+#if defined(__SSE2__)
+    {
+      const __m128d Px = _mm_set1_pd(px), Py = _mm_set1_pd(py), Pz = _mm_set1_pd(pz);
+      const __m128d tiny = _mm_set1_pd(1e-12), near = _mm_set1_pd(1e-6), one = _mm_set1_pd(1.0);
+      const __m128d absmask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+      __m128d Gx = _mm_setzero_pd(), Gy = _mm_setzero_pd(), Gz = _mm_setzero_pd(), M = _mm_setzero_pd();
+      __m128d W = _mm_set1_pd(std::numeric_limits<double>::infinity());
+      for (; e + 2 <= e1; e += 2) {
+        const __m128d ax = _mm_sub_pd(_mm_loadu_pd(&eu_x_[e]), Px), ay = _mm_sub_pd(_mm_loadu_pd(&eu_y_[e]), Py),
+                      az = _mm_sub_pd(_mm_loadu_pd(&eu_z_[e]), Pz);
+        const __m128d bx = _mm_sub_pd(_mm_loadu_pd(&ev_x_[e]), Px), by = _mm_sub_pd(_mm_loadu_pd(&ev_y_[e]), Py),
+                      bz = _mm_sub_pd(_mm_loadu_pd(&ev_z_[e]), Pz);
+        const __m128d la = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(ax, ax), _mm_mul_pd(ay, ay)), _mm_mul_pd(az, az)));
+        const __m128d lb = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(bx, bx), _mm_mul_pd(by, by)), _mm_mul_pd(bz, bz)));
+        const __m128d lab = _mm_mul_pd(la, lb);
+        const __m128d den = _mm_add_pd(lab, _mm_add_pd(_mm_add_pd(_mm_mul_pd(ax, bx), _mm_mul_pd(ay, by)), _mm_mul_pd(az, bz)));
+        const __m128d f = _mm_div_pd(_mm_mul_pd(_mm_loadu_pd(&e_w_[e]), _mm_add_pd(la, lb)), _mm_mul_pd(lab, den));
+        const __m128d tx = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(by, az), _mm_mul_pd(bz, ay)), f);
+        const __m128d ty = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(bz, ax), _mm_mul_pd(bx, az)), f);
+        const __m128d tz = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(bx, ay), _mm_mul_pd(by, ax)), f);
+        Gx = _mm_add_pd(Gx, tx);
+        Gy = _mm_add_pd(Gy, ty);
+        Gz = _mm_add_pd(Gz, tz);
+        const __m128d t1 = _mm_add_pd(_mm_add_pd(_mm_and_pd(tx, absmask), _mm_and_pd(ty, absmask)), _mm_and_pd(tz, absmask));
+        M = _mm_add_pd(M, _mm_mul_pd(t1, _mm_add_pd(one, _mm_div_pd(lab, den))));
+        W = _mm_min_pd(W, _mm_min_pd(_mm_sub_pd(den, _mm_mul_pd(tiny, lab)), _mm_sub_pd(_mm_min_pd(la, lb), near)));
+      }
+      double t[2];
+      _mm_storeu_pd(t, Gx);
+      gx = t[0] + t[1];
+      _mm_storeu_pd(t, Gy);
+      gy = t[0] + t[1];
+      _mm_storeu_pd(t, Gz);
+      gz = t[0] + t[1];
+      _mm_storeu_pd(t, M);
+      mag = t[0] + t[1];
+      _mm_storeu_pd(t, W);
+      worst = std::min(t[0], t[1]);  // a NaN lane (0 / 0) makes min_pd return its second operand
+    }
+#endif
+    for (; e < e1; ++e) {
+      const double ax = eu_x_[e] - px, ay = eu_y_[e] - py, az = eu_z_[e] - pz;
+      const double bx = ev_x_[e] - px, by = ev_y_[e] - py, bz = ev_z_[e] - pz;
+      const double la = sqrt_nonneg(ax * ax + ay * ay + az * az), lb = sqrt_nonneg(bx * bx + by * by + bz * bz);
+      const double lab = la * lb, den = lab + (ax * bx + ay * by + az * bz);
+      const double f = e_w_[e] * (la + lb) / (lab * den);
+      const double tx = (by * az - bz * ay) * f, ty = (bz * ax - bx * az) * f, tz = (bx * ay - by * ax) * f;
+      gx += tx;
+      gy += ty;
+      gz += tz;
+      mag += (std::abs(tx) + std::abs(ty) + std::abs(tz)) * (1.0 + lab / den);
+      worst = std::min({worst, den - 1e-12 * lab, std::min(la, lb) - 1e-6});
+    }
+    if (!(worst > 0.0) || !std::isfinite(gx + gy + gz)) return false;
+    g += Vector3(gx, gy, gz) / (4.0 * std::numbers::pi);
+    // |t|_1 >= |t|, times the conditioning lab / den of the denominator, a generous 1e-13.
+    rounding += 1e-13 * mag / (4.0 * std::numbers::pi);
+    return true;
+  }
+
   std::vector<Edge> edges_;
   std::vector<EdgeNode> nodes_;
+  std::vector<double> eu_x_, eu_y_, eu_z_, ev_x_, ev_y_, ev_z_, e_w_;  // boundary edges (gradient)
 };
 
 /// Classifies the voxel centres [k0, k1) of one column (i, j) by |w_S| > 1/2.
@@ -506,8 +725,9 @@ class ColumnWinding {
   std::int64_t reference_calls = 0;   ///< of which by the reference per-voxel procedure
   std::int64_t gradient_bounds = 0;   ///< gradient_bound calls
 
+  /// `decided` (optional): centres already labelled by the caller (nonzero entries), skipped.
   void solve(Index i, Index j, Index k0, Index k1, const Index* J, const Index* js, const std::uint8_t* special,
-             std::uint8_t* label) {
+             std::uint8_t* label, const std::uint8_t* decided = nullptr) {
     const Index n = k1 - k0;
     if (n <= 0) return;
     value_.assign(static_cast<std::size_t>(n), 0.0);
@@ -519,8 +739,16 @@ class ColumnWinding {
     J_ = J;
     js_ = js;
     label_ = label;
+    if (decided) {
+      Index left = 0;
+      for (Index k = k0; k < k1; ++k) {
+        if (decided[k]) done_[static_cast<std::size_t>(k - k0)] = 2;
+        left += decided[k] ? 0 : 1;
+      }
+      if (left == 0) return;
+    }
     for (Index k = k0; k < k1; ++k)
-      if (special[k]) {
+      if (special[k] && !done_[static_cast<std::size_t>(k - k0)]) {
         ++evaluations;
         ++reference_calls;
         label[k] = caps_.reference_label(Vector3(x_, y_, k + 0.5), J[k]);
@@ -700,6 +928,144 @@ class ColumnWinding {
   const Index* J_ = nullptr;
   const Index* js_ = nullptr;
   std::uint8_t* label_ = nullptr;
+};
+
+/// Decides voxel centres of a slab of rows by boxes (3D sharing; the column solver decides the
+/// rest). In a ball that meets no cap triangle w_D is harmonic, so from its value and exact
+/// gradient at the ball's centre c, w_D(p) lies within e + e_g |p - c| + H |p - c|^2 / 2 of
+/// w_D(c) + grad w_D(c) . (p - c) (e, e_g the error bars of the value and the gradient, H a bound
+/// of the Hessian's norm on the ball): a centre p with crossing count J is decided when that
+/// interval misses J - 1/2 and J + 1/2 by more than 1e-9 (the label is |J - w_D| > 1/2), as is
+/// every centre of a ball where |w_D| is below 1/2 (label J != 0). Boxes of `side` voxels
+/// (aligned) are split into octants down to side 2 while centres stay open.
+class BoxWinding {
+ public:
+  explicit BoxWinding(const CapWinding& caps) : caps_(caps) {}
+
+  std::int64_t evaluations = 0;  ///< box centres at which w_D and its gradient were evaluated
+
+  /// Voxel (i, j0 + jj, k) of the slab is entry (jj * nx + i) * nz + k of J (crossings of S and
+  /// the caps at or below the centre), special (excluded: cap crossing within tolerance), state
+  /// (1: to decide; set to 2 with label[] written when decided; other values untouched).
+  void solve(Index nx, Index nz, Index j0, Index rows, Index side, const Index* J, const std::uint8_t* special,
+             std::uint8_t* state, std::uint8_t* label) {
+    nx_ = nx;
+    nz_ = nz;
+    j0_ = j0;
+    J_ = J;
+    special_ = special;
+    state_ = state;
+    label_ = label;
+    stack_.clear();
+    for (Index k = 0; k < nz; k += side)
+      for (Index i = 0; i < nx; i += side) stack_.push_back({i, 0, k, side});
+    while (!stack_.empty()) {
+      const Box b = stack_.back();
+      stack_.pop_back();
+      const Index ib = std::min(b.i + b.s, nx), jb = std::min(b.j + b.s, rows), kb = std::min(b.k + b.s, nz);
+      if (!box(b.i, ib, b.j, jb, b.k, kb) && b.s > 2) {
+        const Index h = b.s / 2;
+        for (Index dk = 0; dk < 2; ++dk)
+          for (Index dj = 0; dj < 2; ++dj)
+            for (Index di = 0; di < 2; ++di) {
+              const Box c{b.i + di * h, b.j + dj * h, b.k + dk * h, h};
+              if (c.i < nx && c.j < rows && c.k < nz) stack_.push_back(c);
+            }
+      }
+    }
+  }
+
+ private:
+  static constexpr double slack = 1e-9;
+  static constexpr double value_tolerance = 5e-3;     // per-cap approximation error (as anchors)
+  static constexpr double gradient_tolerance = 1e-3;  // total dipole error of the gradient
+
+  struct Box {
+    Index i, j, k, s;
+  };
+
+  std::size_t idx(Index i, Index jj, Index k) const {
+    return (static_cast<std::size_t>(jj) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i)) *
+               static_cast<std::size_t>(nz_) +
+           static_cast<std::size_t>(k);
+  }
+  bool open(std::size_t v) const { return state_[v] == 1 && !special_[v]; }
+
+  // True when every open centre of the box is decided (or there is none).
+  bool box(Index ia, Index ib, Index ja, Index jb, Index ka, Index kb) {
+    // The open centres' bounding box.
+    Index lo[3] = {ib, jb, kb}, hi[3] = {ia - 1, ja - 1, ka - 1};
+    for (Index jj = ja; jj < jb; ++jj)
+      for (Index i = ia; i < ib; ++i)
+        for (Index k = ka; k < kb; ++k)
+          if (open(idx(i, jj, k))) {
+            lo[0] = std::min(lo[0], i);
+            hi[0] = std::max(hi[0], i);
+            lo[1] = std::min(lo[1], jj);
+            hi[1] = std::max(hi[1], jj);
+            lo[2] = std::min(lo[2], k);
+            hi[2] = std::max(hi[2], k);
+          }
+    if (lo[0] > hi[0]) return true;
+    const double cx = 0.5 * double(lo[0] + hi[0]) + 0.5, cy = 0.5 * double(lo[1] + hi[1]) + 0.5 + double(j0_),
+                 cz = 0.5 * double(lo[2] + hi[2]) + 0.5;
+    const double ex = 0.5 * double(hi[0] - lo[0]), ey = 0.5 * double(hi[1] - lo[1]), ez = 0.5 * double(hi[2] - lo[2]);
+    const double rho = std::sqrt(ex * ex + ey * ey + ez * ez);
+    if (rho == 0.0) return false;  // one centre: the column solver's anchors do better
+    const Vector3 c(cx, cy, cz);
+    if (caps_.ball_meets_caps(c, rho)) return false;
+    if (caps_.value_bound_ball(c, rho) < 0.5 - slack) {
+      for_open(lo, hi, [&](std::size_t v, const Vector3&) {
+        label_[v] = J_[v] != 0;
+        state_[v] = 2;
+      });
+      return true;
+    }
+    const double H = caps_.hessian_bound_ball(c, rho);
+    if (!(0.5 * H * rho * rho < 0.45)) return false;  // the remainder alone spans ~ a unit interval
+    ++evaluations;
+    const auto est = caps_.estimate(c, value_tolerance);
+    double eg = 0.0;
+    const Vector3 grad = caps_.gradient(c, gradient_tolerance, eg);
+    if (!std::isfinite(eg)) return false;
+    bool all = true;
+    for_open(lo, hi, [&](std::size_t v, const Vector3& p) {
+      const Vector3 d = p - c;
+      const double r2 = d.squaredNorm(), r = std::sqrt(r2);
+      const double w = est.value + grad.dot(d), err = est.error + eg * r + 0.5 * H * r2 + slack;
+      const double jv = double(J_[v]);
+      int lab = -1;
+      if (w + err < jv - 0.5 || w - err > jv + 0.5)
+        lab = 1;
+      else if (w - err > jv - 0.5 && w + err < jv + 0.5)
+        lab = 0;
+      if (lab < 0) {
+        all = false;
+        return;
+      }
+      label_[v] = static_cast<std::uint8_t>(lab);
+      state_[v] = 2;
+    });
+    return all;
+  }
+
+  template <class F>
+  void for_open(const Index* lo, const Index* hi, F&& f) {
+    for (Index jj = lo[1]; jj <= hi[1]; ++jj)
+      for (Index i = lo[0]; i <= hi[0]; ++i)
+        for (Index k = lo[2]; k <= hi[2]; ++k) {
+          const std::size_t v = idx(i, jj, k);
+          if (open(v)) f(v, Vector3(i + 0.5, double(j0_ + jj) + 0.5, k + 0.5));
+        }
+  }
+
+  const CapWinding& caps_;
+  Index nx_ = 0, nz_ = 0, j0_ = 0;
+  const Index* J_ = nullptr;
+  const std::uint8_t* special_ = nullptr;
+  std::uint8_t* state_ = nullptr;
+  std::uint8_t* label_ = nullptr;
+  std::vector<Box> stack_;
 };
 
 }  // namespace descry::detail
