@@ -6,6 +6,7 @@
 
 #include <descry/voxel/voxelize.hpp>
 
+#include "support.hpp"
 #include "support/meshes.hpp"
 
 using namespace descry;
@@ -20,28 +21,6 @@ double mesh_volume(const EigenMesh& m) {
     v += a.dot(b.cross(c)) / 6.0;
   }
   return v;
-}
-
-// Oracle: generalised winding number of the whole mesh at every voxel centre, O(N^3 F).
-std::vector<std::uint8_t> brute_force(const EigenMesh& m, const VoxelGrid& g) {
-  std::vector<std::uint8_t> d(static_cast<std::size_t>(g.num_cells()), 0);
-  for (Index k = 0; k < g.dims[2]; ++k)
-    for (Index j = 0; j < g.dims[1]; ++j)
-      for (Index i = 0; i < g.dims[0]; ++i) {
-        const Vector3 p = g.centre(i, j, k);
-        double w = 0;
-        for (Index f = 0; f < num_faces(m); ++f)
-          w += detail::solid_angle(Vector3(m.V.row(m.F(f, 0))) - p, Vector3(m.V.row(m.F(f, 1))) - p,
-                                   Vector3(m.V.row(m.F(f, 2))) - p);
-        d[(static_cast<std::size_t>(k) * g.dims[1] + j) * g.dims[0] + i] = std::abs(w / (4 * std::numbers::pi)) > 0.5;
-      }
-  return d;
-}
-
-std::size_t mismatches(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) n += a[i] != b[i];
-  return n;
 }
 
 // Removes every face whose centroid has z > zcut: a sphere with a round hole on top.
@@ -174,9 +153,9 @@ TEST_SUITE("voxel") {
     o.padding = 1;
     o.up = Vector3(0.2, 0.3, 1.0);  // a rotated grid
     const auto g = make_voxel_grid(tor, o);
-    const auto oracle = brute_force(tor, g);
+    const auto oracle = test::brute_force_winding_labels(tor, g);
     const auto v = voxelize(tor, g);
-    CHECK(mismatches(v.to_dense(), oracle) == 0);
+    CHECK(test::mismatches(v.to_dense(), oracle) == 0);
     CHECK_FALSE(v.used_winding);
     const auto w = voxelize(tor, g, {InsideTest::winding});
     CHECK(w.used_winding);
@@ -285,7 +264,7 @@ TEST_SUITE("voxel") {
     CHECK(v.used_winding);
     CHECK(v.winding_evaluations > 0);
     CHECK(v.winding_evaluations < g.num_cells());
-    CHECK(mismatches(v.to_dense(), brute_force(open, g)) == 0);
+    CHECK(test::mismatches(v.to_dense(), test::brute_force_winding_labels(open, g)) == 0);
     // The hole (a cap of about 6% of the volume) is partly bridged: more than the cut sphere is filled.
     const auto c = voxelize(full, g);
     CHECK(v.occupied < c.occupied);
@@ -299,7 +278,7 @@ TEST_SUITE("voxel") {
     o.padding = 1;
     const auto g = make_voxel_grid(tube, o);
     const auto v = voxelize(tube, g, {InsideTest::winding});
-    CHECK(mismatches(v.to_dense(), brute_force(tube, g)) == 0);
+    CHECK(test::mismatches(v.to_dense(), test::brute_force_winding_labels(tube, g)) == 0);
     const auto patch = test::grid(4, 4);
     o.resolution = 12;  // even: no voxel centre lies on the patch's plane (|w| = 1/2 there)
     const auto p = voxelize(patch, o, {InsideTest::winding});

@@ -10,50 +10,12 @@
 #include <descry/io/read_mesh.hpp>
 #include <descry/voxel/voxelize.hpp>
 
+#include "support.hpp"
 #include "support/meshes.hpp"
 
 using namespace descry;
 
 namespace open_winding_test {
-
-// Brute force: O(N^3 F), on plain arrays (an Eigen expression per triangle is slow in the
-// sanitiser build). Van Oosterom-Strackee per triangle, written out independently of the library.
-std::vector<std::uint8_t> reference(const EigenMesh& m, const VoxelGrid& g) {
-  std::vector<double> T;
-  for (Index f = 0; f < num_faces(m); ++f)
-    for (int c = 0; c < 3; ++c)
-      for (int a = 0; a < 3; ++a) T.push_back(m.V(m.F(f, c), a));
-  std::vector<std::uint8_t> d(static_cast<std::size_t>(g.num_cells()), 0);
-  const double* t = T.data();
-  const std::size_t nf = T.size() / 9;
-  for (Index k = 0; k < g.dims[2]; ++k)
-    for (Index j = 0; j < g.dims[1]; ++j)
-      for (Index i = 0; i < g.dims[0]; ++i) {
-        const Vector3 p = g.centre(i, j, k);
-        const double px = p.x(), py = p.y(), pz = p.z();
-        double w = 0;
-        for (std::size_t f = 0; f < nf; ++f) {
-          const double* q = t + 9 * f;
-          const double ax = q[0] - px, ay = q[1] - py, az = q[2] - pz;
-          const double bx = q[3] - px, by = q[4] - py, bz = q[5] - pz;
-          const double cx = q[6] - px, cy = q[7] - py, cz = q[8] - pz;
-          const double la = std::sqrt(ax * ax + ay * ay + az * az), lb = std::sqrt(bx * bx + by * by + bz * bz),
-                       lc = std::sqrt(cx * cx + cy * cy + cz * cz);
-          const double num = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
-          const double den = la * lb * lc + (ax * bx + ay * by + az * bz) * lc + (ax * cx + ay * cy + az * cz) * lb +
-                             (bx * cx + by * cy + bz * cz) * la;
-          w += 2.0 * std::atan2(num, den);
-        }
-        d[(static_cast<std::size_t>(k) * g.dims[1] + j) * g.dims[0] + i] = std::abs(w / (4 * std::numbers::pi)) > 0.5;
-      }
-  return d;
-}
-
-std::size_t mismatches(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) n += a[i] != b[i];
-  return n;
-}
 
 EigenMesh keep_faces(const EigenMesh& m, const std::vector<Index>& keep) {
   EigenMesh out;
@@ -78,7 +40,7 @@ EigenMesh holes_in_sphere(const EigenMesh& s, const std::vector<Vector3>& dirs, 
 void check_against_reference(const EigenMesh& m, const VoxelGrid& g) {
   const auto v = voxelize(m, g, {InsideTest::winding});
   CHECK(v.used_winding);
-  CHECK(mismatches(v.to_dense(), reference(m, g)) == 0);
+  CHECK(test::mismatches(v.to_dense(), test::brute_force_winding_labels(m, g)) == 0);
   // Every centre decided, most of them without an evaluation.
   CHECK(v.winding_evaluations <= g.num_cells());
   CHECK(v.winding_reference_evaluations <= v.winding_evaluations);
@@ -277,6 +239,41 @@ TEST_SUITE("voxel") {
       }
     }
     CHECK(approximated > 100);
+    // What the box pass rests on: in a ball that meets no cap, w_D(p) lies within e + e_g |d| +
+    // H |d|^2 / 2 of w_D(c) + grad . d (d = p - c), and |w_D| <= value_bound_ball there; the
+    // gradient (exact near, dipoles far) against central differences.
+    std::uniform_real_distribution<double> U(-2.5, 2.5), R(0.05, 0.8), S(-1.0, 1.0);
+    int balls = 0, near_edges = 0;
+    for (int t = 0; t < 300; ++t) {
+      const Vector3 c(U(rng), U(rng), U(rng));
+      const double rho = R(rng);
+      double eg = 0;
+      const Vector3 g = cw.gradient(c, 1e-3, eg);
+      if (!std::isfinite(eg)) {
+        ++near_edges;
+        continue;
+      }
+      const double h = 1e-6;
+      for (int a = 0; a < 3; ++a) {
+        Vector3 e = Vector3::Zero();
+        e[a] = h;
+        const double fd = (wd(c + e) - wd(c - e)) / (2 * h);
+        if (std::abs(fd) * 2 * h < 0.5) CHECK(std::abs(fd - g[a]) <= eg + 1e-5 * (1 + std::abs(fd)));
+      }
+      CHECK(std::abs(cw.gradient(c, 0.0, eg).x() - g.x()) <= 1e-3 + 1e-9);
+      if (cw.ball_meets_caps(c, rho)) continue;
+      ++balls;
+      const auto est = cw.estimate(c, 5e-3);
+      const double H = cw.hessian_bound_ball(c, rho), B = cw.value_bound_ball(c, rho);
+      for (int k = 0; k < 10; ++k) {
+        Vector3 d(S(rng), S(rng), S(rng));
+        d *= rho * std::abs(S(rng)) / d.norm();
+        const double w = wd(c + d), r = d.norm();
+        CHECK(std::abs(w - est.value - g.dot(d)) <= est.error + eg * r + 0.5 * H * r * r + 1e-12);
+        CHECK(std::abs(w) <= B + 1e-12);
+      }
+    }
+    CHECK(balls > 100);
     // Far away the bound is small and the whole cluster is taken at once: still >= |w_D|.
     const Vector3 far(30.0, -20.0, 10.0);
     CHECK(cw.value_bound(far.x(), far.y(), far.z(), far.z() + 1.0) < 0.01);
