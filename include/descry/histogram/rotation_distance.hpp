@@ -232,8 +232,9 @@ inline void make_byte_windows(RotationTable& t, Index K0) {
   while (e > -900 && rmax * std::ldexp(1.0, e) > 254.0) --e;  // log2 rounding
   const std::size_t NK = static_cast<std::size_t>(N) * K0;
   t.offset_stride8 = static_cast<Index>((NK + 31) / 32 * 32);
-  // Finer scales saturate the widest cells: taken while their excess stays below the rounding
-  // errors (measured: 2^13-2^14 for a person, 2^18 for a ball, as against 2^12 unsaturated).
+  // Finer scales saturate the widest cells: taken while their excess stays below twice the
+  // rounding errors (an excess costs nothing unless p exceeds the same window too; measured:
+  // 2^13-2^14 for a person, 2^18 for a ball, as against 2^12 unsaturated).
   auto fill = [&](int ex, bool store) {
     const double sc = std::ldexp(1.0, ex);
     double err = 0.0, exc = 0.0;
@@ -274,7 +275,7 @@ inline void make_byte_windows(RotationTable& t, Index K0) {
         for (Index k = 0; k < K0; ++k) t.cell_exc8[k] = std::max(t.cell_exc8[k], cell[k]);
       }
     }
-    return exc <= err;
+    return exc <= 2.0 * err;
   };
   const int e0 = e;
   while (e < e_cap && e < e0 + 12 && fill(e + 1, false)) ++e;
@@ -597,6 +598,52 @@ inline void shifted_abs_sums_f_default(const float* c, const float* o, Index n, 
 
 #if defined(DESCRY_HISTOGRAM_SIMD) && defined(__x86_64__)
 #define DESCRY_HISTOGRAM_SAD 1
+/// p's rows quantised in q's byte windows (see the window stage of rotation_distance): for each
+/// row ph < N of `rows` (C values each) and j < K0, z = rows[ph C + cells[j]] * sc - base[j] is
+/// clamped to [0, 255] and rounded into dst[ph K0 + j]; adds the excesses |z - clamp(z)| to *exc
+/// (those above 255 also to high[j]) and the rounding errors to *err. 4 values per step.
+[[gnu::target("avx2")]] inline void window_quantise_avx2(const double* rows, Index C, Index N, const Index* cells,
+                                                        const double* base, Index K0, double sc, std::uint8_t* dst,
+                                                        double* high, double* exc, double* err) {
+  const __m256d vsc = _mm256_set1_pd(sc), zero = _mm256_setzero_pd(), top = _mm256_set1_pd(255.0);
+  const __m256d absm = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+  const __m256d ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  __m256d vx = zero, vr = zero;
+  double xs = 0.0, rs = 0.0;
+  const Index K4 = K0 / 4 * 4;
+  for (Index ph = 0; ph < N; ++ph) {
+    const double* row = rows + static_cast<std::size_t>(ph) * C;
+    std::uint8_t* d = dst + static_cast<std::size_t>(ph) * K0;
+    for (Index j = 0; j < K4; j += 4) {
+      const __m128i idx = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cells + j));
+      // (The masked form with a zero source: GCC warns that the plain one reads an uninitialised one.)
+      const __m256d x = _mm256_mask_i32gather_pd(zero, row, idx, ones, 8);
+      const __m256d z = _mm256_sub_pd(_mm256_mul_pd(x, vsc), _mm256_loadu_pd(base + j));
+      const __m256d zc = _mm256_min_pd(_mm256_max_pd(z, zero), top);
+      const __m256d over = _mm256_max_pd(_mm256_sub_pd(z, top), zero);
+      vx = _mm256_add_pd(vx, _mm256_add_pd(_mm256_max_pd(_mm256_sub_pd(zero, z), zero), over));
+      _mm256_storeu_pd(high + j, _mm256_add_pd(_mm256_loadu_pd(high + j), over));
+      const __m128i qi = _mm256_cvtpd_epi32(zc);  // an integer in [0, 255] in any rounding mode
+      vr = _mm256_add_pd(vr, _mm256_and_pd(_mm256_sub_pd(zc, _mm256_cvtepi32_pd(qi)), absm));
+      const int w = _mm_cvtsi128_si32(_mm_packus_epi16(_mm_packus_epi32(qi, qi), _mm_setzero_si128()));
+      __builtin_memcpy(d + j, &w, 4);
+    }
+    for (Index j = K4; j < K0; ++j) {
+      const double z = row[cells[j]] * sc - base[j];
+      const double zc = std::min(std::max(z, 0.0), 255.0), qv = round_small(zc);
+      const double over = std::max(z - 255.0, 0.0);
+      xs += std::max(-z, 0.0) + over;
+      high[j] += over;
+      rs += std::abs(zc - qv);
+      d[j] = static_cast<std::uint8_t>(qv);
+    }
+  }
+  alignas(32) double t[4];
+  _mm256_store_pd(t, vx);
+  *exc += xs + ((t[0] + t[1]) + (t[2] + t[3]));
+  _mm256_store_pd(t, vr);
+  *err += rs + ((t[0] + t[1]) + (t[2] + t[3]));
+}
 /// 32 bytes 0xff then 32 zeros: the 32 bytes from tail_mask + 32 - r keep the first r (1..32).
 inline constexpr std::uint8_t tail_mask[64] = {
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
@@ -650,12 +697,59 @@ inline void window_sad_sse2(const std::uint8_t* p, const std::uint8_t* q, std::s
     out[a] = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_add_epi64(s0, _mm_unpackhi_epi64(s0, s0))));
   }
 }
+/// The same for every a < count (no mask), B shifts at a time sharing q's loads (B
+/// accumulators in registers), the rest one by one.
+template <int B>
+[[gnu::target("avx2")]] inline void window_sad_all_avx2(const std::uint8_t* p, const std::uint8_t* q, std::size_t row,
+                                                       std::size_t n, Index count, std::uint64_t* out) {
+  const std::size_t n8 = (n + 31) / 32 * 32, last = n8 - 32;
+  const __m256i mask = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tail_mask + 32 - (n - last)));
+  const __m256i ql = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + last));
+  Index a0 = 0;
+  for (; a0 + B <= count; a0 += B) {
+    const std::uint8_t* x = p + static_cast<std::size_t>(a0) * row;
+    __m256i acc[B];
+#pragma GCC unroll 16
+    for (int b = 0; b < B; ++b)
+      acc[b] = _mm256_sad_epu8(
+          _mm256_and_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + b * row + last)), mask), ql);
+    for (std::size_t i = 0; i < last; i += 32) {
+      const __m256i qv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + i));
+#pragma GCC unroll 16
+      for (int b = 0; b < B; ++b)
+        acc[b] = _mm256_add_epi64(
+            acc[b], _mm256_sad_epu8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + b * row + i)), qv));
+    }
+#pragma GCC unroll 16
+    for (int b = 0; b < B; ++b) {
+      const __m128i h = _mm_add_epi64(_mm256_castsi256_si128(acc[b]), _mm256_extracti128_si256(acc[b], 1));
+      out[a0 + b] = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_add_epi64(h, _mm_unpackhi_epi64(h, h))));
+    }
+  }
+  if (a0 < count) {
+    const std::uint8_t all[32] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+                                  1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+    for (; a0 < count; a0 += 32)
+      window_sad_avx2(p + static_cast<std::size_t>(a0) * row, q, row, n, all, std::min<Index>(32, count - a0), out + a0);
+  }
+}
 inline void window_sad(const std::uint8_t* p, const std::uint8_t* q, std::size_t row, std::size_t n,
                        const std::uint8_t* want, Index count, std::uint64_t* out) {
-  if (cpu_has_avx2())
-    window_sad_avx2(p, q, row, n, want, count, out);
-  else
+  if (cpu_has_avx2()) {
+    // Most shifts wanted (dissimilar pairs): all of them, sharing q's loads.
+    Index wanted = 0;
+    for (Index a = 0; a < count; ++a) wanted += want[a] != 0;
+    if (4 * wanted >= 3 * count) {
+      if (count % 10 == 0)
+        window_sad_all_avx2<10>(p, q, row, n, count, out);
+      else
+        window_sad_all_avx2<8>(p, q, row, n, count, out);
+    } else {
+      window_sad_avx2(p, q, row, n, want, count, out);
+    }
+  } else {
     window_sad_sse2(p, q, row, n, want, count, out);
+  }
 }
 [[gnu::target("avx2"), gnu::always_inline]] inline __m256i word_abs_diff_step_avx2(const std::uint16_t* x,
                                                                                  const std::uint16_t* q, __m256i acc,
@@ -961,16 +1055,15 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
               todo.emplace_back(lo(static_cast<std::int64_t>(sum[i])), S * a + s);
           }
         }
-        std::sort(todo.begin(), todo.end());
-        sorted = true;
+        sorted = true;  // pass 1 orders them
       };
       // Pass 0 (float path, L1 and intersection): a byte estimate of every candidate in q's byte
       // windows (RotationTable::scale8), one PSADBW per 32 terms. p's rows are quantised here in
       // q's windows; with R = the rounding errors of both sides, X = their excesses over the
       // windows and B = sum over cells of min(p's excess above the window, q's largest), the
       // exact estimate times scale8 lies in [SAD + X - R - 2B, SAD + X + R]. Returns false (and
-      // does nothing) when offset s = 0's sums spread less than that width (N shifts 360 / N
-      // degrees apart, a sample of the whole circle): the 15-bit stage then runs instead.
+      // does nothing) when offset s = 0's sums spread less than a quarter of that width (N shifts
+      // 360 / N degrees apart, a sample of the whole circle): the 15-bit stage then runs instead.
       auto window_stage = [&]() -> bool {
         const double sc = q.scale8;
         const std::size_t NK0 = static_cast<std::size_t>(N) * K0;
@@ -978,17 +1071,22 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         double rp = 0.0, xp = 0.0, b = 0.0;
         std::vector<double> high(static_cast<std::size_t>(K0), 0.0);
         // Branch-free (clamped values have no rounding error: the window ends are integers).
-        for (Index ph = 0; ph < N; ++ph) {
-          const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
-          std::uint8_t* dst = pb.data() + static_cast<std::size_t>(ph) * K0;
-          for (Index j = 0; j < K0; ++j) {
-            const double z = row[cells[j]] * sc - q.window_base8[j];
-            const double zc = std::min(std::max(z, 0.0), 255.0), qv = detail::round_small(zc);
-            const double over = std::max(z - 255.0, 0.0);
-            xp += std::max(-z, 0.0) + over;
-            high[j] += over;
-            rp += std::abs(zc - qv);
-            dst[j] = static_cast<std::uint8_t>(qv);
+        if (detail::cpu_has_avx2()) {
+          detail::window_quantise_avx2(p.coarse_t.data(), C, N, cells.data(), q.window_base8.data(), K0, sc, pb.data(),
+                                       high.data(), &xp, &rp);
+        } else {
+          for (Index ph = 0; ph < N; ++ph) {
+            const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
+            std::uint8_t* dst = pb.data() + static_cast<std::size_t>(ph) * K0;
+            for (Index j = 0; j < K0; ++j) {
+              const double z = row[cells[j]] * sc - q.window_base8[j];
+              const double zc = std::min(std::max(z, 0.0), 255.0), qv = detail::round_small(zc);
+              const double over = std::max(z - 255.0, 0.0);
+              xp += std::max(-z, 0.0) + over;
+              high[j] += over;
+              rp += std::abs(zc - qv);
+              dst[j] = static_cast<std::uint8_t>(qv);
+            }
           }
         }
         std::copy(pb.begin(), pb.begin() + static_cast<std::ptrdiff_t>(NK0), pb.begin() + static_cast<std::ptrdiff_t>(NK0));
@@ -1008,7 +1106,9 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
             smin = std::min(smin, sum[static_cast<std::size_t>(a)]);
             smax = std::max(smax, sum[static_cast<std::size_t>(a)]);
           }
-        if (!(smax >= smin && double(smax - smin) > hi_off[0] - lo_off[0])) return false;
+        // (A quarter: a sample that spreads less than the width can still miss the best shifts,
+        // while the pairs that bytes cannot separate spread 10-20 times less than it.)
+        if (!(smax >= smin && double(smax - smin) > 0.25 * (hi_off[0] - lo_off[0]))) return false;
         for (Index s = 1; s < S; ++s)
           detail::window_sad(pb.data(), q.offsets_u8.data() + static_cast<std::size_t>(s) * stride,
                              static_cast<std::size_t>(K0), NK0, is_cand.data() + static_cast<std::size_t>(s) * N, N,
@@ -1085,16 +1185,14 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       const Index n1 = p.n1;
       const std::size_t W = static_cast<std::size_t>(N) * n1;
       std::size_t m0_tries = 0, m0_pruned = 0;
-      for (const auto& [lo8, n] : todo) {
-        if (lo8 > cut(U)) {
-          if (sorted) break;
-          continue;
-        }
+      // One candidate; false when the rest can be skipped (sorted, and its bound above cut(U)).
+      auto step = [&](double lo8, Index n) {
+        if (lo8 > cut(U)) return !sorted;
         const Index s = n % S, a = n / S;
         // The azimuth bound again, now against the best upper bound so far (it was filtered
         // against the first shift's sum only): free, and it spares a quarter of the m0 sums.
         if constexpr (MergeBoundedDistance<D>)
-          if (lb[static_cast<std::size_t>(s * N + a)] > U * (1.0 + 1e-9) + 1e-12) continue;
+          if (lb[static_cast<std::size_t>(s * N + a)] > U * (1.0 + 1e-9) + 1e-12) return true;
         const double limit = thr(U);
         if constexpr (detail::abs_diff_term<D>) {
           // The same error analysis holds for the marginals (a lower bound of the real sum).
@@ -1106,7 +1204,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
                                            m0q + static_cast<std::size_t>(s) * W, static_cast<Index>(W), 0.0,
                                            limit) > limit) {
               ++m0_pruned;
-              continue;
+              return true;
             }
           }
         }
@@ -1119,10 +1217,26 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
           est = detail::abs_diff_sum_until(x, y, static_cast<Index>(NK), start, limit);
         else
           est = detail::term_sum_until(x, y, static_cast<Index>(NK), start, limit, d);
-        if (est > limit) continue;
+        if (est > limit) return true;
         kept.emplace_back(est, n);
         U = std::min(U, upper(est));
+        return true;
+      };
+      std::size_t from = 0;
+      if (sorted && todo.size() > 1) {
+        // The smallest lower bound first: its estimate gives a near-best U, after which only the
+        // entries still below cut(U) need sorting.
+        auto by_bound = [](const auto& x, const auto& y) { return x.first < y.first; };
+        std::iter_swap(todo.begin(), std::min_element(todo.begin(), todo.end(), by_bound));
+        step(todo[0].first, todo[0].second);
+        const double c = cut(U);
+        const auto mid = std::partition(todo.begin() + 1, todo.end(), [c](const auto& e) { return e.first <= c; });
+        std::sort(todo.begin() + 1, mid, by_bound);
+        todo.erase(mid, todo.end());
+        from = 1;
       }
+      for (std::size_t i = from; i < todo.size(); ++i)
+        if (!step(todo[i].first, todo[i].second)) break;
       // Pass 2: canonical sums in increasing estimate, until an estimate proves the rest worse.
       std::sort(kept.begin(), kept.end());
       for (const auto& [est, n] : kept) {
