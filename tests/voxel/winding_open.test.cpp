@@ -260,7 +260,16 @@ TEST_SUITE("voxel") {
         const double fd = (wd(c + e) - wd(c - e)) / (2 * h);
         if (std::abs(fd) * 2 * h < 0.5) CHECK(std::abs(fd - g[a]) <= eg + 1e-5 * (1 + std::abs(fd)));
       }
-      CHECK(std::abs(cw.gradient(c, 0.0, eg).x() - g.x()) <= 1e-3 + 1e-9);
+      double eg0 = 0;
+      const Vector3 g0 = cw.gradient(c, 0.0, eg0);
+      CHECK((g0 - g).norm() <= eg + eg0);
+      // The fused value and gradient against the exact ones.
+      detail::CapWinding::Estimate ev{0, 0};
+      Vector3 gv;
+      double egv = 0;
+      REQUIRE(cw.estimate_with_gradient(c, 5e-3, 1e-3, ev, gv, egv));
+      CHECK(std::abs(ev.value - wd(c)) <= ev.error + 1e-12);
+      CHECK((gv - g0).norm() <= egv + eg0);
       if (cw.ball_meets_caps(c, rho)) continue;
       ++balls;
       const auto est = cw.estimate(c, 5e-3);

@@ -142,9 +142,24 @@ class CapWinding {
       soa_cy_.push_back(c.c.y());
       soa_cz_.push_back(c.c.z());
       soa_weight_.push_back(c.weight);
+      // Unit normal and offset of the triangle's plane (a lower bound of the distance to it).
+      const Vector3 n = (c.b - c.a).cross(c.c - c.a);
+      const double nn = n.norm();
+      const Vector3 u = nn > 0.0 ? Vector3(n / nn) : Vector3::Zero();
+      plane_.push_back({u.x(), u.y(), u.z(), nn > 0.0 ? u.dot(c.a) : 0.0});
     }
+    // Triangle t closes boundary edge t (c -> b, same multiplicity): the fused evaluation relies on it.
+    edges_match_ = edges.size() == caps_.size();
+    for (std::size_t t = 0; edges_match_ && t < caps_.size(); ++t)
+      edges_match_ = caps_[t].c == edges[t].first && caps_[t].b == edges[t].second && caps_[t].weight == multiplicity[t];
     build_edge_tree(edges, multiplicity);
   }
+
+  /// w_D at p with an error bar: components whose bound exceeds `threshold` exactly, the others
+  /// as 0 +- their bound.
+  struct Estimate {
+    double value, error;
+  };
 
   std::size_t num_components() const { return apex_.size(); }
 
@@ -168,11 +183,18 @@ class CapWinding {
   /// are joined in pairs at the end.
   double component_winding_grouped(std::size_t q, const Vector3& p) const {
     if (!apex_shared_) return component_winding(q, p);
+    return sum_angles(fill_angles(q, p, 0)) / (4.0 * std::numbers::pi);
+  }
+
+  /// Numerators and denominators of component q's triangles at p (and their weights) into the
+  /// scratch at [off, off + n); returns n. Requires apex_shared_.
+  std::size_t fill_angles(std::size_t q, const Vector3& p, std::size_t off) const {
     // The numerators and denominators first, in a loop without branches over the triangles'
     // coordinates (structure of arrays: it vectorises); the cone's apex is shared by all.
     const std::size_t t0 = offset_[q], t1 = offset_[q + 1], n = t1 - t0;
-    num_.resize(n);
-    den_.resize(n);
+    reserve_scratch(off + n);
+    std::copy(soa_weight_.begin() + static_cast<std::ptrdiff_t>(t0), soa_weight_.begin() + static_cast<std::ptrdiff_t>(t1),
+              wt_.begin() + static_cast<std::ptrdiff_t>(off));
     const Vector3 A = apex_[q] - p;
     const double ax = A.x(), ay = A.y(), az = A.z(), la = A.norm();
     const double px = p.x(), py = p.y(), pz = p.z();
@@ -182,8 +204,8 @@ class CapWinding {
     const double* const cx = soa_cx_.data() + t0;
     const double* const cy = soa_cy_.data() + t0;
     const double* const cz = soa_cz_.data() + t0;
-    double* const nu = num_.data();
-    double* const de = den_.data();
+    double* const nu = num_.data() + off;
+    double* const de = den_.data() + off;
     std::size_t i0 = 0;
 #if defined(__SSE2__)
     // Two triangles per step (SSE2 is part of x86-64).
@@ -219,42 +241,155 @@ class CapWinding {
       de[i] = la * lb * lc + (ax * Bx + ay * By + az * Bz) * lc + (ax * Cx + ay * Cy + az * Cz) * lb +
               (Bx * Cx + By * Cy + Bz * Cz) * la;
     }
-    // Four independent products (triangle index mod 4) shorten the multiplication chain.
-    double total = 0.0;
-    double re[4] = {1.0, 1.0, 1.0, 1.0}, im[4] = {0.0, 0.0, 0.0, 0.0};
-    const Index* const wt = soa_weight_.data() + t0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double num = nu[i], den = de[i];
-      const Index weight = wt[i];
-      if (weight != 1 || !(den > 0.0)) {
-        total += double(weight) * 2.0 * std::atan2(num, den);
-        continue;
+    return n;
+  }
+
+  /// Both component_winding_grouped(q, p) and the exact gradient of w_D of component q at p (as
+  /// gradient's exact branch), in one pass over its triangles: triangle (apex, b, c) closes the
+  /// boundary edge c -> b, so the distances from p to b and c serve both. Writes the angles'
+  /// numerators and denominators into the scratch at `off` (as fill_angles), adds the gradient to
+  /// g and its rounding bound to `rounding`; false (no gradient added) within 1e-6 cells of an
+  /// edge or when the caps are not laid out so (then the caller takes the two separately).
+  bool component_winding_and_gradient(std::size_t q, const Vector3& p, std::size_t off, Vector3& g,
+                                      double& rounding) const {
+    if (!apex_shared_ || !edges_match_) return false;
+    const std::size_t t0 = offset_[q], n = offset_[q + 1] - t0;
+    reserve_scratch(off + n);
+    std::copy(soa_weight_.begin() + static_cast<std::ptrdiff_t>(t0),
+              soa_weight_.begin() + static_cast<std::ptrdiff_t>(t0 + n), wt_.begin() + static_cast<std::ptrdiff_t>(off));
+    const Vector3 A = apex_[q] - p;
+    const double ax = A.x(), ay = A.y(), az = A.z(), la = A.norm();
+    const double px = p.x(), py = p.y(), pz = p.z();
+    const double* const bx = soa_bx_.data() + t0;
+    const double* const by = soa_by_.data() + t0;
+    const double* const bz = soa_bz_.data() + t0;
+    const double* const cx = soa_cx_.data() + t0;
+    const double* const cy = soa_cy_.data() + t0;
+    const double* const cz = soa_cz_.data() + t0;
+    const double* const ew = e_w_.data() + t0;
+    double* const nu = num_.data() + off;
+    double* const de = den_.data() + off;
+    double gx = 0.0, gy = 0.0, gz = 0.0, mag = 0.0, worst = std::numeric_limits<double>::infinity();
+    std::size_t i0 = 0;
+#if defined(__SSE2__)
+    {
+      const __m128d Px = _mm_set1_pd(px), Py = _mm_set1_pd(py), Pz = _mm_set1_pd(pz);
+      const __m128d Ax = _mm_set1_pd(ax), Ay = _mm_set1_pd(ay), Az = _mm_set1_pd(az), La = _mm_set1_pd(la);
+      const __m128d tiny = _mm_set1_pd(1e-12), near = _mm_set1_pd(1e-6), one = _mm_set1_pd(1.0);
+      const __m128d absmask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+      __m128d Gx = _mm_setzero_pd(), Gy = _mm_setzero_pd(), Gz = _mm_setzero_pd(), M = _mm_setzero_pd();
+      __m128d W = _mm_set1_pd(std::numeric_limits<double>::infinity());
+      for (; i0 + 2 <= n; i0 += 2) {
+        const __m128d Bx = _mm_sub_pd(_mm_loadu_pd(bx + i0), Px), By = _mm_sub_pd(_mm_loadu_pd(by + i0), Py),
+                      Bz = _mm_sub_pd(_mm_loadu_pd(bz + i0), Pz);
+        const __m128d Cx = _mm_sub_pd(_mm_loadu_pd(cx + i0), Px), Cy = _mm_sub_pd(_mm_loadu_pd(cy + i0), Py),
+                      Cz = _mm_sub_pd(_mm_loadu_pd(cz + i0), Pz);
+        const __m128d lb = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(Bx, Bx), _mm_mul_pd(By, By)), _mm_mul_pd(Bz, Bz)));
+        const __m128d lc = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(Cx, Cx), _mm_mul_pd(Cy, Cy)), _mm_mul_pd(Cz, Cz)));
+        const __m128d kx = _mm_sub_pd(_mm_mul_pd(By, Cz), _mm_mul_pd(Bz, Cy));
+        const __m128d ky = _mm_sub_pd(_mm_mul_pd(Bz, Cx), _mm_mul_pd(Bx, Cz));
+        const __m128d kz = _mm_sub_pd(_mm_mul_pd(Bx, Cy), _mm_mul_pd(By, Cx));
+        const __m128d nm = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, kx), _mm_mul_pd(Ay, ky)), _mm_mul_pd(Az, kz));
+        const __m128d ab = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, Bx), _mm_mul_pd(Ay, By)), _mm_mul_pd(Az, Bz));
+        const __m128d ac = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, Cx), _mm_mul_pd(Ay, Cy)), _mm_mul_pd(Az, Cz));
+        const __m128d bc = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Bx, Cx), _mm_mul_pd(By, Cy)), _mm_mul_pd(Bz, Cz));
+        const __m128d lbc = _mm_mul_pd(lb, lc);
+        const __m128d dn = _mm_add_pd(_mm_add_pd(_mm_mul_pd(La, lbc), _mm_mul_pd(ab, lc)),
+                                      _mm_add_pd(_mm_mul_pd(ac, lb), _mm_mul_pd(bc, La)));
+        _mm_storeu_pd(nu + i0, nm);
+        _mm_storeu_pd(de + i0, dn);
+        // Edge c -> b (a = C, b = B): (B x C) w (|C| + |B|) / (|B| |C| (|B| |C| + B . C)).
+        const __m128d eden = _mm_add_pd(lbc, bc);
+        const __m128d f = _mm_div_pd(_mm_mul_pd(_mm_loadu_pd(ew + i0), _mm_add_pd(lb, lc)), _mm_mul_pd(lbc, eden));
+        const __m128d tx = _mm_mul_pd(kx, f), ty = _mm_mul_pd(ky, f), tz = _mm_mul_pd(kz, f);
+        Gx = _mm_add_pd(Gx, tx);
+        Gy = _mm_add_pd(Gy, ty);
+        Gz = _mm_add_pd(Gz, tz);
+        const __m128d t1 = _mm_add_pd(_mm_add_pd(_mm_and_pd(tx, absmask), _mm_and_pd(ty, absmask)), _mm_and_pd(tz, absmask));
+        M = _mm_add_pd(M, _mm_mul_pd(t1, _mm_add_pd(one, _mm_div_pd(lbc, eden))));
+        W = _mm_min_pd(W, _mm_min_pd(_mm_sub_pd(eden, _mm_mul_pd(tiny, lbc)), _mm_sub_pd(_mm_min_pd(lb, lc), near)));
       }
-      // Invariant per product: its argument is its partial sum S, |S| < pi / 2 (re > 0); a factor
-      // with den > 0 adds less than pi / 2, so the new argument is still the sum; once it
-      // leaves (-pi / 2, pi / 2) it is taken out.
-      const int s = static_cast<int>(i & 3);
-      const double r2 = re[s] * den - im[s] * num, i2 = re[s] * num + im[s] * den;
-      re[s] = r2;
-      im[s] = i2;
-      const double mag = std::abs(r2) + std::abs(i2);
-      if (mag > 1e100 || mag < 1e-100) {
-        re[s] /= mag;
-        im[s] /= mag;
-      }
-      if (!(re[s] > 0.0)) {
-        total += 2.0 * std::atan2(im[s], re[s]);
-        re[s] = 1.0;
-        im[s] = 0.0;
-      }
+      double t[2];
+      _mm_storeu_pd(t, Gx);
+      gx = t[0] + t[1];
+      _mm_storeu_pd(t, Gy);
+      gy = t[0] + t[1];
+      _mm_storeu_pd(t, Gz);
+      gz = t[0] + t[1];
+      _mm_storeu_pd(t, M);
+      mag = t[0] + t[1];
+      _mm_storeu_pd(t, W);
+      worst = std::min(t[0], t[1]);
     }
-    // Each product ends with a positive real part (argument in (-pi/2, pi/2)), so the product of
-    // two has the exact sum of their arguments in (-pi, pi): two arctangents for the four.
-    for (int s = 0; s < 4; s += 2) {
-      const double r = re[s] * re[s + 1] - im[s] * im[s + 1], i = re[s] * im[s + 1] + im[s] * re[s + 1];
-      if (i != 0.0 || r < 0.0) total += 2.0 * std::atan2(i, r);
+#endif
+    for (std::size_t i = i0; i < n; ++i) {
+      const double Bx = bx[i] - px, By = by[i] - py, Bz = bz[i] - pz;
+      const double Cx = cx[i] - px, Cy = cy[i] - py, Cz = cz[i] - pz;
+      const double lb = sqrt_nonneg(Bx * Bx + By * By + Bz * Bz), lc = sqrt_nonneg(Cx * Cx + Cy * Cy + Cz * Cz);
+      const double kx = By * Cz - Bz * Cy, ky = Bz * Cx - Bx * Cz, kz = Bx * Cy - By * Cx;
+      const double bc = Bx * Cx + By * Cy + Bz * Cz, lbc = lb * lc;
+      nu[i] = ax * kx + ay * ky + az * kz;
+      de[i] = la * lbc + (ax * Bx + ay * By + az * Bz) * lc + (ax * Cx + ay * Cy + az * Cz) * lb + bc * la;
+      const double eden = lbc + bc, f = ew[i] * (lb + lc) / (lbc * eden);
+      const double tx = kx * f, ty = ky * f, tz = kz * f;
+      gx += tx;
+      gy += ty;
+      gz += tz;
+      mag += (std::abs(tx) + std::abs(ty) + std::abs(tz)) * (1.0 + lbc / eden);
+      worst = std::min({worst, eden - 1e-12 * lbc, std::min(lb, lc) - 1e-6});
     }
-    return total / (4.0 * std::numbers::pi);
+    if (!(worst > 0.0) || !std::isfinite(gx + gy + gz)) return false;
+    g += Vector3(gx, gy, gz) / (4.0 * std::numbers::pi);
+    rounding += 1e-13 * mag / (4.0 * std::numbers::pi);
+    return true;
+  }
+
+  /// estimate(p, vtol) and gradient(p, gtol) together (the same tolerances: vtol per component,
+  /// gtol in total): a component is approximated (as there) when
+  /// both approximations are within their tolerances, else summed exactly for both in one pass.
+  /// Returns false when the gradient is undefined (p within 1e-6 cells of an edge).
+  bool estimate_with_gradient(const Vector3& p, double vtol, double gtol, Estimate& e, Vector3& g,
+                              double& gerror) const {
+    e = {0.0, 0.0};
+    g = Vector3::Zero();
+    double gerr = 0.0, rounding = 0.0;
+    std::size_t off = 0;
+    for (std::size_t q = 0; q < num_components(); ++q) {
+      const Vector3 d = apex_[q] - p;
+      const double dist = d.norm(), gap = dist - radius_[q];
+      if (gap > 0.0) {
+        const double g2 = gap * gap;
+        const double b = area_[q] / (4.0 * std::numbers::pi * g2);
+        const double dipole_error = area_[q] * radius_[q] / (2.0 * std::numbers::pi * g2 * gap);
+        const double ge = 6.0 * area_[q] * radius_[q] / (4.0 * std::numbers::pi * g2 * g2) * (1.0 + 1e-9);
+        if (std::min(b, dipole_error) <= vtol && ge <= gtol * area_[q] / total_area_) {
+          const double r2 = dist * dist, r3 = r2 * dist;
+          if (dipole_error < b) {
+            e.value += vector_area_[q].dot(d) / (4.0 * std::numbers::pi * r3);
+            e.error += dipole_error * (1.0 + 1e-9);
+          } else {
+            e.error += b;
+          }
+          g += (-vector_area_[q] / r3 + (3.0 * vector_area_[q].dot(d) / (r3 * r2)) * d) / (4.0 * std::numbers::pi);
+          gerr += ge;
+          continue;
+        }
+      }
+      // All exact components' angles are summed by one sum_angles at the end.
+      if (!component_winding_and_gradient(q, p, off, g, rounding)) {
+        if (apex_shared_)
+          off += fill_angles(q, p, off);
+        else
+          e.value += component_winding(q, p);
+        if (!edge_field(offset_[q], offset_[q + 1], p, g, rounding)) return false;
+      } else {
+        off += offset_[q + 1] - offset_[q];
+      }
+      e.error += 1e-12 * double(offset_[q + 1] - offset_[q]);
+    }
+    e.value += sum_angles(off) / (4.0 * std::numbers::pi);
+    gerror = gerr + rounding + 1e-300;
+    return true;
   }
 
   /// Bound |w_D of component q| <= A_q / (4 pi (|p - apex| - R)^2) (solid angle <= area / d^2).
@@ -284,11 +419,6 @@ class CapWinding {
     return std::abs(double(J) - wd) > 0.5;
   }
 
-  /// w_D at p with an error bar: components whose bound exceeds `threshold` exactly, the others
-  /// as 0 +- their bound.
-  struct Estimate {
-    double value, error;
-  };
   /// A component is summed exactly unless its ball is well away from p, then taken as its dipole
   /// term a_q . (c_q - p) / (4 pi |c_q - p|^3) (a_q its vector area, c_q the apex) with the error
   /// A_q R_q / (2 pi g^3), g = |p - c_q| - R_q (first-order Taylor remainder of the kernel
@@ -296,6 +426,7 @@ class CapWinding {
   /// A_q / (4 pi g^2) when that is smaller; approximations only while their error is < tolerance.
   Estimate estimate(const Vector3& p, double tolerance) const {
     Estimate e{0.0, 0.0};
+    std::size_t off = 0;
     for (std::size_t q = 0; q < num_components(); ++q) {
       const Vector3 d = apex_[q] - p;
       const double dist = d.norm(), gap = dist - radius_[q];
@@ -312,9 +443,14 @@ class CapWinding {
           continue;
         }
       }
-      e.value += component_winding_grouped(q, p);
+      // Exact components: their angles are summed together by one sum_angles at the end.
+      if (apex_shared_)
+        off += fill_angles(q, p, off);
+      else
+        e.value += component_winding(q, p);
       e.error += 1e-12 * double(offset_[q + 1] - offset_[q]);
     }
+    e.value += sum_angles(off) / (4.0 * std::numbers::pi);
     return e;
   }
 
@@ -359,6 +495,11 @@ class CapWinding {
     for (std::size_t q = 0; q < num_components(); ++q) {
       if ((apex_[q] - c).norm() > radius_[q] * (1.0 + 1e-9) + reach) continue;
       for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t) {
+        // The plane's distance (rounding ~1e-15 relative, far inside the margin) rules out most.
+        const auto& pl = plane_[t];
+        if (std::abs(pl[0] * c.x() + pl[1] * c.y() + pl[2] * c.z() - pl[3]) > reach * (1.0 + 1e-6) + 1e-9 &&
+            (pl[0] != 0.0 || pl[1] != 0.0 || pl[2] != 0.0))
+          continue;
         const WindingCap& cp = caps_[t];
         if (point_triangle_distance2(c, cp.a, cp.b, cp.c) <= reach * reach) return true;
       }
@@ -618,10 +759,20 @@ class CapWinding {
   std::vector<Vector3> vector_area_;
   std::vector<double> vector_norm_;
   double total_area_ = 0.0;
+  bool edges_match_ = false;  // triangle t of caps_ closes edge t (fused value and gradient)
   bool apex_shared_ = true;  // every cap triangle (a, b, c) of component q has a == apex_[q]
   std::vector<double> soa_bx_, soa_by_, soa_bz_, soa_cx_, soa_cy_, soa_cz_;  // cap triangles' b, c
   std::vector<Index> soa_weight_;
-  mutable std::vector<double> num_, den_;            // scratch of component_winding_grouped
+  std::vector<std::array<double, 4>> plane_;  // per cap triangle: unit normal, offset
+  mutable std::vector<double> num_, den_;            // scratch of the grouped sums
+  mutable std::vector<Index> wt_;                    // (and the weights)
+  void reserve_scratch(std::size_t n) const {
+    if (num_.size() < n) {
+      num_.resize(n);
+      den_.resize(n);
+      wt_.resize(n);
+    }
+  }
 
   // sqrt of a value >= 0 (a sum of squares) without the errno path of std::sqrt, which keeps
   // the compiler from vectorising a loop that calls it.
@@ -632,6 +783,50 @@ class CapWinding {
     return std::sqrt(x);
 #endif
   }
+  // Sum of weight * 2 atan2(num, den) over the scratch num_ / den_ (n entries) with few
+  // arctangents: sum_t atan2(n_t, d_t) is the argument of the product of the d_t + i n_t as long
+  // as the partial sums stay in (-pi, pi) (see component_winding_grouped).
+  double sum_angles(std::size_t n) const {
+    const double* const nu = num_.data();
+    const double* const de = den_.data();
+    const Index* const wt = wt_.data();
+    // Four independent products (triangle index mod 4) shorten the multiplication chain.
+    double total = 0.0;
+    double re[4] = {1.0, 1.0, 1.0, 1.0}, im[4] = {0.0, 0.0, 0.0, 0.0};
+    for (std::size_t i = 0; i < n; ++i) {
+      const double num = nu[i], den = de[i];
+      const Index weight = wt[i];
+      if (weight != 1 || !(den > 0.0)) {
+        total += double(weight) * 2.0 * std::atan2(num, den);
+        continue;
+      }
+      // Invariant per product: its argument is its partial sum S, |S| < pi / 2 (re > 0); a factor
+      // with den > 0 adds less than pi / 2, so the new argument is still the sum; once it
+      // leaves (-pi / 2, pi / 2) it is taken out.
+      const int s = static_cast<int>(i & 3);
+      const double r2 = re[s] * den - im[s] * num, i2 = re[s] * num + im[s] * den;
+      re[s] = r2;
+      im[s] = i2;
+      const double mag = std::abs(r2) + std::abs(i2);
+      if (mag > 1e100 || mag < 1e-100) {
+        re[s] /= mag;
+        im[s] /= mag;
+      }
+      if (!(re[s] > 0.0)) {
+        total += 2.0 * std::atan2(im[s], re[s]);
+        re[s] = 1.0;
+        im[s] = 0.0;
+      }
+    }
+    // Each product ends with a positive real part (argument in (-pi/2, pi/2)), so the product of
+    // two has the exact sum of their arguments in (-pi, pi): two arctangents for the four.
+    for (int s = 0; s < 4; s += 2) {
+      const double r = re[s] * re[s + 1] - im[s] * im[s + 1], i = re[s] * im[s + 1] + im[s] * re[s + 1];
+      if (i != 0.0 || r < 0.0) total += 2.0 * std::atan2(i, r);
+    }
+    return total;
+  }
+
   // Adds the field (1 / 4 pi) sum of m (b x a) (|a| + |b|) / (|a| |b| (|a| |b| + a . b)) of the
   // edges [e0, e1) at p to g and a bound of its rounding error to `rounding`; false within 1e-6
   // cells of an edge. Two edges per SSE2 step, no branch in the loop (degenerate terms are found
@@ -1013,7 +1208,7 @@ class BoxWinding {
     const double rho = std::sqrt(ex * ex + ey * ey + ez * ez);
     if (rho == 0.0) return false;  // one centre: the column solver's anchors do better
     const Vector3 c(cx, cy, cz);
-    if (caps_.ball_meets_caps(c, rho)) return false;
+    // Below 1/2, the value bound has also found the ball clear of every cap's ball.
     if (caps_.value_bound_ball(c, rho) < 0.5 - slack) {
       for_open(lo, hi, [&](std::size_t v, const Vector3&) {
         label_[v] = J_[v] != 0;
@@ -1021,13 +1216,15 @@ class BoxWinding {
       });
       return true;
     }
+    if (caps_.ball_meets_caps(c, rho)) return false;
     const double H = caps_.hessian_bound_ball(c, rho);
     if (!(0.5 * H * rho * rho < 0.45)) return false;  // the remainder alone spans ~ a unit interval
     ++evaluations;
-    const auto est = caps_.estimate(c, value_tolerance);
+    CapWinding::Estimate est{0.0, 0.0};
+    Vector3 grad;
     double eg = 0.0;
-    const Vector3 grad = caps_.gradient(c, gradient_tolerance, eg);
-    if (!std::isfinite(eg)) return false;
+    if (!caps_.estimate_with_gradient(c, value_tolerance, gradient_tolerance, est, grad, eg) || !std::isfinite(eg))
+      return false;
     bool all = true;
     for_open(lo, hi, [&](std::size_t v, const Vector3& p) {
       const Vector3 d = p - c;
