@@ -562,6 +562,48 @@ template <class T>
 #endif
 
 #ifdef DESCRY_HISTOGRAM_SIMD
+/// The canonical sum of shift (a, o = q's O_s block) for k |x - y| (k = 1: L1, 1/2:
+/// intersection): row ph of o against row (ph + a) mod N of p's rows pt, each row as term_sum
+/// sums it (4 lanes, the rest added to lane 0, then (s0 + s1) + (s2 + s3): the operations of
+/// abs_diff_term_sum_avx2 and term_sum_scalar, hence the same bits), stored at rs[row]. Returns
+/// false as soon as the running sum of the rows exceeds `bound`.
+template <bool Half>
+[[gnu::target("avx2")]] inline bool canonical_rows_avx2(const double* pt, const double* o, Index C, Index N, Index a,
+                                                       double bound, double* rs) {
+  typedef double v4d __attribute__((vector_size(32)));
+  typedef long long v4l __attribute__((vector_size(32)));
+  const long long m = 0x7fffffffffffffffLL;
+  const v4l mask = {m, m, m, m};
+  const v4d kk = {0.5, 0.5, 0.5, 0.5};
+  const Index C4 = C / 4 * 4;
+  double partial = 0.0;
+  for (Index ph = 0; ph < N; ++ph) {
+    const Index row = ph + a < N ? ph + a : ph + a - N;
+    const double* x = pt + static_cast<std::size_t>(row) * C;
+    const double* y = o + static_cast<std::size_t>(ph) * C;
+    v4d acc = {0, 0, 0, 0};
+    for (Index i = 0; i < C4; i += 4) {
+      v4d u, v;
+      __builtin_memcpy(&u, x + i, sizeof u);
+      __builtin_memcpy(&v, y + i, sizeof v);
+      const v4d t = reinterpret_cast<v4d>(reinterpret_cast<v4l>(u - v) & mask);
+      if constexpr (Half)
+        acc += kk * t;
+      else
+        acc += t;
+    }
+    double s0 = acc[0];
+    for (Index i = C4; i < C; ++i) s0 += Half ? 0.5 * std::abs(x[i] - y[i]) : std::abs(x[i] - y[i]);
+    const double r = (s0 + acc[1]) + (acc[2] + acc[3]);
+    rs[row] = r;
+    partial += r;
+    if (partial > bound) return false;
+  }
+  return true;
+}
+#endif
+
+#ifdef DESCRY_HISTOGRAM_SIMD
 /// out[a] = sum_{ph < n} |c[ph + a] - o[ph]| for a < n, in float, 8 shifts per vector, accumulated in
 /// registers: c holds 2 n + 8 values (zero-padded) and out n + 8 (the values past n are meaningless).
 [[gnu::always_inline]] inline void shifted_abs_sums_f_body(const float* c, const float* o, Index n, float* out) {
@@ -569,6 +611,25 @@ template <class T>
   typedef int v8i __attribute__((vector_size(32)));
   const int m = 0x7fffffff;
   const v8i mask = {m, m, m, m, m, m, m, m};
+  if (n > 16 && n <= 24) {
+    // Three vectors in one pass over ph (the paper's N = 20): o[ph] broadcast once.
+    v8f s0 = {}, s1 = {}, s2 = {};
+    for (Index ph = 0; ph < n; ++ph) {
+      const float v = o[ph];
+      const v8f b = {v, v, v, v, v, v, v, v};
+      v8f x0, x1, x2;
+      __builtin_memcpy(&x0, c + ph, sizeof x0);
+      __builtin_memcpy(&x1, c + ph + 8, sizeof x1);
+      __builtin_memcpy(&x2, c + ph + 16, sizeof x2);
+      s0 += reinterpret_cast<v8f>(reinterpret_cast<v8i>(x0 - b) & mask);
+      s1 += reinterpret_cast<v8f>(reinterpret_cast<v8i>(x1 - b) & mask);
+      s2 += reinterpret_cast<v8f>(reinterpret_cast<v8i>(x2 - b) & mask);
+    }
+    __builtin_memcpy(out, &s0, sizeof s0);
+    __builtin_memcpy(out + 8, &s1, sizeof s1);
+    __builtin_memcpy(out + 16, &s2, sizeof s2);
+    return;
+  }
   for (Index a = 0; a < n; a += 16) {
     v8f s0 = {}, s1 = {};
     const bool two = a + 8 < n;
@@ -847,14 +908,25 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     const double bound = best_sum * (1.0 + 1e-12);
     double partial = 0.0;
     const double* o = q.offsets.data() + static_cast<std::size_t>(s) * N * C;
-    for (Index ph = 0; ph < N; ++ph) {
-      const Index row = ph + a < N ? ph + a : ph + a - N;
-      const double v = detail::term_sum(p.coarse_t.data() + static_cast<std::size_t>(row) * C,
-                                        o + static_cast<std::size_t>(ph) * C, C, d);
-      rs[row] = v;
-      partial += v;
-      if (partial > bound) return;
-    }
+    bool rows_done = false;
+#ifdef DESCRY_HISTOGRAM_SIMD
+    // L1 and intersection: all rows in one AVX2 call (the same bits as term_sum row by row).
+    if constexpr (detail::abs_diff_term<D>)
+      if (detail::cpu_has_avx2()) {
+        constexpr bool half = std::is_same_v<D, IntersectionDistance>;
+        if (!detail::canonical_rows_avx2<half>(p.coarse_t.data(), o, C, N, a, bound, rs.data())) return;
+        rows_done = true;
+      }
+#endif
+    if (!rows_done)
+      for (Index ph = 0; ph < N; ++ph) {
+        const Index row = ph + a < N ? ph + a : ph + a - N;
+        const double v = detail::term_sum(p.coarse_t.data() + static_cast<std::size_t>(row) * C,
+                                          o + static_cast<std::size_t>(ph) * C, C, d);
+        rs[row] = v;
+        partial += v;
+        if (partial > bound) return;
+      }
     ++evaluated;
     double total = 0.0;
     for (Index ph = 0; ph < N; ++ph) total += rs[ph];
@@ -937,9 +1009,14 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     evaluate(first);
     const double limit = best_sum * (1.0 + 1e-9) + 1e-12;
     is_cand.resize(static_cast<std::size_t>(F));
-    for (std::size_t i = 0; i < is_cand.size(); ++i) is_cand[i] = lb[i] <= limit;
-    is_cand[static_cast<std::size_t>((first % S) * N + first / S)] = 0;
-    for (std::uint8_t c : is_cand) nc += c;
+    for (std::size_t i = 0; i < is_cand.size(); ++i) {
+      const std::uint8_t c = lb[i] <= limit;
+      is_cand[i] = c;
+      nc += c;
+    }
+    const std::size_t fi = static_cast<std::size_t>((first % S) * N + first / S);
+    nc -= is_cand[fi];
+    is_cand[fi] = 0;
     if (nc <= detail::few_candidates && !float_path) {
       // Similar shapes: few candidates; a second bound, then the canonical sums directly.
       build_cand();
