@@ -274,7 +274,10 @@ inline AmrgMatch match_amrg(const AttributedMrg& a, const AttributedMrg& b, cons
         }
       }
     const int o = 1 - side;
-    const auto [r, x] = list[side][pos];
+    // Plain variables rather than a structured binding: lambdas below capture r, which C++20
+    // allows but Clang only from version 16 (Debian 12 ships 14).
+    const int r = list[side][pos].first;
+    const int x = list[side][pos].second;
     list[side].erase(list[side].begin() + static_cast<std::ptrdiff_t>(pos));
     const auto& xs = G[side]->resolutions[r].nodes;
     const auto& ys = G[o]->resolutions[r].nodes;
