@@ -79,6 +79,19 @@ inline Eigen::Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Vector3::Un
 inline Eigen::Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Vector3::UnitY()).toRotationMatrix(); }
 inline Eigen::Matrix3d rot_x(double a) { return Eigen::AngleAxisd(a, Vector3::UnitX()).toRotationMatrix(); }
 
+// The rotation taking +x to d: Eigen's Quaternion::setFromTwoVectors formula, bit for bit, without
+// its JacobiSVD branch for opposite vectors. Instantiating that SVD cost every file including this
+// header seconds of compile time, for a case the generators never reach.
+inline Eigen::Matrix3d rotation_from_x(const Vector3& d) {
+  const Vector3 v0 = Vector3::UnitX(), v1 = d.normalized();
+  const double c = v1.dot(v0);
+  if (c < -1 + 1e-12) return rot_z(M_PI);  // opposite to +x: a half turn about the vertical
+  const Vector3 axis = v0.cross(v1);
+  const double s = std::sqrt((1 + c) * 2);
+  const Vector3 v = axis * (1 / s);
+  return Eigen::Quaterniond(s * 0.5, v.x(), v.y(), v.z()).toRotationMatrix();
+}
+
 /// A jointed limb: starts at p0 heading `dir`, each segment turns by `bends[i]` about `axis`.
 inline std::vector<Vector3> limb(const Vector3& p0, Vector3 dir, const Vector3& axis, const std::vector<double>& lengths,
                                  const std::vector<double>& bends) {
@@ -231,7 +244,7 @@ inline ImplicitSurface crab_solid(Rng& rng) {
     add_tube(s, arm, {0.03, 0.035, 0.045}, 0.015);
     const Vector3 tip = arm.back(), dir = (arm[2] - arm[1]).normalized();
     add_ball(s, tip + 0.04 * dir, Vector3(0.07, 0.05, 0.045), 0.015,
-             Eigen::Quaterniond::FromTwoVectors(Vector3::UnitX(), dir).toRotationMatrix());  // hand
+             rotation_from_x(dir));  // hand
     const double open = rng.uniform(0.25, 0.7);  // never closed: the fingers would enclose a hole
     const Vector3 n = Vector3::UnitZ();
     for (int fi = 0; fi < 2; ++fi) {
@@ -308,7 +321,7 @@ inline ImplicitSurface snake_solid(Rng& rng) {
   add_tube(s, pts, r, 0.01);
   const Vector3 hd = (pts[0] - pts[1]).normalized();
   add_ball(s, pts[0] + 0.03 * hd, Vector3(0.07, 0.045, 0.03), 0.02,
-           Eigen::Quaterniond::FromTwoVectors(Vector3::UnitX(), hd).toRotationMatrix());
+           rotation_from_x(hd));
   return s;
 }
 
