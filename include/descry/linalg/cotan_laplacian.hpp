@@ -294,14 +294,29 @@ inline Eigen::SparseMatrix<double> assemble_edge_weights(Index nv, const std::ve
       ent[static_cast<std::size_t>(fill[r.b]++)] = {r.a, r.w};
     }
   }
-  // Merge in place; count distinct neighbours per vertex (+1 for the diagonal).
+  // Merge in place; count distinct neighbours per vertex (+1 for the diagonal). Duplicates
+  // (an interior edge comes once from each of its faces) are summed first, in record order,
+  // through a per-neighbour slot stamped with the current vertex; only the distinct
+  // neighbours (about the valence) are then insertion-sorted. Sorting all records (twice the
+  // valence) was the assembly's main cost.
   std::vector<Index> count(static_cast<std::size_t>(nv), 0);
+  std::vector<Index> stamp(static_cast<std::size_t>(nv), -1), slot(static_cast<std::size_t>(nv), 0);
   for (Index v = 0; v < nv; ++v) {
     Entry* first = ent.data() + start[v];
     Entry* last = ent.data() + start[v + 1];
     if (first == last) continue;
-    // Insertion sort: lists are short (about twice the valence).
-    for (Entry* p = first + 1; p < last; ++p) {
+    Entry* out = first;
+    for (Entry* p = first; p < last; ++p) {
+      const Index nb = p->nb;
+      if (stamp[nb] == v) {
+        first[slot[nb]].w += p->w;
+      } else {
+        stamp[nb] = v;
+        slot[nb] = static_cast<Index>(out - first);
+        *out++ = *p;
+      }
+    }
+    for (Entry* p = first + 1; p < out; ++p) {
       const Entry e = *p;
       Entry* q = p;
       while (q > first && (q - 1)->nb > e.nb) {
@@ -310,14 +325,7 @@ inline Eigen::SparseMatrix<double> assemble_edge_weights(Index nv, const std::ve
       }
       *q = e;
     }
-    Entry* out = first;
-    for (Entry* p = first + 1; p < last; ++p) {
-      if (p->nb == out->nb)
-        out->w += p->w;
-      else
-        *++out = *p;
-    }
-    count[v] = static_cast<Index>(out - first + 1) + 1;
+    count[v] = static_cast<Index>(out - first) + 1;
   }
   Eigen::SparseMatrix<double> C(nv, nv);
   std::int64_t nnz = 0;

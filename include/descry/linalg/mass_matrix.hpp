@@ -70,9 +70,13 @@ VertexField vertex_areas(const M& mesh, const MassMatrixOptions& opts = {}) {
     const auto t = face(mesh, f);
     const Vector3 p[3] = {position(mesh, t[0]), position(mesh, t[1]), position(mesh, t[2])};
     const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    if (opts.type == MassType::barycentric) {
+      for (int k = 0; k < 3; ++k) a[t[k]] += area / 3.0;
+      continue;
+    }
     bool clamped = false;
     const auto cot = face_cotangents(p[0], p[1], p[2], opts.area_floor, &clamped);
-    if (opts.type == MassType::barycentric || clamped) {
+    if (clamped) {
       for (int k = 0; k < 3; ++k) a[t[k]] += area / 3.0;
       continue;
     }

@@ -179,6 +179,52 @@ inline std::pair<double, double> ldlt_fill(const Eigen::SparseMatrix<double>& A,
   return {nnz, flops};
 }
 
+namespace detail {
+
+/// The upper triangle of P A P^T (A symmetric, its lower triangle read) in compressed columns
+/// with sorted rows: the form Eigen's simplicial factorisation reads in place (an `Upper`
+/// factorisation of a column-major matrix takes it without a copy, while a `Lower` one
+/// transposes its input in both the analysis and the factorisation). One counting and one
+/// filling pass, then a short insertion sort per column (about the valence).
+inline Eigen::SparseMatrix<double> permuted_upper(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P) {
+  const auto n = static_cast<int>(A.rows());
+  const int* pos = P.indices().data();
+  std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
+  for (int j = 0; j < n; ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it)
+      if (it.row() >= j) ++start[static_cast<std::size_t>(std::max(pos[it.row()], pos[j])) + 1];
+  for (int j = 0; j < n; ++j) start[static_cast<std::size_t>(j) + 1] += start[static_cast<std::size_t>(j)];
+  Eigen::SparseMatrix<double> U(n, n);
+  U.resizeNonZeros(start[static_cast<std::size_t>(n)]);
+  int* outer = U.outerIndexPtr();
+  int* inner = U.innerIndexPtr();
+  double* val = U.valuePtr();
+  std::copy(start.begin(), start.end(), outer);
+  for (int j = 0; j < n; ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it)
+      if (it.row() >= j) {
+        const int a = pos[it.row()], b = pos[j];
+        const int k = start[static_cast<std::size_t>(std::max(a, b))]++;
+        inner[k] = std::min(a, b);
+        val[k] = it.value();
+      }
+  for (int j = 0; j < n; ++j)
+    for (int p = outer[j] + 1; p < outer[j + 1]; ++p) {
+      const int r = inner[p];
+      const double v = val[p];
+      int q = p;
+      for (; q > outer[j] && inner[q - 1] > r; --q) {
+        inner[q] = inner[q - 1];
+        val[q] = val[q - 1];
+      }
+      inner[q] = r;
+      val[q] = v;
+    }
+  return U;
+}
+
+}  // namespace detail
+
 /// Eigen's AMD ordering as a SymmetricPermutation (same convention as nested_dissection_ordering).
 inline SymmetricPermutation amd_ordering(const Eigen::SparseMatrix<double>& A) {
   Eigen::SparseMatrix<double> full;
@@ -207,6 +253,24 @@ constexpr LdltBackend resolve_backend(LdltBackend b) {
 }
 
 namespace detail {
+
+/// In place: y <- (L D L^T)^{-1} y, with L unit lower triangular by columns without its diagonal
+/// (colptr, rowidx, val; n columns) and inv_d = D^{-1}. The same operations in the same order as
+/// Eigen's SimplicialLDLT::solve (so the same result), without its temporaries.
+inline void ldl_solve_in_place(int n, const int* colptr, const int* rowidx, const double* val, const double* inv_d,
+                               double* y) {
+  for (int j = 0; j < n; ++j) {
+    const double yj = y[j];
+    if (yj == 0.0) continue;
+    for (int k = colptr[j]; k < colptr[j + 1]; ++k) y[rowidx[k]] -= val[k] * yj;
+  }
+  for (int j = 0; j < n; ++j) y[j] *= inv_d[j];
+  for (int j = n - 1; j >= 0; --j) {
+    double yj = y[j];
+    for (int k = colptr[j]; k < colptr[j + 1]; ++k) yj -= val[k] * y[rowidx[k]];
+    y[j] = yj;
+  }
+}
 
 /// A factor P A P^T = L D L^T (L unit lower triangular, stored by columns without its diagonal)
 /// copied out of CHOLMOD's supernodal L L^T, with the exact zeros of CHOLMOD's relaxed
@@ -418,7 +482,7 @@ inline cholmod_sparse cholmod_lower_view(const Eigen::SparseMatrix<double>& A, E
 /// CHOLMOD's symbolic analysis of A with one ordering: its AMD (`given` null) or the pivot
 /// order `given` (given[k] = vertex eliminated k-th).
 struct CholmodOrdering {
-  std::vector<int> order;  // order[k] = vertex eliminated k-th, post-ordered
+  std::vector<int> order;  // order[k] = vertex eliminated k-th (post-ordered when `given`)
   double nonzeros = 0.0;   // predicted nnz(L) including the diagonal (CHOLMOD's lnz)
   double flops = 0.0;      // predicted factorisation flops (CHOLMOD's fl)
 };
@@ -426,6 +490,19 @@ inline CholmodOrdering cholmod_ordering(const Eigen::SparseMatrix<double>& A, co
   Eigen::SparseMatrix<double> compressed;
   cholmod_sparse S = cholmod_lower_view(A, compressed);
   CholmodSession cm;
+  if (!given) {
+    // AMD alone: cholmod_amd reports AMD's own exact fill and flop counts in lnz and fl (the
+    // same numbers as a full analysis, checked on the benchmark meshes), without the elimination
+    // tree, post-ordering and column counts of cholmod_analyze, ~30% of the ordering time.
+    // The factorisations re-analyse (and CHOLMOD post-orders) anyway.
+    std::vector<int> order(static_cast<std::size_t>(A.rows()));
+    if (!cholmod_amd(&S, nullptr, 0, order.data(), &cm.c) || cm.c.status < CHOLMOD_OK) {
+      if (cm.c.status == CHOLMOD_OUT_OF_MEMORY || cm.c.status == CHOLMOD_TOO_LARGE)
+        throw ResourceError("fill_reducing_ordering: CHOLMOD ran out of memory");
+      throw NumericalError("fill_reducing_ordering: CHOLMOD AMD failed (status " + std::to_string(cm.c.status) + ")");
+    }
+    return {std::move(order), cm.c.lnz, cm.c.fl};
+  }
   cm.c.supernodal = CHOLMOD_SIMPLICIAL;  // the ordering and counts are all we want: skip supernodal symbolic
   cm.c.nmethods = 1;
   cm.c.method[0].ordering = given ? CHOLMOD_GIVEN : CHOLMOD_AMD;
@@ -543,10 +620,11 @@ inline constexpr double kNestedDissectionMinFlopsPerEntry = 120.0;
 /// (kNestedDissectionMinFlopsPerEntry) also geometric nested dissection, keeping the one with
 /// the smaller factor: neither wins everywhere (on icospheres nested dissection factored ~2x
 /// faster; on CGAL's scanned meshes AMD had half the fill). For the Eigen backend the measure
-/// is ldlt_fill() over Eigen's AMD (flops); for CHOLMOD it is CHOLMOD's own analysis (its AMD,
-/// ~4x faster than Eigen's port; nnz(L)), post-ordered. The prediction lets SparseLdlt with
+/// is ldlt_fill() over Eigen's AMD (flops); for CHOLMOD it is CHOLMOD's AMD with AMD's own
+/// fill and flop counts (nnz(L)), and CHOLMOD's analysis of the nested-dissection order. The
+/// prediction lets SparseLdlt with
 /// the automatic backend pick CHOLMOD or Eigen without analysing the matrix again.
-/// 	hrows InvalidArgument on a size mismatch; ResourceError / NumericalError if CHOLMOD's
+/// \throws InvalidArgument on a size mismatch; ResourceError / NumericalError if CHOLMOD's
 ///         analysis runs out of memory or fails.
 inline LdltOrdering analyse_ordering(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
                                      FillOrdering how = FillOrdering::automatic,
@@ -655,13 +733,15 @@ class SparseLdlt {
       throw InvalidArgument(std::string(who) + ": descry was built without CHOLMOD (DESCRY_WITH_CHOLMOD)");
 #endif
     }
-    Eigen::SparseMatrix<double> Ap;
-    Ap = A.selfadjointView<Eigen::Lower>().twistedBy(P_);
+    const Eigen::SparseMatrix<double> Ap = detail::permuted_upper(A, P_);
     ldlt_.compute(Ap);
     // Eigen only fails on an exactly zero pivot; a negative one means A is indefinite, which
     // CHOLMOD reports, so report it here too (same contract for both backends).
     if (ldlt_.info() != Eigen::Success || !(ldlt_.vectorD().array() > 0.0).all())
       throw NumericalError(std::string(who) + ": sparse LDL^T factorisation failed (matrix not positive definite)");
+    if (!ldlt_.matrixL().nestedExpression().isCompressed())
+      throw NumericalError(std::string(who) + ": unexpected uncompressed factor");
+    inv_d_ = ldlt_.vectorD().cwiseInverse();
   }
 
  public:
@@ -694,9 +774,16 @@ class SparseLdlt {
       for (Eigen::Index k = 0; k < n; ++k) x[super_.perm[static_cast<std::size_t>(k)]] = y[k];
       return x;
     }
-    const Eigen::VectorXd pb = P_ * b;
-    const Eigen::VectorXd y = ldlt_.solve(pb);
-    return P_.transpose() * y;
+    // Our substitution over Eigen's factor arrays: the permutations fused into the copies.
+    const auto n = static_cast<Eigen::Index>(P_.size());
+    const int* pos = P_.indices().data();
+    Eigen::VectorXd y(n), x(n);
+    for (Eigen::Index v = 0; v < n; ++v) y[pos[v]] = b[v];
+    const auto& L = ldlt_.matrixL().nestedExpression();
+    detail::ldl_solve_in_place(static_cast<int>(n), L.outerIndexPtr(), L.innerIndexPtr(), L.valuePtr(), inv_d_.data(),
+                               y.data());
+    for (Eigen::Index v = 0; v < n; ++v) x[v] = y[pos[v]];
+    return x;
   }
   /// True when solve(b, 2) really uses two threads (CHOLMOD backend, a large factor whose
   /// elimination tree splits into two halves of comparable work).
@@ -711,7 +798,8 @@ class SparseLdlt {
  private:
   SymmetricPermutation P_;
   LdltBackend backend_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
+  Eigen::VectorXd inv_d_;  // D^{-1} of the Eigen factor
   detail::CholmodFactor super_;
 };
 

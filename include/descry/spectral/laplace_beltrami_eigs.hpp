@@ -146,10 +146,16 @@ struct KernelProjector {
 
   /// x -= R z (z^T x) over the kernel and W: makes x Euclidean-orthogonal to them.
   void project_dual(double* x) const {
-    std::vector<double> s(comp_area.size(), 0.0);
     const auto n = static_cast<Index>(label->size());
-    for (Index i = 0; i < n; ++i) s[(*label)[i]] += x[i];
-    for (Index i = 0; i < n; ++i) x[i] -= (*area)[i] * s[(*label)[i]] / comp_area[(*label)[i]];
+    if (comp_area.size() == 1) {
+      // One component (the usual case): a vectorised pass without the labels.
+      Eigen::Map<Eigen::VectorXd> xv(x, n);
+      xv -= (xv.sum() / comp_area[0]) * *area;
+    } else {
+      std::vector<double> s(comp_area.size(), 0.0);
+      for (Index i = 0; i < n; ++i) s[(*label)[i]] += x[i];
+      for (Index i = 0; i < n; ++i) x[i] -= (*area)[i] * s[(*label)[i]] / comp_area[(*label)[i]];
+    }
     if (W && W->cols() > 0) {
       Eigen::Map<Eigen::VectorXd> xv(x, n);
       const Eigen::VectorXd c = W->transpose() * xv;
@@ -158,10 +164,15 @@ struct KernelProjector {
   }
   /// y -= z (z^T R y) over the kernel and W: makes y R-orthogonal to them.
   void project(double* y) const {
-    std::vector<double> s(comp_area.size(), 0.0);
     const auto n = static_cast<Index>(label->size());
-    for (Index i = 0; i < n; ++i) s[(*label)[i]] += (*area)[i] * y[i];
-    for (Index i = 0; i < n; ++i) y[i] -= s[(*label)[i]] / comp_area[(*label)[i]];
+    if (comp_area.size() == 1) {
+      Eigen::Map<Eigen::VectorXd> yv(y, n);
+      yv.array() -= area->dot(yv) / comp_area[0];
+    } else {
+      std::vector<double> s(comp_area.size(), 0.0);
+      for (Index i = 0; i < n; ++i) s[(*label)[i]] += (*area)[i] * y[i];
+      for (Index i = 0; i < n; ++i) y[i] -= s[(*label)[i]] / comp_area[(*label)[i]];
+    }
     if (W && W->cols() > 0) {
       Eigen::Map<Eigen::VectorXd> yv(y, n);
       const Eigen::VectorXd c = W->transpose() * area->cwiseProduct(yv);
