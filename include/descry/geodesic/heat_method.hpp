@@ -140,7 +140,9 @@ struct HeatMethodOptions {
   /// Relative face-area floor (see CotanLaplacianOptions::area_floor); faces below it carry no
   /// gradient.
   double area_floor = 1e-10;
-  /// Factor the two (three with boundary) matrices concurrently, one std::thread each.
+  /// Factor the two (three with boundary) matrices concurrently, one std::thread each, and
+  /// build the per-face records, components and boundary on a second thread during the
+  /// assembly and ordering (the mesh is then read from two threads at once).
   bool parallel_setup = true;
   /// Fill-reducing ordering of the factorisations (linalg/sparse_ldlt.hpp).
   FillOrdering ordering = FillOrdering::automatic;
@@ -182,51 +184,102 @@ class HeatMethod {
     nv_ = detail::mesh_num_vertices(mesh);
     const Index nf = detail::mesh_num_faces(mesh);
 
-    // Per-face geometry for the gradient and divergence.
-    // Faces below the area floor carry no gradient and are not stored.
-    faces_.reserve(static_cast<std::size_t>(nf));
+    // h first (t = m h^2 enters the heat matrix); the per-face records, the components and
+    // the boundary are needed only after the factorisations' ordering, so with
+    // parallel_setup they are built on a second thread while this one assembles and orders.
     double len_sum = 0.0;
     for (Index f = 0; f < nf; ++f) {
       const auto t = face(mesh, f);
       const Vector3 p[3] = {position(mesh, t[0]), position(mesh, t[1]), position(mesh, t[2])};
-      Vector3 E[3];
-      for (int k = 0; k < 3; ++k) E[k] = p[(k + 2) % 3] - p[(k + 1) % 3];
-      for (int k = 0; k < 3; ++k) len_sum += E[k].norm();
-      bool clamped = false;
-      face_cotangents(p[0], p[1], p[2], opts_.area_floor, &clamped);
-      if (clamped) continue;
-      const Vector3 n = E[2].cross(-E[1]);  // (p1 - p0) x (p2 - p0) = 2 A N
-      const Vector3 n_over_2a = n / n.squaredNorm();
-      FaceData& d = faces_.emplace_back();
-      d.v = {t[0], t[1], t[2]};
-      for (int k = 0; k < 3; ++k) d.G[k] = n_over_2a.cross(E[k]);
-      d.area = 0.5 * n.norm();
+      for (int k = 0; k < 3; ++k) len_sum += (p[(k + 2) % 3] - p[(k + 1) % 3]).norm();
     }
     h_ = len_sum / (3.0 * nf);
     t_ = opts_.t_coef * h_ * h_;
-
-    // Components (for pinning, the shift and +inf) and boundary vertices.
-    {
+    auto per_face_and_topology = [&] {
+      // Per-face geometry for the gradient and divergence. Faces below the area floor (the
+      // test of face_cotangents: |u x v| < area_floor * sum of squared edge lengths, or a point)
+      // carry no gradient and are not stored.
+      faces_.reserve(static_cast<std::size_t>(nf));
+      for (Index f = 0; f < nf; ++f) {
+        const auto t = face(mesh, f);
+        const Vector3 p[3] = {position(mesh, t[0]), position(mesh, t[1]), position(mesh, t[2])};
+        Vector3 E[3];
+        for (int k = 0; k < 3; ++k) E[k] = p[(k + 2) % 3] - p[(k + 1) % 3];
+        const Vector3 n = E[2].cross(-E[1]);  // (p1 - p0) x (p2 - p0) = 2 A N
+        const double sq = E[0].squaredNorm() + E[1].squaredNorm() + E[2].squaredNorm();
+        const double cross = n.norm();
+        if (!(sq > 0.0) || cross < opts_.area_floor * sq) continue;
+        const Vector3 n_over_2a = n / n.squaredNorm();
+        FaceData& d = faces_.emplace_back();
+        d.v = {t[0], t[1], t[2]};
+        for (int k = 0; k < 3; ++k) d.G[k] = n_over_2a.cross(E[k]);
+        d.area = 0.5 * cross;
+      }
+      // Components (for pinning, the shift and +inf) and boundary vertices.
       // Isolated vertices are components of their own: every matrix row needs a label.
       ConnectedComponents cc = vertex_components(mesh, IsolatedVertices::own_component);
       ncomp_ = static_cast<int>(cc.count);
       label_ = std::move(cc.vertex_label);
+      boundary_ = detail::heat_boundary_vertices(mesh);
+      has_boundary_ = std::find(boundary_.begin(), boundary_.end(), 1) != boundary_.end();
+    };
+    std::exception_ptr helper_error;
+    std::thread helper;
+    // Joins the helper on every path out of the constructor (an exception included).
+    struct Joiner {
+      std::thread& t;
+      ~Joiner() {
+        if (t.joinable()) t.join();
+      }
+    } joiner{helper};
+    if (opts_.parallel_setup) {
+      helper = std::thread([&] {
+        try {
+          per_face_and_topology();
+        } catch (...) {
+          helper_error = std::current_exception();
+        }
+      });
+    } else {
+      per_face_and_topology();
     }
-    boundary_ = detail::heat_boundary_vertices(mesh);
-    has_boundary_ = std::find(boundary_.begin(), boundary_.end(), 1) != boundary_.end();
 
     const Eigen::SparseMatrix<double> C =
         cotan_laplacian(mesh, {.area_floor = opts_.area_floor, .intrinsic_delaunay = opts_.intrinsic_delaunay});
     // Isolated or zero-area vertices get a tiny area: they stay their own (source-less) component.
     const VertexField a = descry::vertex_areas(mesh, {.type = opts_.mass, .area_floor = opts_.area_floor, .min_vertex_area = 1e-12});
-    Eigen::SparseMatrix<double> A(nv_, nv_);
-    A.reserve(Eigen::VectorXi::Constant(nv_, 1));
-    for (Index i = 0; i < nv_; ++i) A.insert(i, i) = a[i];
     // Same pattern for every matrix (all diagonals present), so pinning only rewrites values.
-    Eigen::SparseMatrix<double> H = A + t_ * C;
-    Eigen::SparseMatrix<double> P = 0.0 * A + C;
+    // C has its whole diagonal unless a vertex is in no face (or only in skipped faces); then
+    // the sums with the diagonal mass matrix build the common pattern.
+    Eigen::SparseMatrix<double> H, P;
+    {
+      std::vector<Eigen::Index> diag(static_cast<std::size_t>(nv_), -1);
+      for (Index j = 0; j < nv_; ++j)
+        for (Eigen::Index k = C.outerIndexPtr()[j]; k < C.outerIndexPtr()[j + 1]; ++k)
+          if (C.innerIndexPtr()[k] == j) diag[static_cast<std::size_t>(j)] = k;
+      if (C.isCompressed() && std::find(diag.begin(), diag.end(), Eigen::Index{-1}) == diag.end()) {
+        P = C;
+        H = C;
+        H *= t_;
+        for (Index j = 0; j < nv_; ++j) H.valuePtr()[diag[static_cast<std::size_t>(j)]] += a[j];
+      } else {
+        Eigen::SparseMatrix<double> A(nv_, nv_);
+        A.reserve(Eigen::VectorXi::Constant(nv_, 1));
+        for (Index i = 0; i < nv_; ++i) A.insert(i, i) = a[i];
+        H = A + t_ * C;
+        P = 0.0 * A + C;
+      }
+    }
     H.makeCompressed();
     P.makeCompressed();
+
+    // One fill-reducing ordering for the common pattern (linalg/sparse_ldlt.hpp).
+    VertexMatrix X(nv_, 3);
+    for (Index i = 0; i < nv_; ++i) X.row(i) = Vector3(position(mesh, i)).transpose();
+    // Analysed once: the prediction also picks the backend for all three (same pattern).
+    const LdltOrdering perm = analyse_ordering(H, X, opts_.ordering, opts_.backend);
+    if (helper.joinable()) helper.join();
+    if (helper_error) std::rethrow_exception(helper_error);
 
     Eigen::SparseMatrix<double> HD;
     const bool dirichlet = has_boundary_ && opts_.boundary != HeatBoundary::neumann;
@@ -244,11 +297,6 @@ class HeatMethod {
         pinned_[i] = 1;
         pin(P, i);
       }
-    // One fill-reducing ordering for the common pattern (linalg/sparse_ldlt.hpp).
-    VertexMatrix X(nv_, 3);
-    for (Index i = 0; i < nv_; ++i) X.row(i) = Vector3(position(mesh, i)).transpose();
-    // Analysed once: the prediction also picks the backend for all three (same pattern).
-    const LdltOrdering perm = analyse_ordering(H, X, opts_.ordering, opts_.backend);
     struct Job {
       const Eigen::SparseMatrix<double>* matrix;
       std::unique_ptr<SparseLdlt>* out;
