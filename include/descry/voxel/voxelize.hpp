@@ -699,8 +699,23 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
         if (k0 < k1) zone_runs.push_back({j * nx + i, k0, k1});
       }
   }
-  std::sort(zone_runs.begin(), zone_runs.end(),
-            [](const ZoneRun& a, const ZoneRun& b) { return a.col < b.col || (a.col == b.col && a.k0 < b.k0); });
+  if (!zone_runs.empty()) {
+    // By column (counting sort: one entry per zone and column, millions for a mesh with many
+    // holes), then by k0 within each column.
+    std::vector<Index> start(ncols + 1, 0);
+    for (const ZoneRun& z : zone_runs) ++start[static_cast<std::size_t>(z.col) + 1];
+    for (std::size_t c = 0; c < ncols; ++c) start[c + 1] += start[c];
+    std::vector<ZoneRun> sorted(zone_runs.size());
+    {
+      std::vector<Index> at(start.begin(), start.end() - 1);
+      for (const ZoneRun& z : zone_runs) sorted[static_cast<std::size_t>(at[static_cast<std::size_t>(z.col)]++)] = z;
+    }
+    for (std::size_t c = 0; c < ncols; ++c)
+      if (start[c + 1] - start[c] > 1)
+        std::sort(sorted.begin() + start[c], sorted.begin() + start[c + 1],
+                  [](const ZoneRun& a, const ZoneRun& b) { return a.k0 < b.k0; });
+    zone_runs = std::move(sorted);
+  }
 
   VoxelSpans out;
   out.grid = grid;

@@ -299,14 +299,16 @@ class CapWinding {
         _mm_storeu_pd(nu + i0, nm);
         _mm_storeu_pd(de + i0, dn);
         // Edge c -> b (a = C, b = B): (B x C) w (|C| + |B|) / (|B| |C| (|B| |C| + B . C)).
+        // One division: r = 1 / (lbc eden) gives f and the conditioning lbc / eden = lbc^2 r.
         const __m128d eden = _mm_add_pd(lbc, bc);
-        const __m128d f = _mm_div_pd(_mm_mul_pd(_mm_loadu_pd(ew + i0), _mm_add_pd(lb, lc)), _mm_mul_pd(lbc, eden));
+        const __m128d r = _mm_div_pd(one, _mm_mul_pd(lbc, eden));
+        const __m128d f = _mm_mul_pd(_mm_mul_pd(_mm_loadu_pd(ew + i0), _mm_add_pd(lb, lc)), r);
         const __m128d tx = _mm_mul_pd(kx, f), ty = _mm_mul_pd(ky, f), tz = _mm_mul_pd(kz, f);
         Gx = _mm_add_pd(Gx, tx);
         Gy = _mm_add_pd(Gy, ty);
         Gz = _mm_add_pd(Gz, tz);
         const __m128d t1 = _mm_add_pd(_mm_add_pd(_mm_and_pd(tx, absmask), _mm_and_pd(ty, absmask)), _mm_and_pd(tz, absmask));
-        M = _mm_add_pd(M, _mm_mul_pd(t1, _mm_add_pd(one, _mm_div_pd(lbc, eden))));
+        M = _mm_add_pd(M, _mm_mul_pd(t1, _mm_add_pd(one, _mm_mul_pd(_mm_mul_pd(lbc, lbc), r))));
         W = _mm_min_pd(W, _mm_min_pd(_mm_sub_pd(eden, _mm_mul_pd(tiny, lbc)), _mm_sub_pd(_mm_min_pd(lb, lc), near)));
       }
       double t[2];
@@ -357,12 +359,13 @@ class CapWinding {
     for (std::size_t q = 0; q < num_components(); ++q) {
       const Vector3 d = apex_[q] - p;
       const double dist = d.norm(), gap = dist - radius_[q];
-      if (gap > 0.0) {
-        const double g2 = gap * gap;
+      // The gradient's test first, without a division: 6 A R / (4 pi g^4) (1 + 1e-9) <= gtol A / A_total.
+      const double g2 = gap * gap;
+      if (gap > 0.0 && 6.0 * radius_[q] * total_area_ * (1.0 + 1e-9) <= gtol * 4.0 * std::numbers::pi * g2 * g2) {
         const double b = area_[q] / (4.0 * std::numbers::pi * g2);
         const double dipole_error = area_[q] * radius_[q] / (2.0 * std::numbers::pi * g2 * gap);
         const double ge = 6.0 * area_[q] * radius_[q] / (4.0 * std::numbers::pi * g2 * g2) * (1.0 + 1e-9);
-        if (std::min(b, dipole_error) <= vtol && ge <= gtol * area_[q] / total_area_) {
+        if (std::min(b, dipole_error) <= vtol) {
           const double r2 = dist * dist, r3 = r2 * dist;
           if (dipole_error < b) {
             e.value += vector_area_[q].dot(d) / (4.0 * std::numbers::pi * r3);
@@ -954,7 +957,11 @@ class ColumnWinding {
     // the others (merged into runs) with anchors.
     active_.clear();
     refine_.clear();
-    refine_.push_back({k0, k1});
+    // Only the part between the first and the last open centre.
+    Index ka = k0, kb = k1;
+    while (ka < kb && done_[static_cast<std::size_t>(ka - k0)]) ++ka;
+    while (kb > ka && done_[static_cast<std::size_t>(kb - 1 - k0)]) --kb;
+    if (ka < kb) refine_.push_back({ka, kb});
     while (!refine_.empty()) {
       const auto [a, b] = refine_.back();
       refine_.pop_back();
