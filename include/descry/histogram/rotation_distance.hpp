@@ -668,7 +668,6 @@ inline void shifted_abs_sums_f_default(const float* c, const float* o, Index n, 
                                                         double* high, double* exc, double* err) {
   const __m256d vsc = _mm256_set1_pd(sc), zero = _mm256_setzero_pd(), top = _mm256_set1_pd(255.0);
   const __m256d absm = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
-  const __m256d ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
   __m256d vx = zero, vr = zero;
   double xs = 0.0, rs = 0.0;
   const Index K4 = K0 / 4 * 4;
@@ -676,9 +675,8 @@ inline void shifted_abs_sums_f_default(const float* c, const float* o, Index n, 
     const double* row = rows + static_cast<std::size_t>(ph) * C;
     std::uint8_t* d = dst + static_cast<std::size_t>(ph) * K0;
     for (Index j = 0; j < K4; j += 4) {
-      const __m128i idx = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cells + j));
-      // (The masked form with a zero source: GCC warns that the plain one reads an uninitialised one.)
-      const __m256d x = _mm256_mask_i32gather_pd(zero, row, idx, ones, 8);
+      // Four scalar loads (a hardware gather is several times slower here).
+      const __m256d x = _mm256_set_pd(row[cells[j + 3]], row[cells[j + 2]], row[cells[j + 1]], row[cells[j]]);
       const __m256d z = _mm256_sub_pd(_mm256_mul_pd(x, vsc), _mm256_loadu_pd(base + j));
       const __m256d zc = _mm256_min_pd(_mm256_max_pd(z, zero), top);
       const __m256d over = _mm256_max_pd(_mm256_sub_pd(z, top), zero);
