@@ -52,10 +52,12 @@
 ///   cap crossing (where the rasterised J_D and the exact w_D may disagree) always take the latter.
 /// The labels are therefore those of evaluating |J - w_D| > 1/2 at every zone centre, except where
 /// that evaluation's own rounding exceeds 1e-9 (w_S within ~1e-9 of +-1/2 and the old sum off by
-/// more than that: not seen in tests or benchmarks). Cost O(N_g^2 + F + crossings + A * (B + E)),
-/// A = anchors (VoxelSpans::winding_evaluations: a few per zone column, more near the boundary
-/// curves and where w_S stays close to 1/2), B cap triangles, E boundary edges (tree over loops
-/// and edges).
+/// more than that: not seen in tests or benchmarks). Centres next to a cap crossing are left to the
+/// column solver by the boxes too. Cost O(N_g^2 + F + crossings + A * (B + E)), A = evaluations
+/// (VoxelSpans::winding_evaluations: box centres and anchors, one or two per zone column at
+/// N_g = 200 on the benchmark meshes, more near the boundary curves and where w_S stays close to
+/// 1/2), B cap triangles, E boundary edges (tree over loops and edges). The winding path works
+/// through slabs of 8 rows (per-centre counts of one slab: O(8 N_g^2) memory).
 ///
 /// **Choosing the path.** `InsideTest::closed` (default) checks in O(F), with no allocation, that
 /// the faces form a cycle: every undirected edge is used as often a->b as b->a (nonzero rule) or an
