@@ -243,6 +243,111 @@ TEST_SUITE("histogram") {
     CHECK(trials == 60);
   }
 
+  TEST_CASE("the 15-bit stage: the error of a truncating right shift is needed") {
+    // p uniform in azimuth (so the byte stage gives way to the 15-bit one) at a word scale 2^5
+    // times finer than q's, so p's words are shifted right by 5 bits. Built so that the shift
+    // reverses the order of two shift classes: every p word loses 0.9 of a unit of q's scale,
+    // against q's values X - 1, X + 1 (the best shifts, s >= 9) and X, X + 18 (s <= 8, shift 0
+    // among them, which the search evaluates first). Without the shift's error term (< 1 per
+    // non-zero word) the best shifts' interval lies above the other class's, and the search
+    // returns shift 0.
+    const std::array<Index, 3> c{1, 2, 20};
+    const Index N = 20, S = 18, F = 360;
+    const double u = std::ldexp(1.0, -20), X = 1000.0, K = 20000.0;  // u: one unit of q's words
+    // Cell 0 of q: fine bin 0 of block ph holds A_ph, bin 9 holds B_ph, so that O_s[ph] is
+    // A_ph + B_ph = b_ph for s <= 8 and A_ph + B_(ph-1) = a_ph for s >= 9. Cell 1 holds the
+    // complement (K - those values: flat azimuth marginals, so the marginal bound keeps every
+    // shift) where p is empty.
+    std::vector<double> a(N), b(N), A(N), B(N);
+    for (Index ph = 0; ph < N; ++ph) {
+      a[ph] = ph == 0 ? X - 1 : X + 1;
+      b[ph] = ph == 0 ? X + 18 : X;
+    }
+    B[0] = 19;
+    for (Index ph = 1; ph < N; ++ph) B[ph] = B[ph - 1] + b[ph] - a[ph];
+    for (Index ph = 0; ph < N; ++ph) A[ph] = b[ph] - B[ph];
+    std::vector<double> fq(2 * F, 0.0), fp(2 * F, 0.0);
+    const double KB = 40.0, KA = K - KB;
+    for (Index ph = 0; ph < N; ++ph) {
+      fq[ph * S] = A[ph] * u;
+      fq[ph * S + 9] = B[ph] * u;
+      fq[F + ph * S] = (KA - A[ph]) * u;
+      fq[F + ph * S + 9] = (KB - B[ph]) * u;
+      fp[ph * S] = (X + 0.9) * u;
+    }
+    for (double v : fq) REQUIRE(v >= 0.0);
+    const auto cp = rebin(fp, c, S), cq = rebin(fq, c, S);
+    const auto tp = make_rotation_table(cp, fp, c, S), tq = make_rotation_table(cq, fq, c, S);
+    REQUIRE(tq.scale16 == 1.0 / u);        // q's values are whole words
+    REQUIRE(tp.scale16 == 32.0 / u);       // p's words are shifted by 5 bits
+    const auto fast = rotation_distance(tp, tq);
+    const auto naive = rotation_distance_naive(cp, fp, fq, c, S);
+    CHECK(naive.shift % S >= 9);
+    CHECK(fast.distance == naive.distance);
+    CHECK(fast.shift == naive.shift);
+    const auto fi = rotation_distance(tp, tq, IntersectionDistance{});
+    const auto ni = rotation_distance_naive(cp, fp, fq, c, S, IntersectionDistance{});
+    CHECK(fi.distance == ni.distance);
+    CHECK(fi.shift == ni.shift);
+  }
+
+  TEST_CASE("byte windows: a nearly uniform q (narrow windows), p below and above them, both above") {
+    // q's byte windows follow its own range per cell: a shape nearly uniform in azimuth gets a
+    // fine scale, and the other side's values then fall below or above the windows (exact
+    // excesses). Where both sides lie above a window the interval widens by twice the smaller
+    // excess. Fast must equal naive in each case.
+    std::mt19937 rng(17);
+    const std::array<Index, 3> c{5, 10, 20};
+    const Index S = 18, F = 360, C = 50;
+    const std::size_t n = static_cast<std::size_t>(C) * F;
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    auto bumps = [&](double kappa) {
+      std::vector<double> h(n, 0.0);
+      double total = 0;
+      for (Index k = 0; k < C; ++k) {
+        if (U(rng) < 0.3) continue;
+        const double amp = U(rng), mu = 2 * std::numbers::pi * U(rng);
+        for (Index f = 0; f < F; ++f)
+          total += h[static_cast<std::size_t>(k) * F + f] =
+              amp * std::exp(kappa * std::cos(2 * std::numbers::pi * f / F - mu));
+      }
+      for (auto& x : h) x /= total;
+      return h;
+    };
+    for (int t = 0; t < 3; ++t) {
+      // Nearly uniform q (a ball with voxel noise of 1-4 %).
+      std::vector<double> q(n, 0.0);
+      double total = 0;
+      const double eps = 0.01 * (1 + t);
+      for (Index k = 0; k < C; ++k) {
+        const double base = U(rng) < 0.4 ? 0.0 : U(rng);
+        for (Index f = 0; f < F; ++f) total += q[static_cast<std::size_t>(k) * F + f] = base * (1.0 + eps * (U(rng) - 0.5));
+      }
+      for (auto& x : q) x /= total;
+      const auto p = bumps(2.0 + t);
+      const auto cq = rebin(q, c, S);
+      CHECK(make_rotation_table(cq, q, c, S).scale8 >= 65536.0);  // 8 times finer than for a person
+      check_pair(p, q, c, S, L1Distance{});
+      check_pair(p, q, c, S, IntersectionDistance{});
+      check_pair(q, p, c, S, L1Distance{});
+    }
+    for (int t = 0; t < 3; ++t) {
+      // Spikes: a few fine bins of q hold much of its mass, so that q's finest useful scale
+      // saturates them, and p (a rotated copy, spikes amplified) lies above the same windows.
+      auto q = bumps(3.0);
+      for (int i = 0; i < 4; ++i) q[(static_cast<std::size_t>(i) * 4447 + 331 * t) % n] += 0.02 + 0.01 * i;
+      std::vector<double> p(n);
+      const Index by = 37 + 50 * t;
+      for (Index k = 0; k < C; ++k)
+        for (Index f = 0; f < F; ++f)
+          p[static_cast<std::size_t>(k) * F + (f + by) % F] = q[static_cast<std::size_t>(k) * F + f];
+      for (auto& x : p) x = x > 0.01 ? 1.5 * x : x * (1.0 + 0.2 * U(rng));
+      check_pair(p, q, c, S, L1Distance{});
+      check_pair(p, q, c, S, IntersectionDistance{});
+      check_pair(q, p, c, S, L1Distance{});
+    }
+  }
+
   TEST_CASE("a figure against a ball (azimuth-symmetric) and a tipped figure: fast = naive") {
     ShapeHistogramOptions o;
     o.grid.placement = GridPlacement::fixed_cell;
