@@ -337,6 +337,24 @@ void BM_RotationDistance_FastDissimilar(benchmark::State& st) {
 BENCHMARK_TEMPLATE(BM_RotationDistance_FastDissimilar, After);
 BENCHMARK_TEMPLATE(BM_RotationDistance_FastDissimilar, Before);
 
+// The same pairs the other way round (tipped figure / ball as p): a p nearly uniform in azimuth
+// against a q that is not is the case the byte windows (q's) cannot separate; the 15-bit stage
+// serves it.
+template <Variant V>
+void BM_RotationDistance_FastDissimilarReversed(benchmark::State& st) {
+  const auto& db = database();
+  std::size_t i = 0;
+  std::int64_t pairs = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(search<V>(db[8 + (i / 8) % 2].table, db[i % 8].table, L1Distance{}).distance);
+    ++pairs;
+    ++i;
+  }
+  st.counters["pairs/s"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate);
+}
+BENCHMARK_TEMPLATE(BM_RotationDistance_FastDissimilarReversed, After);
+BENCHMARK_TEMPLATE(BM_RotationDistance_FastDissimilarReversed, Before);
+
 void BM_RotationDistance_NaiveSimilar(benchmark::State& st) {
   const auto& db = database();
   std::size_t i = 0;

@@ -135,11 +135,12 @@ TEST_SUITE("histogram") {
   }
 
   TEST_CASE("the 8-bit stage: saturated bytes, rounding half-points, other masses, ties within its error") {
-    // The first estimate quantises to bytes at 2^13 per unit of mass; its interval must stay
-    // proven whatever the values: bins above 255 / 2^13 (saturated), values on half-points of
-    // the byte grid, masses in another power-of-two bucket (the stage is skipped), and shifts
-    // whose distances differ by far less than the byte error (~0.01). It runs when the
-    // distance varies with the shift, as for real shapes: here each cell holds a bump in azimuth.
+    // The first estimate quantises both sides to bytes in q's windows (a power-of-two scale per
+    // table, about 2^13 per unit of mass here); its interval must stay proven whatever the
+    // values: bins far above the others (windows saturated on both sides), values on
+    // half-points of the byte grid, other masses (other scales), and shifts whose distances
+    // differ by far less than the byte error (~0.01). It runs when the distance varies with the
+    // shift, as for real shapes: here each cell holds a bump in azimuth.
     std::mt19937 rng(7);
     const std::array<Index, 3> c{5, 10, 20};
     const Index S = 18, F = 360, C = 50;
@@ -189,18 +190,20 @@ TEST_SUITE("histogram") {
     check_pair(sp, rotate(q, 100), c, S, L1Distance{});
     check_pair(rotate(p, 7), sp, c, S, IntersectionDistance{});
     // Half-points: each coarse bin's mass moved into its first fine bin and rounded to an odd
-    // multiple of 2^-14, so that the coarse values (and O_0) lie on half-points of the byte
-    // grid (v * 2^13 = k + 1/2), where rounding errs most.
-    auto hp = p;
-    for (std::size_t b = 0; b < n; b += S) {
-      double v = 0;
-      for (Index t = 0; t < S; ++t) v += std::exchange(hp[b + t], 0.0);
-      if (v > 0) hp[b] = std::ldexp(2.0 * std::floor(v * 8192.0) + 1.0, -14);
+    // multiple of 2^-(e+1), so that the coarse values (and O_0) lie on half-points of a byte
+    // grid of scale 2^e (v * 2^e = k + 1/2, and the window bases are integers), where rounding
+    // errs most (the scales chosen for these tables are near 2^13).
+    for (int e : {13, 14}) {
+      auto hp = p;
+      for (std::size_t b = 0; b < n; b += S) {
+        double v = 0;
+        for (Index t = 0; t < S; ++t) v += std::exchange(hp[b + t], 0.0);
+        if (v > 0) hp[b] = std::ldexp(2.0 * std::floor(std::ldexp(v, e)) + 1.0, -e - 1);
+      }
+      check_pair(hp, r, c, S, L1Distance{});
+      check_pair(r, hp, c, S, L1Distance{});
     }
-    check_pair(hp, r, c, S, L1Distance{});
-    check_pair(r, hp, c, S, L1Distance{});
-    // Another mass bucket on one side (0.6: 2^14 per unit, so the stage is skipped), and on
-    // both sides (masses 4: 2^11 per unit).
+    // Another mass on one side (0.6), and on both sides (masses 4): other scales.
     auto light = r;
     for (auto& x : light) x *= 0.6;
     check_pair(p, light, c, S, L1Distance{});
