@@ -50,7 +50,7 @@ void check_against_reference(const EigenMesh& m, const VoxelGrid& g) {
 /// group: hole_of(edge) names the group (0 .. holes-1) of each boundary edge.
 template <class HoleOf>
 detail::CapWinding caps_by_hole(const EigenMesh& s, const std::vector<BoundaryEdge>& be, std::size_t holes,
-                                HoleOf hole_of) {
+                                HoleOf hole_of, bool shuffle_edges = false) {
   std::vector<detail::WindingCap> caps;
   std::vector<std::pair<Vector3, Vector3>> edges;
   std::vector<Index> mult;
@@ -78,6 +78,12 @@ detail::CapWinding caps_by_hole(const EigenMesh& s, const std::vector<BoundaryEd
     apex.push_back(c);
     radius.push_back(r);
     area.push_back(a);
+  }
+  // Edges listed in another order than the caps within the first hole (the fused value and
+  // gradient kernel then does not apply: the separate ones must give the same).
+  if (shuffle_edges && offset[1] >= 2) {
+    std::swap(edges[0], edges[1]);
+    std::swap(mult[0], mult[1]);
   }
   return detail::CapWinding(caps, offset, apex, radius, area, edges, mult);
 }
@@ -206,13 +212,15 @@ TEST_SUITE("voxel") {
     const auto be = boundary_edges(s);
     REQUIRE_FALSE(be.empty());
     // An edge belongs to the hole whose direction is nearest to its first vertex.
-    const detail::CapWinding cw = caps_by_hole(s, be, dirs.size(), [&](const BoundaryEdge& e) {
+    auto hole_of = [&](const BoundaryEdge& e) {
       const Vector3 u = Vector3(s.V.row(e.from)).normalized();
       std::size_t best = 0;
       for (std::size_t h = 1; h < dirs.size(); ++h)
         if (u.dot(dirs[h].normalized()) > u.dot(dirs[best].normalized())) best = h;
       return best;
-    });
+    };
+    const detail::CapWinding cw = caps_by_hole(s, be, dirs.size(), hole_of);
+    const detail::CapWinding shuffled = caps_by_hole(s, be, dirs.size(), hole_of, true);
     REQUIRE(cw.num_components() == dirs.size());
     auto wd = [&](const Vector3& p) {
       double w = 0;
@@ -268,6 +276,9 @@ TEST_SUITE("voxel") {
       Vector3 gv;
       double egv = 0;
       REQUIRE(cw.estimate_with_gradient(c, 5e-3, 1e-3, ev, gv, egv));
+      CHECK(std::abs(ev.value - wd(c)) <= ev.error + 1e-12);
+      CHECK((gv - g0).norm() <= egv + eg0);
+      REQUIRE(shuffled.estimate_with_gradient(c, 5e-3, 1e-3, ev, gv, egv));
       CHECK(std::abs(ev.value - wd(c)) <= ev.error + 1e-12);
       CHECK((gv - g0).norm() <= egv + eg0);
       if (cw.ball_meets_caps(c, rho)) continue;
