@@ -65,6 +65,9 @@ if(DESCRY_HEADER_CHECK)
   # Every public header compiled alone: one generated translation unit per header.
   file(GLOB_RECURSE public_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/include/descry/*.hpp)
+  # The umbrella header, the costliest to compile (~34 s), is left to tests/install: scripts/test.sh
+  # builds that consumer of the installed package, whose one source includes <descry/descry.hpp> alone.
+  list(REMOVE_ITEM public_headers descry/descry.hpp)
   set(check_sources)
   foreach(h ${public_headers})
     string(MAKE_C_IDENTIFIER ${h} id)

@@ -37,7 +37,8 @@ TEST_SUITE("sequence") {
   TEST_CASE("box filter equals the direct eq. 11 for every N_t 0..9, square and non-square") {
     std::mt19937 g(7);
     const std::vector<std::pair<int, int>> sizes = {{1, 1}, {1, 7}, {7, 1}, {5, 5}, {12, 30}, {31, 9}, {25, 25}};
-    for (auto [r, c] : sizes) {
+    for (const auto& size : sizes) {
+      const int r = size.first, c = size.second;  // CAPTURE of a structured binding needs Clang >= 16
       const Eigen::MatrixXd S = random_matrix(r, c, g);
       for (int nt = 0; nt <= 9; ++nt) {
         CAPTURE(r);
