@@ -810,17 +810,22 @@ inline void window_sad(const std::uint8_t* p, const std::uint8_t* q, std::size_t
     window_sad_sse2(p, q, row, n, want, count, out);
   }
 }
+/// |x - y| of 15-bit words as |x - y| in int16 (no overflow below 2^15), y shifted right first
+/// when Shift (a shift by 0 is an instruction too).
+template <bool Shift>
 [[gnu::target("avx2"), gnu::always_inline]] inline __m256i word_abs_diff_step_avx2(const std::uint16_t* x,
                                                                                  const std::uint16_t* q, __m256i acc,
                                                                                  __m256i ones, __m128i shift) {
   const __m256i u = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x));
-  const __m256i v = _mm256_srl_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(q)), shift);
-  const __m256i d = _mm256_or_si256(_mm256_subs_epu16(u, v), _mm256_subs_epu16(v, u));
+  __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q));
+  if constexpr (Shift) v = _mm256_srl_epi16(v, shift);
+  const __m256i d = _mm256_abs_epi16(_mm256_sub_epi16(u, v));
   return _mm256_add_epi32(acc, _mm256_madd_epi16(d, ones));
 }
 /// The same over n 15-bit words (n % 16 == 0), q's words shifted right by `qshift` bits:
-/// |x - y| from two saturating subtractions, pairs summed into 32-bit lanes by PMADDWD (no
+/// |x - y| as the int16 absolute difference, pairs summed into 32-bit lanes by PMADDWD (no
 /// overflow: n * 32767 < 2^31 for n < 65536).
+template <bool Shift>
 [[gnu::target("avx2")]] inline void word_abs_diff_sums_avx2(const std::uint16_t* p, const std::uint16_t* q,
                                                            std::size_t row, std::size_t n, const std::uint8_t* want,
                                                            Index count, std::uint64_t* out, int qshift) {
@@ -832,10 +837,10 @@ inline void window_sad(const std::uint8_t* p, const std::uint8_t* q, std::size_t
     __m256i s0 = _mm256_setzero_si256(), s1 = _mm256_setzero_si256();
     std::size_t i = 0;
     for (; i + 32 <= n; i += 32) {
-      s0 = word_abs_diff_step_avx2(x + i, q + i, s0, ones, shift);
-      s1 = word_abs_diff_step_avx2(x + i + 16, q + i + 16, s1, ones, shift);
+      s0 = word_abs_diff_step_avx2<Shift>(x + i, q + i, s0, ones, shift);
+      s1 = word_abs_diff_step_avx2<Shift>(x + i + 16, q + i + 16, s1, ones, shift);
     }
-    if (i < n) s0 = word_abs_diff_step_avx2(x + i, q + i, s0, ones, shift);
+    if (i < n) s0 = word_abs_diff_step_avx2<Shift>(x + i, q + i, s0, ones, shift);
     s0 = _mm256_add_epi32(s0, s1);
     __m128i h = _mm_add_epi32(_mm256_castsi256_si128(s0), _mm256_extracti128_si256(s0, 1));
     h = _mm_add_epi32(h, _mm_unpackhi_epi64(h, h));
@@ -863,8 +868,10 @@ inline void word_abs_diff_sums_sse2(const std::uint16_t* p, const std::uint16_t*
 }
 inline void word_abs_diff_sums(const std::uint16_t* p, const std::uint16_t* q, std::size_t row, std::size_t n,
                                const std::uint8_t* want, Index count, std::uint64_t* out, int qshift) {
-  if (cpu_has_avx2())
-    word_abs_diff_sums_avx2(p, q, row, n, want, count, out, qshift);
+  if (cpu_has_avx2() && qshift == 0)
+    word_abs_diff_sums_avx2<false>(p, q, row, n, want, count, out, qshift);
+  else if (cpu_has_avx2())
+    word_abs_diff_sums_avx2<true>(p, q, row, n, want, count, out, qshift);
   else
     word_abs_diff_sums_sse2(p, q, row, n, want, count, out, qshift);
 }
