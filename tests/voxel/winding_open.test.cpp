@@ -109,6 +109,14 @@ TEST_SUITE("voxel") {
     // A rotated grid.
     o.up = Vector3(0.3, -0.2, 1.0);
     check_against_reference(holes_in_sphere(s, {{0, 0, 1}, {0, 1, 0}}, 0.7), make_voxel_grid(s, o));
+    // A grid whose sides differ and are not multiples of the box pass's slabs and boxes (8).
+    VoxelGrid h;
+    h.cell = 0.11;
+    h.origin = Vector3(-0.8, -1.25, -1.0);
+    h.dims = {15, 23, 19};
+    const auto three = holes_in_sphere(s, {{0, 0, 1}, {1, 0, 0}, {0, -1, -1}}, 0.5);
+    check_against_reference(three, h);
+    CHECK(voxelize(three, h, {InsideTest::winding}).winding_box_evaluations > 0);
   }
 
   TEST_CASE("winding path, column solver: cube missing a face, open cylinder, CGAL meshes with holes") {
