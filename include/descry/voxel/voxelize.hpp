@@ -508,9 +508,11 @@ VoxelSpans voxelize(const M& mesh, const VoxelGrid& grid, const VoxelizeOptions&
     const std::array<Index, 3> t = face(mesh, f);
     // One (never taken) branch for all six checks; the message is worked out when it is.
     const auto unv = static_cast<std::uint32_t>(nv);
-    const bool bad = (static_cast<std::uint32_t>(t[0]) >= unv) | (static_cast<std::uint32_t>(t[1]) >= unv) |
-                     (static_cast<std::uint32_t>(t[2]) >= unv) | (t[0] == t[1]) | (t[1] == t[2]) | (t[0] == t[2]);
-    if (bad) [[unlikely]] {
+    const auto flag = [](bool b) { return static_cast<unsigned>(b); };  // bitwise or, no short circuit
+    const unsigned bad = flag(static_cast<std::uint32_t>(t[0]) >= unv) | flag(static_cast<std::uint32_t>(t[1]) >= unv) |
+                         flag(static_cast<std::uint32_t>(t[2]) >= unv) | flag(t[0] == t[1]) | flag(t[1] == t[2]) |
+                         flag(t[0] == t[2]);
+    if (bad != 0) [[unlikely]] {
       for (int k = 0; k < 3; ++k)
         if (t[k] < 0 || t[k] >= nv)
           throw InvalidMeshError("voxelize: face " + std::to_string(f) + " has vertex index " +

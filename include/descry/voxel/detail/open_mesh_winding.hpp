@@ -903,7 +903,8 @@ class CapWinding {
   std::vector<double> eu_x_, eu_y_, eu_z_, ev_x_, ev_y_, ev_z_, e_w_;  // boundary edges (gradient)
 };
 
-/// Classifies the voxel centres [k0, k1) of one column (i, j) by |w_S| > 1/2.
+/// Classifies the voxel centres [k0, k1) of one column (i, j) by |w_S| > 1/2: those BoxWinding left
+/// open (the `decided` mask of solve), or all of them when called without one.
 /// Inputs per centre k (index into the column): J[k] all crossings (S and caps) at or below the
 /// centre, js[k] crossings of S alone, special[k] set where a cap crossing lies within its
 /// rasterisation tolerance of the centre (there J_D and w_D may disagree by rounding, so only the
