@@ -1097,7 +1097,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       // S a + s, it lies in [start + (x + lo_off[s]) / scale, start + (x + hi_off[s]) / scale].
       // The best upper bound updates U; the shifts whose lower end passes cut(U) go to `todo`,
       // sorted by it. The integer sums are exact; the rest is a few double operations, covered by
-      // the relative 1e-12 and the absolute (x + |lo_off|) 1e-15 / scale.
+      // the relative 1e-12 and the absolute ((x + |lo_off|) / scale + start) 1e-15 (cancellation).
       std::vector<std::uint64_t> sums(static_cast<std::size_t>(F));  // the integer sums of pass 0
       auto intervals = [&](const std::vector<std::uint64_t>& sum, const std::vector<double>& lo_off,
                            const std::vector<double>& hi_off, double scale) {
@@ -1122,7 +1122,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
           const double off = lo_off[static_cast<std::size_t>(s)];
           auto lo = [&](std::int64_t x) {
             const double dx = double(x);
-            return (start + (dx + off) * inv) * (1.0 - 1e-12) - (dx + std::abs(off)) * inv * 1e-15;
+            return (start + (dx + off) * inv) * (1.0 - 1e-12) - ((dx + std::abs(off)) * inv + start) * 1e-15;
           };
           const double guess = std::floor((cq - start) * scale - off);
           if (!(guess > -1.0)) continue;  // no sum passes (or NaN)
