@@ -12,6 +12,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -103,18 +104,30 @@ void record(const std::string& what, const BenchMesh& m, double seconds_per_iter
   timings()[what + "|" + m.name] = seconds_per_iter;
 }
 
+// CPU time of the whole process (all threads), in seconds: Google Benchmark's CPU column is
+// the main thread's only, which understates the two-thread heat set-up.
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 template <class F>
 void timed_loop(benchmark::State& state, const std::string& what, const BenchMesh& m, F&& body) {
-  double total = 0.0;
+  double total = 0.0, cpu = 0.0;
   std::int64_t n = 0;
   for (auto _ : state) {
     const auto t0 = Clock::now();
+    const double c0 = process_cpu_seconds();
     body();
+    cpu += process_cpu_seconds() - c0;
     total += std::chrono::duration<double>(Clock::now() - t0).count();
     ++n;
   }
   state.SetComplexityN(descry::num_vertices(m.mesh));
   state.counters["vertices"] = descry::num_vertices(m.mesh);
+  // On a loaded machine wall times include waiting for a core; all threads' CPU time does not.
+  if (n) state.counters["process_cpu_ms"] = 1e3 * cpu / static_cast<double>(n);
   if (n) record(what, m, total / static_cast<double>(n));
 }
 
