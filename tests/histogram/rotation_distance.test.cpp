@@ -294,6 +294,44 @@ TEST_SUITE("histogram") {
     CHECK(fi.shift == ni.shift);
   }
 
+  TEST_CASE("the 15-bit stage: the same for q's words shifted") {
+    // The mirror of the case above: p (uniform in azimuth, value X in units v of p's words)
+    // gets the coarser scale from a third cell that q leaves empty (40 X), and q's words, 2^5
+    // times finer, are shifted right by 5 bits, each losing 0.9 of a unit: q's values are
+    // X + 1.9, X - 0.1 (the best shifts, s >= 9) and X - 17.1, X + 0.9 (s <= 8).
+    const std::array<Index, 3> c{1, 3, 20};
+    const Index N = 20, S = 18, F = 360;
+    const double v = std::ldexp(1.0, -20), X = 800.0, K = X + 40.0;
+    std::vector<double> a(N), b(N), A(N), B(N);
+    for (Index ph = 0; ph < N; ++ph) {
+      a[ph] = ph == 0 ? X + 1.9 : X - 0.1;
+      b[ph] = ph == 0 ? X - 17.1 : X + 0.9;
+    }
+    B[0] = 19;
+    for (Index ph = 1; ph < N; ++ph) B[ph] = B[ph - 1] + b[ph] - a[ph];
+    for (Index ph = 0; ph < N; ++ph) A[ph] = b[ph] - B[ph];
+    std::vector<double> fq(3 * F, 0.0), fp(3 * F, 0.0);
+    const double KB = 40.0, KA = K - KB;
+    for (Index ph = 0; ph < N; ++ph) {
+      fq[ph * S] = A[ph] * v;
+      fq[ph * S + 9] = B[ph] * v;
+      fq[F + ph * S] = (KA - A[ph]) * v;
+      fq[F + ph * S + 9] = (KB - B[ph]) * v;
+      fp[ph * S] = X * v;
+      fp[2 * F + ph * S] = 40 * X * v;
+    }
+    for (double x : fq) REQUIRE(x >= 0.0);
+    const auto cp = rebin(fp, c, S), cq = rebin(fq, c, S);
+    const auto tp = make_rotation_table(cp, fp, c, S), tq = make_rotation_table(cq, fq, c, S);
+    REQUIRE(tp.scale16 == 1.0 / v);
+    REQUIRE(tq.scale16 == 32.0 / v);  // q's words are shifted by 5 bits
+    const auto fast = rotation_distance(tp, tq);
+    const auto naive = rotation_distance_naive(cp, fp, fq, c, S);
+    CHECK(naive.shift % S >= 9);
+    CHECK(fast.distance == naive.distance);
+    CHECK(fast.shift == naive.shift);
+  }
+
   TEST_CASE("byte windows: a nearly uniform q (narrow windows), p below and above them, both above") {
     // q's byte windows follow its own range per cell: a shape nearly uniform in azimuth gets a
     // fine scale, and the other side's values then fall below or above the windows (exact
