@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MPL-2.0
 // Voxelisation of open meshes by the generalised winding number (voxelize's winding path):
-// the column solver against the previous exact per-voxel evaluation (kept below, verbatim, as
+// the box and column solver against the previous exact per-voxel evaluation (kept below, verbatim, as
 // `legacy::voxelize_exact_per_voxel`) and against the closed path on the same mesh with its holes
 // closed, all in the same binary. Meshes: three CGAL meshes with holes and a generated sphere with
 // holes (~80K faces); N_g = 64, 128, 200.
