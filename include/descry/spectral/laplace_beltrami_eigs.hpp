@@ -15,7 +15,8 @@
 /// large factors (`solve_threads`). The Lanczos run is our own unrestarted one with full
 /// re-orthogonalisation, which tests Spectra's convergence criterion after every step and so
 /// stops after 12-20 steps on typical meshes (k = 3); only if it has not converged within the
-/// basis size `ncv` does Spectra's implicitly restarted `SymGEigsShiftSolver` take over. The kernel of C is
+/// basis size `ncv` (by default at least 6 steps per non-zero pair) does Spectra's implicitly
+/// restarted `SymGEigsShiftSolver` take over. The kernel of C is
 /// known in closed form (one constant function per connected component), so it is *deflated*:
 /// the operator projects it out R-orthogonally, Lanczos only sees the non-zero spectrum, and
 /// the c zero eigenpairs are reported exactly as (0, 1_component / sqrt(area_component)). So a
@@ -71,7 +72,8 @@ struct LaplaceBeltramiOptions {
   double tolerance = 1e-10;
   /// Bound on Lanczos restarts.
   int max_iterations = 1000;
-  /// Lanczos basis size; 0 picks min(#V, max(2 k + 1, 20)).
+  /// Lanczos basis size; 0 picks min(#V, max(2 k + 1, 20)) for Spectra's restarted solver and
+  /// lets the unrestarted pass before it run up to max(that, 6 (k - zero eigenvalues)) steps.
   int ncv = 0;
   /// If fewer than k eigenpairs converge: true throws ConvergenceError; false returns the
   /// converged ones (ascending, possibly with gaps) and sets `converged` and `info`.
@@ -423,8 +425,15 @@ class LaplaceBeltramiSolver {
     P.project_dual(Rv.data());
     v0 = Rv.cwiseQuotient(area_);
     const double tolerance = tol > 0.0 ? tol : opts_.tolerance;
+    // The unrestarted pass stops at convergence, so a longer one costs nothing where it is not
+    // needed; past k = 3 it needs ~6 steps per pair (25-31 for k = 6, 35-55 for k = 10 on the
+    // benchmark meshes), and failing at 20 discarded those steps and restarted Spectra from
+    // scratch (k = 6 on a 10K mesh: 57 solves instead of 31).
+    const int steps = ncv_hint > 0 || opts_.ncv > 0
+                          ? ncv
+                          : static_cast<int>(std::min<Index>(std::max(ncv, 6 * nev), room));
     LanczosPass out;
-    if (krylov_pass(op, v0, nev, ncv, tolerance, candidate_below, out)) return out;
+    if (krylov_pass(op, v0, nev, steps, tolerance, candidate_below, out)) return out;
     const int wasted = out.operations;
     detail::DiagonalProdOp Bop(area_);
     Spectra::SymGEigsShiftSolver<detail::DeflatedShiftInvertOp, detail::DiagonalProdOp, Spectra::GEigsMode::ShiftInvert>
