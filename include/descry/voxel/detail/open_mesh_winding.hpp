@@ -105,6 +105,133 @@ inline double point_triangle_distance2(const Vector3& p, const Vector3& a, const
   return std::min({point_segment_distance2(p, a, b), point_segment_distance2(p, b, c), point_segment_distance2(p, c, a)});
 }
 
+namespace winding_kernels {
+
+// The solid-angle and Biot-Savart kernels of CapWinding are written once, over a "lane" type:
+// Lanes2 (two doubles per SSE2 register) for the vector loops and Lane1 for their tails, so both
+// compute the same expressions in the same order. Lane types need load/splat/store, + - * /,
+// sqrt, min (with minpd's semantics: a < b ? a : b) and abs.
+struct Lane1 {
+  double v;
+  static constexpr std::size_t width = 1;
+  static Lane1 load(const double* p) { return {*p}; }
+  static Lane1 splat(double x) { return {x}; }
+  void store(double* p) const { *p = v; }
+  friend Lane1 operator+(Lane1 a, Lane1 b) { return {a.v + b.v}; }
+  friend Lane1 operator-(Lane1 a, Lane1 b) { return {a.v - b.v}; }
+  friend Lane1 operator*(Lane1 a, Lane1 b) { return {a.v * b.v}; }
+  friend Lane1 operator/(Lane1 a, Lane1 b) { return {a.v / b.v}; }
+  // A sum of squares: no errno path (std::sqrt's keeps loops from vectorising).
+#if defined(__GNUC__)
+  friend Lane1 sqrt(Lane1 a) { return {__builtin_sqrt(a.v)}; }
+#else
+  friend Lane1 sqrt(Lane1 a) { return {std::sqrt(a.v)}; }
+#endif
+  friend Lane1 min(Lane1 a, Lane1 b) { return a.v < b.v ? a : b; }
+  friend Lane1 abs(Lane1 a) { return {std::abs(a.v)}; }
+};
+
+#if defined(__SSE2__)
+struct Lanes2 {
+  __m128d v;
+  static constexpr std::size_t width = 2;
+  static Lanes2 load(const double* p) { return {_mm_loadu_pd(p)}; }
+  static Lanes2 splat(double x) { return {_mm_set1_pd(x)}; }
+  void store(double* p) const { _mm_storeu_pd(p, v); }
+  double sum() const {
+    double t[2];
+    _mm_storeu_pd(t, v);
+    return t[0] + t[1];
+  }
+  double lowest() const {
+    double t[2];
+    _mm_storeu_pd(t, v);
+    return std::min(t[0], t[1]);
+  }
+  friend Lanes2 operator+(Lanes2 a, Lanes2 b) { return {_mm_add_pd(a.v, b.v)}; }
+  friend Lanes2 operator-(Lanes2 a, Lanes2 b) { return {_mm_sub_pd(a.v, b.v)}; }
+  friend Lanes2 operator*(Lanes2 a, Lanes2 b) { return {_mm_mul_pd(a.v, b.v)}; }
+  friend Lanes2 operator/(Lanes2 a, Lanes2 b) { return {_mm_div_pd(a.v, b.v)}; }
+  friend Lanes2 sqrt(Lanes2 a) { return {_mm_sqrt_pd(a.v)}; }
+  friend Lanes2 min(Lanes2 a, Lanes2 b) { return {_mm_min_pd(a.v, b.v)}; }
+  friend Lanes2 abs(Lanes2 a) { return {_mm_and_pd(a.v, _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL)))}; }
+};
+#endif
+
+template <class T>
+struct Vec3 {
+  T x, y, z;
+  static Vec3 load(const double* xs, const double* ys, const double* zs, std::size_t i) {
+    return {T::load(xs + i), T::load(ys + i), T::load(zs + i)};
+  }
+  static Vec3 splat(const Vector3& p) { return {T::splat(p.x()), T::splat(p.y()), T::splat(p.z())}; }
+  friend Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+  friend Vec3 operator*(const Vec3& a, T s) { return {a.x * s, a.y * s, a.z * s}; }
+};
+template <class T>
+[[gnu::always_inline]] inline T dot(const Vec3<T>& a, const Vec3<T>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class T>
+[[gnu::always_inline]] inline Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+/// The solid angle of the cap triangle (apex, b, c) seen from p is 2 atan2(nm, dn) (Van Oosterom
+/// & Strackee, as solid_angle()), with A = apex - p, B = b - p, C = c - p; k = B x C, lb, lc and
+/// bc = B . C also serve the Biot-Savart term of the triangle's boundary edge c -> b.
+template <class T>
+struct CapAngle {
+  T lb, lc, lbc, bc, nm, dn;
+  Vec3<T> k;
+};
+template <class T>
+[[gnu::always_inline]] inline CapAngle<T> cap_angle(const Vec3<T>& A, T la, const Vec3<T>& B, const Vec3<T>& C) {
+  CapAngle<T> t;
+  t.lb = sqrt(dot(B, B));
+  t.lc = sqrt(dot(C, C));
+  t.lbc = t.lb * t.lc;
+  t.k = cross(B, C);
+  t.bc = dot(B, C);
+  t.nm = dot(A, t.k);
+  t.dn = (la * t.lbc + dot(A, B) * t.lc) + (dot(A, C) * t.lb + t.bc * la);
+  return t;
+}
+
+/// Running sum of the Biot-Savart terms m (b x a) (|a| + |b|) / (|a| |b| (|a| |b| + a . b)) of
+/// boundary edges a -> b seen from p (a, b relative to p), a measure of its rounding error (|t|_1
+/// times the conditioning |a| |b| / den of the denominator) and the smallest margin to a
+/// degenerate term (den within 1e-12 |a| |b| of 0, or p within 1e-6 cells of an end point).
+template <class T>
+struct EdgeFieldSum {
+  Vec3<T> g{T::splat(0.0), T::splat(0.0), T::splat(0.0)};
+  T mag = T::splat(0.0), worst = T::splat(std::numeric_limits<double>::infinity());
+
+  /// k = b x a, lab = |a| |b|, ab = a . b, m_len = m (|a| + |b|), min_len = min(|a|, |b|).
+  [[gnu::always_inline]] void add(const Vec3<T>& k, T lab, T ab, T m_len, T min_len) {
+    const T den = lab + ab;
+    const T r = T::splat(1.0) / (lab * den);  // one division for the term and its conditioning
+    const Vec3<T> t = k * (m_len * r);
+    g = {g.x + t.x, g.y + t.y, g.z + t.z};
+    mag = mag + (abs(t.x) + abs(t.y) + abs(t.z)) * (T::splat(1.0) + lab * lab * r);
+    worst = min(worst, min(den - T::splat(1e-12) * lab, min_len - T::splat(1e-6)));
+  }
+};
+
+/// The lanes of s folded into one scalar sum, to go on with the tail.
+inline EdgeFieldSum<Lane1> fold(const EdgeFieldSum<Lane1>& s) { return s; }
+#if defined(__SSE2__)
+inline EdgeFieldSum<Lane1> fold(const EdgeFieldSum<Lanes2>& s) {
+  EdgeFieldSum<Lane1> r;
+  r.g = {{s.g.x.sum()}, {s.g.y.sum()}, {s.g.z.sum()}};
+  r.mag = {s.mag.sum()};
+  r.worst = {s.worst.lowest()};
+  return r;
+}
+#endif
+
+}  // namespace winding_kernels
+
 /// The caps of an open mesh and its boundary edges, with the evaluations the column solver needs.
 class CapWinding {
  public:
@@ -189,58 +316,8 @@ class CapWinding {
   /// Numerators and denominators of component q's triangles at p (and their weights) into the
   /// scratch at [off, off + n); returns n. Requires apex_shared_.
   std::size_t fill_angles(std::size_t q, const Vector3& p, std::size_t off) const {
-    // The numerators and denominators first, in a loop without branches over the triangles'
-    // coordinates (structure of arrays: it vectorises); the cone's apex is shared by all.
-    const std::size_t t0 = offset_[q], t1 = offset_[q + 1], n = t1 - t0;
-    reserve_scratch(off + n);
-    std::copy(soa_weight_.begin() + static_cast<std::ptrdiff_t>(t0), soa_weight_.begin() + static_cast<std::ptrdiff_t>(t1),
-              wt_.begin() + static_cast<std::ptrdiff_t>(off));
-    const Vector3 A = apex_[q] - p;
-    const double ax = A.x(), ay = A.y(), az = A.z(), la = A.norm();
-    const double px = p.x(), py = p.y(), pz = p.z();
-    const double* const bx = soa_bx_.data() + t0;
-    const double* const by = soa_by_.data() + t0;
-    const double* const bz = soa_bz_.data() + t0;
-    const double* const cx = soa_cx_.data() + t0;
-    const double* const cy = soa_cy_.data() + t0;
-    const double* const cz = soa_cz_.data() + t0;
-    double* const nu = num_.data() + off;
-    double* const de = den_.data() + off;
-    std::size_t i0 = 0;
-#if defined(__SSE2__)
-    // Two triangles per step (SSE2 is part of x86-64).
-    {
-      const __m128d Px = _mm_set1_pd(px), Py = _mm_set1_pd(py), Pz = _mm_set1_pd(pz);
-      const __m128d Ax = _mm_set1_pd(ax), Ay = _mm_set1_pd(ay), Az = _mm_set1_pd(az), La = _mm_set1_pd(la);
-      for (; i0 + 2 <= n; i0 += 2) {
-        const __m128d Bx = _mm_sub_pd(_mm_loadu_pd(bx + i0), Px), By = _mm_sub_pd(_mm_loadu_pd(by + i0), Py),
-                      Bz = _mm_sub_pd(_mm_loadu_pd(bz + i0), Pz);
-        const __m128d Cx = _mm_sub_pd(_mm_loadu_pd(cx + i0), Px), Cy = _mm_sub_pd(_mm_loadu_pd(cy + i0), Py),
-                      Cz = _mm_sub_pd(_mm_loadu_pd(cz + i0), Pz);
-        const __m128d lb = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(Bx, Bx), _mm_mul_pd(By, By)), _mm_mul_pd(Bz, Bz)));
-        const __m128d lc = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(Cx, Cx), _mm_mul_pd(Cy, Cy)), _mm_mul_pd(Cz, Cz)));
-        const __m128d kx = _mm_sub_pd(_mm_mul_pd(By, Cz), _mm_mul_pd(Bz, Cy));
-        const __m128d ky = _mm_sub_pd(_mm_mul_pd(Bz, Cx), _mm_mul_pd(Bx, Cz));
-        const __m128d kz = _mm_sub_pd(_mm_mul_pd(Bx, Cy), _mm_mul_pd(By, Cx));
-        const __m128d nm = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, kx), _mm_mul_pd(Ay, ky)), _mm_mul_pd(Az, kz));
-        const __m128d ab = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, Bx), _mm_mul_pd(Ay, By)), _mm_mul_pd(Az, Bz));
-        const __m128d ac = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, Cx), _mm_mul_pd(Ay, Cy)), _mm_mul_pd(Az, Cz));
-        const __m128d bc = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Bx, Cx), _mm_mul_pd(By, Cy)), _mm_mul_pd(Bz, Cz));
-        const __m128d dn = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_mul_pd(La, lb), lc), _mm_mul_pd(ab, lc)),
-                                      _mm_add_pd(_mm_mul_pd(ac, lb), _mm_mul_pd(bc, La)));
-        _mm_storeu_pd(nu + i0, nm);
-        _mm_storeu_pd(de + i0, dn);
-      }
-    }
-#endif
-    for (std::size_t i = i0; i < n; ++i) {
-      const double Bx = bx[i] - px, By = by[i] - py, Bz = bz[i] - pz;
-      const double Cx = cx[i] - px, Cy = cy[i] - py, Cz = cz[i] - pz;
-      const double lb = sqrt_nonneg(Bx * Bx + By * By + Bz * Bz), lc = sqrt_nonneg(Cx * Cx + Cy * Cy + Cz * Cz);
-      nu[i] = ax * (By * Cz - Bz * Cy) + ay * (Bz * Cx - Bx * Cz) + az * (Bx * Cy - By * Cx);
-      de[i] = la * lb * lc + (ax * Bx + ay * By + az * Bz) * lc + (ax * Cx + ay * Cy + az * Cz) * lb +
-              (Bx * Cx + By * Cy + Bz * Cz) * la;
-    }
+    const std::size_t n = copy_cap_weights(q, off);
+    all_cap_terms<false>(q, p, off, nullptr);
     return n;
   }
 
@@ -253,97 +330,10 @@ class CapWinding {
   bool component_winding_and_gradient(std::size_t q, const Vector3& p, std::size_t off, Vector3& g,
                                       double& rounding) const {
     if (!apex_shared_ || !edges_match_) return false;
-    const std::size_t t0 = offset_[q], n = offset_[q + 1] - t0;
-    reserve_scratch(off + n);
-    std::copy(soa_weight_.begin() + static_cast<std::ptrdiff_t>(t0),
-              soa_weight_.begin() + static_cast<std::ptrdiff_t>(t0 + n), wt_.begin() + static_cast<std::ptrdiff_t>(off));
-    const Vector3 A = apex_[q] - p;
-    const double ax = A.x(), ay = A.y(), az = A.z(), la = A.norm();
-    const double px = p.x(), py = p.y(), pz = p.z();
-    const double* const bx = soa_bx_.data() + t0;
-    const double* const by = soa_by_.data() + t0;
-    const double* const bz = soa_bz_.data() + t0;
-    const double* const cx = soa_cx_.data() + t0;
-    const double* const cy = soa_cy_.data() + t0;
-    const double* const cz = soa_cz_.data() + t0;
-    const double* const ew = e_w_.data() + t0;
-    double* const nu = num_.data() + off;
-    double* const de = den_.data() + off;
-    double gx = 0.0, gy = 0.0, gz = 0.0, mag = 0.0, worst = std::numeric_limits<double>::infinity();
-    std::size_t i0 = 0;
-#if defined(__SSE2__)
-    {
-      const __m128d Px = _mm_set1_pd(px), Py = _mm_set1_pd(py), Pz = _mm_set1_pd(pz);
-      const __m128d Ax = _mm_set1_pd(ax), Ay = _mm_set1_pd(ay), Az = _mm_set1_pd(az), La = _mm_set1_pd(la);
-      const __m128d tiny = _mm_set1_pd(1e-12), near = _mm_set1_pd(1e-6), one = _mm_set1_pd(1.0);
-      const __m128d absmask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
-      __m128d Gx = _mm_setzero_pd(), Gy = _mm_setzero_pd(), Gz = _mm_setzero_pd(), M = _mm_setzero_pd();
-      __m128d W = _mm_set1_pd(std::numeric_limits<double>::infinity());
-      for (; i0 + 2 <= n; i0 += 2) {
-        const __m128d Bx = _mm_sub_pd(_mm_loadu_pd(bx + i0), Px), By = _mm_sub_pd(_mm_loadu_pd(by + i0), Py),
-                      Bz = _mm_sub_pd(_mm_loadu_pd(bz + i0), Pz);
-        const __m128d Cx = _mm_sub_pd(_mm_loadu_pd(cx + i0), Px), Cy = _mm_sub_pd(_mm_loadu_pd(cy + i0), Py),
-                      Cz = _mm_sub_pd(_mm_loadu_pd(cz + i0), Pz);
-        const __m128d lb = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(Bx, Bx), _mm_mul_pd(By, By)), _mm_mul_pd(Bz, Bz)));
-        const __m128d lc = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(Cx, Cx), _mm_mul_pd(Cy, Cy)), _mm_mul_pd(Cz, Cz)));
-        const __m128d kx = _mm_sub_pd(_mm_mul_pd(By, Cz), _mm_mul_pd(Bz, Cy));
-        const __m128d ky = _mm_sub_pd(_mm_mul_pd(Bz, Cx), _mm_mul_pd(Bx, Cz));
-        const __m128d kz = _mm_sub_pd(_mm_mul_pd(Bx, Cy), _mm_mul_pd(By, Cx));
-        const __m128d nm = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, kx), _mm_mul_pd(Ay, ky)), _mm_mul_pd(Az, kz));
-        const __m128d ab = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, Bx), _mm_mul_pd(Ay, By)), _mm_mul_pd(Az, Bz));
-        const __m128d ac = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Ax, Cx), _mm_mul_pd(Ay, Cy)), _mm_mul_pd(Az, Cz));
-        const __m128d bc = _mm_add_pd(_mm_add_pd(_mm_mul_pd(Bx, Cx), _mm_mul_pd(By, Cy)), _mm_mul_pd(Bz, Cz));
-        const __m128d lbc = _mm_mul_pd(lb, lc);
-        const __m128d dn = _mm_add_pd(_mm_add_pd(_mm_mul_pd(La, lbc), _mm_mul_pd(ab, lc)),
-                                      _mm_add_pd(_mm_mul_pd(ac, lb), _mm_mul_pd(bc, La)));
-        _mm_storeu_pd(nu + i0, nm);
-        _mm_storeu_pd(de + i0, dn);
-        // Edge c -> b (a = C, b = B): (B x C) w (|C| + |B|) / (|B| |C| (|B| |C| + B . C)).
-        // One division: r = 1 / (lbc eden) gives f and the conditioning lbc / eden = lbc^2 r.
-        const __m128d eden = _mm_add_pd(lbc, bc);
-        const __m128d r = _mm_div_pd(one, _mm_mul_pd(lbc, eden));
-        const __m128d f = _mm_mul_pd(_mm_mul_pd(_mm_loadu_pd(ew + i0), _mm_add_pd(lb, lc)), r);
-        const __m128d tx = _mm_mul_pd(kx, f), ty = _mm_mul_pd(ky, f), tz = _mm_mul_pd(kz, f);
-        Gx = _mm_add_pd(Gx, tx);
-        Gy = _mm_add_pd(Gy, ty);
-        Gz = _mm_add_pd(Gz, tz);
-        const __m128d t1 = _mm_add_pd(_mm_add_pd(_mm_and_pd(tx, absmask), _mm_and_pd(ty, absmask)), _mm_and_pd(tz, absmask));
-        M = _mm_add_pd(M, _mm_mul_pd(t1, _mm_add_pd(one, _mm_mul_pd(_mm_mul_pd(lbc, lbc), r))));
-        W = _mm_min_pd(W, _mm_min_pd(_mm_sub_pd(eden, _mm_mul_pd(tiny, lbc)), _mm_sub_pd(_mm_min_pd(lb, lc), near)));
-      }
-      double t[2];
-      _mm_storeu_pd(t, Gx);
-      gx = t[0] + t[1];
-      _mm_storeu_pd(t, Gy);
-      gy = t[0] + t[1];
-      _mm_storeu_pd(t, Gz);
-      gz = t[0] + t[1];
-      _mm_storeu_pd(t, M);
-      mag = t[0] + t[1];
-      _mm_storeu_pd(t, W);
-      worst = std::min(t[0], t[1]);
-    }
-#endif
-    for (std::size_t i = i0; i < n; ++i) {
-      const double Bx = bx[i] - px, By = by[i] - py, Bz = bz[i] - pz;
-      const double Cx = cx[i] - px, Cy = cy[i] - py, Cz = cz[i] - pz;
-      const double lb = sqrt_nonneg(Bx * Bx + By * By + Bz * Bz), lc = sqrt_nonneg(Cx * Cx + Cy * Cy + Cz * Cz);
-      const double kx = By * Cz - Bz * Cy, ky = Bz * Cx - Bx * Cz, kz = Bx * Cy - By * Cx;
-      const double bc = Bx * Cx + By * Cy + Bz * Cz, lbc = lb * lc;
-      nu[i] = ax * kx + ay * ky + az * kz;
-      de[i] = la * lbc + (ax * Bx + ay * By + az * Bz) * lc + (ax * Cx + ay * Cy + az * Cz) * lb + bc * la;
-      const double eden = lbc + bc, f = ew[i] * (lb + lc) / (lbc * eden);
-      const double tx = kx * f, ty = ky * f, tz = kz * f;
-      gx += tx;
-      gy += ty;
-      gz += tz;
-      mag += (std::abs(tx) + std::abs(ty) + std::abs(tz)) * (1.0 + lbc / eden);
-      worst = std::min({worst, eden - 1e-12 * lbc, std::min(lb, lc) - 1e-6});
-    }
-    if (!(worst > 0.0) || !std::isfinite(gx + gy + gz)) return false;
-    g += Vector3(gx, gy, gz) / (4.0 * std::numbers::pi);
-    rounding += 1e-13 * mag / (4.0 * std::numbers::pi);
-    return true;
+    copy_cap_weights(q, off);
+    winding_kernels::EdgeFieldSum<winding_kernels::Lane1> field;
+    all_cap_terms<true>(q, p, off, &field);
+    return add_field(field, g, rounding);
   }
 
   /// estimate(p, vtol) and gradient(p, gtol) together (the same tolerances: vtol per component,
@@ -777,15 +767,6 @@ class CapWinding {
     }
   }
 
-  // sqrt of a value >= 0 (a sum of squares) without the errno path of std::sqrt, which keeps
-  // the compiler from vectorising a loop that calls it.
-  static double sqrt_nonneg(double x) {
-#if defined(__GNUC__)
-    return __builtin_sqrt(x);
-#else
-    return std::sqrt(x);
-#endif
-  }
   // Sum of weight * 2 atan2(num, den) over the scratch num_ / den_ (n entries) with few
   // arctangents: sum_t atan2(n_t, d_t) is the argument of the product of the d_t + i n_t as long
   // as the partial sums stay in (-pi, pi) (see component_winding_grouped).
@@ -830,71 +811,95 @@ class CapWinding {
     return total;
   }
 
+  // The weights of component q's cap triangles into the scratch at off (room made for its
+  // numerators and denominators); returns the number of triangles.
+  std::size_t copy_cap_weights(std::size_t q, std::size_t off) const {
+    const std::size_t t0 = offset_[q], t1 = offset_[q + 1];
+    reserve_scratch(off + t1 - t0);
+    std::copy(soa_weight_.begin() + static_cast<std::ptrdiff_t>(t0), soa_weight_.begin() + static_cast<std::ptrdiff_t>(t1),
+              wt_.begin() + static_cast<std::ptrdiff_t>(off));
+    return t1 - t0;
+  }
+
+  // Solid-angle numerators and denominators at p of component q's cap triangles from the i-th,
+  // T::width at a time while they last, into the scratch at off; with WithField also the
+  // Biot-Savart terms of their boundary edges (triangle t closes edge t) into *field. Returns
+  // the first triangle left. A loop without branches over a structure of arrays: the cone's
+  // apex is shared by all.
+  template <bool WithField, class T>
+  std::size_t cap_terms(std::size_t q, std::size_t i, const Vector3& p, std::size_t off,
+                        winding_kernels::EdgeFieldSum<T>* field) const {
+    using V = winding_kernels::Vec3<T>;
+    const std::size_t t0 = offset_[q], n = offset_[q + 1] - t0;
+    const Vector3 a = apex_[q] - p;
+    const V P = V::splat(p), A = V::splat(a);
+    const T la = T::splat(a.norm());
+    for (; i + T::width <= n; i += T::width) {
+      const std::size_t t = t0 + i;
+      const V B = V::load(soa_bx_.data(), soa_by_.data(), soa_bz_.data(), t) - P;
+      const V C = V::load(soa_cx_.data(), soa_cy_.data(), soa_cz_.data(), t) - P;
+      const winding_kernels::CapAngle<T> c = winding_kernels::cap_angle(A, la, B, C);
+      c.nm.store(num_.data() + off + i);
+      c.dn.store(den_.data() + off + i);
+      // Edge c -> b: a = C, b = B, so b x a = k.
+      if constexpr (WithField) field->add(c.k, c.lbc, c.bc, T::load(e_w_.data() + t) * (c.lb + c.lc), min(c.lb, c.lc));
+    }
+    return i;
+  }
+
+  // cap_terms over all of component q's triangles: two per SSE2 step, then the tail. With
+  // WithField the edge terms go to *field (a fresh sum).
+  template <bool WithField>
+  void all_cap_terms(std::size_t q, const Vector3& p, std::size_t off,
+                     winding_kernels::EdgeFieldSum<winding_kernels::Lane1>* field) const {
+    std::size_t i = 0;
+#if defined(__SSE2__)
+    winding_kernels::EdgeFieldSum<winding_kernels::Lanes2> wide;
+    i = cap_terms<WithField>(q, i, p, off, &wide);
+    if constexpr (WithField) *field = winding_kernels::fold(wide);
+#endif
+    cap_terms<WithField>(q, i, p, off, field);
+  }
+
+  // Biot-Savart terms of the boundary edges from the e-th to e1 at p into `field`, T::width at a
+  // time while they last; returns the first edge left.
+  template <class T>
+  std::size_t edge_terms(std::size_t e, std::size_t e1, const Vector3& p, winding_kernels::EdgeFieldSum<T>& field) const {
+    using V = winding_kernels::Vec3<T>;
+    const V P = V::splat(p);
+    for (; e + T::width <= e1; e += T::width) {
+      const V a = V::load(eu_x_.data(), eu_y_.data(), eu_z_.data(), e) - P;
+      const V b = V::load(ev_x_.data(), ev_y_.data(), ev_z_.data(), e) - P;
+      const T la = sqrt(dot(a, a)), lb = sqrt(dot(b, b));
+      field.add(cross(b, a), la * lb, dot(a, b), T::load(e_w_.data() + e) * (la + lb), min(la, lb));
+    }
+    return e;
+  }
+
   // Adds the field (1 / 4 pi) sum of m (b x a) (|a| + |b|) / (|a| |b| (|a| |b| + a . b)) of the
   // edges [e0, e1) at p to g and a bound of its rounding error to `rounding`; false within 1e-6
   // cells of an edge. Two edges per SSE2 step, no branch in the loop (degenerate terms are found
   // by the minimum margin afterwards).
   bool edge_field(std::size_t e0, std::size_t e1, const Vector3& p, Vector3& g, double& rounding) const {
-    const double px = p.x(), py = p.y(), pz = p.z();
-    double gx = 0.0, gy = 0.0, gz = 0.0, mag = 0.0, worst = std::numeric_limits<double>::infinity();
+    winding_kernels::EdgeFieldSum<winding_kernels::Lane1> field;
     std::size_t e = e0;
 #if defined(__SSE2__)
-    {
-      const __m128d Px = _mm_set1_pd(px), Py = _mm_set1_pd(py), Pz = _mm_set1_pd(pz);
-      const __m128d tiny = _mm_set1_pd(1e-12), near = _mm_set1_pd(1e-6), one = _mm_set1_pd(1.0);
-      const __m128d absmask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
-      __m128d Gx = _mm_setzero_pd(), Gy = _mm_setzero_pd(), Gz = _mm_setzero_pd(), M = _mm_setzero_pd();
-      __m128d W = _mm_set1_pd(std::numeric_limits<double>::infinity());
-      for (; e + 2 <= e1; e += 2) {
-        const __m128d ax = _mm_sub_pd(_mm_loadu_pd(&eu_x_[e]), Px), ay = _mm_sub_pd(_mm_loadu_pd(&eu_y_[e]), Py),
-                      az = _mm_sub_pd(_mm_loadu_pd(&eu_z_[e]), Pz);
-        const __m128d bx = _mm_sub_pd(_mm_loadu_pd(&ev_x_[e]), Px), by = _mm_sub_pd(_mm_loadu_pd(&ev_y_[e]), Py),
-                      bz = _mm_sub_pd(_mm_loadu_pd(&ev_z_[e]), Pz);
-        const __m128d la = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(ax, ax), _mm_mul_pd(ay, ay)), _mm_mul_pd(az, az)));
-        const __m128d lb = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(bx, bx), _mm_mul_pd(by, by)), _mm_mul_pd(bz, bz)));
-        const __m128d lab = _mm_mul_pd(la, lb);
-        const __m128d den = _mm_add_pd(lab, _mm_add_pd(_mm_add_pd(_mm_mul_pd(ax, bx), _mm_mul_pd(ay, by)), _mm_mul_pd(az, bz)));
-        const __m128d f = _mm_div_pd(_mm_mul_pd(_mm_loadu_pd(&e_w_[e]), _mm_add_pd(la, lb)), _mm_mul_pd(lab, den));
-        const __m128d tx = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(by, az), _mm_mul_pd(bz, ay)), f);
-        const __m128d ty = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(bz, ax), _mm_mul_pd(bx, az)), f);
-        const __m128d tz = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(bx, ay), _mm_mul_pd(by, ax)), f);
-        Gx = _mm_add_pd(Gx, tx);
-        Gy = _mm_add_pd(Gy, ty);
-        Gz = _mm_add_pd(Gz, tz);
-        const __m128d t1 = _mm_add_pd(_mm_add_pd(_mm_and_pd(tx, absmask), _mm_and_pd(ty, absmask)), _mm_and_pd(tz, absmask));
-        M = _mm_add_pd(M, _mm_mul_pd(t1, _mm_add_pd(one, _mm_div_pd(lab, den))));
-        W = _mm_min_pd(W, _mm_min_pd(_mm_sub_pd(den, _mm_mul_pd(tiny, lab)), _mm_sub_pd(_mm_min_pd(la, lb), near)));
-      }
-      double t[2];
-      _mm_storeu_pd(t, Gx);
-      gx = t[0] + t[1];
-      _mm_storeu_pd(t, Gy);
-      gy = t[0] + t[1];
-      _mm_storeu_pd(t, Gz);
-      gz = t[0] + t[1];
-      _mm_storeu_pd(t, M);
-      mag = t[0] + t[1];
-      _mm_storeu_pd(t, W);
-      worst = std::min(t[0], t[1]);  // a NaN lane (0 / 0) makes min_pd return its second operand
-    }
+    winding_kernels::EdgeFieldSum<winding_kernels::Lanes2> wide;
+    e = edge_terms(e, e1, p, wide);
+    field = winding_kernels::fold(wide);
 #endif
-    for (; e < e1; ++e) {
-      const double ax = eu_x_[e] - px, ay = eu_y_[e] - py, az = eu_z_[e] - pz;
-      const double bx = ev_x_[e] - px, by = ev_y_[e] - py, bz = ev_z_[e] - pz;
-      const double la = sqrt_nonneg(ax * ax + ay * ay + az * az), lb = sqrt_nonneg(bx * bx + by * by + bz * bz);
-      const double lab = la * lb, den = lab + (ax * bx + ay * by + az * bz);
-      const double f = e_w_[e] * (la + lb) / (lab * den);
-      const double tx = (by * az - bz * ay) * f, ty = (bz * ax - bx * az) * f, tz = (bx * ay - by * ax) * f;
-      gx += tx;
-      gy += ty;
-      gz += tz;
-      mag += (std::abs(tx) + std::abs(ty) + std::abs(tz)) * (1.0 + lab / den);
-      worst = std::min({worst, den - 1e-12 * lab, std::min(la, lb) - 1e-6});
-    }
-    if (!(worst > 0.0) || !std::isfinite(gx + gy + gz)) return false;
-    g += Vector3(gx, gy, gz) / (4.0 * std::numbers::pi);
-    // |t|_1 >= |t|, times the conditioning lab / den of the denominator, a generous 1e-13.
-    rounding += 1e-13 * mag / (4.0 * std::numbers::pi);
+    edge_terms(e, e1, p, field);
+    return add_field(field, g, rounding);
+  }
+
+  // A finished edge-field sum added to g (over 4 pi), and its rounding bound to `rounding`: |t|_1
+  // >= |t|, times the conditioning of the denominator, a generous 1e-13. False when a term was
+  // degenerate (a NaN lane, 0 / 0, fails the finiteness test).
+  static bool add_field(const winding_kernels::EdgeFieldSum<winding_kernels::Lane1>& f, Vector3& g, double& rounding) {
+    const Vector3 s(f.g.x.v, f.g.y.v, f.g.z.v);
+    if (!(f.worst.v > 0.0) || !std::isfinite(s.x() + s.y() + s.z())) return false;
+    g += s / (4.0 * std::numbers::pi);
+    rounding += 1e-13 * f.mag.v / (4.0 * std::numbers::pi);
     return true;
   }
 
