@@ -14,7 +14,6 @@
 
 #include <filesystem>
 #include <istream>
-#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -140,11 +139,7 @@ inline EigenMesh parse_obj(std::string_view text, const std::string& name = "<me
       triangulate_polygon(poly, pos, tris);
     }
   }
-  if (tris.size() / 3 > static_cast<std::size_t>(std::numeric_limits<Index>::max()))
-    throw IoError(name, "", "too many triangles after triangulation");
-  mesh.F.resize(static_cast<Index>(tris.size() / 3), 3);
-  for (std::size_t t = 0; t < tris.size() / 3; ++t)
-    for (int k = 0; k < 3; ++k) mesh.F(static_cast<Index>(t), k) = tris[3 * t + k];
+  mesh.F = io_detail::triangle_faces(tris, name);
   return mesh;
 }
 

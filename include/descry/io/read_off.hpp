@@ -11,7 +11,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <istream>
-#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -122,11 +121,7 @@ inline EigenMesh parse_off(std::string_view text, const std::string& name = "<me
   }
   if (cur.next(line))
     fail("unexpected content after the " + std::to_string(nf) + " announced faces (wrong face count?)");
-  if (tris.size() / 3 > static_cast<std::size_t>(std::numeric_limits<Index>::max()))
-    throw IoError(name, "", "too many triangles after triangulation");
-  mesh.F.resize(static_cast<Index>(tris.size() / 3), 3);
-  for (std::size_t t = 0; t < tris.size() / 3; ++t)
-    for (int k = 0; k < 3; ++k) mesh.F(static_cast<Index>(t), k) = tris[3 * t + k];
+  mesh.F = io_detail::triangle_faces(tris, name);
   return mesh;
 }
 

@@ -189,4 +189,16 @@ inline void check_count(const std::string& file, const std::string& where, const
                                    " bytes follow (file truncated or count wrong)");
 }
 
+/// The triangles a polygon reader collected (corner indices, three per triangle) as a #F x 3
+/// face matrix. \throws IoError (file `file`) when there are more than an Index can count.
+inline FaceMatrix triangle_faces(const std::vector<Index>& tris, const std::string& file) {
+  const std::size_t nt = tris.size() / 3;
+  if (nt > static_cast<std::size_t>(std::numeric_limits<Index>::max()))
+    throw IoError(file, "", "too many triangles after triangulation");
+  FaceMatrix F(static_cast<Index>(nt), 3);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) F(static_cast<Index>(t), k) = tris[3 * t + static_cast<std::size_t>(k)];
+  return F;
+}
+
 }  // namespace descry::io_detail
