@@ -451,33 +451,16 @@ class CapWinding {
   /// A / (4 pi g^2) and |a| / (4 pi d^2) + A R / (2 pi g^3) (d, g the distances of the segment from
   /// the apex and from the cap's ball); infinite when the segment meets a cap's ball.
   double value_bound(double x, double y, double za, double zb) const {
-    double s = 0.0;
-    for (std::size_t q = 0; q < num_components(); ++q) {
-      const Vector3& c = apex_[q];
+    return value_bound_at([&](const Vector3& c) {
       const double dz = std::max({0.0, za - c.z(), c.z() - zb});
       const double ex = c.x() - x, ey = c.y() - y;
-      const double d = std::sqrt(ex * ex + ey * ey + dz * dz), g = d - radius_[q];
-      if (!(g > 0.0)) return std::numeric_limits<double>::infinity();
-      const double plain = area_[q] / (g * g);
-      const double dipole = vector_norm_[q] / (d * d) + 2.0 * area_[q] * radius_[q] / (g * g * g);
-      s += std::min(plain, dipole);
-      if (s > 2.0 * std::numbers::pi) break;  // >= 1/2 already
-    }
-    return s / (4.0 * std::numbers::pi) * (1.0 + 1e-9);
+      return std::sqrt(ex * ex + ey * ey + dz * dz);
+    });
   }
 
   /// Upper bound of |w_D| on the ball (c, rho): value_bound with the distances of the ball.
   double value_bound_ball(const Vector3& c, double rho) const {
-    double s = 0.0;
-    for (std::size_t q = 0; q < num_components(); ++q) {
-      const double d = (apex_[q] - c).norm() - rho, g = d - radius_[q];
-      if (!(g > 0.0)) return std::numeric_limits<double>::infinity();
-      const double plain = area_[q] / (g * g);
-      const double dipole = vector_norm_[q] / (d * d) + 2.0 * area_[q] * radius_[q] / (g * g * g);
-      s += std::min(plain, dipole);
-      if (s > 2.0 * std::numbers::pi) break;  // >= 1/2 already
-    }
-    return s / (4.0 * std::numbers::pi) * (1.0 + 1e-9);
+    return value_bound_at([&](const Vector3& apex) { return (apex - c).norm() - rho; });
   }
 
   /// True unless the ball (c, rho) is certainly disjoint from every cap triangle (w_D is smooth
@@ -809,6 +792,22 @@ class CapWinding {
       if (i != 0.0 || r < 0.0) total += 2.0 * std::atan2(i, r);
     }
     return total;
+  }
+
+  // value_bound's sum, with distance(apex) the distance of the segment or ball from a
+  // component's apex (a lower bound of it is enough).
+  template <class Distance>
+  double value_bound_at(const Distance& distance) const {
+    double s = 0.0;
+    for (std::size_t q = 0; q < num_components(); ++q) {
+      const double d = distance(apex_[q]), g = d - radius_[q];
+      if (!(g > 0.0)) return std::numeric_limits<double>::infinity();
+      const double plain = area_[q] / (g * g);
+      const double dipole = vector_norm_[q] / (d * d) + 2.0 * area_[q] * radius_[q] / (g * g * g);
+      s += std::min(plain, dipole);
+      if (s > 2.0 * std::numbers::pi) break;  // >= 1/2 already
+    }
+    return s / (4.0 * std::numbers::pi) * (1.0 + 1e-9);
   }
 
   // The weights of component q's cap triangles into the scratch at off (room made for its
