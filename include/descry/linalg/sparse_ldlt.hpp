@@ -33,6 +33,7 @@
 #include <array>
 #include <cstddef>
 #include <cstring>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -43,6 +44,7 @@
 
 #include "descry/core/error.hpp"
 #include "descry/core/types.hpp"
+#include "descry/linalg/supernodal_cholesky.hpp"
 
 #ifndef DESCRY_HAS_CHOLMOD
 #define DESCRY_HAS_CHOLMOD 0
@@ -239,7 +241,9 @@ enum class LdltBackend {
   automatic,  ///< CHOLMOD when built in (DESCRY_HAS_CHOLMOD) and the factor has dense blocks
               ///< (SparseLdlt::kCholmodMinFlopsPerEntry), else Eigen; orderings by CHOLMOD's AMD
   eigen,      ///< Eigen's SimplicialLDLT (always available)
-  cholmod     ///< SuiteSparse CHOLMOD, supernodal LL^T (InvalidArgument if not built in)
+  cholmod,    ///< SuiteSparse CHOLMOD, supernodal LL^T (InvalidArgument if not built in)
+  supernodal  ///< descry's own multifrontal supernodal LL^T (linalg/supernodal_cholesky.hpp),
+              ///< always available; optionally on two threads
 };
 
 /// True when descry was built with CHOLMOD (the CMake option DESCRY_WITH_CHOLMOD found it).
@@ -254,23 +258,6 @@ constexpr LdltBackend resolve_backend(LdltBackend b) {
 
 namespace detail {
 
-/// s - sum over k in [begin, end) of val[k] y[idx[k]], with four partial sums: the gathers are
-/// independent, and one running sum made the backward substitution wait on its additions
-/// (four: ~30% faster backward substitutions on 10K-160K-vertex factors, measured). The
-/// summation order is fixed, so the result does not vary between calls.
-inline double sub_sparse_dot(double s, const int* idx, const double* val, int begin, int end, const double* y) {
-  double s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  int k = begin;
-  for (; k + 3 < end; k += 4) {
-    s -= val[k] * y[idx[k]];
-    s1 -= val[k + 1] * y[idx[k + 1]];
-    s2 -= val[k + 2] * y[idx[k + 2]];
-    s3 -= val[k + 3] * y[idx[k + 3]];
-  }
-  for (; k < end; ++k) s -= val[k] * y[idx[k]];
-  return (s + s1) + (s2 + s3);
-}
-
 /// In place: y <- (L D L^T)^{-1} y, with L unit lower triangular by columns without its diagonal
 /// (colptr, rowidx, val; n columns) and inv_d = D^{-1}: Eigen's SimplicialLDLT::solve without its
 /// temporaries and with the backward dot products of sub_sparse_dot (same result up to rounding).
@@ -283,137 +270,6 @@ inline void ldl_solve_in_place(int n, const int* colptr, const int* rowidx, cons
   }
   for (int j = n - 1; j >= 0; --j) y[j] = sub_sparse_dot(y[j] * inv_d[j], rowidx, val, colptr[j], colptr[j + 1], y);
 }
-
-/// A factor P A P^T = L D L^T (L unit lower triangular, stored by columns without its diagonal)
-/// copied out of CHOLMOD's supernodal L L^T, with the exact zeros of CHOLMOD's relaxed
-/// supernodes dropped: the back-substitutions are memory-bound, and the plain column form
-/// solves as fast as Eigen's, while the dense supernodal blocks were slower on meshes whose
-/// supernodes are small (measured). Solving reads these arrays only: const and reentrant.
-struct CholmodFactor {
-  std::vector<int> perm;  // perm[k] = original index of the k-th pivot
-  std::vector<int> colptr, rowidx;
-  std::vector<double> val, inv_d;
-  double nonzeros = 0.0;  // structural non-zeros of L without its diagonal (Eigen's convention)
-  /// Two-way split of the elimination tree for two-thread solves (post-ordered: a subtree is a
-  /// contiguous range of columns ending at its root): bins[b] lists the column ranges
-  /// [begin, end) of thread b's subtrees, `top` the ranges of their common ancestors, ascending.
-  /// Empty bins: no useful split.
-  std::array<std::vector<std::pair<int, int>>, 2> bins;
-  std::vector<std::pair<int, int>> top;
-
-  // Forward substitution of columns [begin, end); updates of rows at or beyond own_end go to far.
-  void forward(int begin, int end, double* y, double* far, int own_end) const {
-    for (int j = begin; j < end; ++j) {
-      const double yj = y[j];
-      if (yj == 0.0) continue;
-      for (int k = colptr[j]; k < colptr[j + 1]; ++k) {
-        const int r = rowidx[k];
-        (r < own_end ? y : far)[r] -= val[k] * yj;
-      }
-    }
-  }
-  // Diagonal scaling and backward substitution of columns [begin, end), descending.
-  void backward(int begin, int end, double* y) const {
-    for (int j = end - 1; j >= begin; --j)
-      y[j] = sub_sparse_dot(y[j] * inv_d[j], rowidx.data(), val.data(), colptr[j], colptr[j + 1], y);
-  }
-
-  /// In place: y <- (L D L^T)^{-1} y (y in pivot order), on one thread.
-  void solve_permuted(double* y) const {
-    const int n = static_cast<int>(perm.size());
-    forward(0, n, y, y, n);
-    backward(0, n, y);
-  }
-
-  /// The same on two threads: the two bins of subtrees in parallel, then the top separators
-  /// (forward); the reverse for the backward solve. Each bin writes only its own columns of y;
-  /// its updates of the top rows are accumulated privately and added after the join in a fixed
-  /// order, so the result does not depend on thread timing.
-  void solve_permuted_parallel(double* y) const {
-    const int n = static_cast<int>(perm.size());
-    std::vector<double> far0(static_cast<std::size_t>(n), 0.0), far1(static_cast<std::size_t>(n), 0.0);
-    auto forward_bin = [&](int b, double* far) {
-      for (const auto& [begin, end] : bins[b]) forward(begin, end, y, far, end);
-    };
-    auto backward_bin = [&](int b) {
-      for (auto it = bins[b].rbegin(); it != bins[b].rend(); ++it) backward(it->first, it->second, y);
-    };
-    {
-      std::thread helper(forward_bin, 1, far1.data());
-      forward_bin(0, far0.data());
-      helper.join();
-    }
-    for (const auto& [begin, end] : top)
-      for (int k = begin; k < end; ++k) y[k] += far0[k] + far1[k];
-    for (const auto& [begin, end] : top) forward(begin, end, y, y, n);
-    for (auto it = top.rbegin(); it != top.rend(); ++it) backward(it->first, it->second, y);
-    std::thread helper(backward_bin, 1);
-    backward_bin(0);
-    helper.join();
-  }
-
-  /// Builds `bins` and `top` from CHOLMOD's supernodal elimination tree (super, pi, rows as in
-  /// cholmod_factor). Leaves bins empty when the halves would be unbalanced (lighter < 30% of
-  /// the work) or the factor is small.
-  void plan_parallel_solve(int ns, const int* super, const int* pi, const int* rows) {
-    const int n = static_cast<int>(perm.size());
-    bins[0].clear();
-    bins[1].clear();
-    top.clear();
-    // Below ~1.5M entries (~30K vertices) a solve takes ~1-2 ms and the second thread's start
-    // and the merge eat the gain (measured).
-    if (ns < 8 || val.size() < 1500000) return;
-    std::vector<int> col_super(static_cast<std::size_t>(n)), parent(static_cast<std::size_t>(ns), -1),
-        first(static_cast<std::size_t>(ns));
-    for (int s = 0; s < ns; ++s)
-      for (int k = super[s]; k < super[s + 1]; ++k) col_super[k] = s;
-    std::vector<double> work(static_cast<std::size_t>(ns), 0.0);
-    std::vector<std::vector<int>> children(static_cast<std::size_t>(ns));
-    std::vector<int> frontier;
-    for (int s = 0; s < ns; ++s) {
-      const int nc = super[s + 1] - super[s], nr = pi[s + 1] - pi[s];
-      first[s] = s;
-      work[s] += colptr[super[s + 1]] - colptr[super[s]] + nc;
-      if (nr > nc) parent[s] = col_super[rows[pi[s] + nc]];
-    }
-    for (int s = 0; s < ns; ++s) {
-      if (parent[s] < 0) {
-        frontier.push_back(s);
-        continue;
-      }
-      work[parent[s]] += work[s];
-      first[parent[s]] = std::min(first[parent[s]], first[s]);
-      children[parent[s]].push_back(s);
-    }
-    // Expand the heaviest subtree into its children while it outweighs the rest.
-    std::vector<int> expanded;
-    for (int guard = 0; guard < 256; ++guard) {
-      double total = 0.0;
-      for (int s : frontier) total += work[s];
-      auto heavy = std::max_element(frontier.begin(), frontier.end(), [&](int x, int y) { return work[x] < work[y]; });
-      if (heavy == frontier.end() || work[*heavy] <= 0.5 * total || children[*heavy].empty()) break;
-      const int h = *heavy;
-      frontier.erase(heavy);
-      expanded.push_back(h);
-      for (int c : children[h]) frontier.push_back(c);
-    }
-    std::sort(frontier.begin(), frontier.end(), [&](int x, int y) { return work[x] > work[y]; });
-    std::array<double, 2> load{0.0, 0.0};
-    for (int s : frontier) {
-      const int b = load[0] <= load[1] ? 0 : 1;
-      load[b] += work[s];
-      bins[b].push_back({super[first[s]], super[s + 1]});
-    }
-    if (std::min(load[0], load[1]) < 0.3 * (load[0] + load[1])) {
-      bins[0].clear();
-      bins[1].clear();
-      return;
-    }
-    for (auto& bin : bins) std::sort(bin.begin(), bin.end());
-    std::sort(expanded.begin(), expanded.end());
-    for (int s : expanded) top.push_back({super[s], super[s + 1]});
-  }
-};
 
 #if DESCRY_HAS_CHOLMOD
 /// False when the BLAS behind CHOLMOD is a sequential OpenBLAS build: that one keeps unlocked
@@ -532,7 +388,7 @@ inline CholmodOrdering cholmod_ordering(const Eigen::SparseMatrix<double>& A, co
 /// With `min_flops_per_entry` > 0, returns nothing (before any numeric work) when CHOLMOD's
 /// analysis predicts fewer factorisation flops per entry of L than that: a factor without large
 /// dense blocks, where BLAS-3 gains little and Eigen's simplicial code is as fast.
-inline std::optional<CholmodFactor> cholmod_supernodal(const Eigen::SparseMatrix<double>& A, std::vector<int> order,
+inline std::optional<ColumnFactor> cholmod_supernodal(const Eigen::SparseMatrix<double>& A, std::vector<int> order,
                                                        const std::string& who, double min_flops_per_entry = 0.0) {
   CholmodSession cm;
   cm.c.supernodal = min_flops_per_entry > 0.0 ? CHOLMOD_AUTO : CHOLMOD_SUPERNODAL;
@@ -558,7 +414,7 @@ inline std::optional<CholmodFactor> cholmod_supernodal(const Eigen::SparseMatrix
   if (!cm.L->is_super || !cm.L->is_ll || cm.L->xtype != CHOLMOD_REAL) fail("factorisation (not a real supernodal factor)");
   if (lock.owns_lock()) lock.unlock();
   const cholmod_factor& L = *cm.L;
-  CholmodFactor F;
+  ColumnFactor F;
   const auto n = static_cast<std::size_t>(L.n);
   const int ns = static_cast<int>(L.nsuper);
   const int* perm = static_cast<const int*>(L.Perm);
@@ -701,18 +557,34 @@ class SparseLdlt {
   /// \param backend see LdltBackend; both give the same solution up to rounding.
   /// \throws NumericalError (message prefixed by `who`) if the factorisation fails;
   ///         InvalidArgument for LdltBackend::cholmod in a build without CHOLMOD or a size mismatch.
+  /// \param factor_threads 2 lets the supernodal backend factor the two halves of the
+  ///        elimination tree concurrently (bit-identical factor); ignored by the others.
   SparseLdlt(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P, const char* who = "sparse_ldlt",
-             LdltBackend backend = LdltBackend::automatic)
+             LdltBackend backend = LdltBackend::automatic, int factor_threads = 1)
       : P_(P), backend_(resolve_backend(backend)) {
-    init(A, who, backend, -1.0);
+    init(A, who, backend, -1.0, factor_threads);
   }
   /// The same with an analysed ordering: with LdltBackend::automatic its predicted flops per
   /// entry choose the backend directly (no second symbolic analysis by CHOLMOD); it should come
   /// from analyse_ordering() for this A or a matrix with the same pattern.
   SparseLdlt(const Eigen::SparseMatrix<double>& A, const LdltOrdering& ordering, const char* who = "sparse_ldlt",
-             LdltBackend backend = LdltBackend::automatic)
+             LdltBackend backend = LdltBackend::automatic, int factor_threads = 1)
       : P_(ordering.P), backend_(resolve_backend(backend)) {
-    init(A, who, backend, ordering.flops_per_entry());
+    init(A, who, backend, ordering.flops_per_entry(), factor_threads);
+  }
+  /// The supernodal backend with a symbolic analysis done once for A's pattern and ordering
+  /// (supernodal_analysis(), or symbolic() of another SparseLdlt): only the numeric
+  /// factorisation runs. The analysis is shared, read-only.
+  /// \throws NumericalError if A is not positive definite; InvalidArgument if `symbolic` is
+  ///         null or A does not have its pattern.
+  SparseLdlt(const Eigen::SparseMatrix<double>& A, std::shared_ptr<const SupernodalSymbolic> symbolic,
+             const char* who = "sparse_ldlt", int factor_threads = 1)
+      : backend_(LdltBackend::supernodal), symbolic_(std::move(symbolic)) {
+    if (!symbolic_) throw InvalidArgument(std::string(who) + ": no symbolic analysis given");
+    super_ = supernodal_factor(*symbolic_, A, who, factor_threads);
+    // P_ = the analysis's (post-ordered) pivot order, for rows() and symmetry with the others.
+    P_.resize(symbolic_->n);
+    for (int k = 0; k < symbolic_->n; ++k) P_.indices()[symbolic_->perm[static_cast<std::size_t>(k)]] = k;
   }
   SparseLdlt(const SparseLdlt&) = delete;
   SparseLdlt& operator=(const SparseLdlt&) = delete;
@@ -720,9 +592,14 @@ class SparseLdlt {
  private:
   // flops_per_entry < 0: not predicted (CHOLMOD's analysis decides for `automatic`).
   void init(const Eigen::SparseMatrix<double>& A, const char* who, [[maybe_unused]] LdltBackend backend,
-            [[maybe_unused]] double flops_per_entry) {
+            [[maybe_unused]] double flops_per_entry, int factor_threads) {
     if (A.rows() != A.cols() || P_.size() != A.rows())
       throw InvalidArgument(std::string(who) + ": matrix and permutation sizes differ");
+    if (backend_ == LdltBackend::supernodal) {
+      symbolic_ = std::make_shared<const SupernodalSymbolic>(supernodal_analysis(A, P_));
+      super_ = supernodal_factor(*symbolic_, A, who, factor_threads);
+      return;
+    }
     if (backend_ == LdltBackend::cholmod) {
 #if DESCRY_HAS_CHOLMOD
       // `automatic` keeps CHOLMOD for factors with dense blocks only (see kCholmodMinFlopsPerEntry).
@@ -772,7 +649,7 @@ class SparseLdlt {
   ///        Ignored by the Eigen backend.
   Eigen::VectorXd solve(const Eigen::VectorXd& b, int threads = 1) const {
     if (b.size() != rows()) throw InvalidArgument("sparse_ldlt: right-hand side has the wrong size");
-    if (backend_ == LdltBackend::cholmod) {
+    if (backend_ == LdltBackend::cholmod || backend_ == LdltBackend::supernodal) {
       const auto n = static_cast<Eigen::Index>(super_.perm.size());
       Eigen::VectorXd y(n), x(n);
       for (Eigen::Index k = 0; k < n; ++k) y[k] = b[super_.perm[static_cast<std::size_t>(k)]];
@@ -796,11 +673,14 @@ class SparseLdlt {
   }
   /// True when solve(b, 2) really uses two threads (CHOLMOD backend, a large factor whose
   /// elimination tree splits into two halves of comparable work).
-  bool parallel_solve_available() const { return backend_ == LdltBackend::cholmod && !super_.bins[0].empty(); }
+  bool parallel_solve_available() const { return backend_ != LdltBackend::eigen && !super_.bins[0].empty(); }
+  /// The supernodal backend's symbolic analysis (null for the others): pass it to the
+  /// constructor above to factor another matrix of the same pattern without re-analysing.
+  const std::shared_ptr<const SupernodalSymbolic>& symbolic() const { return symbolic_; }
   /// Number of non-zeros of the factor L below its diagonal (a measure of fill; the same count
   /// for both backends and one ordering).
   Eigen::Index factor_nonzeros() const {
-    if (backend_ == LdltBackend::cholmod) return static_cast<Eigen::Index>(super_.nonzeros);
+    if (backend_ != LdltBackend::eigen) return static_cast<Eigen::Index>(super_.nonzeros);
     return ldlt_.matrixL().nestedExpression().nonZeros();
   }
 
@@ -809,7 +689,8 @@ class SparseLdlt {
   LdltBackend backend_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
   Eigen::VectorXd inv_d_;  // D^{-1} of the Eigen factor
-  detail::CholmodFactor super_;
+  detail::ColumnFactor super_;  // the CHOLMOD and supernodal backends' factor
+  std::shared_ptr<const SupernodalSymbolic> symbolic_;
 };
 
 }  // namespace descry
