@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MPL-2.0
-// Geodesic backends against N: Dijkstra per source (heap and vertex-order variants), the
+// Geodesic backends against N: Dijkstra per source (heap and vertex-order variants; DecreaseKey
+// is the 4-ary heap with decrease-key that was the default before the lazy 4-ary heap), the
 // 150-source integral (Hilaga's mu: sum of distances from 150 base vertices, both cores), fast
 // marching per source, and the distance-matrix builder. Baseline in the same run, when Boost is
 // installed (libboost-graph-dev, header-only, bench only): Boost.Graph
@@ -83,7 +84,7 @@ using BoostGraph = boost::compressed_sparse_row_graph<boost::directedS, boost::n
 
 struct Prepared {
   EigenMesh mesh;
-  std::unique_ptr<DijkstraGeodesics> dijkstra, lazy, plain, radix;
+  std::unique_ptr<DijkstraGeodesics> dijkstra, lazy, plain, radix, decrease_key;
   std::unique_ptr<FastMarchingGeodesics> fmm;
 #ifdef DESCRY_BENCH_BOOST
   std::unique_ptr<BoostGraph> boost;
@@ -105,12 +106,13 @@ Prepared& prepared(int id) {
 
 const DijkstraGeodesics& dijkstra(int id, int variant = 0) {
   Prepared& p = prepared(id);
-  auto& slot = variant == 0 ? p.dijkstra : (variant == 1 ? p.lazy : (variant == 2 ? p.plain : p.radix));
+  auto& slot = variant == 0 ? p.dijkstra : (variant == 1 ? p.lazy : (variant == 2 ? p.plain : (variant == 3 ? p.radix : p.decrease_key)));
   if (!slot) {
     DijkstraOptions o;
     if (variant == 1) o.heap = DijkstraHeap::lazy_binary;
     if (variant == 2) o.reorder_vertices = false;
     if (variant == 3) o.heap = DijkstraHeap::radix;
+    if (variant == 4) o.heap = DijkstraHeap::quaternary_decrease_key;
     slot = std::make_unique<DijkstraGeodesics>(p.mesh, o);
   }
   return *slot;
@@ -168,6 +170,7 @@ void BM_Dijkstra(benchmark::State& s) { dijkstra_per_source(s, 0); }
 void BM_DijkstraLazyHeap(benchmark::State& s) { dijkstra_per_source(s, 1); }
 void BM_DijkstraNoReorder(benchmark::State& s) { dijkstra_per_source(s, 2); }
 void BM_DijkstraRadixHeap(benchmark::State& s) { dijkstra_per_source(s, 3); }
+void BM_DijkstraDecreaseKey(benchmark::State& s) { dijkstra_per_source(s, 4); }
 
 void BM_FastMarching(benchmark::State& state) {
   const int id = static_cast<int>(state.range(0));
@@ -300,6 +303,8 @@ BENCHMARK(BM_Dijkstra)->Apply(armadillo)->Unit(benchmark::kMillisecond)->Complex
 BENCHMARK(BM_BoostDijkstra)->Apply(spheres)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oNLogN);
 BENCHMARK(BM_BoostDijkstra)->Apply(armadillo)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oNLogN);
 #endif
+BENCHMARK(BM_DijkstraDecreaseKey)->Apply(spheres)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DijkstraDecreaseKey)->Apply(armadillo)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DijkstraLazyHeap)->ArgName("mesh")->Arg(2)->Arg(11)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DijkstraRadixHeap)->ArgName("mesh")->Arg(2)->Arg(11)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DijkstraNoReorder)->ArgName("mesh")->Arg(2)->Arg(11)->Unit(benchmark::kMillisecond);

@@ -96,7 +96,9 @@ TEST_SUITE("geodesic") {
     plain.reorder_vertices = false;
     DijkstraOptions radix;
     radix.heap = DijkstraHeap::radix;
-    const DijkstraGeodesics a(m), b(m, lazy), c(m, plain), r(m, radix);
+    DijkstraOptions dk;
+    dk.heap = DijkstraHeap::quaternary_decrease_key;
+    const DijkstraGeodesics a(m), b(m, lazy), c(m, plain), r(m, radix), q(m, dk);
     for (Index s : {0, 17, 161}) {
       const std::array<Index, 1> src{s};
       const VertexField ref = brute_force(m, s);
@@ -105,6 +107,9 @@ TEST_SUITE("geodesic") {
       CHECK(da == db);
       CHECK(da == dc);
       CHECK(da == r.distance(src));
+      CHECK(da == q.distance(src));
+      CHECK(q.distance(src, 0.7) == a.distance(src, 0.7));
+      CHECK(q.shortest_path_tree(src).distance == da);
       CHECK(r.distance(src, 0.7) == a.distance(src, 0.7));
       CHECK(r.shortest_path_tree(src).distance == da);
       CHECK(b.distance(src, 0.7) == a.distance(src, 0.7));

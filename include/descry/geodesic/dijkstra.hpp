@@ -16,12 +16,20 @@
 /// - vertices are renumbered internally in breadth-first order so that the vertices a wavefront
 ///   touches are close in memory (subdivided and scanned meshes are often stored in an order with
 ///   poor locality); results are mapped back to the caller's numbering;
-/// - the priority queue is a 4-ary heap with decrease-key through a position index, keys stored
-///   inline (no indirection on comparisons); the distance, heap position and predecessor of a
-///   vertex share one 16-byte slot, so a relaxation touches one cache line. A lazy binary heap
-///   and a radix heap are selectable; on the bench meshes (bench_geodesic) both were slower than
-///   the 4-ary heap (about 1.5x and 1.4x per source): a surface wavefront keeps the heap small
-///   (O(sqrt N)), so its cost is dominated by memory traffic, not by the log factor;
+/// - the priority queue is a 4-ary heap of (key, vertex) entries without decrease-key: a vertex
+///   whose distance improves is pushed again and the stale entry is skipped when popped. On a
+///   surface a vertex improves only ~0.1 times after its first label, so this costs ~10% extra
+///   pops, while decrease-key would make every heap move write the moved vertex's heap position
+///   into its (randomly placed) per-vertex slot. The heap holds the wavefront (O(sqrt N)
+///   entries, a few KB, cache resident), its child groups start on 64-byte lines, and the only
+///   per-vertex data on the hot path is the distance (8 bytes). Measured 10-25% faster per source
+///   than the 4-ary decrease-key heap on the bench meshes (bench_geodesic, same run). The
+///   decrease-key heap, a lazy binary heap and a radix heap stay selectable (DijkstraHeap);
+///   the last two were about 1.5x and 1.4x slower than the decrease-key heap;
+/// - distances are bit-identical across heaps and vertex orders: with non-negative weights and
+///   round-to-nearest, fl(d + w) is monotone and >= d, so the labels are the unique fixed point
+///   d[v] = min_u fl(d[u] + w(u, v)), whatever order ties are popped in. Predecessors can differ
+///   between heaps only among exactly equally short alternatives;
 /// - all per-query scratch lives in a `Workspace` the caller may reuse, so a query allocates
 ///   nothing but its result (and not even that with `distance_into`). No global state.
 ///
@@ -51,11 +59,14 @@
 
 namespace descry {
 
-/// Priority queue used by `DijkstraGeodesics`.
+/// Priority queue used by `DijkstraGeodesics`. All give bit-identical distances (see the class
+/// notes); predecessors can differ between them only where two paths are exactly equally short.
 enum class DijkstraHeap {
-  quaternary,   ///< 4-ary heap, decrease-key via a position index (default, measured fastest)
-  lazy_binary,  ///< binary heap with duplicate entries, stale ones skipped on pop
-  radix,        ///< monotone radix heap on the bits of the (non-negative) keys, stale entries skipped
+  quaternary,               ///< 4-ary heap without decrease-key: an improved vertex is pushed again and its
+                            ///< stale entry skipped when popped (default, measured fastest)
+  quaternary_decrease_key,  ///< 4-ary heap with decrease-key through a position index per vertex
+  lazy_binary,              ///< binary heap with duplicate entries, stale ones skipped on pop
+  radix,  ///< monotone radix heap on the bits of the (non-negative) keys, stale entries skipped
 };
 
 /// Options of `DijkstraGeodesics`.
@@ -63,7 +74,7 @@ struct DijkstraOptions {
   /// Renumber vertices internally in breadth-first order for memory locality. Results are always
   /// in the caller's numbering; this only changes speed.
   bool reorder_vertices = true;
-  /// Priority queue implementation; both give identical distances.
+  /// Priority queue implementation; all give identical distances.
   DijkstraHeap heap = DijkstraHeap::quaternary;
 };
 
@@ -94,8 +105,9 @@ inline std::vector<Index> tree_path(const DijkstraTree& tree, Index target) {
 /// Dijkstra geodesics on the edge graph; models `GeodesicBackend`.
 ///
 /// Preparation is O(F log F) (edge extraction) + O(V + E); each query is O((V + E) log V).
-/// Memory: 24 bytes per undirected edge plus 12 bytes per vertex, plus 32 bytes per vertex
-/// in each `Workspace`.
+/// Memory: 24 bytes per undirected edge plus 12 bytes per vertex, plus, in each `Workspace`,
+/// 8 bytes per vertex (12 with a tree) and the heap (16 bytes per entry; it holds the wavefront)
+/// for the default heap, 32 bytes per vertex for the decrease-key heap.
 class DijkstraGeodesics {
  public:
   using Options = DijkstraOptions;
@@ -126,6 +138,11 @@ class DijkstraGeodesics {
       Index v;
     };
     std::array<std::vector<RadixEntry>, 65> buckets_;
+    // Default heap: distances and predecessors as plain arrays (8 bytes per vertex on the hot
+    // path), the heap over-allocated so that its child groups can start on 64-byte lines.
+    std::vector<double> dist_;
+    std::vector<Index> pred_;
+    std::vector<Entry> qheap_;
   };
 
   /// Prepares the edge graph of `mesh`.
@@ -189,6 +206,14 @@ class DijkstraGeodesics {
       throw InvalidArgument("DijkstraGeodesics::distance_into: output has " + std::to_string(out.size()) +
                             " entries, the mesh " + std::to_string(nv_) + " vertices");
     run<false>(sources, radius, ws);
+    if (opts_.heap == DijkstraHeap::quaternary) {
+      const double* dd = ws.dist_.data();
+      for (Index v = 0; v < nv_; ++v) {
+        const double d = dd[old_to_new_[v]];
+        out[static_cast<std::size_t>(v)] = d <= radius ? d : infinity;
+      }
+      return;
+    }
     // Gather in the caller's order (random reads overlap better than random writes).
     const Slot* sl = ws.slot_.data();
     for (Index v = 0; v < nv_; ++v) {
@@ -198,7 +223,9 @@ class DijkstraGeodesics {
   }
 
   /// Distances and the shortest-path tree (predecessors), in the caller's numbering. Ties between
-  /// equally short paths are broken by the first relaxation that reached the final value.
+  /// equally short paths are broken by the first relaxation that reached the final value, in the
+  /// order the heap settles vertices (so the heap choice can change which of two exactly equal
+  /// predecessors is kept, never a distance).
   /// \throws InvalidArgument as `distance`.
   DijkstraTree shortest_path_tree(std::span<const Index> sources, double radius = infinity) const {
     Workspace ws;
@@ -209,6 +236,16 @@ class DijkstraGeodesics {
     DijkstraTree t;
     t.distance.resize(nv_);
     t.predecessor.assign(static_cast<std::size_t>(nv_), -1);
+    if (opts_.heap == DijkstraHeap::quaternary) {
+      for (Index i = 0; i < nv_; ++i) {
+        const Index v = new_to_old_[i];
+        const double d = ws.dist_[i];
+        const bool in = d <= radius;
+        t.distance[v] = in ? d : infinity;
+        if (in && ws.pred_[i] >= 0) t.predecessor[v] = new_to_old_[ws.pred_[i]];
+      }
+      return t;
+    }
     for (Index i = 0; i < nv_; ++i) {
       const Index v = new_to_old_[i];
       const Slot& s = ws.slot_[i];
@@ -254,10 +291,14 @@ class DijkstraGeodesics {
     if (std::isnan(radius) || radius < 0)
       throw InvalidArgument("DijkstraGeodesics: radius must be >= 0 (got " + std::to_string(radius) + ")");
     const auto n = static_cast<std::size_t>(nv_);
-    if (ws.heap_.capacity() < n) ws.heap_.reserve(n);
-    ws.slot_.assign(n, Slot{infinity, -1, -1});
     ws.src_.clear();
     for (Index s : sources) ws.src_.push_back(old_to_new_[s]);
+    if (opts_.heap == DijkstraHeap::quaternary) {
+      ws.dist_.assign(n, infinity);
+      return;
+    }
+    if (ws.heap_.capacity() < n) ws.heap_.reserve(n);
+    ws.slot_.assign(n, Slot{infinity, -1, -1});
   }
 
   template <bool kPred>
@@ -265,15 +306,118 @@ class DijkstraGeodesics {
     prepare(sources, radius, ws);
     switch (opts_.heap) {
       case DijkstraHeap::quaternary: run_quaternary<kPred>(radius, ws); break;
+      case DijkstraHeap::quaternary_decrease_key: run_decrease_key<kPred>(radius, ws); break;
       case DijkstraHeap::lazy_binary: run_lazy<kPred>(radius, ws); break;
       case DijkstraHeap::radix: run_radix<kPred>(radius, ws); break;
     }
   }
 
-  // 4-ary min-heap on (key, vertex), heap slot of each vertex in its Slot. Children of slot i are
-  // 4i+1 .. 4i+4.
+  // Aligned view into `v`, which holds at least kHeapPad entries more than the heap's capacity:
+  // logical slot 0 sits 3 entries into a 64-byte line, so the children 4i+1..4i+4 of any slot
+  // (16 bytes each) are exactly one cache line.
+  static constexpr std::size_t kHeapPad = 8;
+  static Entry* heap_base(std::vector<Entry>& v) {
+    const auto addr = reinterpret_cast<std::uintptr_t>(v.data());
+    return reinterpret_cast<Entry*>((addr + 63) & ~std::uintptr_t{63}) + 3;
+  }
+
+  // The default: a 4-ary min-heap of (key, vertex) without decrease-key. Measured (bench_geodesic,
+  // same run) 10-25% faster than the decrease-key variant: on a surface each vertex improves only
+  // ~0.1 times after its first label (about 1.1 pops per vertex), while decrease-key makes every
+  // heap move write the moved vertex's position into its (random) per-vertex slot. Here sifts only
+  // touch the small heap (a few KB: it holds the wavefront) and the per-vertex data shrink to a
+  // distance. Correctness does not depend on ties: an entry whose key is larger than the vertex's
+  // current distance is stale and skipped; keys equal to it are never pushed twice (strict `<`).
   template <bool kPred>
   void run_quaternary(double radius, Workspace& ws) const {
+    double* dist = ws.dist_.data();
+    if constexpr (kPred) ws.pred_.assign(static_cast<std::size_t>(nv_), -1);
+    Index* pred = kPred ? ws.pred_.data() : nullptr;
+    std::vector<Entry>& hv = ws.qheap_;
+    if (hv.size() < 64 + kHeapPad) hv.assign(64 + kHeapPad, Entry{});
+    auto cap = static_cast<Index>(hv.size() - kHeapPad);
+    Entry* heap = heap_base(hv);
+    Index size = 0;
+    const Index* off = offsets_.data();
+    const Index* tgt = targets_.data();
+    const double* wgt = weights_.data();
+
+    auto push = [&](Entry e) {
+      if (size == cap) {  // rare: the heap keeps its storage between queries
+        std::vector<Entry> bigger(2 * static_cast<std::size_t>(cap) + kHeapPad);
+        Entry* nb = heap_base(bigger);
+        std::copy(heap, heap + size, nb);
+        hv.swap(bigger);
+        heap = nb;
+        cap *= 2;
+      }
+      Index i = size++;
+      while (i > 0) {
+        const Index parent = (i - 1) >> 2;
+        if (!(e.key < heap[parent].key)) break;
+        heap[i] = heap[parent];
+        i = parent;
+      }
+      heap[i] = e;
+    };
+    auto pop = [&]() {  // removes heap[0]
+      const Entry e = heap[--size];
+      Index i = 0;
+      for (;;) {
+        const Index c = 4 * i + 1;
+        if (c >= size) break;
+        Index m = c;
+        double mk = heap[c].key;
+        if (c + 3 < size) {
+          // Written so that the compiler selects with min/cmov: these comparisons are unpredictable.
+          const Index m01 = heap[c + 1].key < mk ? c + 1 : c;
+          const double k01 = std::min(heap[c + 1].key, mk);
+          const Index m23 = heap[c + 3].key < heap[c + 2].key ? c + 3 : c + 2;
+          const double k23 = std::min(heap[c + 3].key, heap[c + 2].key);
+          m = k23 < k01 ? m23 : m01;
+          mk = std::min(k23, k01);
+        } else {
+          for (Index k = c + 1; k < size; ++k)
+            if (heap[k].key < mk) {
+              mk = heap[k].key;
+              m = k;
+            }
+        }
+        if (!(mk < e.key)) break;
+        heap[i] = heap[m];
+        i = m;
+      }
+      heap[i] = e;
+    };
+
+    for (Index s : ws.src_)
+      if (dist[s] != 0.0) {
+        dist[s] = 0.0;
+        push(Entry{0.0, s});
+      }
+    while (size > 0) {
+      const Entry top = heap[0];
+      if (top.key > radius) break;
+      pop();
+      const double du = top.key;
+      if (du > dist[top.v]) continue;  // stale: the vertex was settled with a smaller distance
+      for (Index k = off[top.v], ke = off[top.v + 1]; k < ke; ++k) {
+        const Index w = tgt[k];
+        const double nd = du + wgt[k];
+        // A settled vertex can never improve (non-negative weights, monotone rounding).
+        if (nd < dist[w]) {
+          dist[w] = nd;
+          if constexpr (kPred) pred[w] = top.v;
+          push(Entry{nd, w});
+        }
+      }
+    }
+  }
+
+  // 4-ary min-heap on (key, vertex) with decrease-key, the heap slot of each vertex in its Slot.
+  // Children of slot i are 4i+1 .. 4i+4.
+  template <bool kPred>
+  void run_decrease_key(double radius, Workspace& ws) const {
     Slot* sl = ws.slot_.data();
     std::vector<Entry>& hv = ws.heap_;
     hv.resize(static_cast<std::size_t>(nv_));  // capacity kept between queries: no allocation
