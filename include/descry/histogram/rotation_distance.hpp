@@ -138,6 +138,14 @@ struct RotationTable {
   Index fine_cells_padded16 = 0;
   std::vector<std::uint16_t> offsets_u16;
   std::vector<double> offset_err16, offset_nnz16;
+  /// Byte windows of this table's own coarse rows, for the pairs where it is p and is flatter in
+  /// azimuth than q (a ball against a figure): coarse_lo[c] is the smallest coarse value of cell
+  /// c (C values) and own_scale8 the largest power of two at which every cell's coarse values
+  /// fit in one byte window from floor(coarse_lo[c] * own_scale8) (no value clamped); 0 when
+  /// the values are not all finite and nonnegative. q's 15-bit words are brought into these
+  /// windows per pair (rotation_distance).
+  double own_scale8 = 0.0;
+  std::vector<double> coarse_lo;
   /// Sums of |value| over the azimuth per cell: of SH (C) and of each O_s (S x C).
   std::vector<double> coarse_cell_abs, offset_cell_abs;
   /// Total mass (sum of SH*) and the larger of sum |SH| and sum |SH*|.
@@ -152,7 +160,7 @@ struct RotationTable {
                 offset_cell_abs.size()) +
            4 * (offsets_f.size() + offset_m0_f.size() + coarse_m0_f.size() + fine_cells.size()) + coarse_nonzero.size() +
            fine_nonzero.size() + offsets_u8.size() + 2 * (coarse_u16.size() + offsets_u16.size()) +
-           8 * (window_base8.size() + offset_err8.size() + offset_exc8.size() + cell_exc8.size() +
+           8 * (coarse_lo.size() + window_base8.size() + offset_err8.size() + offset_exc8.size() + cell_exc8.size() +
                 coarse_err16.size() + offset_err16.size() +
                 coarse_nnz16.size() + offset_nnz16.size());
   }
@@ -282,6 +290,43 @@ inline void make_byte_windows(RotationTable& t, Index K0) {
   fill(e, true);
   t.scale8 = std::ldexp(1.0, e);
 }
+
+/// RotationTable::coarse_lo and own_scale8 (see there).
+inline void make_own_windows(RotationTable& t) {
+  const Index N = t.coarse_phi, C = t.cells;
+  t.own_scale8 = 0.0;
+  t.coarse_lo.assign(static_cast<std::size_t>(C), 0.0);
+  std::vector<double> hi(static_cast<std::size_t>(C), 0.0);
+  double vmax = 0.0;
+  for (Index c = 0; c < C; ++c) {
+    double lo = infinity;
+    for (Index ph = 0; ph < N; ++ph) {
+      const double v = t.coarse_t[static_cast<std::size_t>(ph) * C + c];
+      if (!(v >= 0.0 && v < 1e300)) return;
+      lo = std::min(lo, v);
+      hi[c] = std::max(hi[c], v);
+    }
+    t.coarse_lo[c] = lo;
+    vmax = std::max(vmax, hi[c]);
+  }
+  if (!(vmax > 0.0)) return;
+  // Every v * 2^e below 2^40, so that v * 2^e - floor(lo * 2^e) is exact.
+  const int e_cap = std::min(900, static_cast<int>(std::floor(std::log2(std::ldexp(1.0, 40) / vmax))));
+  auto fits = [&](int e) {
+    const double sc = std::ldexp(1.0, e);
+    for (Index c = 0; c < C; ++c)
+      if (hi[c] * sc - std::floor(t.coarse_lo[c] * sc) > 255.0) return false;
+    return true;
+  };
+  double rmax = 0.0;
+  for (Index c = 0; c < C; ++c) rmax = std::max(rmax, hi[c] - t.coarse_lo[c]);
+  int e = rmax > 0.0 ? std::min(e_cap, static_cast<int>(std::floor(std::log2(254.0 / rmax)))) : e_cap;
+  e = std::max(e, -900);
+  while (e > -900 && !fits(e)) --e;  // log2 rounding
+  while (e < e_cap && fits(e + 1)) ++e;
+  if (!fits(e)) return;
+  t.own_scale8 = std::ldexp(1.0, e);
+}
 }  // namespace detail
 
 /// Precomputes the rotation table of a histogram pair SH (coarse, r-major) / SH* (fine, r-major,
@@ -402,6 +447,7 @@ inline RotationTable make_rotation_table(std::span<const double> coarse, std::sp
                                     offs_err[s], offs_nnz[s]);
     };
     detail::make_byte_windows(t, K0);
+    detail::make_own_windows(t);
     double top = 0.0;
     for (double v : t.coarse_t) top = std::max(top, v);
     for (double v : t.offsets) top = std::max(top, v);
@@ -664,8 +710,8 @@ inline void shifted_abs_sums_f_default(const float* c, const float* o, Index n, 
 /// clamped to [0, 255] and rounded into dst[ph K0 + j]; adds the excesses |z - clamp(z)| to *exc
 /// (those above 255 also to high[j]) and the rounding errors to *err. 4 values per step.
 [[gnu::target("avx2")]] inline void window_quantise_avx2(const double* rows, Index C, Index N, const Index* cells,
-                                                        const double* base, Index K0, double sc, std::uint8_t* dst,
-                                                        double* high, double* exc, double* err) {
+                                                        const double* base, Index K0, Index pitch, double sc,
+                                                        std::uint8_t* dst, double* high, double* exc, double* err) {
   const __m256d vsc = _mm256_set1_pd(sc), zero = _mm256_setzero_pd(), top = _mm256_set1_pd(255.0);
   const __m256d absm = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
   __m256d vx = zero, vr = zero;
@@ -673,7 +719,7 @@ inline void shifted_abs_sums_f_default(const float* c, const float* o, Index n, 
   const Index K4 = K0 / 4 * 4;
   for (Index ph = 0; ph < N; ++ph) {
     const double* row = rows + static_cast<std::size_t>(ph) * C;
-    std::uint8_t* d = dst + static_cast<std::size_t>(ph) * K0;
+    std::uint8_t* d = dst + static_cast<std::size_t>(ph) * pitch;
     for (Index j = 0; j < K4; j += 4) {
       // Four scalar loads (a hardware gather is several times slower here).
       const __m256d x = _mm256_set_pd(row[cells[j + 3]], row[cells[j + 2]], row[cells[j + 1]], row[cells[j]]);
@@ -702,6 +748,87 @@ inline void shifted_abs_sums_f_default(const float* c, const float* o, Index n, 
   *exc += xs + ((t[0] + t[1]) + (t[2] + t[3]));
   _mm256_store_pd(t, vr);
   *err += rs + ((t[0] + t[1]) + (t[2] + t[3]));
+}
+/// The same on the base ISA.
+inline void window_quantise_scalar(const double* rows, Index C, Index N, const Index* cells, const double* base,
+                                   Index K0, Index pitch, double sc, std::uint8_t* dst, double* high, double* exc,
+                                   double* err) {
+  double xs = 0.0, rs = 0.0;
+  for (Index ph = 0; ph < N; ++ph) {
+    const double* row = rows + static_cast<std::size_t>(ph) * C;
+    std::uint8_t* d = dst + static_cast<std::size_t>(ph) * pitch;
+    for (Index j = 0; j < K0; ++j) {
+      const double z = row[cells[j]] * sc - base[j];
+      const double zc = std::min(std::max(z, 0.0), 255.0), qv = round_small(zc);
+      const double over = std::max(z - 255.0, 0.0);
+      xs += std::max(-z, 0.0) + over;
+      high[j] += over;
+      rs += std::abs(zc - qv);
+      d[j] = static_cast<std::uint8_t>(qv);
+    }
+  }
+  *exc += xs;
+  *err += rs;
+}
+inline void window_quantise(const double* rows, Index C, Index N, const Index* cells, const double* base, Index K0,
+                            Index pitch, double sc, std::uint8_t* dst, double* high, double* exc, double* err) {
+  if (cpu_has_avx2())
+    window_quantise_avx2(rows, C, N, cells, base, K0, pitch, sc, dst, high, exc, err);
+  else
+    window_quantise_scalar(rows, C, N, cells, base, K0, pitch, sc, dst, high, exc, err);
+}
+/// q's 15-bit words w[i] (i < n, n % 16 == 0) brought into byte windows of another side at a
+/// scale 2^k times coarser (0 <= k <= 8): with d = w - base[i] (base[i] = the window's lower end
+/// times 2^k, <= 32767), dc = clamp(d, 0, 255 * 2^k) and dst[i] = round(dc / 2^k) (halves up),
+/// adds the excesses |d - dc| to *exc and the rounding errors |dc - 2^k dst[i]| to *err, both
+/// exactly, in units of the words. All values fit in 16 bits (w, base <= 32767, 255 * 2^k +
+/// 2^(k-1) < 2^16); the 32-bit lane sums cannot overflow for n < 65536.
+[[gnu::target("avx2")]] inline void requantise_words_avx2(const std::uint16_t* w, const std::uint16_t* base,
+                                                         std::size_t n, int k, std::uint8_t* dst, std::uint64_t* exc,
+                                                         std::uint64_t* err) {
+  const __m256i top = _mm256_set1_epi16(static_cast<short>(255 << k));
+  const __m256i half = _mm256_set1_epi16(static_cast<short>(k > 0 ? 1 << (k - 1) : 0));
+  const __m128i sh = _mm_cvtsi32_si128(k);
+  const __m256i ones = _mm256_set1_epi16(1);
+  __m256i ex = _mm256_setzero_si256(), er = _mm256_setzero_si256();
+  for (std::size_t i = 0; i < n; i += 16) {
+    const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + i));
+    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(base + i));
+    const __m256i below = _mm256_subs_epu16(b, x), d = _mm256_subs_epu16(x, b);
+    const __m256i above = _mm256_subs_epu16(d, top), dc = _mm256_min_epu16(d, top);
+    const __m256i y = _mm256_srl_epi16(_mm256_adds_epu16(dc, half), sh);
+    const __m256i r = _mm256_abs_epi16(_mm256_sub_epi16(dc, _mm256_sll_epi16(y, sh)));  // |r| <= 128
+    ex = _mm256_add_epi32(ex, _mm256_madd_epi16(_mm256_or_si256(below, above), ones));  // one of them is 0
+    er = _mm256_add_epi32(er, _mm256_madd_epi16(r, ones));
+    const __m256i packed = _mm256_permute4x64_epi64(_mm256_packus_epi16(y, y), 0x08);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + i), _mm256_castsi256_si128(packed));
+  }
+  alignas(32) std::uint32_t t[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(t), ex);
+  std::uint64_t sx = 0, sr = 0;
+  for (std::uint32_t v : t) sx += v;
+  _mm256_store_si256(reinterpret_cast<__m256i*>(t), er);
+  for (std::uint32_t v : t) sr += v;
+  *exc += sx;
+  *err += sr;
+}
+inline void requantise_words(const std::uint16_t* w, const std::uint16_t* base, std::size_t n, int k,
+                             std::uint8_t* dst, std::uint64_t* exc, std::uint64_t* err) {
+  if (cpu_has_avx2()) {
+    requantise_words_avx2(w, base, n, k, dst, exc, err);
+    return;
+  }
+  const std::int64_t top = std::int64_t(255) << k, half = k > 0 ? std::int64_t(1) << (k - 1) : 0;
+  std::uint64_t sx = 0, sr = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t d = std::int64_t(w[i]) - std::int64_t(base[i]);
+    const std::int64_t dc = std::clamp<std::int64_t>(d, 0, top), y = (dc + half) >> k;
+    sx += static_cast<std::uint64_t>(d > dc ? d - dc : dc - d);
+    sr += static_cast<std::uint64_t>(std::abs(dc - (y << k)));
+    dst[i] = static_cast<std::uint8_t>(y);
+  }
+  *exc += sx;
+  *err += sr;
 }
 /// 32 bytes 0xff then 32 zeros: the 32 bytes from tail_mask + 32 - r keep the first r (1..32).
 inline constexpr std::uint8_t tail_mask[64] = {
@@ -1153,24 +1280,8 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         double rp = 0.0, xp = 0.0, b = 0.0;
         std::vector<double> high(static_cast<std::size_t>(K0), 0.0);
         // Branch-free (clamped values have no rounding error: the window ends are integers).
-        if (detail::cpu_has_avx2()) {
-          detail::window_quantise_avx2(p.coarse_t.data(), C, N, cells.data(), q.window_base8.data(), K0, sc, pb.data(),
-                                       high.data(), &xp, &rp);
-        } else {
-          for (Index ph = 0; ph < N; ++ph) {
-            const double* row = p.coarse_t.data() + static_cast<std::size_t>(ph) * C;
-            std::uint8_t* dst = pb.data() + static_cast<std::size_t>(ph) * K0;
-            for (Index j = 0; j < K0; ++j) {
-              const double z = row[cells[j]] * sc - q.window_base8[j];
-              const double zc = std::min(std::max(z, 0.0), 255.0), qv = detail::round_small(zc);
-              const double over = std::max(z - 255.0, 0.0);
-              xp += std::max(-z, 0.0) + over;
-              high[j] += over;
-              rp += std::abs(zc - qv);
-              dst[j] = static_cast<std::uint8_t>(qv);
-            }
-          }
-        }
+        detail::window_quantise(p.coarse_t.data(), C, N, cells.data(), q.window_base8.data(), K0, K0, sc, pb.data(),
+                                high.data(), &xp, &rp);
         std::copy(pb.begin(), pb.begin() + static_cast<std::ptrdiff_t>(NK0), pb.begin() + static_cast<std::ptrdiff_t>(NK0));
         for (Index j = 0; j < K0; ++j) b += std::min(high[j], q.cell_exc8[j]);
         std::vector<double> lo_off(static_cast<std::size_t>(S)), hi_off(static_cast<std::size_t>(S));
@@ -1195,6 +1306,60 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
           detail::window_sad(pb.data(), q.offsets_u8.data() + static_cast<std::size_t>(s) * stride,
                              static_cast<std::size_t>(K0), NK0, is_cand.data() + static_cast<std::size_t>(s) * N, N,
                              sum.data() + static_cast<std::size_t>(s) * N);
+        intervals(sum, lo_off, hi_off, sc);
+        return true;
+      };
+      // The same with the windows from p's side (RotationTable::own_scale8), for a p nearly
+      // uniform in azimuth against a q that is not (then q's wide windows cannot separate the
+      // shifts). q's O_s are brought into p's windows per pair from its 15-bit words (scale
+      // 2^k times finer, 0 <= k <= 8): with d = w - 2^k b an exact integer, the words' own
+      // rounding (offset_err16, < 1/2 per word) adds err16 / 2^k to both ends, and the rest is
+      // the interval above with q's excesses and rounding errors counted exactly per s. p's
+      // values never leave their windows at p's own scale (its excess, if any, is counted in
+      // both X and B). Falls back (false) as the stage above does.
+      auto own_window_stage = [&]() -> bool {
+        const Index K16 = q.fine_cells_padded16;
+        const int eq = std::ilogb(q.scale16), ep = std::min(std::ilogb(p.own_scale8), eq), kk = eq - ep;
+        if (kk > 8 || K16 < K0) return false;
+        const double sc = std::ldexp(1.0, ep), wk = std::ldexp(1.0, -kk);
+        const std::size_t NK16 = static_cast<std::size_t>(N) * K16, n8 = (NK16 + 31) / 32 * 32;
+        std::vector<double> base(static_cast<std::size_t>(K0));
+        std::vector<std::uint16_t> bw(NK16, 0);
+        for (Index j = 0; j < K0; ++j) {
+          base[j] = std::floor(p.coarse_lo[cells[j]] * sc);
+          const double b = std::ldexp(base[j], kk);
+          if (!(b <= 32767.0)) return false;
+          bw[j] = static_cast<std::uint16_t>(b);
+        }
+        for (Index ph = 1; ph < N; ++ph)
+          std::copy(bw.begin(), bw.begin() + K16, bw.begin() + static_cast<std::ptrdiff_t>(ph) * K16);
+        std::vector<std::uint8_t> pb(2 * NK16 + 32, 0), qb(n8, 0);
+        double rp = 0.0, xp = 0.0;
+        std::vector<double> high(static_cast<std::size_t>(K0), 0.0);
+        detail::window_quantise(p.coarse_t.data(), C, N, cells.data(), base.data(), K0, K16, sc, pb.data(), high.data(),
+                                &xp, &rp);
+        std::copy(pb.begin(), pb.begin() + static_cast<std::ptrdiff_t>(NK16), pb.begin() + static_cast<std::ptrdiff_t>(NK16));
+        std::vector<double> lo_off(static_cast<std::size_t>(S)), hi_off(static_cast<std::size_t>(S));
+        std::vector<std::uint64_t>& sum = sums;
+        for (Index s = 0; s < S; ++s) {
+          std::uint64_t xq = 0, rq = 0;
+          detail::requantise_words(q.offsets_u16.data() + static_cast<std::size_t>(s) * NK16, bw.data(), NK16, kk,
+                                   qb.data(), &xq, &rq);
+          const double x = xp + double(xq) * wk, r = rp + double(rq) * wk + q.offset_err16[s] * wk;
+          lo_off[static_cast<std::size_t>(s)] = x * (1.0 - 1e-9) - (r + 2.0 * xp) * (1.0 + 1e-9) - 1e-290;
+          hi_off[static_cast<std::size_t>(s)] = (x + r) * (1.0 + 1e-9) + 1e-290;
+          detail::window_sad(pb.data(), qb.data(), static_cast<std::size_t>(K16), NK16,
+                             is_cand.data() + static_cast<std::size_t>(s) * N, N, sum.data() + static_cast<std::size_t>(s) * N);
+          if (s == 0) {
+            std::uint64_t smin = std::numeric_limits<std::uint64_t>::max(), smax = 0;
+            for (Index a = 0; a < N; ++a)
+              if (is_cand[static_cast<std::size_t>(a)]) {
+                smin = std::min(smin, sum[static_cast<std::size_t>(a)]);
+                smax = std::max(smax, sum[static_cast<std::size_t>(a)]);
+              }
+            if (!(smax >= smin && double(smax - smin) > 0.25 * (hi_off[0] - lo_off[0]))) return false;
+          }
+        }
         intervals(sum, lo_off, hi_off, sc);
         return true;
       };
@@ -1236,7 +1401,15 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         return true;
       };
       if constexpr (single && detail::abs_diff_term<D>) {
-        if (use8 && nc > detail::few_candidates) used8 = window_stage();
+        // p's windows first when they are much finer than q's (p far flatter in azimuth: q's
+        // windows would not separate the shifts), else q's first (no per-pair re-quantisation
+        // of q), the other when the first cannot separate them.
+        const bool own = use8 && nc > detail::few_candidates && p.own_scale8 > 0.0 && q.scale16 > 0.0 &&
+                         !q.offsets_u16.empty() && p.abs_mass * p.own_scale8 < 1e290;
+        const bool own_first = own && p.own_scale8 >= 16.0 * q.scale8;
+        if (own_first) used8 = own_window_stage();
+        if (!used8 && use8 && nc > detail::few_candidates) used8 = window_stage();
+        if (!used8 && own && !own_first) used8 = own_window_stage();
         const int gap = p.scale16 > 0.0 && q.scale16 > 0.0 ? std::ilogb(p.scale16) - std::ilogb(q.scale16) : 99;
         if (!used8 && nc > detail::few_candidates && std::abs(gap) <= 12 && !q.offsets_u16.empty() && !p.coarse_u16.empty()) {
           const int qs = std::max(0, -gap);
