@@ -21,8 +21,9 @@
 ///   surface a vertex improves only ~0.1 times after its first label, so this costs ~10% extra
 ///   pops, while decrease-key would make every heap move write the moved vertex's heap position
 ///   into its (randomly placed) per-vertex slot. The heap holds the wavefront (O(sqrt N)
-///   entries, a few KB, cache resident), its child groups start on 64-byte lines, and the only
-///   per-vertex data on the hot path is the distance (8 bytes). Measured 10-25% faster per source
+///   entries, a few KB, cache resident) and the only per-vertex data on the hot path is the
+///   distance (8 bytes); the adjacency row of the next vertex is prefetched while the current one
+///   is relaxed. Measured 10-25% faster per source
 ///   than the 4-ary decrease-key heap on the bench meshes (bench_geodesic, same run). The
 ///   decrease-key heap, a lazy binary heap and a radix heap stay selectable (DijkstraHeap);
 ///   the last two were about 1.5x and 1.4x slower than the decrease-key heap;
@@ -139,7 +140,7 @@ class DijkstraGeodesics {
     };
     std::array<std::vector<RadixEntry>, 65> buckets_;
     // Default heap: distances and predecessors as plain arrays (8 bytes per vertex on the hot
-    // path), the heap over-allocated so that its child groups can start on 64-byte lines.
+    // path); the heap's storage is kept between queries.
     std::vector<double> dist_;
     std::vector<Index> pred_;
     std::vector<Entry> qheap_;
@@ -260,6 +261,12 @@ class DijkstraGeodesics {
   using Entry = Workspace::Entry;
   using Slot = Workspace::Slot;
 
+  static void prefetch([[maybe_unused]] const void* p) {
+#if defined(__GNUC__) || defined(__clang__)
+    __builtin_prefetch(p);
+#endif
+  }
+
   void build_order(const MeshAdjacency& adj) {
     new_to_old_.resize(static_cast<std::size_t>(nv_));
     old_to_new_.assign(static_cast<std::size_t>(nv_), -1);
@@ -312,15 +319,6 @@ class DijkstraGeodesics {
     }
   }
 
-  // Aligned view into `v`, which holds at least kHeapPad entries more than the heap's capacity:
-  // logical slot 0 sits 3 entries into a 64-byte line, so the children 4i+1..4i+4 of any slot
-  // (16 bytes each) are exactly one cache line.
-  static constexpr std::size_t kHeapPad = 8;
-  static Entry* heap_base(std::vector<Entry>& v) {
-    const auto addr = reinterpret_cast<std::uintptr_t>(v.data());
-    return reinterpret_cast<Entry*>((addr + 63) & ~std::uintptr_t{63}) + 3;
-  }
-
   // The default: a 4-ary min-heap of (key, vertex) without decrease-key. Measured (bench_geodesic,
   // same run) 10-25% faster than the decrease-key variant: on a surface each vertex improves only
   // ~0.1 times after its first label (about 1.1 pops per vertex), while decrease-key makes every
@@ -334,9 +332,9 @@ class DijkstraGeodesics {
     if constexpr (kPred) ws.pred_.assign(static_cast<std::size_t>(nv_), -1);
     Index* pred = kPred ? ws.pred_.data() : nullptr;
     std::vector<Entry>& hv = ws.qheap_;
-    if (hv.size() < 64 + kHeapPad) hv.assign(64 + kHeapPad, Entry{});
-    auto cap = static_cast<Index>(hv.size() - kHeapPad);
-    Entry* heap = heap_base(hv);
+    if (hv.size() < 64) hv.assign(64, Entry{});
+    auto cap = static_cast<Index>(hv.size());
+    Entry* heap = hv.data();
     Index size = 0;
     const Index* off = offsets_.data();
     const Index* tgt = targets_.data();
@@ -344,8 +342,8 @@ class DijkstraGeodesics {
 
     auto push = [&](Entry e) {
       if (size == cap) {  // rare: the heap keeps its storage between queries
-        std::vector<Entry> bigger(2 * static_cast<std::size_t>(cap) + kHeapPad);
-        Entry* nb = heap_base(bigger);
+        std::vector<Entry> bigger(2 * static_cast<std::size_t>(cap));
+        Entry* nb = bigger.data();
         std::copy(heap, heap + size, nb);
         hv.swap(bigger);
         heap = nb;
@@ -399,6 +397,14 @@ class DijkstraGeodesics {
       const Entry top = heap[0];
       if (top.key > radius) break;
       pop();
+      // The next vertex to settle is now (most likely) heap[0]: start fetching its adjacency row
+      // while this one's neighbours are relaxed. The row sits at a random place of the CSR, so
+      // this is a cache miss on every mesh larger than the cache (measured 7-25% per source).
+      if (size > 0) {
+        const Index next = heap[0].v;
+        prefetch(tgt + off[next]);
+        prefetch(wgt + off[next]);
+      }
       const double du = top.key;
       if (du > dist[top.v]) continue;  // stale: the vertex was settled with a smaller distance
       for (Index k = off[top.v], ke = off[top.v + 1]; k < ke; ++k) {
