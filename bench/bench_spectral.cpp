@@ -9,6 +9,7 @@
 // vertices (the largest is refined_elephant after one 1-to-4 midpoint subdivision).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -26,6 +27,7 @@
 #include <descry/linalg/cotan_laplacian.hpp>
 #include <descry/linalg/mass_matrix.hpp>
 #include <descry/linalg/sparse_ldlt.hpp>
+#include <descry/linalg/supernodal_cholesky.hpp>
 #include <descry/spectral/laplace_beltrami_eigs.hpp>
 
 #include "support/meshes.hpp"
@@ -94,14 +96,15 @@ const std::vector<BenchMesh>& family(const std::string& which) {
   return cache[which] = std::move(out);
 }
 
-// Seconds per iteration of every benchmark, keyed by "what|mesh", for the ratio table.
-std::map<std::string, double>& timings() {
-  static std::map<std::string, double> t;
+// Seconds per iteration of every benchmark, keyed by "what|mesh", one value per repetition,
+// for the ratio table (which takes their median).
+std::map<std::string, std::vector<double>>& timings() {
+  static std::map<std::string, std::vector<double>> t;
   return t;
 }
 
 void record(const std::string& what, const BenchMesh& m, double seconds_per_iter) {
-  timings()[what + "|" + m.name] = seconds_per_iter;
+  timings()[what + "|" + m.name].push_back(seconds_per_iter);
 }
 
 // CPU time of the whole process (all threads), in seconds: Google Benchmark's CPU column is
@@ -168,6 +171,65 @@ void bm_factor_amd(benchmark::State& state, const std::string& fam) {
   });
 }
 
+// The numeric factorisation of C + 1e-3 R by each backend with ONE ordering (analyse_ordering's
+// automatic choice, computed once outside the timing): Eigen's SimplicialLDLT, descry's
+// supernodal one (symbolic analysis + numeric, on 1 and 2 threads; and numeric only, the heat
+// method's second factorisation), CHOLMOD's supernodal (its analysis + copy). Same matrices as
+// the backend comparison in linalg/sparse_ldlt.hpp's documentation.
+struct FactorCase {
+  Eigen::SparseMatrix<double> A;
+  descry::LdltOrdering order;
+  std::shared_ptr<const descry::SupernodalSymbolic> symbolic;
+};
+const FactorCase& factor_case(const BenchMesh& m) {
+  static std::map<std::string, FactorCase> cache;
+  auto it = cache.find(m.name);
+  if (it != cache.end()) return it->second;
+  FactorCase c;
+  c.A = descry::cotan_laplacian(m.mesh);
+  const auto a = descry::vertex_areas(m.mesh);
+  for (Eigen::Index i = 0; i < c.A.rows(); ++i) c.A.coeffRef(i, i) += 1e-3 * a[i];
+  c.A.makeCompressed();
+  c.order = descry::analyse_ordering(c.A, m.mesh.V);
+  c.symbolic = std::make_shared<const descry::SupernodalSymbolic>(descry::supernodal_analysis(c.A, c.order.P));
+  return cache[m.name] = std::move(c);
+}
+
+void bm_factor_backend(benchmark::State& state, const std::string& fam, descry::LdltBackend backend, int threads,
+                       bool numeric_only, const std::string& key) {
+  const auto& m = family(fam)[state.range(0)];
+  const FactorCase& c = factor_case(m);
+  timed_loop(state, key, m, [&] {
+    if (numeric_only) {
+      const descry::SparseLdlt f(c.A, c.symbolic, "bench", threads);
+      benchmark::DoNotOptimize(f.factor_nonzeros());
+    } else {
+      const descry::SparseLdlt f(c.A, c.order.P, "bench", backend, threads);
+      benchmark::DoNotOptimize(f.factor_nonzeros());
+    }
+  });
+  state.counters["nnz_L"] = c.symbolic->nonzeros;
+  state.counters["flops_per_entry"] = c.symbolic->flops / (c.symbolic->nonzeros + c.symbolic->n);
+}
+void bm_factor_eigen(benchmark::State& s, const std::string& f) {
+  bm_factor_backend(s, f, descry::LdltBackend::eigen, 1, false, "factor_eigen");
+}
+void bm_factor_sn1(benchmark::State& s, const std::string& f) {
+  bm_factor_backend(s, f, descry::LdltBackend::supernodal, 1, false, "factor_sn1");
+}
+void bm_factor_sn2(benchmark::State& s, const std::string& f) {
+  bm_factor_backend(s, f, descry::LdltBackend::supernodal, 2, false, "factor_sn2");
+}
+void bm_factor_sn_numeric1(benchmark::State& s, const std::string& f) {
+  bm_factor_backend(s, f, descry::LdltBackend::supernodal, 1, true, "factor_sn_num1");
+}
+void bm_factor_sn_numeric2(benchmark::State& s, const std::string& f) {
+  bm_factor_backend(s, f, descry::LdltBackend::supernodal, 2, true, "factor_sn_num2");
+}
+void bm_factor_cholmod(benchmark::State& s, const std::string& f) {
+  bm_factor_backend(s, f, descry::LdltBackend::cholmod, 1, false, "factor_cholmod");
+}
+
 // The second eigenpair as a user gets it: assembly + factorisation + Lanczos (k = 3 including
 // the constant); scipy's figure times eigsh only (factorisation + Lanczos), so this is conservative.
 void bm_eigs(benchmark::State& state, const std::string& fam) {
@@ -179,6 +241,19 @@ void bm_eigs(benchmark::State& state, const std::string& fam) {
     benchmark::DoNotOptimize(r.eigenvalues.data());
   });
   state.counters["solves"] = solves;  // back-substitutions of the Lanczos passes
+}
+
+// More eigenpairs (k = 6, 10 including the constant), default options.
+template <int K>
+void bm_eigs_k(benchmark::State& state, const std::string& fam) {
+  const auto& m = family(fam)[state.range(0)];
+  int solves = 0;
+  timed_loop(state, "eigs_k" + std::to_string(K), m, [&] {
+    const auto r = descry::laplace_beltrami_eigs(m.mesh, {.k = K, .mass = descry::MassType::barycentric});
+    solves = r.operations;
+    benchmark::DoNotOptimize(r.eigenvalues.data());
+  });
+  state.counters["solves"] = solves;
 }
 
 // The same with the Eigen SimplicialLDLT backend (the only one before CHOLMOD): before/after.
@@ -338,7 +413,15 @@ void register_all() {
     reg("assembly", bm_assembly);
     reg("factor_ldlt_descry", bm_factor);
     reg("factor_ldlt_amd", bm_factor_amd);
+    reg("factor_ldlt_eigen_same_order", bm_factor_eigen);
+    reg("factor_ldlt_supernodal_1thread", bm_factor_sn1);
+    reg("factor_ldlt_supernodal_2threads", bm_factor_sn2, false, true);
+    reg("factor_ldlt_supernodal_numeric_1thread", bm_factor_sn_numeric1);
+    reg("factor_ldlt_supernodal_numeric_2threads", bm_factor_sn_numeric2, false, true);
+    if (descry::cholmod_available) reg("factor_ldlt_cholmod", bm_factor_cholmod);
     reg("eigs_k3", bm_eigs);
+    reg("eigs_k6", bm_eigs_k<6>);
+    reg("eigs_k10", bm_eigs_k<10>);
     if (descry::cholmod_available) {
       reg("eigs_k3_eigen_backend", bm_eigs_eigen);
       reg("heat_setup_eigen_backend", bm_heat_setup_eigen, false, true);
@@ -359,9 +442,13 @@ void print_ratios() {
   const auto& t = timings();
   auto get = [&](const std::string& k) {
     const auto it = t.find(k);
-    return it == t.end() ? -1.0 : it->second;
+    if (it == t.end() || it->second.empty()) return -1.0;
+    std::vector<double> v = it->second;
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
   };
-  std::printf("\nRatios measured in this run (descry / baseline; < 1 means descry is faster)\n");
+  std::printf("\nRatios measured in this run (descry / baseline, medians over repetitions; < 1 means descry is "
+              "faster)\n");
   std::printf("%-22s %9s | %10s %10s %6s | %10s %10s %6s %6s | %10s %10s %6s | %6s\n", "mesh", "#V", "eigs ms",
               "scipy ms", "ratio", "heat set", "CGAL set", "ratio", "1 thr", "heat/src", "CGAL/src", "ratio", "ND/AMD");
   for (const std::string fam : {"ico", "cgal"})
@@ -378,8 +465,8 @@ void print_ratios() {
     }
   std::printf("(-1: baseline not available in this build or run; '1 thr': heat set-up with parallel_setup = false;\n"
               " ND/AMD: LDLT time with descry's ordering choice (incl. choosing) over Eigen's default AMD)\n");
-  std::printf("\nSparse Cholesky backend: %s (default); the same ratios with the Eigen SimplicialLDLT backend:\n",
-              descry::cholmod_available ? "CHOLMOD supernodal" : "Eigen SimplicialLDLT");
+  std::printf("\nSparse Cholesky backend: descry supernodal (default); the same ratios with the Eigen "
+              "SimplicialLDLT backend:\n");
   std::printf("%-22s %9s | %10s %6s | %10s %6s | %10s %6s\n", "mesh", "#V", "eigs ms", "ratio", "heat set", "ratio",
               "heat/src", "ratio");
   for (const std::string fam : {"ico", "cgal"})
@@ -392,6 +479,20 @@ void print_ratios() {
                   static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e, ratio(e, s), 1e3 * hs, ratio(hs, cs),
                   1e3 * hq, ratio(hq, cq));
     }
+  std::printf("\nFactorisation of C + 1e-3 R, one ordering: backend / Eigen SimplicialLDLT (same run)\n");
+  std::printf("%-22s %9s | %10s | %7s %7s | %7s %7s | %7s\n", "mesh", "#V", "Eigen ms", "sn 1t", "sn 2t", "num 1t",
+              "num 2t", "CHOLMOD");
+  for (const std::string fam : {"ico", "cgal"})
+    for (const auto& m : family(fam)) {
+      auto ratio = [](double a, double b) { return a > 0 && b > 0 ? a / b : -1.0; };
+      const double e = get("factor_eigen|" + m.name);
+      if (e < 0) continue;
+      std::printf("%-22s %9d | %10.2f | %7.2f %7.2f | %7.2f %7.2f | %7.2f\n", m.name.c_str(),
+                  static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e, ratio(get("factor_sn1|" + m.name), e),
+                  ratio(get("factor_sn2|" + m.name), e), ratio(get("factor_sn_num1|" + m.name), e),
+                  ratio(get("factor_sn_num2|" + m.name), e), ratio(get("factor_cholmod|" + m.name), e));
+    }
+  std::printf("(sn: symbolic analysis + numeric factorisation; num: numeric only, one analysis reused)\n");
 }
 
 }  // namespace

@@ -27,15 +27,19 @@ Eigen::SparseMatrix<double> shifted_laplacian(const EigenMesh& m, double shift) 
 }  // namespace
 
 TEST_SUITE("spectral") {
-  TEST_CASE("SparseLdlt backends: automatic resolves to CHOLMOD exactly when it is built in") {
+  TEST_CASE("SparseLdlt backends: automatic resolves to descry's supernodal factorisation") {
     CHECK(resolve_backend(LdltBackend::eigen) == LdltBackend::eigen);
     CHECK(resolve_backend(LdltBackend::cholmod) == LdltBackend::cholmod);
-    CHECK(resolve_backend(LdltBackend::automatic) == (cholmod_available ? LdltBackend::cholmod : LdltBackend::eigen));
+    CHECK(resolve_backend(LdltBackend::supernodal) == LdltBackend::supernodal);
+    CHECK(resolve_backend(LdltBackend::automatic) == LdltBackend::supernodal);
+    CHECK(orders_with_cholmod(LdltBackend::automatic) == cholmod_available);
+    CHECK_FALSE(orders_with_cholmod(LdltBackend::eigen));
     const auto m = test::icosphere(2);
     const auto A = shifted_laplacian(m, 0.1);
-    // A small factor without dense blocks: automatic settles on Eigen even with CHOLMOD.
+    // Small or large, automatic factors with the supernodal backend.
     const SparseLdlt s(A, amd_ordering(A));
-    CHECK(s.backend() == LdltBackend::eigen);
+    CHECK(s.backend() == LdltBackend::supernodal);
+    CHECK(s.symbolic() != nullptr);
     CHECK_FALSE(SparseLdlt(A, amd_ordering(A), "t", LdltBackend::eigen).parallel_solve_available());
     if (!cholmod_available) CHECK_THROWS_AS(SparseLdlt(A, amd_ordering(A), "t", LdltBackend::cholmod), InvalidArgument);
   }
@@ -114,10 +118,14 @@ TEST_SUITE("spectral") {
     const auto A = shifted_laplacian(m, 1e-3);
     const SparseLdlt c(A, fill_reducing_ordering(A, m.V), "t", LdltBackend::cholmod);
     REQUIRE(c.parallel_solve_available());
-    // This one has dense blocks (~200 flops per entry): automatic picks CHOLMOD.
-    CHECK(SparseLdlt(A, fill_reducing_ordering(A, m.V)).backend() == LdltBackend::cholmod);
     const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), 0.0, 30.0).array().sin();
     const Eigen::VectorXd x1 = c.solve(b, 1), x2 = c.solve(b, 2);
+    // Dense blocks (~200 flops per entry) or not, automatic is the supernodal backend, whose
+    // two-thread solve is CHOLMOD's (same column form, same split rule).
+    const SparseLdlt s(A, fill_reducing_ordering(A, m.V));
+    CHECK(s.backend() == LdltBackend::supernodal);
+    CHECK(s.parallel_solve_available());
+    CHECK((s.solve(b, 2) - s.solve(b, 1)).norm() < 1e-12 * x1.norm());
     CHECK((x2 - x1).norm() < 1e-12 * x1.norm());
     CHECK((A * x2 - b).norm() < 1e-10 * b.norm() * (1.0 + x2.norm()));
     // Deterministic: repeated and concurrent two-thread solves are bitwise identical.
@@ -144,7 +152,7 @@ TEST_SUITE("spectral") {
         const auto fill = ldlt_fill(A, o.P);
         if (o.nonzeros >= 0.0) {
           // CHOLMOD counts the diagonal, ldlt_fill does not.
-          const double diag = resolve_backend(backend) == LdltBackend::cholmod ? static_cast<double>(A.rows()) : 0.0;
+          const double diag = orders_with_cholmod(backend) ? static_cast<double>(A.rows()) : 0.0;
           CHECK(o.nonzeros == doctest::Approx(fill.first + diag));
           CHECK(o.flops > 0.0);
         }
@@ -153,8 +161,7 @@ TEST_SUITE("spectral") {
             o.flops_per_entry() < kNestedDissectionMinFlopsPerEntry)
           CHECK(fill.first == doctest::Approx(ldlt_fill(A, analyse_ordering(A, m.V, FillOrdering::amd, backend).P).first));
         const SparseLdlt s(A, o, "t", backend);
-        if (backend == LdltBackend::automatic && o.flops_per_entry() >= 0.0)
-          CHECK((s.backend() == LdltBackend::cholmod) == (o.flops_per_entry() >= SparseLdlt::kCholmodMinFlopsPerEntry));
+        CHECK(s.backend() == resolve_backend(backend));
         const Eigen::VectorXd x = s.solve(b);
         CHECK((A * x - b).norm() < 1e-10 * b.norm() * (1.0 + x.norm()));
         CHECK((x - SparseLdlt(A, o.P, "t", LdltBackend::eigen).solve(b)).norm() < 1e-9 * x.norm());

@@ -305,9 +305,22 @@ class HeatMethod {
     std::vector<Job> jobs{{&H, &heat_, "heat_method (heat matrix)"}, {&P, &poisson_, "heat_method (Poisson matrix)"}};
     if (dirichlet) jobs.push_back({&HD, &heat_dirichlet_, "heat_method (Dirichlet heat matrix)"});
     std::vector<std::exception_ptr> errors(jobs.size());
+    // The supernodal backend analyses the common pattern once; each job then only factors.
+    std::shared_ptr<const SupernodalSymbolic> symbolic;
+    if (resolve_backend(opts_.backend) == LdltBackend::supernodal)
+      symbolic = std::make_shared<const SupernodalSymbolic>(supernodal_analysis(H, perm.P));
+    auto same_pattern = [&](const Eigen::SparseMatrix<double>& other) {
+      return other.isCompressed() && other.nonZeros() == H.nonZeros() &&
+             std::equal(H.outerIndexPtr(), H.outerIndexPtr() + nv_ + 1, other.outerIndexPtr()) &&
+             std::equal(H.innerIndexPtr(), H.innerIndexPtr() + H.nonZeros(), other.innerIndexPtr());
+    };
     auto run = [&](std::size_t j) {
       try {
-        *jobs[j].out = std::make_unique<SparseLdlt>(*jobs[j].matrix, perm, jobs[j].what, opts_.backend);
+        const Eigen::SparseMatrix<double>& matrix = *jobs[j].matrix;
+        if (symbolic && same_pattern(matrix))
+          *jobs[j].out = std::make_unique<SparseLdlt>(matrix, symbolic, jobs[j].what);
+        else
+          *jobs[j].out = std::make_unique<SparseLdlt>(matrix, perm, jobs[j].what, opts_.backend);
       } catch (...) {
         errors[j] = std::current_exception();
       }

@@ -14,17 +14,20 @@
 /// O(E log N). It does not win everywhere (AMD was better on CGAL's scanned meshes), so
 /// analyse_ordering() computes it only where AMD's factor has dense blocks
 /// (kNestedDissectionMinFlopsPerEntry) and then keeps the cheaper of the two. The analysis
-/// also predicts the factor's size and flops, which SparseLdlt's automatic backend choice
-/// reuses. Matrices sharing one pattern (the heat method's three) share one ordering.
+/// also predicts the factor's size and flops. Matrices sharing one pattern (the heat method's
+/// three) share one ordering, and with the supernodal backend one symbolic analysis.
 ///
-/// **Backends** (LdltBackend). Built with SuiteSparse CHOLMOD (CMake option DESCRY_WITH_CHOLMOD,
-/// which defines DESCRY_HAS_CHOLMOD=1), SparseLdlt factors with CHOLMOD's supernodal LL^T and
-/// orders with CHOLMOD's AMD; otherwise, or on request, with Eigen's SimplicialLDLT. CHOLMOD is
-/// used only inside the constructor, each call with its own cholmod_common; the factor is then
-/// copied into plain arrays and solved by our own (const, reentrant) supernodal substitution,
-/// optionally on two threads. Its speed comes from the BLAS behind it: use an optimised one
-/// (Debian: libopenblas0-serial; the threaded libopenblas0-pthread keeps idle threads spinning
-/// after each factorisation, which measurably slowed the solves that follow on 2 cores).
+/// **Backends** (LdltBackend). By default SparseLdlt factors with descry's own multifrontal
+/// supernodal LL^T (linalg/supernodal_cholesky.hpp), which measured faster than Eigen's
+/// SimplicialLDLT on every mesh tried (0.4-0.9x its time on 10K-44K-vertex meshes, one thread)
+/// and than CHOLMOD over OpenBLAS up to at least 41K-vertex icospheres; built with SuiteSparse
+/// CHOLMOD (CMake option DESCRY_WITH_CHOLMOD, which defines DESCRY_HAS_CHOLMOD=1) it orders with
+/// CHOLMOD's AMD. Eigen's SimplicialLDLT and CHOLMOD's supernodal LL^T remain on request.
+/// CHOLMOD is used only inside the constructor, each call with its own cholmod_common; its
+/// factor is then copied into plain arrays and solved by our own (const, reentrant)
+/// substitution, optionally on two threads, like the supernodal backend's. CHOLMOD's speed
+/// comes from the BLAS behind it: use an optimised one (Debian: libopenblas0-serial; the
+/// threaded libopenblas0-pthread keeps idle threads spinning after each factorisation).
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -238,8 +241,8 @@ inline SymmetricPermutation amd_ordering(const Eigen::SparseMatrix<double>& A) {
 
 /// Which sparse Cholesky implementation SparseLdlt factors with.
 enum class LdltBackend {
-  automatic,  ///< CHOLMOD when built in (DESCRY_HAS_CHOLMOD) and the factor has dense blocks
-              ///< (SparseLdlt::kCholmodMinFlopsPerEntry), else Eigen; orderings by CHOLMOD's AMD
+  automatic,  ///< `supernodal` (it measured fastest everywhere); orderings by CHOLMOD's AMD when
+              ///< built in (DESCRY_HAS_CHOLMOD), else Eigen's
   eigen,      ///< Eigen's SimplicialLDLT (always available)
   cholmod,    ///< SuiteSparse CHOLMOD, supernodal LL^T (InvalidArgument if not built in)
   supernodal  ///< descry's own multifrontal supernodal LL^T (linalg/supernodal_cholesky.hpp),
@@ -249,11 +252,15 @@ enum class LdltBackend {
 /// True when descry was built with CHOLMOD (the CMake option DESCRY_WITH_CHOLMOD found it).
 inline constexpr bool cholmod_available = DESCRY_HAS_CHOLMOD != 0;
 
-/// The library `automatic` draws on (CHOLMOD when built in), or `b` itself. A SparseLdlt built
-/// with `automatic` may still settle on Eigen for a factor without dense blocks: see backend().
+/// The backend `automatic` stands for (`supernodal`), or `b` itself.
 constexpr LdltBackend resolve_backend(LdltBackend b) {
-  if (b != LdltBackend::automatic) return b;
-  return cholmod_available ? LdltBackend::cholmod : LdltBackend::eigen;
+  return b == LdltBackend::automatic ? LdltBackend::supernodal : b;
+}
+
+/// True when analyse_ordering() orders for `b` with CHOLMOD's AMD and analysis (CHOLMOD built
+/// in and a backend other than Eigen's); its nonzeros then count the diagonal.
+constexpr bool orders_with_cholmod(LdltBackend b) {
+  return cholmod_available && resolve_backend(b) != LdltBackend::eigen;
 }
 
 namespace detail {
@@ -485,10 +492,9 @@ inline constexpr double kNestedDissectionMinFlopsPerEntry = 120.0;
 /// (kNestedDissectionMinFlopsPerEntry) also geometric nested dissection, keeping the one with
 /// the smaller factor: neither wins everywhere (on icospheres nested dissection factored ~2x
 /// faster; on CGAL's scanned meshes AMD had half the fill). For the Eigen backend the measure
-/// is ldlt_fill() over Eigen's AMD (flops); for CHOLMOD it is CHOLMOD's AMD with AMD's own
-/// fill and flop counts (nnz(L)), and CHOLMOD's analysis of the nested-dissection order. The
-/// prediction lets SparseLdlt with
-/// the automatic backend pick CHOLMOD or Eigen without analysing the matrix again.
+/// is ldlt_fill() over Eigen's AMD (flops); where orders_with_cholmod(backend) it is CHOLMOD's
+/// AMD with AMD's own fill and flop counts (nnz(L)), and CHOLMOD's analysis of the
+/// nested-dissection order.
 /// \throws InvalidArgument on a size mismatch; ResourceError / NumericalError if CHOLMOD's
 ///         analysis runs out of memory or fails.
 inline LdltOrdering analyse_ordering(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
@@ -496,7 +502,7 @@ inline LdltOrdering analyse_ordering(const Eigen::SparseMatrix<double>& A, const
                                      LdltBackend backend = LdltBackend::automatic) {
   if (A.rows() != A.cols() || X.rows() != A.rows()) throw InvalidArgument("fill_reducing_ordering: size mismatch");
 #if DESCRY_HAS_CHOLMOD
-  if (resolve_backend(backend) == LdltBackend::cholmod) {
+  if (orders_with_cholmod(backend)) {
     auto to_result = [&](const detail::CholmodOrdering& o) {
       LdltOrdering r{SymmetricPermutation(A.rows()), o.nonzeros, o.flops};
       for (std::size_t k = 0; k < o.order.size(); ++k) r.P.indices()[o.order[k]] = static_cast<int>(k);
@@ -539,17 +545,15 @@ inline SymmetricPermutation fill_reducing_ordering(const Eigen::SparseMatrix<dou
   return analyse_ordering(A, X, how, backend).P;
 }
 
-/// Sparse Cholesky (LDL^T with Eigen, supernodal LL^T with CHOLMOD) of P A P^T for a symmetric
-/// positive definite A, solving A x = b; an indefinite or singular A is an error.
-/// solve() is const and may run concurrently from several threads: the CHOLMOD backend keeps no
-/// CHOLMOD object after the constructor (the factor is copied into plain column arrays and
-/// solved by our own substitutions), so no cholmod_common is ever shared between threads.
+/// Sparse Cholesky (supernodal LL^T, ours or CHOLMOD's, or Eigen's simplicial LDL^T) of P A P^T
+/// for a symmetric positive definite A, solving A x = b; an indefinite or singular A is an
+/// error. solve() is const and may run concurrently from several threads: the CHOLMOD backend
+/// keeps no CHOLMOD object after the constructor (the factor is copied into plain column arrays
+/// and solved by our own substitutions), so no cholmod_common is ever shared between threads.
 ///
-/// Why two backends: CHOLMOD's supernodal factorisation does the dense parts of the factor
-/// (the separators of a surface mesh) with BLAS-3 kernels, 2-4x faster than Eigen's simplicial
-/// code on icospheres of 40K-160K vertices with OpenBLAS (measured; with the reference BLAS it
-/// is not faster). On factors without dense blocks it gains nothing, so `automatic` keeps
-/// Eigen there (kCholmodMinFlopsPerEntry). Eigen's is also the fallback without CHOLMOD.
+/// Why a supernodal factorisation: it does the dense parts of the factor (the separators of a
+/// surface mesh) with dense kernels, and ours also avoids CHOLMOD's per-call overheads on the
+/// small supernodes of surface meshes (linalg/supernodal_cholesky.hpp).
 class SparseLdlt {
  public:
   /// \param A symmetric, both triangles or the lower one stored (the lower one is used).
@@ -562,15 +566,14 @@ class SparseLdlt {
   SparseLdlt(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P, const char* who = "sparse_ldlt",
              LdltBackend backend = LdltBackend::automatic, int factor_threads = 1)
       : P_(P), backend_(resolve_backend(backend)) {
-    init(A, who, backend, -1.0, factor_threads);
+    init(A, who, factor_threads);
   }
-  /// The same with an analysed ordering: with LdltBackend::automatic its predicted flops per
-  /// entry choose the backend directly (no second symbolic analysis by CHOLMOD); it should come
-  /// from analyse_ordering() for this A or a matrix with the same pattern.
+  /// The same with an analysed ordering (analyse_ordering() for this A or a matrix with the same
+  /// pattern).
   SparseLdlt(const Eigen::SparseMatrix<double>& A, const LdltOrdering& ordering, const char* who = "sparse_ldlt",
              LdltBackend backend = LdltBackend::automatic, int factor_threads = 1)
       : P_(ordering.P), backend_(resolve_backend(backend)) {
-    init(A, who, backend, ordering.flops_per_entry(), factor_threads);
+    init(A, who, factor_threads);
   }
   /// The supernodal backend with a symbolic analysis done once for A's pattern and ordering
   /// (supernodal_analysis(), or symbolic() of another SparseLdlt): only the numeric
@@ -590,9 +593,7 @@ class SparseLdlt {
   SparseLdlt& operator=(const SparseLdlt&) = delete;
 
  private:
-  // flops_per_entry < 0: not predicted (CHOLMOD's analysis decides for `automatic`).
-  void init(const Eigen::SparseMatrix<double>& A, const char* who, [[maybe_unused]] LdltBackend backend,
-            [[maybe_unused]] double flops_per_entry, int factor_threads) {
+  void init(const Eigen::SparseMatrix<double>& A, const char* who, int factor_threads) {
     if (A.rows() != A.cols() || P_.size() != A.rows())
       throw InvalidArgument(std::string(who) + ": matrix and permutation sizes differ");
     if (backend_ == LdltBackend::supernodal) {
@@ -602,19 +603,12 @@ class SparseLdlt {
     }
     if (backend_ == LdltBackend::cholmod) {
 #if DESCRY_HAS_CHOLMOD
-      // `automatic` keeps CHOLMOD for factors with dense blocks only (see kCholmodMinFlopsPerEntry).
-      const bool chooses = backend == LdltBackend::automatic;
-      if (!chooses || flops_per_entry < 0.0 || flops_per_entry >= kCholmodMinFlopsPerEntry) {
-        std::vector<int> order(static_cast<std::size_t>(P_.size()));
-        for (Eigen::Index v = 0; v < P_.size(); ++v) order[static_cast<std::size_t>(P_.indices()[v])] = static_cast<int>(v);
-        auto f = detail::cholmod_supernodal(A, std::move(order), who,
-                                            chooses && flops_per_entry < 0.0 ? kCholmodMinFlopsPerEntry : 0.0);
-        if (f) {
-          super_ = std::move(*f);
-          return;
-        }
-      }
-      backend_ = LdltBackend::eigen;
+      std::vector<int> order(static_cast<std::size_t>(P_.size()));
+      for (Eigen::Index v = 0; v < P_.size(); ++v) order[static_cast<std::size_t>(P_.indices()[v])] = static_cast<int>(v);
+      auto f = detail::cholmod_supernodal(A, std::move(order), who);
+      if (!f) throw NumericalError(std::string(who) + ": CHOLMOD returned no supernodal factor");
+      super_ = std::move(*f);
+      return;
 #else
       throw InvalidArgument(std::string(who) + ": descry was built without CHOLMOD (DESCRY_WITH_CHOLMOD)");
 #endif
@@ -632,18 +626,11 @@ class SparseLdlt {
 
  public:
 
-  /// With LdltBackend::automatic, CHOLMOD factors only when its analysis predicts at least this
-  /// many flops per entry of L (large, well-shaped meshes: icospheres of 40K+ vertices measured
-  /// ~200-500, where the supernodal factorisation was 2-4x faster); below it (CGAL's scanned
-  /// meshes up to 44K vertices: 60-90) Eigen's simplicial factorisation was as fast, and, unlike
-  /// CHOLMOD over a sequential BLAS, runs the heat method's two factorisations concurrently.
-  static constexpr double kCholmodMinFlopsPerEntry = 150.0;
-
   Eigen::Index rows() const { return P_.size(); }
   /// The backend in use (never `automatic`).
   LdltBackend backend() const { return backend_; }
   /// x = A^{-1} b.
-  /// \param threads 2 lets the CHOLMOD backend solve the two halves of its elimination tree
+  /// \param threads 2 lets the supernodal and CHOLMOD backends solve the two halves of the elimination tree
   ///        on two threads (the caller's and one more) when the factor splits evenly and is large
   ///        enough (~1.5-1.8x on 100K+ vertices); the result is the same for any thread timing.
   ///        Ignored by the Eigen backend.
@@ -671,7 +658,7 @@ class SparseLdlt {
     for (Eigen::Index v = 0; v < n; ++v) x[v] = y[pos[v]];
     return x;
   }
-  /// True when solve(b, 2) really uses two threads (CHOLMOD backend, a large factor whose
+  /// True when solve(b, 2) really uses two threads (supernodal or CHOLMOD backend, a large factor whose
   /// elimination tree splits into two halves of comparable work).
   bool parallel_solve_available() const { return backend_ != LdltBackend::eigen && !super_.bins[0].empty(); }
   /// The supernodal backend's symbolic analysis (null for the others): pass it to the

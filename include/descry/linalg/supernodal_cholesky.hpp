@@ -304,19 +304,24 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
   S.a_inner.assign(inner, inner + nnz_a);
 
   // Strictly lower entries of B = P A P^T by rows (row r lists the columns c < r), in P's labels.
-  std::vector<int> rptr(U(n) + 1, 0), ridx;
+  std::vector<int> rptr(U(n) + 1, 0), ridx, rsrc, dsrc(U(n), -1);
   for (int j = 0; j < n; ++j)
     for (int p = outer[j]; p < outer[j + 1]; ++p)
       if (inner[p] > j) ++rptr[U(std::max(pos[inner[p]], pos[j])) + 1];
   for (int j = 0; j < n; ++j) rptr[U(j) + 1] += rptr[U(j)];
   ridx.resize(U(rptr[U(n)]));
+  rsrc.resize(ridx.size());
   {
     std::vector<int> fill(rptr.begin(), rptr.end() - 1);
     for (int j = 0; j < n; ++j)
       for (int p = outer[j]; p < outer[j + 1]; ++p)
         if (inner[p] > j) {
           const int a = pos[inner[p]], b = pos[j];
-          ridx[U(fill[U(std::max(a, b))]++)] = std::min(a, b);
+          const int q = fill[U(std::max(a, b))]++;
+          ridx[U(q)] = std::min(a, b);
+          rsrc[U(q)] = p;
+        } else if (inner[p] == j) {
+          dsrc[U(j)] = p;
         }
   }
   // Elimination tree (Liu, with path compression: near O(nnz(A))).
@@ -362,25 +367,32 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
   for (int k = 0; k < n; ++k) S.perm[U(k)] = inv_pos[U(post[U(k)])];
   for (int v = 0; v < n; ++v) npos[U(v)] = newpos[U(pos[v])];
   for (int j = 0; j < n; ++j) par[U(newpos[U(j)])] = parent0[U(j)] < 0 ? -1 : newpos[U(parent0[U(j)])];
-  // Lower triangle of B by columns in the final labels, diagonal included, with the index of
-  // each entry in A's arrays (for the scatter map).
+  // Lower triangle of B by columns in the final labels, diagonal first, rows ascending, with
+  // the index of each entry in A's arrays (for the scatter map): the rows above, transposed
+  // in the final order. Post-ordering keeps every entry below the diagonal (its row is an
+  // ancestor of its column in the elimination tree).
   std::vector<int> cptr(U(n) + 1, 0), cidx, csrc;
-  for (int j = 0; j < n; ++j)
-    for (int p = outer[j]; p < outer[j + 1]; ++p)
-      if (inner[p] >= j) ++cptr[U(std::min(npos[U(inner[p])], npos[U(j)])) + 1];
+  for (int v = 0; v < n; ++v) cptr[U(npos[U(v)]) + 1] += dsrc[U(v)] >= 0;
+  for (int q = 0; q < static_cast<int>(ridx.size()); ++q) ++cptr[U(newpos[U(ridx[U(q)])]) + 1];
   for (int j = 0; j < n; ++j) cptr[U(j) + 1] += cptr[U(j)];
   cidx.resize(U(cptr[U(n)]));
   csrc.resize(cidx.size());
   {
     std::vector<int> fill(cptr.begin(), cptr.end() - 1);
-    for (int j = 0; j < n; ++j)
-      for (int p = outer[j]; p < outer[j + 1]; ++p)
-        if (inner[p] >= j) {
-          const int a = npos[U(inner[p])], b = npos[U(j)];
-          const int q = fill[U(std::min(a, b))]++;
-          cidx[U(q)] = std::max(a, b);
-          csrc[U(q)] = p;
-        }
+    for (int v = 0; v < n; ++v)
+      if (dsrc[U(v)] >= 0) {
+        const int c = npos[U(v)];
+        cidx[U(fill[U(c)])] = c;
+        csrc[U(fill[U(c)]++)] = dsrc[U(v)];
+      }
+    for (int k = 0; k < n; ++k) {
+      const int kp = post[U(k)];
+      for (int q = rptr[U(kp)]; q < rptr[U(kp) + 1]; ++q) {
+        const int c = newpos[U(ridx[U(q)])];
+        cidx[U(fill[U(c)])] = k;
+        csrc[U(fill[U(c)]++)] = rsrc[U(q)];
+      }
+    }
   }
   // Children of each column (ascending).
   std::vector<int> kptr(U(n) + 1, 0), kids;
@@ -399,6 +411,7 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
   // below its columns, from A's column and the children's update rows: O(nnz(A) + the
   // supernodal structure), never touching every entry of L.
   std::vector<int> fs_first, fs_below_ptr{0}, fs_below, col_f(U(n)), mark(U(n), -1);
+  std::vector<int> run, merged;
   int skip = 0;  // leading below-rows of the open supernode absorbed as its columns
   for (int j = 0; j < n; ++j) {
     const int cur = static_cast<int>(fs_first.size()) - 1;
@@ -430,6 +443,7 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
     col_f[U(j)] = s;
     const std::size_t begin = fs_below.size();
     mark[U(j)] = s;
+    // Sorted runs (A's column, then each child's new rows) merged one by one.
     for (int p = cptr[U(j)]; p < cptr[U(j) + 1]; ++p) {
       const int r = cidx[U(p)];
       if (mark[U(r)] != s) {
@@ -439,20 +453,20 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
     }
     for (int q = kptr[U(j)]; q < kptr[U(j) + 1]; ++q) {
       const int sc = col_f[U(kids[U(q)])];
+      run.clear();
       for (int t = fs_below_ptr[U(sc)]; t < fs_below_ptr[U(sc) + 1]; ++t) {
         const int r = fs_below[U(t)];
         if (mark[U(r)] != s) {
           mark[U(r)] = s;
-          fs_below.push_back(r);
+          run.push_back(r);
         }
       }
-    }
-    // Insertion sort: the list is a concatenation of sorted runs (the children's), short.
-    for (std::size_t a = begin + 1; a < fs_below.size(); ++a) {
-      const int v = fs_below[a];
-      std::size_t b = a;
-      for (; b > begin && fs_below[b - 1] > v; --b) fs_below[b] = fs_below[b - 1];
-      fs_below[b] = v;
+      if (run.empty()) continue;
+      const auto b0 = fs_below.begin() + static_cast<std::ptrdiff_t>(begin);
+      merged.resize(static_cast<std::size_t>(fs_below.end() - b0) + run.size());
+      std::merge(b0, fs_below.end(), run.begin(), run.end(), merged.begin());
+      fs_below.resize(begin);
+      fs_below.insert(fs_below.end(), merged.begin(), merged.end());
     }
   }
   const int nf = static_cast<int>(fs_first.size());

@@ -339,8 +339,11 @@ class LaplaceBeltramiSolver {
   void factor(const VertexMatrix& X) {
     Eigen::SparseMatrix<double> A = C_;
     for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= sigma_ * area_[i];
+    // The supernodal backend may factor on as many threads as the solves use (solve_threads).
+    const int threads = opts_.solve_threads > 0 ? opts_.solve_threads
+                                                : (std::thread::hardware_concurrency() >= 2 ? 2 : 1);
     ldlt_ = std::make_unique<SparseLdlt>(A, analyse_ordering(A, X, opts_.ordering, opts_.backend),
-                                         "laplace_beltrami_eigs (C - sigma R)", opts_.backend);
+                                         "laplace_beltrami_eigs (C - sigma R)", opts_.backend, threads);
   }
 
   void solve_dense(int nev, std::vector<double>& vals, std::vector<Eigen::VectorXd>& vecs) const {
