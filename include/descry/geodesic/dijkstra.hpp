@@ -13,9 +13,9 @@
 /// Performance notes (why the data structures are as they are):
 /// - the graph is stored once, in CSR form, with the edge lengths precomputed next to the target
 ///   indices (one sequential stream per settled vertex);
-/// - vertices are renumbered internally in breadth-first order so that the vertices a wavefront
-///   touches are close in memory (subdivided and scanned meshes are often stored in an order with
-///   poor locality); results are mapped back to the caller's numbering;
+/// - vertices are renumbered internally along a Morton (Z-order) curve of their positions so that
+///   the vertices a wavefront touches are close in memory (subdivided and scanned meshes are often
+///   stored in an order with poor locality); results are mapped back to the caller's numbering;
 /// - the priority queue is a 4-ary heap of (key, vertex) entries without decrease-key: a vertex
 ///   whose distance improves is pushed again and the stale entry is skipped when popped. On a
 ///   surface a vertex improves only ~0.1 times after its first label, so this costs ~10% extra
@@ -72,8 +72,9 @@ enum class DijkstraHeap {
 
 /// Options of `DijkstraGeodesics`.
 struct DijkstraOptions {
-  /// Renumber vertices internally in breadth-first order for memory locality. Results are always
-  /// in the caller's numbering; this only changes speed.
+  /// Renumber vertices internally along a Morton curve of their positions, for memory locality.
+  /// Results are always in the caller's numbering; this only changes speed (and, among exactly
+  /// equally short alternatives, which predecessor a tree keeps).
   bool reorder_vertices = true;
   /// Priority queue implementation; all give identical distances.
   DijkstraHeap heap = DijkstraHeap::quaternary;
@@ -153,7 +154,9 @@ class DijkstraGeodesics {
   explicit DijkstraGeodesics(const M& mesh, Options opts = {}) : opts_(opts) {
     const MeshAdjacency adj = build_adjacency(mesh);
     nv_ = adj.num_vertices;
-    build_order(adj);
+    std::vector<Vector3> p(static_cast<std::size_t>(nv_));
+    for (Index v = 0; v < nv_; ++v) p[v] = Vector3(position(mesh, v));
+    build_order(p);
     // CSR in internal order with contiguous weights.
     offsets_.assign(static_cast<std::size_t>(nv_) + 1, 0);
     for (Index i = 0; i < nv_; ++i) {
@@ -162,8 +165,6 @@ class DijkstraGeodesics {
     }
     targets_.resize(adj.vertex_neighbors.size());
     weights_.resize(adj.vertex_neighbors.size());
-    std::vector<Vector3> p(static_cast<std::size_t>(nv_));
-    for (Index v = 0; v < nv_; ++v) p[v] = Vector3(position(mesh, v));
     for (Index i = 0; i < nv_; ++i) {
       const Index v = new_to_old_[i];
       Index k = offsets_[i];
@@ -267,29 +268,43 @@ class DijkstraGeodesics {
 #endif
   }
 
-  void build_order(const MeshAdjacency& adj) {
+  // Internal numbering: Morton (Z-order) of the positions quantised to 2^21 cells per axis of the
+  // bounding cube. Edges are short, so graph neighbours share most leading bits; unlike the
+  // breadth-first order used before (rings around one seed: long thin strips of consecutive
+  // ids), a run of consecutive ids is a compact patch at every scale, which is what a wavefront
+  // from an arbitrary source sweeps through. Measured against breadth-first in one run: 2-9%
+  // faster per source on the icospheres of 41K-655K vertices, unchanged (within 2%) on the
+  // others. A Hilbert curve measured the same as Morton within noise; Morton is simpler.
+  void build_order(const std::vector<Vector3>& p) {
     new_to_old_.resize(static_cast<std::size_t>(nv_));
-    old_to_new_.assign(static_cast<std::size_t>(nv_), -1);
-    if (!opts_.reorder_vertices) {
+    old_to_new_.resize(static_cast<std::size_t>(nv_));
+    if (!opts_.reorder_vertices || nv_ == 0) {
       for (Index v = 0; v < nv_; ++v) new_to_old_[v] = old_to_new_[v] = v;
       return;
     }
-    // Breadth-first numbering, one component after the other (seeded at the lowest unnumbered
-    // vertex), so that graph neighbours get nearby ids.
-    Index next = 0;
-    for (Index seed = 0; seed < nv_; ++seed) {
-      if (old_to_new_[seed] != -1) continue;
-      Index head = next;
-      old_to_new_[seed] = next;
-      new_to_old_[next++] = seed;
-      while (head < next) {
-        const Index v = new_to_old_[head++];
-        for (Index w : adj.neighbors(v))
-          if (old_to_new_[w] == -1) {
-            old_to_new_[w] = next;
-            new_to_old_[next++] = w;
-          }
-      }
+    Vector3 lo = p[0], hi = p[0];
+    for (const Vector3& q : p) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    const double ext = (hi - lo).maxCoeff();
+    const double scale = ext > 0 ? 2097151.0 / ext : 0.0;  // 2^21 - 1: three coordinates in 63 bits
+    auto spread = [](std::uint64_t x) {  // bit i of x moves to bit 3i
+      x &= 0x1fffff;
+      x = (x | x << 32) & 0x1f00000000ffffULL;
+      x = (x | x << 16) & 0x1f0000ff0000ffULL;
+      x = (x | x << 8) & 0x100f00f00f00f00fULL;
+      x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+      x = (x | x << 2) & 0x1249249249249249ULL;
+      return x;
+    };
+    auto cell = [&](double c, double l) { return static_cast<std::uint64_t>(std::min((c - l) * scale, 2097151.0)); };
+    std::vector<std::pair<std::uint64_t, Index>> key(p.size());
+    for (Index v = 0; v < nv_; ++v) {
+      const Vector3& q = p[v];
+      key[v] = {spread(cell(q.x(), lo.x())) | spread(cell(q.y(), lo.y())) << 1 | spread(cell(q.z(), lo.z())) << 2, v};
+    }
+    std::sort(key.begin(), key.end());  // ties (equal cells) by the caller's id: deterministic
+    for (Index i = 0; i < nv_; ++i) {
+      new_to_old_[i] = key[i].second;
+      old_to_new_[key[i].second] = i;
     }
   }
 
