@@ -239,8 +239,11 @@ struct SupernodalSymbolic {
   /// supernode s with aptr[s] <= q < aptr[s+1].
   std::vector<int> aptr, asrc, adst;
   /// The column form's structure (unit L without its diagonal, amalgamation zeros left out):
-  /// column j has rows rowidx[colptr[j] ..], found at lrow[..] in its supernode's block column.
-  std::vector<int> colptr, rowidx, lrow;
+  /// column j has rows rowidx[colptr[j] ..]. Column j lies in the maximal (unamalgamated)
+  /// supernode col_part[j], which ends before column part_end[..]: its entries are rows
+  /// j+1 .. part_end - 1, then the part's rows below, at positions part_lpos[part_ptr[..] ..]
+  /// of the block column.
+  std::vector<int> colptr, rowidx, col_part, part_end, part_ptr, part_lpos;
   /// A's pattern, to check that a matrix given to supernodal_factor() has it.
   std::vector<int> a_outer, a_inner;
   /// Structural non-zeros of L below the diagonal (no amalgamation zeros: Eigen's count), the
@@ -536,7 +539,7 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
   }
 
   // The column form's structure without amalgamation zeros: column j of maximal part f has
-  // rows j+1 .. last(f) and f's rows below; lrow = their positions in the supernode's block.
+  // rows j+1 .. last(f) and f's rows below.
   std::vector<int> relpos(U(n), -1);
   S.colptr.assign(U(n) + 1, 0);
   for (int s = 0; s < nf; ++s)
@@ -544,20 +547,19 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
       S.colptr[U(j) + 1] = fs_first[U(s) + 1] - 1 - j + m_below[U(s)];
   for (int j = 0; j < n; ++j) S.colptr[U(j) + 1] += S.colptr[U(j)];
   S.rowidx.resize(U(S.colptr[U(n)]));
-  S.lrow.resize(S.rowidx.size());
+  S.col_part = col_f;
+  S.part_end.assign(fs_first.begin() + 1, fs_first.end());
+  S.part_ptr = fs_below_ptr;
+  S.part_lpos.resize(fs_below.size());
   for (int s = 0; s < ns; ++s) {
     for (int t = S.pi[U(s)]; t < S.pi[U(s) + 1]; ++t) relpos[U(S.rows[U(t)])] = t - S.pi[U(s)];
+    for (int f = col_f[U(S.super[U(s)])]; f < nf && fs_first[U(f)] < S.super[U(s) + 1]; ++f)
+      for (int t = fs_below_ptr[U(f)]; t < fs_below_ptr[U(f) + 1]; ++t) S.part_lpos[U(t)] = relpos[U(fs_below[U(t)])];
     for (int j = S.super[U(s)]; j < S.super[U(s) + 1]; ++j) {
       const int f = col_f[U(j)];
-      int q = S.colptr[U(j)];
-      for (int r = j + 1; r < fs_first[U(f) + 1]; ++r, ++q) {
-        S.rowidx[U(q)] = r;
-        S.lrow[U(q)] = relpos[U(r)];
-      }
-      for (int t = fs_below_ptr[U(f)]; t < fs_below_ptr[U(f) + 1]; ++t, ++q) {
-        S.rowidx[U(q)] = fs_below[U(t)];
-        S.lrow[U(q)] = relpos[U(fs_below[U(t)])];
-      }
+      int* out = S.rowidx.data() + S.colptr[U(j)];
+      for (int r = j + 1; r < fs_first[U(f) + 1]; ++r) *out++ = r;
+      out = std::copy(fs_below.begin() + fs_below_ptr[U(f)], fs_below.begin() + fs_below_ptr[U(f) + 1], out);
     }
   }
 
@@ -676,7 +678,8 @@ inline bool supernodal_front_small(double* L, int nr, int nc, double* W) {
       for (int i = j; i < nr; ++i) Lj[i] -= Lp[i] * f;
     }
     const double d = Lj[j];
-    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    // isfinite first: an ordered comparison with a NaN raises FE_INVALID (trapped in tests).
+    if (!std::isfinite(d) || d <= 0.0) return false;
     const double l = std::sqrt(d), inv = 1.0 / l;
     Lj[j] = l;
     for (int i = j + 1; i < nr; ++i) Lj[i] *= inv;
@@ -708,7 +711,7 @@ inline bool supernodal_front_large(double* L, int nr, int nc, double* W) {
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(L11);
   if (llt.info() != Eigen::Success) return false;
   for (int j = 0; j < nc; ++j)
-    if (!(L11(j, j) > 0.0) || !std::isfinite(L11(j, j))) return false;
+    if (!std::isfinite(L11(j, j)) || L11(j, j) <= 0.0) return false;
   if (m == 0) return true;
   auto L21 = block.bottomRows(m);
   L11.triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(L21);
@@ -811,9 +814,12 @@ inline detail::ColumnFactor supernodal_factor(const SupernodalSymbolic& S, const
     for (int jj = 0; jj < nc; ++jj) {
       const double* col = L + static_cast<std::ptrdiff_t>(jj) * nr;
       const double inv = 1.0 / col[jj];
-      F.inv_d[static_cast<Sz>(k1 + jj)] = inv * inv;
-      for (int k = S.colptr[static_cast<Sz>(k1 + jj)]; k < S.colptr[static_cast<Sz>(k1 + jj) + 1]; ++k)
-        F.val[static_cast<Sz>(k)] = col[S.lrow[static_cast<Sz>(k)]] * inv;
+      const auto j = static_cast<Sz>(k1 + jj);
+      F.inv_d[j] = inv * inv;
+      double* out = F.val.data() + S.colptr[j];
+      const auto f = static_cast<Sz>(S.col_part[j]);
+      for (int r = jj + 1, e = S.part_end[f] - k1; r < e; ++r) *out++ = col[r] * inv;
+      for (int t = S.part_ptr[f]; t < S.part_ptr[f + 1]; ++t) *out++ = col[S.part_lpos[static_cast<Sz>(t)]] * inv;
     }
     return true;
   };
