@@ -139,6 +139,19 @@ TEST_SUITE("geodesic") {
     }
   }
 
+  TEST_CASE("dijkstra: all vertices at one point (zero bounding box: the internal order degenerates)") {
+    EigenMesh m = test::icosphere(1);
+    m.V.rowwise() = Eigen::RowVector3d(2.0, -1.0, 0.5);
+    for (const DijkstraOptions& o : all_options()) {
+      const DijkstraGeodesics dj(m, o);
+      const VertexField d = dj.distance(std::array<Index, 1>{3});
+      CHECK(d == VertexField::Zero(m.V.rows()));
+      const DijkstraTree t = dj.shortest_path_tree(std::array<Index, 1>{3});
+      CHECK(t.predecessor[3] == -1);
+      check_tree(m, t, {3});
+    }
+  }
+
   TEST_CASE("dijkstra: every vertex a source (the heap grows past its initial storage)") {
     const auto m = test::icosphere(3);
     const auto nv = static_cast<Index>(m.V.rows());

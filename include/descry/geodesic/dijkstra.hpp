@@ -22,11 +22,10 @@
 ///   pops, while decrease-key would make every heap move write the moved vertex's heap position
 ///   into its (randomly placed) per-vertex slot. The heap holds the wavefront (O(sqrt N)
 ///   entries, a few KB, cache resident) and the only per-vertex data on the hot path is the
-///   distance (8 bytes); the adjacency row of the next vertex is prefetched while the current one
-///   is relaxed. Measured 10-25% faster per source
-///   than the 4-ary decrease-key heap on the bench meshes (bench_geodesic, same run). The
-///   decrease-key heap, a lazy binary heap and a radix heap stay selectable (DijkstraHeap);
-///   the last two were about 1.5x and 1.4x slower than the decrease-key heap;
+///   distance (8 bytes); the adjacency row of the next vertex is prefetched while the current
+///   one is relaxed. Measured in one run (bench_geodesic) 1.1-1.4x faster per source than the
+///   4-ary decrease-key heap, which stays selectable (DijkstraHeap) with a lazy binary heap and
+///   a radix heap (both slower than the decrease-key heap: about 1.5x and 1.4x);
 /// - distances are bit-identical across heaps and vertex orders: with non-negative weights and
 ///   round-to-nearest, fl(d + w) is monotone and >= d, so the labels are the unique fixed point
 ///   d[v] = min_u fl(d[u] + w(u, v)), whatever order ties are popped in. Predecessors can differ
@@ -348,7 +347,7 @@ class DijkstraGeodesics {
     Index* pred = kPred ? ws.pred_.data() : nullptr;
     std::vector<Entry>& hv = ws.qheap_;
     if (hv.size() < 64) hv.assign(64, Entry{});
-    auto cap = static_cast<Index>(hv.size());
+    std::size_t cap = hv.size();
     Entry* heap = hv.data();
     Index size = 0;
     const Index* off = offsets_.data();
@@ -356,8 +355,8 @@ class DijkstraGeodesics {
     const double* wgt = weights_.data();
 
     auto push = [&](Entry e) {
-      if (size == cap) {  // rare: the heap keeps its storage between queries
-        std::vector<Entry> bigger(2 * static_cast<std::size_t>(cap));
+      if (static_cast<std::size_t>(size) == cap) {  // rare: the storage is kept between queries
+        std::vector<Entry> bigger(2 * cap);
         Entry* nb = bigger.data();
         std::copy(heap, heap + size, nb);
         hv.swap(bigger);
