@@ -74,21 +74,31 @@ std::vector<DijkstraOptions> all_options() {
   return out;
 }
 
-// Every tree path, summed from its source in floating point, gives the distance exactly.
+// Every tree edge realises its distance exactly: d[v] == fl(d[pred v] + |pred v - v|), and the
+// sources have no predecessor. By induction along a path (the path sums in the same order as the
+// search), every tree path summed from its source gives the distance bit for bit; that is also
+// checked directly on a sample of vertices.
 void check_tree(const EigenMesh& m, const DijkstraTree& t, const std::vector<Index>& sources) {
   const auto nv = static_cast<Index>(m.V.rows());
   Index bad = 0;
   for (Index v = 0; v < nv; ++v) {
-    const auto path = tree_path(t, v);
-    if (path.empty()) {
-      bad += std::isfinite(t.distance[v]) ? 1 : 0;
-      continue;
-    }
-    double len = 0;
-    for (std::size_t i = 1; i < path.size(); ++i) len += edge_length(m, path[i - 1], path[i]);
-    bad += (len == t.distance[v] && std::find(sources.begin(), sources.end(), path.front()) != sources.end()) ? 0 : 1;
+    const Index p = t.predecessor[v];
+    const bool source = std::find(sources.begin(), sources.end(), v) != sources.end();
+    if (source) bad += (p == -1 && t.distance[v] == 0.0) ? 0 : 1;
+    else if (std::isfinite(t.distance[v]))
+      bad += (p >= 0 && t.distance[p] + edge_length(m, p, v) == t.distance[v]) ? 0 : 1;
+    else
+      bad += p == -1 ? 0 : 1;
   }
   CHECK(bad == 0);
+  for (Index v = 0; v < nv; v += 1 + nv / 16) {
+    const auto path = tree_path(t, v);
+    if (path.empty()) continue;
+    double len = 0;
+    for (std::size_t i = 1; i < path.size(); ++i) len += edge_length(m, path[i - 1], path[i]);
+    CHECK(len == t.distance[v]);
+    CHECK(std::find(sources.begin(), sources.end(), path.front()) != sources.end());
+  }
 }
 
 // Grid with a duplicated vertex: zero-length edges and many exactly equal path lengths (ties).
@@ -117,13 +127,16 @@ TEST_SUITE("geodesic") {
       CAPTURE(name);
       const auto nv = static_cast<Index>(m.V.rows());
       const std::vector<std::vector<Index>> source_sets{{0}, {nv / 3}, {nv - 1, 5, nv / 2}};
+      std::vector<VertexField> refs;
+      for (const auto& src : source_sets) refs.push_back(reference(m, src));
       for (const DijkstraOptions& o : all_options()) {
         CAPTURE(static_cast<int>(o.heap));
         CAPTURE(o.reorder_vertices);
         const DijkstraGeodesics dj(m, o);
         DijkstraGeodesics::Workspace ws;  // reused across queries on purpose
-        for (const auto& src : source_sets) {
-          const VertexField ref = reference(m, src);
+        for (std::size_t q = 0; q < source_sets.size(); ++q) {
+          const auto& src = source_sets[q];
+          const VertexField& ref = refs[q];
           CHECK(dj.distance(src, infinity, ws) == ref);
           const DijkstraTree t = dj.shortest_path_tree(src, infinity, ws);
           CHECK(t.distance == ref);
