@@ -79,8 +79,7 @@ inline bool split_forest(int ns, const std::vector<int>& parent, std::vector<dou
   bins[0].clear();
   bins[1].clear();
   top.clear();
-  std::vector<int> first(static_cast<std::size_t>(ns));
-  std::vector<std::vector<int>> children(static_cast<std::size_t>(ns));
+  std::vector<int> first(static_cast<std::size_t>(ns)), cptr(static_cast<std::size_t>(ns) + 1, 0), child;
   std::vector<int> frontier;
   for (int s = 0; s < ns; ++s) first[s] = s;
   for (int s = 0; s < ns; ++s) {
@@ -90,18 +89,25 @@ inline bool split_forest(int ns, const std::vector<int>& parent, std::vector<dou
     }
     work[parent[s]] += work[s];
     first[parent[s]] = std::min(first[parent[s]], first[s]);
-    children[parent[s]].push_back(s);
+    ++cptr[parent[s] + 1];
+  }
+  for (int s = 0; s < ns; ++s) cptr[s + 1] += cptr[s];
+  child.resize(static_cast<std::size_t>(cptr[ns]));
+  {
+    std::vector<int> fill(cptr.begin(), cptr.end() - 1);
+    for (int s = 0; s < ns; ++s)
+      if (parent[s] >= 0) child[fill[parent[s]]++] = s;
   }
   // Expand the heaviest subtree into its children while it outweighs the rest.
   for (int guard = 0; guard < 256; ++guard) {
     double total = 0.0;
     for (int s : frontier) total += work[s];
     auto heavy = std::max_element(frontier.begin(), frontier.end(), [&](int x, int y) { return work[x] < work[y]; });
-    if (heavy == frontier.end() || work[*heavy] <= 0.5 * total || children[*heavy].empty()) break;
+    if (heavy == frontier.end() || work[*heavy] <= 0.5 * total || cptr[*heavy] == cptr[*heavy + 1]) break;
     const int h = *heavy;
     frontier.erase(heavy);
     top.push_back(h);
-    for (int c : children[h]) frontier.push_back(c);
+    for (int q = cptr[h]; q < cptr[h + 1]; ++q) frontier.push_back(child[q]);
   }
   std::stable_sort(frontier.begin(), frontier.end(), [&](int x, int y) { return work[x] > work[y]; });
   std::array<double, 2> load{0.0, 0.0};
@@ -415,6 +421,7 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
   // supernodal structure), never touching every entry of L.
   std::vector<int> fs_first, fs_below_ptr{0}, fs_below, col_f(U(n)), mark(U(n), -1);
   std::vector<int> run, merged;
+  fs_below.reserve(2 * cidx.size());
   int skip = 0;  // leading below-rows of the open supernode absorbed as its columns
   for (int j = 0; j < n; ++j) {
     const int cur = static_cast<int>(fs_first.size()) - 1;
@@ -465,11 +472,12 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
         }
       }
       if (run.empty()) continue;
-      const auto b0 = fs_below.begin() + static_cast<std::ptrdiff_t>(begin);
-      merged.resize(static_cast<std::size_t>(fs_below.end() - b0) + run.size());
-      std::merge(b0, fs_below.end(), run.begin(), run.end(), merged.begin());
+      const std::size_t have = fs_below.size() - begin, need = have + run.size();
+      if (merged.size() < need) merged.resize(2 * need);
+      std::merge(fs_below.begin() + static_cast<std::ptrdiff_t>(begin), fs_below.end(), run.begin(), run.end(),
+                 merged.begin());
       fs_below.resize(begin);
-      fs_below.insert(fs_below.end(), merged.begin(), merged.end());
+      fs_below.insert(fs_below.end(), merged.begin(), merged.begin() + static_cast<std::ptrdiff_t>(need));
     }
   }
   const int nf = static_cast<int>(fs_first.size());
