@@ -4,16 +4,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <limits>
-#include <memory>
-#include <string>
-#include <vector>
-
 #include <descry/io/read_mesh.hpp>
 #include <descry/linalg/cotan_laplacian.hpp>
 #include <descry/linalg/mass_matrix.hpp>
 #include <descry/linalg/sparse_ldlt.hpp>
 #include <descry/linalg/supernodal_cholesky.hpp>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "support/meshes.hpp"
 
@@ -46,7 +45,8 @@ SymmetricPermutation identity(Eigen::Index n) {
 }
 
 bool bit_identical(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 }  // namespace supernodal_test
@@ -57,7 +57,8 @@ using supernodal_test::identity;
 using supernodal_test::rhs;
 
 TEST_SUITE("spectral") {
-  TEST_CASE("supernodal LDL^T: same solutions and the same structural fill as Eigen's on cotangent matrices") {
+  TEST_CASE(
+      "supernodal LDL^T: same solutions and the same structural fill as Eigen's on cotangent matrices") {
     struct Case {
       const char* name;
       EigenMesh mesh;
@@ -88,7 +89,8 @@ TEST_SUITE("spectral") {
     }
   }
 
-  TEST_CASE("supernodal analysis: supernodes tile the columns, post-ordered, rows sorted, parents above children") {
+  TEST_CASE(
+      "supernodal analysis: supernodes tile the columns, post-ordered, rows sorted, parents above children") {
     const auto m = test::torus(40, 16);
     const auto A = supernodal_test::shifted_laplacian(m, 0.1);
     const SupernodalSymbolic S = supernodal_analysis(A, amd_ordering(A));
@@ -224,7 +226,8 @@ TEST_SUITE("spectral") {
     const Eigen::Index n1 = A1.rows(), n = n1 + A2.rows();
     std::vector<Eigen::Triplet<double>> t;
     for (int k = 0; k < A1.outerSize(); ++k)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(A1, k); it; ++it) t.emplace_back(it.row(), it.col(), it.value());
+      for (Eigen::SparseMatrix<double>::InnerIterator it(A1, k); it; ++it)
+        t.emplace_back(it.row(), it.col(), it.value());
     for (int k = 0; k < A2.outerSize(); ++k)
       for (Eigen::SparseMatrix<double>::InnerIterator it(A2, k); it; ++it)
         t.emplace_back(it.row() + n1, it.col() + n1, it.value());

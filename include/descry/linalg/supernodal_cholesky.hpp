@@ -33,7 +33,6 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -57,7 +56,8 @@ namespace detail {
 /// independent, and one running sum made the backward substitution wait on its additions
 /// (four: ~30% faster backward substitutions on 10K-160K-vertex factors, measured). The
 /// summation order is fixed, so the result does not vary between calls.
-inline double sub_sparse_dot(double s, const int* idx, const double* val, int begin, int end, const double* y) {
+inline double sub_sparse_dot(double s, const int* idx, const double* val, int begin, int end,
+                             const double* y) {
   double s1 = 0.0, s2 = 0.0, s3 = 0.0;
   int k = begin;
   for (; k + 3 < end; k += 4) {
@@ -102,7 +102,8 @@ inline bool split_forest(int ns, const std::vector<int>& parent, std::vector<dou
   for (int guard = 0; guard < 256; ++guard) {
     double total = 0.0;
     for (int s : frontier) total += work[s];
-    auto heavy = std::max_element(frontier.begin(), frontier.end(), [&](int x, int y) { return work[x] < work[y]; });
+    auto heavy =
+        std::max_element(frontier.begin(), frontier.end(), [&](int x, int y) { return work[x] < work[y]; });
     if (heavy == frontier.end() || work[*heavy] <= 0.5 * total || cptr[*heavy] == cptr[*heavy + 1]) break;
     const int h = *heavy;
     frontier.erase(heavy);
@@ -255,8 +256,8 @@ struct SupernodalSymbolic {
   /// Structural non-zeros of L below the diagonal (no amalgamation zeros: Eigen's count), the
   /// explicit zeros added by amalgamation, and the dense flops of the factorisation.
   double nonzeros = 0.0, padding = 0.0, flops = 0.0;
-  /// Largest update matrix and largest block of L (entries), and the update-stack size each schedule needs: [0] for
-  /// one thread, [1], [2] for the two bins, [3] for the top after them.
+  /// Largest update matrix and largest block of L (entries), and the update-stack size each schedule needs:
+  /// [0] for one thread, [1], [2] for the two bins, [3] for the top after them.
   std::int64_t max_update = 0, max_front = 0;
   std::array<std::int64_t, 4> stack_need{0, 0, 0, 0};
   /// Two-thread schedule: bins of supernode ranges [first, last + 1) and the top supernodes;
@@ -279,9 +280,10 @@ struct SupernodalAmalgamation {
 /// \param A symmetric, square, column-major; only its lower triangle (row >= column) is read.
 /// \param P P.indices()[v] = elimination position of vertex v (e.g. amd_ordering(A)).
 /// \throws InvalidArgument on a size mismatch.
-inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>& A,
-                                              const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>& P,
-                                              const SupernodalAmalgamation& relax = {}) {
+inline SupernodalSymbolic supernodal_analysis(
+    const Eigen::SparseMatrix<double>& A,
+    const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>& P,
+    const SupernodalAmalgamation& relax = {}) {
   if (A.rows() != A.cols() || P.size() != A.rows())
     throw InvalidArgument("supernodal_analysis: matrix and permutation sizes differ");
   Eigen::SparseMatrix<double> compressed;
@@ -474,8 +476,8 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
       if (run.empty()) continue;
       const std::size_t have = fs_below.size() - begin, need = have + run.size();
       if (merged.size() < need) merged.resize(2 * need);
-      std::merge(fs_below.begin() + static_cast<std::ptrdiff_t>(begin), fs_below.end(), run.begin(), run.end(),
-                 merged.begin());
+      std::merge(fs_below.begin() + static_cast<std::ptrdiff_t>(begin), fs_below.end(), run.begin(),
+                 run.end(), merged.begin());
       fs_below.resize(begin);
       fs_below.insert(fs_below.end(), merged.begin(), merged.begin() + static_cast<std::ptrdiff_t>(need));
     }
@@ -535,7 +537,8 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
     const int nc = S.super[U(s) + 1] - S.super[U(s)], nr = nc + below[U(s)];
     S.pi[U(s) + 1] = S.pi[U(s)] + nr;
     const double m = below[U(s)];
-    S.flops += nc * (nc + 1.0) * (2.0 * nc + 1.0) / 6.0 + nc * (nc + 1.0) / 2.0 * m + (nc + 1.0) * m * (m + 1.0) / 2.0;
+    S.flops += nc * (nc + 1.0) * (2.0 * nc + 1.0) / 6.0 + nc * (nc + 1.0) / 2.0 * m +
+               (nc + 1.0) * m * (m + 1.0) / 2.0;
   }
   S.rows.resize(U(S.pi[U(ns)]));
   for (int s = 0; s < ns; ++s) {
@@ -562,7 +565,8 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
   for (int s = 0; s < ns; ++s) {
     for (int t = S.pi[U(s)]; t < S.pi[U(s) + 1]; ++t) relpos[U(S.rows[U(t)])] = t - S.pi[U(s)];
     for (int f = col_f[U(S.super[U(s)])]; f < nf && fs_first[U(f)] < S.super[U(s) + 1]; ++f)
-      for (int t = fs_below_ptr[U(f)]; t < fs_below_ptr[U(f) + 1]; ++t) S.part_lpos[U(t)] = relpos[U(fs_below[U(t)])];
+      for (int t = fs_below_ptr[U(f)]; t < fs_below_ptr[U(f) + 1]; ++t)
+        S.part_lpos[U(t)] = relpos[U(fs_below[U(t)])];
     for (int j = S.super[U(s)]; j < S.super[U(s) + 1]; ++j) {
       const int f = col_f[U(j)];
       int* out = S.rowidx.data() + S.colptr[U(j)];
@@ -616,7 +620,8 @@ inline SupernodalSymbolic supernodal_analysis(const Eigen::SparseMatrix<double>&
   for (int s = 0; s < ns; ++s) {
     const std::int64_t m = below[U(s)];
     S.max_update = std::max(S.max_update, m * m);
-    S.max_front = std::max(S.max_front, static_cast<std::int64_t>(S.pi[U(s) + 1] - S.pi[U(s)]) * (S.super[U(s) + 1] - S.super[U(s)]));
+    S.max_front = std::max(S.max_front, static_cast<std::int64_t>(S.pi[U(s) + 1] - S.pi[U(s)]) *
+                                            (S.super[U(s) + 1] - S.super[U(s)]));
     const double nc = S.super[U(s) + 1] - S.super[U(s)];
     work[U(s)] = nc * nc * nc / 3.0 + nc * nc * m + nc * static_cast<double>(m * m) + (nc + m) * (nc + m);
   }
@@ -663,8 +668,9 @@ inline constexpr std::int64_t kSupernodalSmallFront = 1024;
 
 /// y[i] -= a0[i] f0 + a1[i] f1 + a2[i] f2 + a3[i] f3 for i in [begin, end): four columns per
 /// pass over y, so y is loaded and stored once per four multiply-adds.
-inline void sub_four_columns(double* y, const double* a0, const double* a1, const double* a2, const double* a3,
-                             double f0, double f1, double f2, double f3, int begin, int end) {
+inline void sub_four_columns(double* y, const double* a0, const double* a1, const double* a2,
+                             const double* a3, double f0, double f1, double f2, double f3, int begin,
+                             int end) {
   for (int i = begin; i < end; ++i) y[i] -= (a0[i] * f0 + a1[i] * f1) + (a2[i] * f2 + a3[i] * f3);
 }
 
@@ -678,8 +684,8 @@ inline bool supernodal_front_small(double* L, int nr, int nc, double* W) {
     double* Lj = col(j);
     int p = 0;
     for (; p + 4 <= j; p += 4)
-      sub_four_columns(Lj, col(p), col(p + 1), col(p + 2), col(p + 3), col(p)[j], col(p + 1)[j], col(p + 2)[j],
-                       col(p + 3)[j], j, nr);
+      sub_four_columns(Lj, col(p), col(p + 1), col(p + 2), col(p + 3), col(p)[j], col(p + 1)[j],
+                       col(p + 2)[j], col(p + 3)[j], j, nr);
     for (; p < j; ++p) {
       const double* Lp = col(p);
       const double f = Lp[j];
@@ -739,7 +745,8 @@ inline bool supernodal_front_large(double* L, int nr, int nc, double* W) {
 /// \returns the factor in the column form L D L^T (unit L without its diagonal, D^{-1}).
 /// \throws NumericalError "... not positive definite" on a non-positive (or non-finite) pivot;
 ///         InvalidArgument if A's pattern is not the analysed one.
-inline detail::ColumnFactor supernodal_factor(const SupernodalSymbolic& S, const Eigen::SparseMatrix<double>& A,
+inline detail::ColumnFactor supernodal_factor(const SupernodalSymbolic& S,
+                                              const Eigen::SparseMatrix<double>& A,
                                               const std::string& who = "supernodal_factor", int threads = 1) {
   Eigen::SparseMatrix<double> compressed;
   const Eigen::SparseMatrix<double>* Ap = &A;
@@ -769,7 +776,8 @@ inline detail::ColumnFactor supernodal_factor(const SupernodalSymbolic& S, const
   // Stacks: [0] for one thread, or [0], [1] for the bins and [2] for the top.
   std::array<std::vector<double>, 3> stacks;
   if (parallel) {
-    for (int b = 0; b < 3; ++b) stacks[static_cast<Sz>(b)].resize(static_cast<Sz>(S.stack_need[static_cast<Sz>(b) + 1]));
+    for (int b = 0; b < 3; ++b)
+      stacks[static_cast<Sz>(b)].resize(static_cast<Sz>(S.stack_need[static_cast<Sz>(b) + 1]));
   } else {
     stacks[0].resize(static_cast<Sz>(S.stack_need[0]));
   }
@@ -795,7 +803,8 @@ inline detail::ColumnFactor supernodal_factor(const SupernodalSymbolic& S, const
       const int c = S.child[static_cast<Sz>(q)];
       const int ncc = S.super[static_cast<Sz>(c) + 1] - S.super[static_cast<Sz>(c)];
       const int mc = S.pi[static_cast<Sz>(c) + 1] - S.pi[static_cast<Sz>(c)] - ncc;
-      const double* Uc = stacks[static_cast<Sz>(upd_stack[static_cast<Sz>(c)])].data() + upd_at[static_cast<Sz>(c)];
+      const double* Uc =
+          stacks[static_cast<Sz>(upd_stack[static_cast<Sz>(c)])].data() + upd_at[static_cast<Sz>(c)];
       if (upd_stack[static_cast<Sz>(c)] == w.id) lowest = std::min(lowest, upd_at[static_cast<Sz>(c)]);
       const int* map = S.relmap.data() + S.pi[static_cast<Sz>(c)] + ncc;
       for (int jj = 0; jj < mc; ++jj) {
@@ -827,13 +836,17 @@ inline detail::ColumnFactor supernodal_factor(const SupernodalSymbolic& S, const
       double* out = F.val.data() + S.colptr[j];
       const auto f = static_cast<Sz>(S.col_part[j]);
       for (int r = jj + 1, e = S.part_end[f] - k1; r < e; ++r) *out++ = col[r] * inv;
-      for (int t = S.part_ptr[f]; t < S.part_ptr[f + 1]; ++t) *out++ = col[S.part_lpos[static_cast<Sz>(t)]] * inv;
+      for (int t = S.part_ptr[f]; t < S.part_ptr[f + 1]; ++t)
+        *out++ = col[S.part_lpos[static_cast<Sz>(t)]] * inv;
     }
     return true;
   };
-  auto fail = [&] { throw NumericalError(who + ": sparse Cholesky factorisation failed (matrix not positive definite)"); };
+  auto fail = [&] {
+    throw NumericalError(who + ": sparse Cholesky factorisation failed (matrix not positive definite)");
+  };
   auto new_worker = [&](int id) {
-    return Worker{id, 0, std::vector<double>(static_cast<Sz>(S.max_front)), std::vector<double>(static_cast<Sz>(S.max_update))};
+    return Worker{id, 0, std::vector<double>(static_cast<Sz>(S.max_front)),
+                  std::vector<double>(static_cast<Sz>(S.max_update))};
   };
   if (!parallel) {
     Worker w = new_worker(0);
@@ -844,7 +857,8 @@ inline detail::ColumnFactor supernodal_factor(const SupernodalSymbolic& S, const
     auto run_bin = [&](int b) {
       Worker w = new_worker(b);
       for (const auto& [s0, s1] : S.bins[static_cast<Sz>(b)])
-        for (int s = s0; s < s1 && ok[static_cast<Sz>(b)]; ++s) ok[static_cast<Sz>(b)] = process(s, w) ? 1 : 0;
+        for (int s = s0; s < s1 && ok[static_cast<Sz>(b)]; ++s)
+          ok[static_cast<Sz>(b)] = process(s, w) ? 1 : 0;
     };
     std::exception_ptr helper_error;
     {
