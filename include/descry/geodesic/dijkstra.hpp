@@ -225,8 +225,9 @@ class DijkstraGeodesics {
 
   /// Distances and the shortest-path tree (predecessors), in the caller's numbering. Ties between
   /// equally short paths are broken by the first relaxation that reached the final value, in the
-  /// order the heap settles vertices (so the heap choice can change which of two exactly equal
-  /// predecessors is kept, never a distance).
+  /// order the heap settles vertices (so the heap and the internal vertex order can change which
+  /// of two exactly equally short predecessors is kept, never a distance; this release changed
+  /// both defaults, so such ties may resolve differently than in earlier versions).
   /// \throws InvalidArgument as `distance`.
   DijkstraTree shortest_path_tree(std::span<const Index> sources, double radius = infinity) const {
     Workspace ws;
