@@ -533,3 +533,307 @@ TEST_SUITE("histogram") {
     CHECK_THROWS_AS(rotation_distance_naive(c, f, f, {2, 3, 4}, 2), InvalidArgument);
   }
 }
+
+namespace {
+
+/// A histogram nearly uniform in azimuth (a ball with voxel noise): each cell kept by `keep`
+/// holds a random level times 1 + eps (u - 1/2), u drawn per block of `sub` fine bins (so that
+/// the coarse bins vary by about eps), times 1 + (v - 1/2) / 100 per fine bin.
+template <class Keep>
+std::vector<double> flat_hist(Index cells, Index fine, Index sub, double eps, std::mt19937& rng, Keep keep) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<double> h(static_cast<std::size_t>(cells) * fine, 0.0);
+  double total = 0;
+  for (Index k = 0; k < cells; ++k) {
+    const double level = keep(k) ? 0.2 + U(rng) : 0.0;
+    double ripple = 1.0;
+    for (Index f = 0; f < fine; ++f) {
+      if (f % sub == 0) ripple = 1.0 + eps * (U(rng) - 0.5);
+      total += h[static_cast<std::size_t>(k) * fine + f] = level * ripple * (1.0 + 0.01 * (U(rng) - 0.5));
+    }
+  }
+  for (auto& x : h) x /= total;
+  return h;
+}
+
+/// A shape peaked in azimuth: each cell (60 %) a von Mises bump of concentration kappa.
+std::vector<double> bump_hist(Index cells, Index fine, double kappa, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<double> h(static_cast<std::size_t>(cells) * fine, 0.0);
+  double total = 0;
+  for (Index k = 0; k < cells; ++k) {
+    if (U(rng) < 0.4 && k > 0) continue;
+    const double amp = U(rng), mu = 2 * std::numbers::pi * U(rng);
+    for (Index f = 0; f < fine; ++f)
+      total += h[static_cast<std::size_t>(k) * fine + f] = amp * std::exp(kappa * std::cos(2 * std::numbers::pi * f / fine - mu));
+  }
+  for (auto& x : h) x /= total;
+  return h;
+}
+
+}  // namespace
+
+TEST_SUITE("histogram") {
+  TEST_CASE("byte windows from p's side: a nearly uniform p against a peaked q, and the reverse") {
+    // p far flatter in azimuth than q: the search takes the byte windows from p's own coarse
+    // rows (RotationTable::own_scale8) and brings q's 15-bit words into them per pair (k bits
+    // coarser). p occupying a prefix of q's cells (a ball inside a figure) trims the rows and
+    // adds q's other cells as a constant per offset s; p occupying all of them does not.
+    std::mt19937 rng(23);
+    const std::array<Index, 3> c{5, 10, 20};
+    const Index S = 18, F = 360, C = 50;
+    int own_first = 0, shifted = 0, trimmed = 0;
+    for (int t = 0; t < 12; ++t) {
+      const double eps = std::array{0.01, 0.1, 0.3, 0.6, 1.0, 0.05}[t % 6];  // ripple of the coarse bins
+      const bool inner = t % 2 == 0;
+      const auto p = flat_hist(C, F, S, eps, rng, [&](Index k) { return inner ? k < 20 : true; });
+      const auto q = bump_hist(C, F, 2.0 + t % 3, rng);
+      const auto cp = rebin(p, c, S), cq = rebin(q, c, S);
+      const auto tp = make_rotation_table(cp, p, c, S), tq = make_rotation_table(cq, q, c, S);
+      own_first += tp.own_scale8 >= 16.0 * tq.scale8;
+      shifted += std::ilogb(tq.scale16) > std::ilogb(tp.own_scale8);
+      trimmed += inner;
+      check_pair(p, q, c, S, L1Distance{});
+      check_pair(p, q, c, S, IntersectionDistance{});
+      check_pair(q, p, c, S, L1Distance{});
+    }
+    CHECK(own_first >= 6);
+    CHECK(shifted >= 3);
+    CHECK(trimmed == 6);
+  }
+}
+
+TEST_SUITE("histogram") {
+  TEST_CASE("byte windows from p's side: values on the window edges and half-points, spikes, q shifted by k bits") {
+    // Built on the grids exactly: p's coarse values are (b_c + j) 2^-19 (j in 0..255, so p's own
+    // scale is 2^19 and its window of cell c starts at b_c), q's are whole words w 2^-(19+k) (its
+    // largest value 30000 words: q's word scale 2^(19+k), k bits finer than p's bytes). q takes
+    // p's window edges, half-points of the byte grid (rounded halves up), values just below and
+    // far above the windows, zeros, and in two cells a second fine bin at offset 9 (so that the
+    // sub-bin offset s matters). Cells 6..9 hold q only (trimmed off p's rows), cell 5 p only.
+    const std::array<Index, 3> c{2, 5, 20};
+    const Index N = 20, S = 18, F = 360, C = 10;
+    for (int k : {0, 1, 3, 8, 9}) {
+      std::mt19937 rng(100 + k);
+      std::uniform_int_distribution<int> J(0, 255), W(0, 2000);
+      const double up = std::ldexp(1.0, -19), uq = std::ldexp(1.0, -19 - k);
+      std::vector<double> fp(static_cast<std::size_t>(C) * F, 0.0), fq(fp.size(), 0.0);
+      for (Index cell = 0; cell < 6; ++cell) {
+        const int b = k >= 8 ? 20 + 10 * cell : 1000 + 300 * cell;  // b 2^k <= 32767
+        for (Index ph = 0; ph < N; ++ph) {
+          const int j = ph == 0 ? 0 : ph == 1 ? 255 : J(rng);
+          fp[cell * F + ph * S] = (b + (ph == 2 ? 127.5 : double(j))) * up;  // 127.5: a half-point
+          if (cell == 5) continue;
+          const long bk = long(b) << k;
+          long w = 0;
+          switch ((ph + cell) % 8) {
+            case 0: w = bk; break;                                         // p's lower edge
+            case 1: w = std::min(30000L, bk + (255L << k)); break;         // upper edge
+            case 2: w = bk + (37L << k) + (k > 0 ? 1L << (k - 1) : 0); break;  // a half-point
+            case 3: w = std::max(0L, bk - 1 - W(rng)); break;              // below
+            case 4: w = 30000; break;                                      // far above (q's largest)
+            case 5: w = 0; break;
+            default: w = std::min(30000L, bk + (long(J(rng)) << k) + (W(rng) % (1L << k))); break;
+          }
+          fq[cell * F + ph * S] = double(std::min(w, 30000L)) * uq;
+        }
+      }
+      for (Index cell = 6; cell < C; ++cell)
+        for (Index ph = 0; ph < N; ++ph) fq[cell * F + ph * S] = double(W(rng)) * uq;
+      for (Index cell : {1, 3})  // offset 9 of each block: O_s differs for s <= 8 and s >= 9
+        for (Index ph = 0; ph < N; ++ph) fq[cell * F + ph * S + 9] = double(W(rng) % 500) * uq;
+      const auto cp = rebin(fp, c, S), cq = rebin(fq, c, S);
+      const auto tp = make_rotation_table(cp, fp, c, S), tq = make_rotation_table(cq, fq, c, S);
+      CAPTURE(k);
+      REQUIRE(tp.own_scale8 == 1.0 / up);
+      REQUIRE(tq.scale16 == 1.0 / uq);
+      if (k < 8) CHECK(tp.own_scale8 >= 16.0 * tq.scale8);  // p's windows first (k = 9: not usable)
+      check_pair(fp, fq, c, S, L1Distance{});
+      check_pair(fp, fq, c, S, IntersectionDistance{});
+      check_pair(fq, fp, c, S, L1Distance{});
+      // q turned by 1 .. 359 fine bins: every alignment of the edge values against p's rows.
+      for (Index by : {1, 9, 18, 131}) {
+        std::vector<double> r(fq.size());
+        for (Index cell = 0; cell < C; ++cell)
+          for (Index f = 0; f < F; ++f) r[cell * F + (f + by) % F] = fq[cell * F + f];
+        check_pair(fp, r, c, S, L1Distance{});
+      }
+    }
+  }
+
+  TEST_CASE("byte windows from p's side: all-zero p or q, spikes in a nearly uniform p") {
+    std::mt19937 rng(31);
+    const std::array<Index, 3> c{5, 10, 20};
+    const Index S = 18, F = 360, C = 50;
+    const std::vector<double> zero(static_cast<std::size_t>(C) * F, 0.0);
+    const auto q = bump_hist(C, F, 3.0, rng);
+    const auto p = flat_hist(C, F, S, 0.05, rng, [](Index k) { return k < 30; });
+    check_pair(zero, q, c, S, L1Distance{});
+    check_pair(q, zero, c, S, L1Distance{});
+    check_pair(zero, p, c, S, IntersectionDistance{});
+    check_pair(p, zero, c, S, L1Distance{});
+    check_pair(zero, zero, c, S, L1Distance{});
+    // A few fine bins of p hold much of its mass: its own windows widen (a coarser scale), q's
+    // words are then shifted by more bits.
+    auto sp = p;
+    for (std::size_t i = 0; i < 3; ++i) sp[(i * 2711 + 40) % (20 * F)] += 0.01 * (1 + i);
+    check_pair(sp, q, c, S, L1Distance{});
+    check_pair(sp, q, c, S, IntersectionDistance{});
+    check_pair(q, sp, c, S, L1Distance{});
+  }
+
+#ifdef DESCRY_HISTOGRAM_SAD
+  TEST_CASE("re-quantising q's words into p's byte windows: vector and scalar kernels against the definition") {
+    std::mt19937 rng(9);
+    std::uniform_int_distribution<int> U(0, 32767), B(0, 255);
+    for (int k = 0; k <= 8; ++k)
+      for (int trial = 0; trial < 4; ++trial) {
+        const Index rows = trial % 2 ? 3 : 1;
+        const std::size_t row_words = trial < 2 ? 48 : 32, wpitch = row_words + 8, dpitch = row_words - 5;
+        std::vector<std::uint16_t> w(rows * wpitch + 16), base(row_words), mask(row_words);
+        for (auto& x : w) x = static_cast<std::uint16_t>(trial == 3 ? (U(rng) >> 4) : U(rng));
+        for (std::size_t i = 0; i < row_words; ++i) {
+          base[i] = static_cast<std::uint16_t>(std::min(32767L, long(B(rng) * 97 % 32768 >> (k / 2)) << (k / 2)));
+          mask[i] = i % 7 == 6 ? 0 : 0xffff;
+        }
+        // Words on the window edges and on half-points.
+        w[0] = base[0];
+        w[1] = static_cast<std::uint16_t>(std::min(32767L, long(base[1]) + (255L << k)));
+        w[2] = static_cast<std::uint16_t>(std::min(32767L, long(base[2]) + (3L << k) + (k ? 1L << (k - 1) : 0)));
+        std::uint64_t ex_ref = 0, er_ref = 0;
+        std::vector<std::uint8_t> ref(rows * dpitch + row_words, 0), got = ref, scal = ref;
+        for (Index r = 0; r < rows; ++r)
+          for (std::size_t i = 0; i < row_words; ++i) {
+            const double x = w[r * wpitch + i] & mask[i], d = x - base[i];
+            const double dc = std::clamp(d, 0.0, std::ldexp(255.0, k));
+            const double y = std::min(255.0, std::floor(std::ldexp(dc, -k) + 0.5));  // halves up
+            ex_ref += static_cast<std::uint64_t>(std::abs(d - dc));
+            er_ref += static_cast<std::uint64_t>(std::abs(dc - std::ldexp(y, k)));
+            ref[r * dpitch + i] = static_cast<std::uint8_t>(y);
+          }
+        // Rows are written in increasing order, each over the previous one's tail: compare the
+        // bytes every row keeps (the last row's in full).
+        std::uint64_t ex = 0, er = 0, ex_s = 0, er_s = 0;
+        detail::requantise_words(w.data(), wpitch, rows, row_words, base.data(), mask.data(), k, got.data(), dpitch, &ex, &er);
+        detail::requantise_words_scalar(w.data(), wpitch, rows, row_words, base.data(), mask.data(), k, scal.data(), dpitch,
+                                        &ex_s, &er_s);
+        CHECK(ex == ex_ref);
+        CHECK(er == er_ref);
+        CHECK(ex_s == ex_ref);
+        CHECK(er_s == er_ref);
+        for (Index r = 0; r < rows; ++r)
+          for (std::size_t i = 0; i < (r + 1 == rows ? row_words : dpitch); ++i) {
+            CHECK(got[r * dpitch + i] == ref[r * dpitch + i]);
+            CHECK(scal[r * dpitch + i] == ref[r * dpitch + i]);
+          }
+      }
+  }
+#endif
+}
+
+namespace {
+
+/// Fine histogram (cells x 20 x 18) whose cell 0 has O_s[ph] = b[ph] for s <= 8 and a[ph] for
+/// s >= 9 (bin 0 of block ph holds A_ph, bin 9 holds B_ph, with A_ph + B_ph = b_ph and A_ph +
+/// B_(ph-1) = a_ph; a and b need the same sum), and cell 1 about the complement K - O_s[ph]
+/// (nearly flat azimuth marginals, so that the marginal bound keeps every shift; whole units,
+/// from the whole parts of A and B, so that its words' rounding cannot mirror cell 0's and
+/// both classes get the same sum there); values in units u. With
+/// wide > 0, cell 2 alternates 0 and `wide` over the blocks (the complement takes it too): q's
+/// byte windows coarse.
+std::vector<double> two_class_q(const std::vector<double>& a, const std::vector<double>& b, double K, double u,
+                                Index cells, double wide = 0.0) {
+  const Index N = 20, S = 18, F = 360;
+  std::vector<double> A(N), B(N);
+  B[0] = 40;
+  for (Index ph = 1; ph < N; ++ph) B[ph] = B[ph - 1] + b[ph] - a[ph];
+  for (Index ph = 0; ph < N; ++ph) A[ph] = b[ph] - B[ph];
+  const double KB = 200.0, KA = K - KB;
+  std::vector<double> fq(static_cast<std::size_t>(cells) * F, 0.0);
+  for (Index ph = 0; ph < N; ++ph) {
+    REQUIRE(A[ph] >= 0.0);
+    REQUIRE(B[ph] >= 0.0);
+    REQUIRE(B[ph] <= KB);
+    fq[ph * S] = A[ph] * u;
+    fq[ph * S + 9] = B[ph] * u;
+    const double w = ph % 2 ? wide : 0.0;
+    REQUIRE(KA - A[ph] - w >= 0.0);
+    fq[F + ph * S] = (KA - std::floor(A[ph]) - w) * u;
+    fq[F + ph * S + 9] = (KB - std::floor(B[ph])) * u;
+    fq[2 * F + ph * S] = w * u;
+  }
+  return fq;
+}
+
+}  // namespace
+
+TEST_SUITE("histogram") {
+  TEST_CASE("byte windows from p's side: each rounding error term is needed") {
+    // p uniform in cell 0 (value x), q's cell 0 in two shift classes: a (s >= 9, the best, shift
+    // 9 first) and b (s <= 8). Each pair is built so that one kind of rounding alone turns the
+    // order of the classes round in bytes: a's byte sum (plus exact excesses) exceeds b's by
+    // more than the slack while its exact sum is smaller. Without that term of the interval
+    // the search excludes class a and returns a shift of class b. Units: u = one word of q.
+    const std::array<Index, 3> c{1, 4, 20};
+    const Index N = 20, S = 18, F = 360;
+    const double u = std::ldexp(1.0, -20), K = 30000, X = 1001;  // X odd: X + 1/2 rounds to X + 1
+    auto run = [&](const std::vector<double>& fp, const std::vector<double>& fq, int k) {
+      const auto cp = rebin(fp, c, S), cq = rebin(fq, c, S);
+      const auto tp = make_rotation_table(cp, fp, c, S), tq = make_rotation_table(cq, fq, c, S);
+      REQUIRE(tq.scale16 == 1.0 / u);
+      REQUIRE(std::ilogb(tq.scale16) - std::min(std::ilogb(tp.own_scale8), std::ilogb(tq.scale16)) == k);
+      REQUIRE(tp.own_scale8 >= 16.0 * tq.scale8);  // p's windows first
+      const auto naive = rotation_distance_naive(cp, fp, fq, c, S);
+      CHECK(naive.shift == 9);
+      const auto fast = rotation_distance(tp, tq);
+      CHECK(fast.distance == naive.distance);
+      CHECK(fast.shift == naive.shift);
+      const auto ni = rotation_distance_naive(cp, fp, fq, c, S, IntersectionDistance{});
+      const auto fi = rotation_distance(tp, tq, IntersectionDistance{});
+      CHECK(fi.distance == ni.distance);
+      CHECK(fi.shift == ni.shift);
+    };
+    // p's cell 2 alternates 0 and v over the blocks, against q's 0 and `wide`: even coarse
+    // shifts align them (the best), odd ones cost far more, so that the byte sums of one offset
+    // s spread (else the stage gives way to the 15-bit one). v also sets p's own scale (its
+    // range: 2^20 for v = 200 words, 2^18 for v = 760).
+    auto uniform_p = [&](double x, double v) {
+      std::vector<double> fp(4 * F, 0.0);
+      for (Index ph = 0; ph < N; ++ph) {
+        fp[ph * S] = x * u;
+        fp[2 * F + ph * S] = (ph % 2 ? v : 0.0) * u;
+      }
+      return fp;
+    };
+    SUBCASE("p's rounding (p on half-points of the byte grid, k = 0)") {
+      // x = X + 1/2 rounds to X: a (X - 1, then X + 1) gains 1/2 per value in bytes, b (X + 18,
+      // then X) loses 1/2: bytes a 20 > b 18, exact a 11 < b 27.
+      std::vector<double> a(N, X + 1), b(N, X);
+      a[0] = X - 1;
+      b[0] = X + 18;
+      run(uniform_p(X + 0.5, 200), two_class_q(a, b, K, u, 4, 5000.0), 0);
+    }
+    // Two classes for q's rounding: a 19 values half a unit above x (rounded away from it), b
+    // 17 values 3/8 above (rounded towards it), one below x, one at x + 5.125: same sums; bytes
+    // a 19 > b 7, exact a 9.5 < b 13.5.
+    std::vector<double> a(N, X + 0.5), b(N, X + 0.375);
+    a[0] = X;
+    b[0] = X;
+    b[1] = X - 2;
+    b[2] = X + 5.125;
+    SUBCASE("q's words' own rounding (q between whole words, k = 0)") {
+      run(uniform_p(X, 200), two_class_q(a, b, K, u, 4, 5000.0), 0);
+    }
+    SUBCASE("q's rounding into p's bytes (whole words, k = 2)") {
+      // p's own scale 2^18, so q's words are brought 2 bits down; a quarter of a byte is then
+      // the finest fraction: a 19 values at x + 1/2 (rounded up, away), b 17 at x + 1/4
+      // (towards), one at x - 2, one at x + 7.25: bytes a 19 > b 9, exact a 9.5 < b 13.5.
+      // q's cell 2 (0 or 20000 words) keeps q's windows coarse (2^13): p's are taken first.
+      std::vector<double> a4(N, 4 * (X + 0.5)), b4(N, 4 * (X + 0.25));
+      a4[0] = b4[0] = 4 * X;
+      b4[1] = 4 * (X - 2);
+      b4[2] = 4 * (X + 7.25);
+      run(uniform_p(4 * X, 760), two_class_q(a4, b4, K, u, 4, 20000.0), 2);
+    }
+  }
+}

@@ -31,8 +31,13 @@
 ///    the exact sums of the rounding errors each byte sum is a proven interval: about 0.02 wide
 ///    for a person, 1e-3 against a ball (its cells vary little in azimuth, so its windows are
 ///    narrow and its scale fine). It keeps the shifts within about that of the best (about 9 of
-///    360 on a walking person). For a pair whose sampled byte sums spread less than their
-///    interval (p nearly uniform in azimuth, q not) the same with 15-bit words instead (an
+///    360 on a walking person). When p is far flatter in azimuth than q (a ball against a
+///    figure: p's own windows 16 times finer than q's, or q's failing the test below), the
+///    windows come from p's own coarse rows instead and q's O_s are brought into them per pair
+///    from its 15-bit words (a clamp, a shift and a rounding per word, all counted exactly, plus
+///    the words' own rounding); q's cells after the last one p occupies are left out as a
+///    constant per offset s. For a pair whose sampled byte sums still spread less than their
+///    interval the same with 15-bit words instead (an
 ///    interval about 1e-3 wide, each side at its own power-of-two scale, the finer one shifted
 ///    down with the extra error bounded by its count of non-zero words). Then, in increasing
 ///    integer lower bound (so that the first estimates give a near-best upper bound and the loop
@@ -131,7 +136,8 @@ struct RotationTable {
   /// shift for bytes: scale16 is the largest power of two that keeps every value <= 32767 (no
   /// saturation); a pair with two scales brings the finer side down by a right shift, whose
   /// extra error (< 1 per non-zero word) is bounded with the counts of non-zero words. Rows
-  /// padded so that N * fine_cells_padded16 is a multiple of 16; empty when unusable.
+  /// padded so that N * fine_cells_padded16 is a multiple of 16, and offsets_u16 followed by 16
+  /// zero words (row-wise reads); empty when unusable.
   double scale16 = 0.0;
   std::vector<std::uint16_t> coarse_u16;
   std::vector<double> coarse_err16, coarse_nnz16;
@@ -457,6 +463,7 @@ inline RotationTable make_rotation_table(std::span<const double> coarse, std::sp
       while (top * t.scale16 > 32767.0) t.scale16 /= 2;  // log2 rounding
       quantise_all(t.coarse_u16, t.coarse_err16, t.coarse_nnz16, t.offsets_u16, t.offset_err16, t.offset_nnz16,
                    t.fine_cells_padded16, 16, t.scale16, 32767.0);
+      t.offsets_u16.resize(t.offsets_u16.size() + 16, 0);  // row-wise reads may pass the last row's end
       if (static_cast<std::int64_t>(N) * t.fine_cells_padded16 >= 65536) {  // its 32-bit sums could overflow
         t.coarse_u16.clear();
         t.offsets_u16.clear();
@@ -777,31 +784,43 @@ inline void window_quantise(const double* rows, Index C, Index N, const Index* c
   else
     window_quantise_scalar(rows, C, N, cells, base, K0, pitch, sc, dst, high, exc, err);
 }
-/// q's 15-bit words w[i] (i < n, n % 16 == 0) brought into byte windows of another side at a
-/// scale 2^k times coarser (0 <= k <= 8): with d = w - base[i] (base[i] = the window's lower end
-/// times 2^k, <= 32767), dc = clamp(d, 0, 255 * 2^k) and dst[i] = round(dc / 2^k) (halves up),
-/// adds the excesses |d - dc| to *exc and the rounding errors |dc - 2^k dst[i]| to *err, both
-/// exactly, in units of the words. All values fit in 16 bits (w, base <= 32767, 255 * 2^k +
-/// 2^(k-1) < 2^16); the 32-bit lane sums cannot overflow for n < 65536.
-[[gnu::target("avx2")]] inline void requantise_words_avx2(const std::uint16_t* w, const std::uint16_t* base,
-                                                         std::size_t n, int k, std::uint8_t* dst, std::uint64_t* exc,
-                                                         std::uint64_t* err) {
+/// q's 15-bit words brought into byte windows of another side at a scale 2^k times coarser
+/// (0 <= k <= 8), `rows` rows of `row_words` words (a multiple of 16; row r at w + r * wpitch, its
+/// bytes at dst + r * dpitch, written in increasing r, 16 per step): with x = w[i] & mask[i],
+/// d = x - base[i] (base = the window's lower end times 2^k, <= 32767), dc = clamp(d, 0,
+/// 255 * 2^k) and byte round(dc / 2^k) (halves up), adds the excesses |d - dc| to *exc and the
+/// rounding errors |dc - 2^k byte| to *err, both exactly, in units of the words. Every value
+/// fits in 16 bits (x, base <= 32767, 255 * 2^k + 2^(k-1) < 2^16); the 32-bit lane sums cannot
+/// overflow below 2^16 words.
+template <bool Round>
+[[gnu::target("avx2")]] inline void requantise_words_avx2(const std::uint16_t* w, std::size_t wpitch, Index rows,
+                                                         std::size_t row_words, const std::uint16_t* base,
+                                                         const std::uint16_t* mask, int k, std::uint8_t* dst,
+                                                         std::size_t dpitch, std::uint64_t* exc, std::uint64_t* err) {
   const __m256i top = _mm256_set1_epi16(static_cast<short>(255 << k));
   const __m256i half = _mm256_set1_epi16(static_cast<short>(k > 0 ? 1 << (k - 1) : 0));
   const __m128i sh = _mm_cvtsi32_si128(k);
   const __m256i ones = _mm256_set1_epi16(1);
   __m256i ex = _mm256_setzero_si256(), er = _mm256_setzero_si256();
-  for (std::size_t i = 0; i < n; i += 16) {
-    const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + i));
-    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(base + i));
-    const __m256i below = _mm256_subs_epu16(b, x), d = _mm256_subs_epu16(x, b);
-    const __m256i above = _mm256_subs_epu16(d, top), dc = _mm256_min_epu16(d, top);
-    const __m256i y = _mm256_srl_epi16(_mm256_adds_epu16(dc, half), sh);
-    const __m256i r = _mm256_abs_epi16(_mm256_sub_epi16(dc, _mm256_sll_epi16(y, sh)));  // |r| <= 128
-    ex = _mm256_add_epi32(ex, _mm256_madd_epi16(_mm256_or_si256(below, above), ones));  // one of them is 0
-    er = _mm256_add_epi32(er, _mm256_madd_epi16(r, ones));
-    const __m256i packed = _mm256_permute4x64_epi64(_mm256_packus_epi16(y, y), 0x08);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + i), _mm256_castsi256_si128(packed));
+  for (Index r = 0; r < rows; ++r) {
+    const std::uint16_t* x0 = w + static_cast<std::size_t>(r) * wpitch;
+    std::uint8_t* d0 = dst + static_cast<std::size_t>(r) * dpitch;
+    for (std::size_t i = 0; i < row_words; i += 16) {
+      const __m256i x = _mm256_and_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x0 + i)),
+                                         _mm256_loadu_si256(reinterpret_cast<const __m256i*>(mask + i)));
+      const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(base + i));
+      const __m256i below = _mm256_subs_epu16(b, x), d = _mm256_subs_epu16(x, b);
+      const __m256i above = _mm256_subs_epu16(d, top), dc = _mm256_min_epu16(d, top);
+      ex = _mm256_add_epi32(ex, _mm256_madd_epi16(_mm256_or_si256(below, above), ones));  // one of them is 0
+      __m256i y = dc;
+      if constexpr (Round) {
+        y = _mm256_srl_epi16(_mm256_adds_epu16(dc, half), sh);
+        const __m256i e = _mm256_abs_epi16(_mm256_sub_epi16(dc, _mm256_sll_epi16(y, sh)));  // <= 128
+        er = _mm256_add_epi32(er, _mm256_madd_epi16(e, ones));
+      }
+      const __m256i packed = _mm256_permute4x64_epi64(_mm256_packus_epi16(y, y), 0x08);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(d0 + i), _mm256_castsi256_si128(packed));
+    }
   }
   alignas(32) std::uint32_t t[8];
   _mm256_store_si256(reinterpret_cast<__m256i*>(t), ex);
@@ -812,23 +831,33 @@ inline void window_quantise(const double* rows, Index C, Index N, const Index* c
   *exc += sx;
   *err += sr;
 }
-inline void requantise_words(const std::uint16_t* w, const std::uint16_t* base, std::size_t n, int k,
-                             std::uint8_t* dst, std::uint64_t* exc, std::uint64_t* err) {
-  if (cpu_has_avx2()) {
-    requantise_words_avx2(w, base, n, k, dst, exc, err);
-    return;
-  }
+/// The same on the base ISA.
+inline void requantise_words_scalar(const std::uint16_t* w, std::size_t wpitch, Index rows, std::size_t row_words,
+                                    const std::uint16_t* base, const std::uint16_t* mask, int k, std::uint8_t* dst,
+                                    std::size_t dpitch, std::uint64_t* exc, std::uint64_t* err) {
   const std::int64_t top = std::int64_t(255) << k, half = k > 0 ? std::int64_t(1) << (k - 1) : 0;
   std::uint64_t sx = 0, sr = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t d = std::int64_t(w[i]) - std::int64_t(base[i]);
-    const std::int64_t dc = std::clamp<std::int64_t>(d, 0, top), y = (dc + half) >> k;
-    sx += static_cast<std::uint64_t>(d > dc ? d - dc : dc - d);
-    sr += static_cast<std::uint64_t>(std::abs(dc - (y << k)));
-    dst[i] = static_cast<std::uint8_t>(y);
-  }
+  for (Index r = 0; r < rows; ++r)
+    for (std::size_t i = 0; i < row_words; ++i) {
+      const std::int64_t x = w[static_cast<std::size_t>(r) * wpitch + i] & mask[i];
+      const std::int64_t d = x - std::int64_t(base[i]);
+      const std::int64_t dc = std::clamp<std::int64_t>(d, 0, top), y = (dc + half) >> k;
+      sx += static_cast<std::uint64_t>(d > dc ? d - dc : dc - d);
+      sr += static_cast<std::uint64_t>(std::abs(dc - (y << k)));
+      dst[static_cast<std::size_t>(r) * dpitch + i] = static_cast<std::uint8_t>(y);
+    }
   *exc += sx;
   *err += sr;
+}
+inline void requantise_words(const std::uint16_t* w, std::size_t wpitch, Index rows, std::size_t row_words,
+                             const std::uint16_t* base, const std::uint16_t* mask, int k, std::uint8_t* dst,
+                             std::size_t dpitch, std::uint64_t* exc, std::uint64_t* err) {
+  if (!cpu_has_avx2())
+    requantise_words_scalar(w, wpitch, rows, row_words, base, mask, k, dst, dpitch, exc, err);
+  else if (k > 0)
+    requantise_words_avx2<true>(w, wpitch, rows, row_words, base, mask, k, dst, dpitch, exc, err);
+  else
+    requantise_words_avx2<false>(w, wpitch, rows, row_words, base, mask, k, dst, dpitch, exc, err);
 }
 /// 32 bytes 0xff then 32 zeros: the 32 bytes from tail_mask + 32 - r keep the first r (1..32).
 inline constexpr std::uint8_t tail_mask[64] = {
@@ -1141,11 +1170,13 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
     evaluate(first);
     const double limit = best_sum * (1.0 + 1e-9) + 1e-12;
     is_cand.resize(static_cast<std::size_t>(F));
+    std::size_t count = 0;  // a local: nc is shared with the lambdas below, so kept in memory
     for (std::size_t i = 0; i < is_cand.size(); ++i) {
       const std::uint8_t c = lb[i] <= limit;
       is_cand[i] = c;
-      nc += c;
+      count += c;
     }
+    nc = count;
     const std::size_t fi = static_cast<std::size_t>((first % S) * N + first / S);
     nc -= is_cand[fi];
     is_cand[fi] = 0;
@@ -1227,12 +1258,15 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
       // the relative 1e-12 and the absolute ((x + |lo_off|) / scale + start) 1e-15 (cancellation).
       std::vector<std::uint64_t> sums(static_cast<std::size_t>(F));  // the integer sums of pass 0
       auto intervals = [&](const std::vector<std::uint64_t>& sum, const std::vector<double>& lo_off,
-                           const std::vector<double>& hi_off, double scale) {
+                           const std::vector<double>& hi_off, double scale, const double* extra) {
         const double inv = 1.0 / scale;  // exact: a power of two
-        const double start = kp * k_inv;  // ks is zero on this path
+        const double start0 = kp * k_inv;  // ks is zero on this path
+        // (extra[s]: a constant of offset s, summed in double: relative error far below 1e-12.)
+        auto start_of = [&](Index s) { return extra ? start0 + extra[s] : start0; };
         const std::vector<std::uint8_t>& want = is_cand;
         // The bounds grow with the sum: the best upper bound comes from each s's smallest sum.
         for (Index s = 0; s < S; ++s) {
+          const double start = start_of(s);
           std::uint64_t m = std::numeric_limits<std::uint64_t>::max();
           for (Index a = 0; a < N; ++a) {
             const std::size_t i = static_cast<std::size_t>(s * N + a);
@@ -1246,6 +1280,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         const double cq = cut(U);
         for (Index s = 0; s < S; ++s) {
           // lo is non-decreasing in the sum (each operation is): the largest passing sum.
+          const double start = start_of(s);
           const double off = lo_off[static_cast<std::size_t>(s)];
           auto lo = [&](std::int64_t x) {
             const double dx = double(x);
@@ -1306,7 +1341,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
           detail::window_sad(pb.data(), q.offsets_u8.data() + static_cast<std::size_t>(s) * stride,
                              static_cast<std::size_t>(K0), NK0, is_cand.data() + static_cast<std::size_t>(s) * N, N,
                              sum.data() + static_cast<std::size_t>(s) * N);
-        intervals(sum, lo_off, hi_off, sc);
+        intervals(sum, lo_off, hi_off, sc, nullptr);
         return true;
       };
       // The same with the windows from p's side (RotationTable::own_scale8), for a p nearly
@@ -1322,33 +1357,52 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
         const int eq = std::ilogb(q.scale16), ep = std::min(std::ilogb(p.own_scale8), eq), kk = eq - ep;
         if (kk > 8 || K16 < K0) return false;
         const double sc = std::ldexp(1.0, ep), wk = std::ldexp(1.0, -kk);
-        const std::size_t NK16 = static_cast<std::size_t>(N) * K16, n8 = (NK16 + 31) / 32 * 32;
+        // q's cells after the last one p occupies (J of K0 kept) add a constant per s (p is 0
+        // there, in q's cell order): their sum of O_s, in `tail`. The rows are then J bytes wide
+        // (re-quantised row by row, the words past J masked off) when that saves a quarter.
+        Index J = K0;
+        while (J > 0 && !p.coarse_nonzero[cells[J - 1]]) --J;
+        const bool trim = J >= 1 && 4 * J <= 3 * K16;
+        const Index pitch = trim ? J : K16;
+        const std::size_t row_words = trim ? static_cast<std::size_t>(J + 15) / 16 * 16 : static_cast<std::size_t>(N) * K16;
+        const std::size_t NK16 = static_cast<std::size_t>(N) * K16, NP = static_cast<std::size_t>(N) * pitch;
         std::vector<double> base(static_cast<std::size_t>(K0));
-        std::vector<std::uint16_t> bw(NK16, 0);
-        for (Index j = 0; j < K0; ++j) {
+        std::vector<std::uint16_t> bw(std::max(row_words, NK16), 0), mw(bw.size(), 0);
+        const Index kept = trim ? J : K0;
+        for (Index j = 0; j < kept; ++j) {
           base[j] = std::floor(p.coarse_lo[cells[j]] * sc);
           const double b = std::ldexp(base[j], kk);
           if (!(b <= 32767.0)) return false;
           bw[j] = static_cast<std::uint16_t>(b);
+          mw[j] = 0xffff;
         }
-        for (Index ph = 1; ph < N; ++ph)
-          std::copy(bw.begin(), bw.begin() + K16, bw.begin() + static_cast<std::ptrdiff_t>(ph) * K16);
-        std::vector<std::uint8_t> pb(2 * NK16 + 32, 0), qb(n8, 0);
+        if (!trim)
+          for (Index ph = 1; ph < N; ++ph) {
+            std::copy(bw.begin(), bw.begin() + K16, bw.begin() + static_cast<std::ptrdiff_t>(ph) * K16);
+            std::copy(mw.begin(), mw.begin() + K16, mw.begin() + static_cast<std::ptrdiff_t>(ph) * K16);
+          }
+        std::vector<double> tail(static_cast<std::size_t>(S), 0.0);
+        if (trim)
+          for (Index s = 0; s < S; ++s)
+            for (Index j = J; j < K0; ++j) tail[s] += q.offset_cell_abs[static_cast<std::size_t>(s) * C + cells[j]];
+        std::vector<std::uint8_t> pb(2 * NP + 32, 0), qb((NP + 31) / 32 * 32 + 32, 0);
         double rp = 0.0, xp = 0.0;
         std::vector<double> high(static_cast<std::size_t>(K0), 0.0);
-        detail::window_quantise(p.coarse_t.data(), C, N, cells.data(), base.data(), K0, K16, sc, pb.data(), high.data(),
-                                &xp, &rp);
-        std::copy(pb.begin(), pb.begin() + static_cast<std::ptrdiff_t>(NK16), pb.begin() + static_cast<std::ptrdiff_t>(NK16));
+        detail::window_quantise(p.coarse_t.data(), C, N, cells.data(), base.data(), kept, pitch, sc, pb.data(),
+                                high.data(), &xp, &rp);
+        std::copy(pb.begin(), pb.begin() + static_cast<std::ptrdiff_t>(NP), pb.begin() + static_cast<std::ptrdiff_t>(NP));
         std::vector<double> lo_off(static_cast<std::size_t>(S)), hi_off(static_cast<std::size_t>(S));
         std::vector<std::uint64_t>& sum = sums;
         for (Index s = 0; s < S; ++s) {
           std::uint64_t xq = 0, rq = 0;
-          detail::requantise_words(q.offsets_u16.data() + static_cast<std::size_t>(s) * NK16, bw.data(), NK16, kk,
-                                   qb.data(), &xq, &rq);
+          detail::requantise_words(q.offsets_u16.data() + static_cast<std::size_t>(s) * NK16, static_cast<std::size_t>(K16),
+                                   trim ? N : 1, row_words, bw.data(), mw.data(), kk, qb.data(),
+                                   static_cast<std::size_t>(pitch), &xq, &rq);
+          if (trim) std::fill(qb.begin() + static_cast<std::ptrdiff_t>(NP), qb.end(), std::uint8_t(0));
           const double x = xp + double(xq) * wk, r = rp + double(rq) * wk + q.offset_err16[s] * wk;
           lo_off[static_cast<std::size_t>(s)] = x * (1.0 - 1e-9) - (r + 2.0 * xp) * (1.0 + 1e-9) - 1e-290;
           hi_off[static_cast<std::size_t>(s)] = (x + r) * (1.0 + 1e-9) + 1e-290;
-          detail::window_sad(pb.data(), qb.data(), static_cast<std::size_t>(K16), NK16,
+          detail::window_sad(pb.data(), qb.data(), static_cast<std::size_t>(pitch), NP,
                              is_cand.data() + static_cast<std::size_t>(s) * N, N, sum.data() + static_cast<std::size_t>(s) * N);
           if (s == 0) {
             std::uint64_t smin = std::numeric_limits<std::uint64_t>::max(), smax = 0;
@@ -1360,7 +1414,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
             if (!(smax >= smin && double(smax - smin) > 0.25 * (hi_off[0] - lo_off[0]))) return false;
           }
         }
-        intervals(sum, lo_off, hi_off, sc);
+        intervals(sum, lo_off, hi_off, sc, trim ? tail.data() : nullptr);
         return true;
       };
       // The 15-bit stage, for a pair too flat in the shift for bytes: every candidate's sum of
@@ -1397,7 +1451,7 @@ RotationMatch rotation_distance(const RotationTable& p, const RotationTable& q, 
           lo_off[static_cast<std::size_t>(s)] = -e;
           hi_off[static_cast<std::size_t>(s)] = e;
         }
-        intervals(sum, lo_off, hi_off, scale);
+        intervals(sum, lo_off, hi_off, scale, nullptr);
         return true;
       };
       if constexpr (single && detail::abs_diff_term<D>) {
