@@ -276,8 +276,13 @@ class HeatMethod {
     // One fill-reducing ordering for the common pattern (linalg/sparse_ldlt.hpp).
     VertexMatrix X(nv_, 3);
     for (Index i = 0; i < nv_; ++i) X.row(i) = Vector3(position(mesh, i)).transpose();
-    // Analysed once: the prediction also picks the backend for all three (same pattern).
+    // One ordering for all three matrices (same pattern).
     const LdltOrdering perm = analyse_ordering(H, X, opts_.ordering, opts_.backend);
+    // The supernodal backend analyses the common pattern once (while the helper may still run);
+    // each factorisation below then only computes numbers.
+    std::shared_ptr<const SupernodalSymbolic> symbolic;
+    if (resolve_backend(opts_.backend) == LdltBackend::supernodal)
+      symbolic = std::make_shared<const SupernodalSymbolic>(supernodal_analysis(H, perm.P));
     if (helper.joinable()) helper.join();
     if (helper_error) std::rethrow_exception(helper_error);
 
@@ -305,10 +310,6 @@ class HeatMethod {
     std::vector<Job> jobs{{&H, &heat_, "heat_method (heat matrix)"}, {&P, &poisson_, "heat_method (Poisson matrix)"}};
     if (dirichlet) jobs.push_back({&HD, &heat_dirichlet_, "heat_method (Dirichlet heat matrix)"});
     std::vector<std::exception_ptr> errors(jobs.size());
-    // The supernodal backend analyses the common pattern once; each job then only factors.
-    std::shared_ptr<const SupernodalSymbolic> symbolic;
-    if (resolve_backend(opts_.backend) == LdltBackend::supernodal)
-      symbolic = std::make_shared<const SupernodalSymbolic>(supernodal_analysis(H, perm.P));
     auto same_pattern = [&](const Eigen::SparseMatrix<double>& other) {
       return other.isCompressed() && other.nonZeros() == H.nonZeros() &&
              std::equal(H.outerIndexPtr(), H.outerIndexPtr() + nv_ + 1, other.outerIndexPtr()) &&
