@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <descry/io/read_mesh.hpp>
 #include <descry/linalg/cotan_laplacian.hpp>
@@ -173,6 +174,12 @@ TEST_SUITE("spectral") {
     REQUIRE_FALSE(S->bins[0].empty());
     REQUIRE_FALSE(S->bins[1].empty());
     REQUIRE_FALSE(S->top.empty());
+    // Both dense kernels run: the small fronts' loops and Eigen's blocked ones for the top.
+    std::int64_t largest = 0;
+    for (int s = 0; s < S->num_supernodes(); ++s)
+      largest = std::max<std::int64_t>(
+          largest, std::int64_t{S->pi[s + 1] - S->pi[s]} * (S->super[s + 1] - S->super[s]));
+    CHECK(largest > detail::kSupernodalSmallFront);
     const auto f1 = supernodal_factor(*S, A, "t", 1);
     for (int rep = 0; rep < 3; ++rep) {
       const auto f2 = supernodal_factor(*S, A, "t", 2);
@@ -189,6 +196,12 @@ TEST_SUITE("spectral") {
     const SparseLdlt s3(A, amd_ordering(A), "t", LdltBackend::supernodal, 2);
     const Eigen::VectorXd x3 = s3.solve(b);
     CHECK(std::memcmp(x1.data(), x3.data(), sizeof(double) * static_cast<std::size_t>(x1.size())) == 0);
+    // A pivot failure on either thread (or in the top) is the same NumericalError.
+    Eigen::SparseMatrix<double> I = A;
+    const auto a = vertex_areas(m);
+    for (Eigen::Index i = 0; i < I.rows(); ++i) I.coeffRef(i, i) -= 10.0 * a[i];
+    CHECK_THROWS_AS(supernodal_factor(*S, I, "t", 2), NumericalError);
+    CHECK_THROWS_AS(supernodal_factor(*S, I, "t", 1), NumericalError);
   }
 
   TEST_CASE("supernodal LDL^T: one symbolic analysis factors a second matrix of the same pattern") {
