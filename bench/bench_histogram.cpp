@@ -338,8 +338,8 @@ BENCHMARK_TEMPLATE(BM_RotationDistance_FastDissimilar, After);
 BENCHMARK_TEMPLATE(BM_RotationDistance_FastDissimilar, Before);
 
 // The same pairs the other way round (tipped figure / ball as p): a p nearly uniform in azimuth
-// against a q that is not is the case the byte windows (q's) cannot separate; the 15-bit stage
-// serves it.
+// against a q that is not is the case q's byte windows cannot separate; the search takes the
+// windows from p's side for it (q's 15-bit words re-quantised per pair; the 15-bit stage before).
 template <Variant V>
 void BM_RotationDistance_FastDissimilarReversed(benchmark::State& st) {
   const auto& db = database();
