@@ -11,10 +11,10 @@
 /// 3. Poisson: solve C phi = -div X (integrated divergence with the cotangent formula);
 /// 4. per connected component, shift phi so that its minimum over the sources is 0.
 ///
-/// Both matrices are factored once in the constructor (SparseLdlt, linalg/sparse_ldlt.hpp:
-/// CHOLMOD's supernodal Cholesky where built in and worthwhile, else Eigen's SimplicialLDLT,
-/// over the cheaper of AMD and a geometric nested-dissection ordering; concurrently by
-/// default); a query costs two
+/// The matrices are factored once in the constructor (SparseLdlt, linalg/sparse_ldlt.hpp:
+/// descry's supernodal Cholesky, one ordering and one symbolic analysis for their common
+/// pattern, over the cheaper of AMD and a geometric nested-dissection ordering; two at a time
+/// by default); a query costs two
 /// back-substitutions (three on a mesh with boundary) and O(F) work. C is singular (constants
 /// per component), so the Poisson matrix pins the lowest vertex of each component (its row and
 /// column become the identity): an SPD system whose solution differs from any other by a
@@ -140,15 +140,16 @@ struct HeatMethodOptions {
   /// Relative face-area floor (see CotanLaplacianOptions::area_floor); faces below it carry no
   /// gradient.
   double area_floor = 1e-10;
-  /// Factor the two (three with boundary) matrices concurrently, one std::thread each, and
-  /// build the per-face records, components and boundary on a second thread during the
-  /// assembly and ordering (the mesh is then read from two threads at once).
+  /// Use a second thread: it builds the per-face records, components and boundary during the
+  /// assembly and ordering (the mesh is then read from two threads at once), and the matrices
+  /// are factored two at a time (the third, with boundary, on both threads).
   bool parallel_setup = true;
   /// Fill-reducing ordering of the factorisations (linalg/sparse_ldlt.hpp).
   FillOrdering ordering = FillOrdering::automatic;
-  /// Sparse Cholesky implementation (CHOLMOD when built in, else Eigen; linalg/sparse_ldlt.hpp).
+  /// Sparse Cholesky implementation (descry's supernodal one by default; CHOLMOD or Eigen on
+  /// request; linalg/sparse_ldlt.hpp).
   LdltBackend backend = LdltBackend::automatic;
-  /// Threads per back-substitution of a query (SparseLdlt::solve; CHOLMOD backend only): 1 = the
+  /// Threads per back-substitution of a query (SparseLdlt::solve; supernodal and CHOLMOD backends): 1 = the
   /// calling thread, 2 = split the elimination tree over two threads, 0 = two when the machine
   /// has two or more cores. Default 1: queries are often run in parallel already (distance
   /// matrices), and on a loaded 2-core machine the second thread did not pay.
@@ -315,24 +316,33 @@ class HeatMethod {
              std::equal(H.outerIndexPtr(), H.outerIndexPtr() + nv_ + 1, other.outerIndexPtr()) &&
              std::equal(H.innerIndexPtr(), H.innerIndexPtr() + H.nonZeros(), other.innerIndexPtr());
     };
-    auto run = [&](std::size_t j) {
+    auto run = [&](std::size_t j, int threads) {
       try {
         const Eigen::SparseMatrix<double>& matrix = *jobs[j].matrix;
         if (symbolic && same_pattern(matrix))
-          *jobs[j].out = std::make_unique<SparseLdlt>(matrix, symbolic, jobs[j].what);
+          *jobs[j].out = std::make_unique<SparseLdlt>(matrix, symbolic, jobs[j].what, threads);
         else
           *jobs[j].out = std::make_unique<SparseLdlt>(matrix, perm, jobs[j].what, opts_.backend);
       } catch (...) {
         errors[j] = std::current_exception();
       }
     };
-    if (opts_.parallel_setup) {
+    if (opts_.parallel_setup && symbolic) {
+      // Two cores' worth of work at a time: the heat and Poisson factors side by side, then the
+      // Dirichlet one on both threads (its elimination tree split in two; the same factor bit
+      // for bit), rather than three threads on two cores (10K-vertex dragon, 2 boundary loops:
+      // set-up median 18.4-19.5 -> 17.5 ms, standalone runs of 150 set-ups).
+      std::thread second(run, 1, 1);
+      run(0, 1);
+      second.join();
+      if (dirichlet) run(2, 2);
+    } else if (opts_.parallel_setup) {
       std::vector<std::thread> threads;
-      for (std::size_t j = 1; j < jobs.size(); ++j) threads.emplace_back(run, j);
-      run(0);
+      for (std::size_t j = 1; j < jobs.size(); ++j) threads.emplace_back(run, j, 1);
+      run(0, 1);
       for (auto& t : threads) t.join();
     } else {
-      for (std::size_t j = 0; j < jobs.size(); ++j) run(j);
+      for (std::size_t j = 0; j < jobs.size(); ++j) run(j, 1);
     }
     for (const auto& e : errors)
       if (e) std::rethrow_exception(e);

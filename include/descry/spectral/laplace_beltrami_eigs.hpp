@@ -9,8 +9,8 @@
 ///
 /// **Method.** Shift-and-invert Lanczos on (C - sigma R)^{-1} R in the R-inner product, with
 /// sigma a small negative shift (so C - sigma R is symmetric positive definite) factored once
-/// by SparseLdlt (linalg/sparse_ldlt.hpp: CHOLMOD's supernodal Cholesky where built in and
-/// worthwhile, else Eigen's `SimplicialLDLT`) over AMD or, where it pays, a geometric
+/// by SparseLdlt (linalg/sparse_ldlt.hpp: descry's own supernodal Cholesky by default, CHOLMOD
+/// or Eigen's `SimplicialLDLT` on request) over AMD or, where it pays, a geometric
 /// nested-dissection ordering; each Lanczos step is one back-substitution, on two threads for
 /// large factors (`solve_threads`). The Lanczos run is our own unrestarted one with full
 /// re-orthogonalisation, which tests Spectra's convergence criterion after every step and so
@@ -97,12 +97,17 @@ struct LaplaceBeltramiOptions {
   int max_passes = 16;
   /// Fill-reducing ordering of the factorisation (linalg/sparse_ldlt.hpp).
   FillOrdering ordering = FillOrdering::automatic;
-  /// Sparse Cholesky implementation (CHOLMOD when built in, else Eigen; linalg/sparse_ldlt.hpp).
+  /// Sparse Cholesky implementation (descry's supernodal one by default; CHOLMOD or Eigen on
+  /// request; linalg/sparse_ldlt.hpp).
   LdltBackend backend = LdltBackend::automatic;
-  /// Threads per back-substitution (SparseLdlt::solve; CHOLMOD backend only): 1 = the calling
-  /// thread only, 2 = split the elimination tree over two threads, 0 = two when the machine has
-  /// two or more cores. Default 1: on a loaded 2-core machine the second thread did not pay.
-  int solve_threads = 1;
+  /// Threads of the supernodal factorisation and of each back-substitution (SparseLdlt::solve):
+  /// 1 = the calling thread only, 2 = split the elimination tree over two threads, 0 (default) =
+  /// two when the machine has two or more cores. The factor is the same bit for bit on any
+  /// thread count; a two-thread solve (factors of ~1.5M+ entries, ~30K+ vertices) adds its two
+  /// halves' updates in a fixed order, so results are deterministic per thread count but can
+  /// differ from one thread's in the last bits. Measured on an idle 2-core machine, k = 3, 0
+  /// against 1: 10K-44K-vertex meshes 4-8% faster, 41K icosphere 21%, 178K-vertex elephant 25%.
+  int solve_threads = 0;
 };
 
 /// Result of laplace_beltrami_eigs().
