@@ -43,6 +43,7 @@
 #include "descry/linalg/cotan_laplacian.hpp"
 #include "descry/linalg/mass_matrix.hpp"
 #include "descry/linalg/sparse_ldlt.hpp"
+#include "descry/linalg/supernodal_cholesky.hpp"
 #include "descry/mds/alignment.hpp"
 #include "descry/mds/canonical_form.hpp"
 #include "descry/mds/classical_mds.hpp"
