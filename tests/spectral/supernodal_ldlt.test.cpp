@@ -167,6 +167,40 @@ TEST_SUITE("spectral") {
     CHECK_THROWS_AS(SparseLdlt(D, identity(3), "t", LdltBackend::supernodal), NumericalError);
   }
 
+  TEST_CASE("supernodal LDL^T: a NaN in a large dense front is NumericalError, not an FP trap") {
+    // The root front of icosphere(4) under AMD is past kSupernodalSmallFront, so it goes to the
+    // Eigen kernels, which compare their entries (FE_INVALID is trapped in the tests).
+    const auto m = test::icosphere(4);
+    Eigen::SparseMatrix<double> A = supernodal_test::shifted_laplacian(m, 0.1);
+    const SupernodalSymbolic S = supernodal_analysis(A, amd_ordering(A));
+    const auto last = static_cast<std::size_t>(S.num_supernodes() - 1);
+    const std::int64_t front =
+        static_cast<std::int64_t>(S.pi[last + 1] - S.pi[last]) * (S.super[last + 1] - S.super[last]);
+    REQUIRE(front > detail::kSupernodalSmallFront);
+    const int v = S.perm[static_cast<std::size_t>(S.n - 1)];  // eliminated last: in the root front
+    A.coeffRef(v, v) = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_AS(supernodal_factor(S, A, "t"), NumericalError);
+    A.coeffRef(v, v) = std::numeric_limits<double>::infinity();
+    CHECK_THROWS_AS(supernodal_factor(S, A, "t"), NumericalError);
+  }
+
+  TEST_CASE("supernodal_analysis: P must be a permutation; supernodal_factor names a size mismatch") {
+    const auto m = test::icosphere(1);
+    const Eigen::SparseMatrix<double> A = supernodal_test::shifted_laplacian(m, 0.1);
+    auto P = amd_ordering(A);
+    P.indices()[0] = P.indices()[1];
+    CHECK_THROWS_AS(supernodal_analysis(A, P), InvalidArgument);
+    const SupernodalSymbolic S = supernodal_analysis(A, amd_ordering(A));
+    const Eigen::SparseMatrix<double> B = supernodal_test::shifted_laplacian(test::icosphere(2), 0.1);
+    std::string message;
+    try {
+      (void)supernodal_factor(S, B, "who");
+    } catch (const InvalidArgument& e) {
+      message = e.what();
+    }
+    CHECK(message.find("the analysis was for") != std::string::npos);
+  }
+
   TEST_CASE("supernodal LDL^T on two threads: bit-identical factor and solutions") {
     const auto m = test::icosphere(4);  // 2562 vertices: enough work for the two-thread schedule
     const auto A = supernodal_test::shifted_laplacian(m, 1e-3);

@@ -287,7 +287,10 @@ class DijkstraGeodesics {
     Vector3 lo = p[0], hi = p[0];
     for (const Vector3& q : p) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
     const double ext = (hi - lo).maxCoeff();
-    const double scale = ext > 0 ? 2097151.0 / ext : 0.0;  // 2^21 - 1: three coordinates in 63 bits
+    // 2^21 - 1 cells per axis: three coordinates in 63 bits. An extent that overflowed (finite
+    // coordinates near +-1e308) or is subnormal (scale = inf) would make a cell NaN, whose
+    // conversion is undefined: then every vertex is in cell 0 (the caller's order).
+    const double scale = ext > 0 && std::isfinite(ext) && std::isfinite(2097151.0 / ext) ? 2097151.0 / ext : 0.0;
     auto spread = [](std::uint64_t x) {  // bit i of x moves to bit 3i
       x &= 0x1fffff;
       x = (x | x << 32) & 0x1f00000000ffffULL;
@@ -297,7 +300,9 @@ class DijkstraGeodesics {
       x = (x | x << 2) & 0x1249249249249249ULL;
       return x;
     };
-    auto cell = [&](double c, double l) { return static_cast<std::uint64_t>(std::min((c - l) * scale, 2097151.0)); };
+    auto cell = [&](double c, double l) {
+      return scale > 0.0 ? static_cast<std::uint64_t>(std::min((c - l) * scale, 2097151.0)) : std::uint64_t{0};
+    };
     std::vector<std::pair<std::uint64_t, Index>> key(p.size());
     for (Index v = 0; v < nv_; ++v) {
       const Vector3& q = p[v];

@@ -179,7 +179,7 @@ class HeatMethod {
     if (!(opts_.area_floor >= 0.0 && opts_.area_floor <= 0.1))
       throw InvalidArgument("heat_method: area_floor must be in [0, 0.1]");
     if (opts_.solve_threads < 0) throw InvalidArgument("heat_method: solve_threads must be >= 0");
-    solve_threads_ = opts_.solve_threads > 0 ? opts_.solve_threads : (std::thread::hardware_concurrency() >= 2 ? 2 : 1);
+    solve_threads_ = resolve_ldlt_threads(opts_.solve_threads);
     check_nonempty(mesh, "heat_method");
     check_mesh(mesh, "heat_method");
     nv_ = detail::mesh_num_vertices(mesh);
@@ -335,7 +335,7 @@ class HeatMethod {
       std::thread second(run, 1, 1);
       run(0, 1);
       second.join();
-      if (dirichlet) run(2, 2);
+      if (dirichlet && !errors[0] && !errors[1]) run(2, 2);
     } else if (opts_.parallel_setup) {
       std::vector<std::thread> threads;
       for (std::size_t j = 1; j < jobs.size(); ++j) threads.emplace_back(run, j, 1);

@@ -36,9 +36,9 @@
 #include <array>
 #include <cstddef>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <numeric>
-#include <optional>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -249,6 +249,13 @@ enum class LdltBackend {
               ///< always available; optionally on two threads
 };
 
+/// The thread count an option like `solve_threads` stands for: `requested` when positive, else
+/// (0, "automatic") two on a machine with two or more cores and one otherwise.
+inline int resolve_ldlt_threads(int requested) {
+  if (requested > 0) return requested;
+  return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+}
+
 /// True when descry was built with CHOLMOD (the CMake option DESCRY_WITH_CHOLMOD found it).
 inline constexpr bool cholmod_available = DESCRY_HAS_CHOLMOD != 0;
 
@@ -391,15 +398,12 @@ inline CholmodOrdering cholmod_ordering(const Eigen::SparseMatrix<double>& A, co
 /// Supernodal Cholesky of P A P^T by CHOLMOD with the given pivot order `order` (order[k] = the
 /// vertex eliminated k-th); CHOLMOD may post-order it (same fill). Every CHOLMOD object lives
 /// and dies inside this call, with its own cholmod_common, so concurrent calls are safe.
-/// \throws NumericalError if A is not positive definite; ResourceError if CHOLMOD runs out of memory.
-/// With `min_flops_per_entry` > 0, returns nothing (before any numeric work) when CHOLMOD's
-/// analysis predicts fewer factorisation flops per entry of L than that: a factor without large
-/// dense blocks, where BLAS-3 gains little and Eigen's simplicial code is as fast.
-inline std::optional<ColumnFactor> cholmod_supernodal(const Eigen::SparseMatrix<double>& A, std::vector<int> order,
-                                                       const std::string& who, double min_flops_per_entry = 0.0) {
+/// \throws NumericalError if A is not positive definite; ResourceError if CHOLMOD runs out of
+///         memory or the factor has more than 2^31 - 1 entries (int indices).
+inline ColumnFactor cholmod_supernodal(const Eigen::SparseMatrix<double>& A, std::vector<int> order,
+                                       const std::string& who) {
   CholmodSession cm;
-  cm.c.supernodal = min_flops_per_entry > 0.0 ? CHOLMOD_AUTO : CHOLMOD_SUPERNODAL;
-  if (min_flops_per_entry > 0.0) cm.c.supernodal_switch = min_flops_per_entry;
+  cm.c.supernodal = CHOLMOD_SUPERNODAL;
   cm.c.nmethods = 1;
   cm.c.method[0].ordering = CHOLMOD_GIVEN;
   Eigen::SparseMatrix<double> compressed;
@@ -411,7 +415,8 @@ inline std::optional<ColumnFactor> cholmod_supernodal(const Eigen::SparseMatrix<
   };
   cm.L = cholmod_analyze_p(&S, order.data(), nullptr, 0, &cm.c);
   if (!cm.L || cm.c.status < CHOLMOD_OK) fail("analysis");
-  if (!cm.L->is_super) return std::nullopt;  // only with min_flops_per_entry > 0
+  if (cm.c.lnz > static_cast<double>(std::numeric_limits<int>::max()))
+    throw ResourceError(who + ": the factor would have more than 2^31 - 1 entries (int indices)");
   std::unique_lock<std::mutex> lock(cholmod_blas_mutex(), std::defer_lock);
   if (!blas_is_reentrant()) lock.lock();
   const int ok = cholmod_factorize(&S, cm.L, &cm.c);
@@ -558,11 +563,12 @@ class SparseLdlt {
  public:
   /// \param A symmetric, both triangles or the lower one stored (the lower one is used).
   /// \param P a symmetric permutation, e.g. nested_dissection_ordering(A, X).
-  /// \param backend see LdltBackend; both give the same solution up to rounding.
-  /// \throws NumericalError (message prefixed by `who`) if the factorisation fails;
-  ///         InvalidArgument for LdltBackend::cholmod in a build without CHOLMOD or a size mismatch.
-  /// \param factor_threads 2 lets the supernodal backend factor the two halves of the
+  /// \param backend see LdltBackend; all give the same solution up to rounding.
+  /// \param factor_threads >= 2 lets the supernodal backend factor the two halves of the
   ///        elimination tree concurrently (bit-identical factor); ignored by the others.
+  /// \throws NumericalError (message prefixed by `who`) if the factorisation fails;
+  ///         InvalidArgument for LdltBackend::cholmod in a build without CHOLMOD or a size
+  ///         mismatch; ResourceError for a factor beyond int indices (2^31 - 1 entries).
   SparseLdlt(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P, const char* who = "sparse_ldlt",
              LdltBackend backend = LdltBackend::automatic, int factor_threads = 1)
       : P_(P), backend_(resolve_backend(backend)) {
@@ -605,9 +611,7 @@ class SparseLdlt {
 #if DESCRY_HAS_CHOLMOD
       std::vector<int> order(static_cast<std::size_t>(P_.size()));
       for (Eigen::Index v = 0; v < P_.size(); ++v) order[static_cast<std::size_t>(P_.indices()[v])] = static_cast<int>(v);
-      auto f = detail::cholmod_supernodal(A, std::move(order), who);
-      if (!f) throw NumericalError(std::string(who) + ": CHOLMOD returned no supernodal factor");
-      super_ = std::move(*f);
+      super_ = detail::cholmod_supernodal(A, std::move(order), who);
       return;
 #else
       throw InvalidArgument(std::string(who) + ": descry was built without CHOLMOD (DESCRY_WITH_CHOLMOD)");
@@ -665,7 +669,7 @@ class SparseLdlt {
   /// constructor above to factor another matrix of the same pattern without re-analysing.
   const std::shared_ptr<const SupernodalSymbolic>& symbolic() const { return symbolic_; }
   /// Number of non-zeros of the factor L below its diagonal (a measure of fill; the same count
-  /// for both backends and one ordering).
+  /// for every backend and one ordering).
   Eigen::Index factor_nonzeros() const {
     if (backend_ != LdltBackend::eigen) return static_cast<Eigen::Index>(super_.nonzeros);
     return ldlt_.matrixL().nestedExpression().nonZeros();

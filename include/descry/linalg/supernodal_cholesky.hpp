@@ -40,6 +40,7 @@
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
@@ -279,7 +280,8 @@ struct SupernodalAmalgamation {
 /// Symbolic analysis of P A P^T (see the file comment).
 /// \param A symmetric, square, column-major; only its lower triangle (row >= column) is read.
 /// \param P P.indices()[v] = elimination position of vertex v (e.g. amd_ordering(A)).
-/// \throws InvalidArgument on a size mismatch.
+/// \throws InvalidArgument on a size mismatch or a P that is not a permutation; ResourceError
+///         for a factor beyond int indices (more than 2^31 - 1 entries).
 inline SupernodalSymbolic supernodal_analysis(
     const Eigen::SparseMatrix<double>& A,
     const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>& P,
@@ -300,6 +302,14 @@ inline SupernodalSymbolic supernodal_analysis(
   const int* pos = P.indices().data();
   using Sz = std::size_t;
   auto U = [](int i) { return static_cast<Sz>(i); };
+  {
+    std::vector<char> seen(U(n), 0);
+    for (int v = 0; v < n; ++v) {
+      if (pos[v] < 0 || pos[v] >= n || seen[U(pos[v])])
+        throw InvalidArgument("supernodal_analysis: P is not a permutation of 0.." + std::to_string(n - 1));
+      seen[U(pos[v])] = 1;
+    }
+  }
   SupernodalSymbolic S;
   S.n = n;
   S.super.push_back(0);
@@ -527,6 +537,11 @@ inline SupernodalSymbolic supernodal_analysis(
       top_part.push_back(s);
       S.padding += entries(m_nc[U(s)], m_nc[U(s)] + m_below[U(s)]) - m_nnz[U(s)];
     }
+  // Every index of the factor is an int (as Eigen's and CHOLMOD's int interface): refuse a
+  // factor beyond it rather than overflow (2^31 entries of L are ~24 GiB with their indices).
+  if (S.nonzeros + S.padding + n > static_cast<double>(std::numeric_limits<int>::max()))
+    throw ResourceError("supernodal_analysis: the factor would have " + std::to_string(S.nonzeros + S.padding) +
+                        " entries, more than 2^31 - 1 (int indices)");
   const int ns = static_cast<int>(S.super.size()) - 1;
   for (int s = 0; s < ns; ++s)
     for (int j = S.super[U(s)]; j < S.super[U(s) + 1]; ++j) col_super[U(j)] = s;
@@ -622,6 +637,8 @@ inline SupernodalSymbolic supernodal_analysis(
     S.max_update = std::max(S.max_update, m * m);
     S.max_front = std::max(S.max_front, static_cast<std::int64_t>(S.pi[U(s) + 1] - S.pi[U(s)]) *
                                             (S.super[U(s) + 1] - S.super[U(s)]));
+    if (S.max_front > std::numeric_limits<int>::max() || S.max_update > std::numeric_limits<int>::max())
+      throw ResourceError("supernodal_analysis: a dense front of more than 2^31 - 1 entries (int indices)");
     const double nc = S.super[U(s) + 1] - S.super[U(s)];
     work[U(s)] = nc * nc * nc / 3.0 + nc * nc * m + nc * static_cast<double>(m * m) + (nc + m) * (nc + m);
   }
@@ -719,6 +736,10 @@ inline bool supernodal_front_small(double* L, int nr, int nc, double* W) {
 /// The same with Eigen's kernels (in-place LLT, triangular solve, symmetric rank update).
 inline bool supernodal_front_large(double* L, int nr, int nc, double* W) {
   const int m = nr - nc;
+  // Non-finite entries first, by a test that raises no floating-point exception (Eigen's LLT
+  // compares them, which traps where FE_INVALID is enabled, as in the tests).
+  for (std::ptrdiff_t i = 0, e = static_cast<std::ptrdiff_t>(nr) * nc; i < e; ++i)
+    if (!std::isfinite(L[i])) return false;
   using Stride = Eigen::OuterStride<>;
   Eigen::Map<Eigen::MatrixXd, 0, Stride> block(L, nr, nc, Stride(nr));
   Eigen::Ref<Eigen::MatrixXd> L11 = block.topRows(nc);
@@ -740,8 +761,9 @@ inline bool supernodal_front_large(double* L, int nr, int nc, double* W) {
 /// \param S supernodal_analysis() of a matrix with exactly A's pattern (same stored entries).
 /// \param A symmetric positive definite, its lower triangle read, compressed or not.
 /// \param who prefix of error messages.
-/// \param threads 1, or 2 to factor the two halves of the elimination tree concurrently (when
-///        the analysis found a balanced split); the factor is bit-identical for any value.
+/// \param threads <= 1: the calling thread only; >= 2: the two halves of the elimination tree
+///        concurrently (when the analysis found a balanced split), on the calling thread and
+///        one more. The factor is bit-identical for any value.
 /// \returns the factor in the column form L D L^T (unit L without its diagonal, D^{-1}).
 /// \throws NumericalError "... not positive definite" on a non-positive (or non-finite) pivot;
 ///         InvalidArgument if A's pattern is not the analysed one.
@@ -756,7 +778,10 @@ inline detail::ColumnFactor supernodal_factor(const SupernodalSymbolic& S,
     Ap = &compressed;
   }
   const int n = S.n;
-  if (Ap->rows() != n || Ap->cols() != n || Ap->nonZeros() != static_cast<Eigen::Index>(S.a_inner.size()) ||
+  if (Ap->rows() != n || Ap->cols() != n)
+    throw InvalidArgument(who + ": the matrix is " + std::to_string(Ap->rows()) + " x " + std::to_string(Ap->cols()) +
+                          ", the analysis was for " + std::to_string(n) + " x " + std::to_string(n));
+  if (Ap->nonZeros() != static_cast<Eigen::Index>(S.a_inner.size()) ||
       (n > 0 && (!std::equal(S.a_outer.begin(), S.a_outer.end(), Ap->outerIndexPtr()) ||
                  !std::equal(S.a_inner.begin(), S.a_inner.end(), Ap->innerIndexPtr()))))
     throw InvalidArgument(who + ": the matrix does not have the analysed sparsity pattern");
@@ -810,9 +835,12 @@ inline detail::ColumnFactor supernodal_factor(const SupernodalSymbolic& S,
       for (int jj = 0; jj < mc; ++jj) {
         const int tj = map[jj];
         const double* u = Uc + static_cast<std::ptrdiff_t>(jj) * mc;
-        double* dst = tj < nc ? L + static_cast<std::ptrdiff_t>(tj) * nr
-                              : W + static_cast<std::ptrdiff_t>(tj - nc) * m - nc;
-        for (int ii = jj; ii < mc; ++ii) dst[map[ii]] += u[ii];
+        // Row map[ii] of the front: in L's block for a column of the supernode, else in the
+        // update matrix, whose rows start at nc (an offset: no pointer before W is formed).
+        double* const dst = tj < nc ? L : W;
+        const std::ptrdiff_t base = tj < nc ? static_cast<std::ptrdiff_t>(tj) * nr
+                                            : static_cast<std::ptrdiff_t>(tj - nc) * m - nc;
+        for (int ii = jj; ii < mc; ++ii) dst[base + map[ii]] += u[ii];
       }
     }
     w.top = lowest;
@@ -833,6 +861,7 @@ inline detail::ColumnFactor supernodal_factor(const SupernodalSymbolic& S,
       const double inv = 1.0 / col[jj];
       const auto j = static_cast<Sz>(k1 + jj);
       F.inv_d[j] = inv * inv;
+      if (!std::isfinite(F.inv_d[j])) return false;  // a pivot below ~1e-154: D^-1 would be inf
       double* out = F.val.data() + S.colptr[j];
       const auto f = static_cast<Sz>(S.col_part[j]);
       for (int r = jj + 1, e = S.part_end[f] - k1; r < e; ++r) *out++ = col[r] * inv;

@@ -107,6 +107,7 @@ struct LaplaceBeltramiOptions {
   /// halves' updates in a fixed order, so results are deterministic per thread count but can
   /// differ from one thread's in the last bits. Measured on an idle 2-core machine, k = 3, 0
   /// against 1: 10K-44K-vertex meshes 4-8% faster, 41K icosphere 21%, 178K-vertex elephant 25%.
+  /// Callers that already run several solvers or solve() calls in parallel should set 1.
   int solve_threads = 0;
 };
 
@@ -345,8 +346,7 @@ class LaplaceBeltramiSolver {
     Eigen::SparseMatrix<double> A = C_;
     for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= sigma_ * area_[i];
     // The supernodal backend may factor on as many threads as the solves use (solve_threads).
-    const int threads = opts_.solve_threads > 0 ? opts_.solve_threads
-                                                : (std::thread::hardware_concurrency() >= 2 ? 2 : 1);
+    const int threads = resolve_ldlt_threads(opts_.solve_threads);
     ldlt_ = std::make_unique<SparseLdlt>(A, analyse_ordering(A, X, opts_.ordering, opts_.backend),
                                          "laplace_beltrami_eigs (C - sigma R)", opts_.backend, threads);
   }
@@ -408,8 +408,7 @@ class LaplaceBeltramiSolver {
     if (ncv <= nev) throw InvalidArgument("laplace_beltrami_eigs: ncv must exceed the number of non-zero eigenpairs");
     detail::KernelProjector P = proj_;
     P.W = W;
-    const int threads = opts_.solve_threads > 0 ? opts_.solve_threads
-                                                : (std::thread::hardware_concurrency() >= 2 ? 2 : 1);
+    const int threads = resolve_ldlt_threads(opts_.solve_threads);
     detail::DeflatedShiftInvertOp op(*ldlt_, P, threads);
     // A deterministic start vector with no component in the deflated space. Each extra pass
     // (W given) draws a new one: deflating W from the first pass's vector would also remove
