@@ -712,6 +712,16 @@ inline void shifted_abs_sums_f_default(const float* c, const float* o, Index n, 
 
 #if defined(DESCRY_HISTOGRAM_SIMD) && defined(__x86_64__)
 #define DESCRY_HISTOGRAM_SAD 1
+/// One value z (already scaled and shifted into its window) of window_quantise: its byte into
+/// dst, its excess above 255 into high and xs (with its shortfall below 0), its rounding into rs.
+inline void window_quantise_cell(double z, std::uint8_t& dst, double& high, double& xs, double& rs) {
+  const double zc = std::min(std::max(z, 0.0), 255.0), qv = round_small(zc);
+  const double over = std::max(z - 255.0, 0.0);
+  xs += std::max(-z, 0.0) + over;
+  high += over;
+  rs += std::abs(zc - qv);
+  dst = static_cast<std::uint8_t>(qv);
+}
 /// p's rows quantised in q's byte windows (see the window stage of rotation_distance): for each
 /// row ph < N of `rows` (C values each) and j < K0, z = rows[ph C + cells[j]] * sc - base[j] is
 /// clamped to [0, 255] and rounded into dst[ph K0 + j]; adds the excesses |z - clamp(z)| to *exc
@@ -741,13 +751,7 @@ inline void shifted_abs_sums_f_default(const float* c, const float* o, Index n, 
       __builtin_memcpy(d + j, &w, 4);
     }
     for (Index j = K4; j < K0; ++j) {
-      const double z = row[cells[j]] * sc - base[j];
-      const double zc = std::min(std::max(z, 0.0), 255.0), qv = round_small(zc);
-      const double over = std::max(z - 255.0, 0.0);
-      xs += std::max(-z, 0.0) + over;
-      high[j] += over;
-      rs += std::abs(zc - qv);
-      d[j] = static_cast<std::uint8_t>(qv);
+      window_quantise_cell(row[cells[j]] * sc - base[j], d[j], high[j], xs, rs);
     }
   }
   alignas(32) double t[4];
@@ -765,13 +769,7 @@ inline void window_quantise_scalar(const double* rows, Index C, Index N, const I
     const double* row = rows + static_cast<std::size_t>(ph) * C;
     std::uint8_t* d = dst + static_cast<std::size_t>(ph) * pitch;
     for (Index j = 0; j < K0; ++j) {
-      const double z = row[cells[j]] * sc - base[j];
-      const double zc = std::min(std::max(z, 0.0), 255.0), qv = round_small(zc);
-      const double over = std::max(z - 255.0, 0.0);
-      xs += std::max(-z, 0.0) + over;
-      high[j] += over;
-      rs += std::abs(zc - qv);
-      d[j] = static_cast<std::uint8_t>(qv);
+      window_quantise_cell(row[cells[j]] * sc - base[j], d[j], high[j], xs, rs);
     }
   }
   *exc += xs;

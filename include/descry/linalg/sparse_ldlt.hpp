@@ -336,13 +336,7 @@ struct CholmodSession {
 /// that triangle of a stype < 0 matrix): no copy when A is compressed, else a compressed copy
 /// kept in `scratch`, which must outlive the view.
 inline cholmod_sparse cholmod_lower_view(const Eigen::SparseMatrix<double>& A, Eigen::SparseMatrix<double>& scratch) {
-  const Eigen::SparseMatrix<double>* m = &A;
-  if (!A.isCompressed()) {
-    scratch = A;
-    scratch.makeCompressed();
-    m = &scratch;
-  }
-  const Eigen::SparseMatrix<double>& M = *m;
+  const Eigen::SparseMatrix<double>& M = compressed_view(A, scratch);
   cholmod_sparse S{};
   S.nrow = S.ncol = static_cast<std::size_t>(M.rows());
   S.nzmax = static_cast<std::size_t>(M.nonZeros());

@@ -53,6 +53,16 @@ namespace descry {
 
 namespace detail {
 
+/// A (when compressed) or a compressed copy of it kept in `scratch`, which must outlive the
+/// reference: the factorisations read A's arrays directly.
+inline const Eigen::SparseMatrix<double>& compressed_view(const Eigen::SparseMatrix<double>& A,
+                                                          Eigen::SparseMatrix<double>& scratch) {
+  if (A.isCompressed()) return A;
+  scratch = A;
+  scratch.makeCompressed();
+  return scratch;
+}
+
 /// s - sum over k in [begin, end) of val[k] y[idx[k]], with four partial sums: the gathers are
 /// independent, and one running sum made the backward substitution wait on its additions
 /// (four: ~30% faster backward substitutions on 10K-160K-vertex factors, measured). The
@@ -289,12 +299,7 @@ inline SupernodalSymbolic supernodal_analysis(
   if (A.rows() != A.cols() || P.size() != A.rows())
     throw InvalidArgument("supernodal_analysis: matrix and permutation sizes differ");
   Eigen::SparseMatrix<double> compressed;
-  const Eigen::SparseMatrix<double>* Ap = &A;
-  if (!A.isCompressed()) {
-    compressed = A;
-    compressed.makeCompressed();
-    Ap = &compressed;
-  }
+  const Eigen::SparseMatrix<double>* Ap = &detail::compressed_view(A, compressed);
   const int n = static_cast<int>(A.rows());
   const int nnz_a = static_cast<int>(Ap->nonZeros());
   const int* outer = Ap->outerIndexPtr();
@@ -771,12 +776,7 @@ inline detail::ColumnFactor supernodal_factor(const SupernodalSymbolic& S,
                                               const Eigen::SparseMatrix<double>& A,
                                               const std::string& who = "supernodal_factor", int threads = 1) {
   Eigen::SparseMatrix<double> compressed;
-  const Eigen::SparseMatrix<double>* Ap = &A;
-  if (!A.isCompressed()) {
-    compressed = A;
-    compressed.makeCompressed();
-    Ap = &compressed;
-  }
+  const Eigen::SparseMatrix<double>* Ap = &detail::compressed_view(A, compressed);
   const int n = S.n;
   if (Ap->rows() != n || Ap->cols() != n)
     throw InvalidArgument(who + ": the matrix is " + std::to_string(Ap->rows()) + " x " + std::to_string(Ap->cols()) +
