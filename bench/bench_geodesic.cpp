@@ -17,16 +17,15 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
-#include <map>
-#include <memory>
-#include <thread>
-#include <vector>
-
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/geodesic/distance_matrix.hpp>
 #include <descry/geodesic/fast_marching.hpp>
 #include <descry/io/read_mesh.hpp>
 #include <descry/mesh/adjacency.hpp>
+#include <map>
+#include <memory>
+#include <thread>
+#include <vector>
 
 #include "support/meshes.hpp"
 
@@ -106,7 +105,10 @@ Prepared& prepared(int id) {
 
 const DijkstraGeodesics& dijkstra(int id, int variant = 0) {
   Prepared& p = prepared(id);
-  auto& slot = variant == 0 ? p.dijkstra : (variant == 1 ? p.lazy : (variant == 2 ? p.plain : (variant == 3 ? p.radix : p.decrease_key)));
+  auto& slot =
+      variant == 0
+          ? p.dijkstra
+          : (variant == 1 ? p.lazy : (variant == 2 ? p.plain : (variant == 3 ? p.radix : p.decrease_key)));
   if (!slot) {
     DijkstraOptions o;
     if (variant == 1) o.heap = DijkstraHeap::lazy_binary;
@@ -145,8 +147,8 @@ const BoostGraph& boost_graph(int id) {
 void set_counters(benchmark::State& state, Index nv, double per_iter_vertices) {
   state.SetComplexityN(nv);
   state.counters["V"] = nv;
-  state.counters["vertices/s"] =
-      benchmark::Counter(per_iter_vertices * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["vertices/s"] = benchmark::Counter(
+      per_iter_vertices * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 // ---- per source --------------------------------------------------------------------------------
@@ -258,7 +260,8 @@ void BM_BoostIntegral150(benchmark::State& state) {
     std::fill(mu.begin(), mu.end(), 0.0);
     for (Index s : src) {
       boost::dijkstra_shortest_paths_no_color_map(
-          g, static_cast<std::size_t>(s), boost::distance_map(dist.data()).weight_map(boost::get(&EdgeWeight::w, g)));
+          g, static_cast<std::size_t>(s),
+          boost::distance_map(dist.data()).weight_map(boost::get(&EdgeWeight::w, g)));
       for (std::size_t v = 0; v < nv; ++v) mu[v] += dist[v];
     }
     benchmark::DoNotOptimize(mu.data());
@@ -310,12 +313,26 @@ BENCHMARK(BM_DijkstraRadixHeap)->ArgName("mesh")->Arg(2)->Arg(11)->Unit(benchmar
 BENCHMARK(BM_DijkstraNoReorder)->ArgName("mesh")->Arg(2)->Arg(11)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastMarching)->Apply(spheres)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oNLogN);
 BENCHMARK(BM_FastMarching)->Apply(armadillo)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oNLogN);
-BENCHMARK(BM_Integral150)->ArgNames({"mesh", "threads"})->Args({11, 1})->Args({11, 2})->Unit(benchmark::kMillisecond)
-    ->UseRealTime()->MinTime(1.0);
+BENCHMARK(BM_Integral150)
+    ->ArgNames({"mesh", "threads"})
+    ->Args({11, 1})
+    ->Args({11, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
 #ifdef DESCRY_BENCH_BOOST
-BENCHMARK(BM_BoostIntegral150)->ArgName("mesh")->Arg(11)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+BENCHMARK(BM_BoostIntegral150)
+    ->ArgName("mesh")
+    ->Arg(11)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
 #endif
-BENCHMARK(BM_DistanceRows150)->ArgNames({"mesh", "threads"})->Args({11, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DistanceRows150)
+    ->ArgNames({"mesh", "threads"})
+    ->Args({11, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_DijkstraPrepare)->ArgName("mesh")->Arg(11)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

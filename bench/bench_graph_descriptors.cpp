@@ -6,10 +6,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include <map>
-
 #include <descry/amrg/amrg_descriptor.hpp>
 #include <descry/srg/srg_descriptor.hpp>
+#include <map>
 
 #include "support/shapes.hpp"
 

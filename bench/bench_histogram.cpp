@@ -6,13 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
-#include <vector>
-
 #include <descry/histogram/rotation_distance.hpp>
 #include <descry/histogram/shape_histogram_descriptor.hpp>
 #include <descry/synth/sequence.hpp>
 #include <descry/voxel/voxelize.hpp>
+#include <random>
+#include <vector>
 
 #include "histogram/support.hpp"
 #include "support/meshes.hpp"
@@ -60,7 +59,7 @@ RotationMatch rotation_distance_before(const RotationTable& p, const RotationTab
     for (Index ph = 0; ph < N; ++ph) {
       const Index row = ph + a < N ? ph + a : ph + a - N;
       const double v = descry::detail::term_sum(p.cache.coarse_t.data() + static_cast<std::size_t>(row) * C,
-                                        o + static_cast<std::size_t>(ph) * C, C, d);
+                                                o + static_cast<std::size_t>(ph) * C, C, d);
       rs[row] = v;
       partial += v;
       if (partial > bound) return;
@@ -123,7 +122,8 @@ class NaivePointInMesh {
       double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
       for (int c = 0; c < 3; ++c) {
         const auto p = m.V.row(m.F(f, c));
-        x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+        x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()),
+        y1 = std::max(y1, p.y());
       }
       i0 = cell(x0 - lo_.x(), sx_), i1 = cell(x1 - lo_.x(), sx_), j0 = cell(y0 - lo_.y(), sy_),
       j1 = cell(y1 - lo_.y(), sy_);
@@ -188,7 +188,14 @@ void BM_Voxelize_Grid(benchmark::State& st) {
   st.counters["faces"] = double(num_faces(m));
   st.SetComplexityN(st.range(0));
 }
-BENCHMARK(BM_Voxelize_Grid)->Arg(32)->Arg(64)->Arg(128)->Arg(200)->Arg(256)->Unit(benchmark::kMillisecond)->Complexity();
+BENCHMARK(BM_Voxelize_Grid)
+    ->Arg(32)
+    ->Arg(64)
+    ->Arg(128)
+    ->Arg(200)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity();
 
 // Naive: N_g^3 independent point-in-mesh queries (plus building the triangle grid, as a query
 // structure must be built per mesh; its share is reported separately below).
@@ -227,7 +234,14 @@ void BM_Descriptor_Grid(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(d.extract(big_mesh()).occupied);
   st.SetComplexityN(st.range(0));
 }
-BENCHMARK(BM_Descriptor_Grid)->Arg(32)->Arg(64)->Arg(128)->Arg(200)->Arg(256)->Unit(benchmark::kMillisecond)->Complexity();
+BENCHMARK(BM_Descriptor_Grid)
+    ->Arg(32)
+    ->Arg(64)
+    ->Arg(128)
+    ->Arg(200)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity();
 
 // Histogram binning alone (spans -> SH*, the column path) at N_g = 200.
 void BM_HistogramFromSpans(benchmark::State& st) {
@@ -263,7 +277,8 @@ const std::vector<ShapeHistogramValue>& database() {
     const ShapeHistogramDescriptor d(o);
     std::vector<ShapeHistogramValue> out;
     const EigenMesh f = test::figure();
-    for (double deg : {0.0, 25.0, 90.0, 161.0, 240.0, 300.0}) out.push_back(d.extract(test::rotated(f, test::rot_z(deg))));
+    for (double deg : {0.0, 25.0, 90.0, 161.0, 240.0, 300.0})
+      out.push_back(d.extract(test::rotated(f, test::rot_z(deg))));
     EigenMesh tall = f;
     tall.V.col(2) *= 1.15;
     out.push_back(d.extract(tall));
@@ -363,7 +378,8 @@ void BM_RotationDistance_NaiveSimilar(benchmark::State& st) {
     const auto& p = db[i % 8];
     const auto& q = db[(i + 1) % 8];
     benchmark::DoNotOptimize(
-        rotation_distance_naive(p.coarse, p.fine, q.fine, p.counts, p.fine_per_coarse, L1Distance{}).distance);
+        rotation_distance_naive(p.coarse, p.fine, q.fine, p.counts, p.fine_per_coarse, L1Distance{})
+            .distance);
     ++pairs;
     ++i;
   }
@@ -402,7 +418,8 @@ void BM_RotationDistance_Naive(benchmark::State& st) {
     const auto& p = db[i];
     const auto& q = db[j];
     benchmark::DoNotOptimize(
-        rotation_distance_naive(p.coarse, p.fine, q.fine, p.counts, p.fine_per_coarse, L1Distance{}).distance);
+        rotation_distance_naive(p.coarse, p.fine, q.fine, p.counts, p.fine_per_coarse, L1Distance{})
+            .distance);
     ++pairs;
     j = (j + 1) % db.size();
     if (j == i) j = (j + 1) % db.size();
@@ -463,7 +480,8 @@ void BM_RotationDistance_WalkSequenceNaive(benchmark::State& st) {
     const auto& p = db[i % db.size()];
     const auto& q = db[(i + 1 + (7 * i) % (db.size() - 1)) % db.size()];
     benchmark::DoNotOptimize(
-        rotation_distance_naive(p.coarse, p.fine, q.fine, p.counts, p.fine_per_coarse, L1Distance{}).distance);
+        rotation_distance_naive(p.coarse, p.fine, q.fine, p.counts, p.fine_per_coarse, L1Distance{})
+            .distance);
     ++pairs;
     ++i;
   }

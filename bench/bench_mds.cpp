@@ -6,13 +6,12 @@
 
 #include <benchmark/benchmark.h>
 
-#include <map>
-#include <memory>
-#include <random>
-
 #include <descry/io/read_mesh.hpp>
 #include <descry/mds/canonical_form.hpp>
 #include <descry/mds/hausdorff.hpp>
+#include <map>
+#include <memory>
+#include <random>
 
 #include "support/meshes.hpp"
 
@@ -24,7 +23,9 @@ namespace {
 const EigenMesh& mesh(int id) {
   static std::map<int, std::unique_ptr<EigenMesh>> cache;
   auto& m = cache[id];
-  if (!m) m = std::make_unique<EigenMesh>(id < 10 ? test::icosphere(id + 3) : read_mesh(test::cgal_mesh("meshes/armadillo.off")));
+  if (!m)
+    m = std::make_unique<EigenMesh>(id < 10 ? test::icosphere(id + 3)
+                                            : read_mesh(test::cgal_mesh("meshes/armadillo.off")));
   return *m;
 }
 
@@ -47,7 +48,9 @@ void run_form(benchmark::State& state, MdsMethod method, GeodesicMethod backend)
 }
 void BM_FullMds(benchmark::State& s) { run_form(s, MdsMethod::full, GeodesicMethod::fmm); }
 void BM_LandmarkMds(benchmark::State& s) { run_form(s, MdsMethod::landmark, GeodesicMethod::fmm); }
-void BM_LandmarkMdsDijkstra(benchmark::State& s) { run_form(s, MdsMethod::landmark, GeodesicMethod::dijkstra); }
+void BM_LandmarkMdsDijkstra(benchmark::State& s) {
+  run_form(s, MdsMethod::landmark, GeodesicMethod::dijkstra);
+}
 
 PointMatrix cloud(Index n, unsigned seed) {
   std::mt19937 rng(seed);
@@ -72,7 +75,8 @@ void BM_HausdorffBruteForce(benchmark::State& state) {
     for (int dir = 0; dir < 2; ++dir) {
       const PointMatrix& A = dir ? Y : X;
       const PointMatrix& B = dir ? X : Y;
-      for (Index i = 0; i < n; ++i) h = std::max(h, (B.rowwise() - A.row(i)).rowwise().squaredNorm().minCoeff());
+      for (Index i = 0; i < n; ++i)
+        h = std::max(h, (B.rowwise() - A.row(i)).rowwise().squaredNorm().minCoeff());
     }
     benchmark::DoNotOptimize(h);
   }
@@ -88,18 +92,50 @@ void BM_Chamfer(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_FullMds)->ArgName("mesh")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()
+BENCHMARK(BM_FullMds)
+    ->ArgName("mesh")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
     ->Complexity(benchmark::oNSquared);
-BENCHMARK(BM_LandmarkMds)->ArgName("mesh")->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)
-    ->UseRealTime()->Complexity(benchmark::oNLogN);
-BENCHMARK(BM_LandmarkMds)->ArgName("mesh")->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
-BENCHMARK(BM_LandmarkMdsDijkstra)->ArgName("mesh")->Arg(3)->Arg(4)->Arg(10)->Unit(benchmark::kMillisecond)
-    ->UseRealTime()->Iterations(1);
-BENCHMARK(BM_Hausdorff)->RangeMultiplier(4)->Range(1 << 10, 1 << 18)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_LandmarkMds)
+    ->ArgName("mesh")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
     ->Complexity(benchmark::oNLogN);
-BENCHMARK(BM_HausdorffBruteForce)->RangeMultiplier(4)->Range(1 << 10, 1 << 14)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_LandmarkMds)
+    ->ArgName("mesh")
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(BM_LandmarkMdsDijkstra)
+    ->ArgName("mesh")
+    ->Arg(3)
+    ->Arg(4)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(BM_Hausdorff)
+    ->RangeMultiplier(4)
+    ->Range(1 << 10, 1 << 18)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oNLogN);
+BENCHMARK(BM_HausdorffBruteForce)
+    ->RangeMultiplier(4)
+    ->Range(1 << 10, 1 << 14)
+    ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oNSquared);
-BENCHMARK(BM_Chamfer)->RangeMultiplier(4)->Range(1 << 10, 1 << 18)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_Chamfer)
+    ->RangeMultiplier(4)
+    ->Range(1 << 10, 1 << 18)
+    ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oNLogN);
 
 BENCHMARK_MAIN();

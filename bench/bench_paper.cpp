@@ -30,17 +30,9 @@
 // a + b F. Google Benchmark fits b N without the constant; scripts/bench_report.py also fits a + b N.
 
 #include <benchmark/benchmark.h>
-
-#include <cstdlib>
-#include <filesystem>
-#include <limits>
-#include <map>
-#include <memory>
-#include <string>
-#include <vector>
-
 #include <unistd.h>
 
+#include <cstdlib>
 #include <descry/amrg/amrg_descriptor.hpp>
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/histogram/shape_histogram_descriptor.hpp>
@@ -53,6 +45,12 @@
 #include <descry/spectral/laplace_beltrami_eigs.hpp>
 #include <descry/srg/srg_descriptor.hpp>
 #include <descry/synth/sequence.hpp>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "support/meshes.hpp"
 
@@ -121,8 +119,9 @@ const EigenMesh& mesh(int id) {
   if (!p) {
     const int family = id / 10, level = id % 10;
     if (level == 0)
-      p = std::make_unique<EigenMesh>(family == 0 ? normalised(person_mesh(1563))
-                                                  : normalised(read_mesh(test::cgal_mesh("meshes/bull.off"))));
+      p = std::make_unique<EigenMesh>(family == 0
+                                          ? normalised(person_mesh(1563))
+                                          : normalised(read_mesh(test::cgal_mesh("meshes/bull.off"))));
     else
       p = std::make_unique<EigenMesh>(subdivide(mesh(id - 1)));
   }
@@ -210,7 +209,8 @@ void BM_Dijkstra(benchmark::State& st, int id) {
   Index src = 0;
   for (auto _ : st) {
     const Index s[1] = {src};
-    dj.distance_into(s, std::numeric_limits<double>::infinity(), ws, std::span<double>(out.data(), out.size()));
+    dj.distance_into(s, std::numeric_limits<double>::infinity(), ws,
+                     std::span<double>(out.data(), out.size()));
     benchmark::DoNotOptimize(out.data());
     src = (src + 7919) % num_vertices(m);
   }
@@ -308,14 +308,16 @@ void register_all() {
   // Head-to-head at ~100K vertices: person x3 (100K) and bull x2 (99K).
   for (int id : {3, 12}) {
     const std::string at = "/mesh:" + mesh_name(id);
-    add("Paper/ShapeHistogram_Ng200" + at, [id](benchmark::State& s) { BM_ShapeHistogram(s, id, 200); })
-        ->MinTime(1.0);
+    add("Paper/ShapeHistogram_Ng200" + at, [id](benchmark::State& s) {
+      BM_ShapeHistogram(s, id, 200);
+    })->MinTime(1.0);
     add("Paper/Amrg_total_threads1" + at, [id](benchmark::State& s) { BM_Amrg(s, id, 1); })->Iterations(2);
     add("Paper/Amrg_total_threads2" + at, [id](benchmark::State& s) { BM_Amrg(s, id, 2); })
         ->Iterations(2)
         ->UseRealTime();
-    add("Paper/IntegralGeodesic_threads1" + at, [id](benchmark::State& s) { BM_IntegralGeodesic(s, id, 1); })
-        ->Iterations(2);
+    add("Paper/IntegralGeodesic_threads1" + at, [id](benchmark::State& s) {
+      BM_IntegralGeodesic(s, id, 1);
+    })->Iterations(2);
     add("Paper/AmrgBuilderFromMu" + at, [id](benchmark::State& s) { BM_AmrgFromMu(s, id); });
     add("Paper/ReebBuilder_R2" + at, [id](benchmark::State& s) { BM_ReebBuilder(s, id, 2); });
     add("Paper/DijkstraOneSource" + at, [id](benchmark::State& s) { BM_Dijkstra(s, id); });
@@ -340,11 +342,12 @@ void register_all() {
   // Against mesh size at N_g = 200 (level: base split k times).
   const int top = big ? 5 : 4;
   for (int family : {0, 1}) {
-    auto* b = add("ShapeHistogram/MeshSize_Ng200/family:" + family_name(family), [family](benchmark::State& s) {
-      const int id = 10 * family + static_cast<int>(s.range(0));
-      BM_ShapeHistogram(s, id, 200);
-      s.SetComplexityN(num_vertices(mesh(id)));
-    });
+    auto* b =
+        add("ShapeHistogram/MeshSize_Ng200/family:" + family_name(family), [family](benchmark::State& s) {
+          const int id = 10 * family + static_cast<int>(s.range(0));
+          BM_ShapeHistogram(s, id, 200);
+          s.SetComplexityN(num_vertices(mesh(id)));
+        });
     b->ArgName("level")->DenseRange(0, top - family)->Complexity(benchmark::oN);
   }
 
@@ -353,7 +356,9 @@ void register_all() {
     const std::string fam = "/family:" + family_name(family);
     const int lo = family == 0 ? 1 : 0, hi = top - family;
     add("ReebGraph/IntegralGeodesic_threads1" + fam,
-        [family](benchmark::State& s) { BM_IntegralGeodesic(s, 10 * family + static_cast<int>(s.range(0)), 1); })
+        [family](benchmark::State& s) {
+          BM_IntegralGeodesic(s, 10 * family + static_cast<int>(s.range(0)), 1);
+        })
         ->ArgName("level")
         ->DenseRange(lo, hi)
         ->Iterations(1)
@@ -401,18 +406,16 @@ void register_all() {
 
   // MDS canonical form: full (#V fast-marching sources, 16 #V^2 bytes) on directly polygonised
   // people, and landmark (150 landmarks) on the subdivided person.
-  add("MDS/Full", [](benchmark::State& s) {
-    BM_Mds(s, &small_person(static_cast<Index>(s.range(0))), MdsMethod::full);
-  })
+  add("MDS/Full",
+      [](benchmark::State& s) { BM_Mds(s, &small_person(static_cast<Index>(s.range(0))), MdsMethod::full); })
       ->ArgName("target_vertices")
       ->Arg(500)
       ->Arg(1000)
       ->Arg(2000)
       ->Iterations(1)
       ->Complexity();
-  add("MDS/Landmark150/family:person", [](benchmark::State& s) {
-    BM_Mds(s, &mesh(static_cast<int>(s.range(0))), MdsMethod::landmark);
-  })
+  add("MDS/Landmark150/family:person",
+      [](benchmark::State& s) { BM_Mds(s, &mesh(static_cast<int>(s.range(0))), MdsMethod::landmark); })
       ->ArgName("level")
       ->DenseRange(0, big ? 3 : 2)
       ->Iterations(1)

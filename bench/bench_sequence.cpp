@@ -14,17 +14,16 @@
 
 #include <benchmark/benchmark.h>
 
+#include <descry/core/parallel_for.hpp>
+#include <descry/registry/builtin_descriptors.hpp>
+#include <descry/sequence/similarity_matrix.hpp>
+#include <descry/sequence/temporal_filter.hpp>
+#include <descry/synth/sequence.hpp>
 #include <map>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <descry/registry/builtin_descriptors.hpp>
-#include <descry/core/parallel_for.hpp>
-#include <descry/sequence/similarity_matrix.hpp>
-#include <descry/sequence/temporal_filter.hpp>
-#include <descry/synth/sequence.hpp>
 
 using namespace descry;
 
@@ -60,7 +59,7 @@ const std::vector<AnyDescriptor::Value>& values(const std::string& name) {
     std::vector<AnyDescriptor::Value> v(frames);
     // Extraction in parallel over frames, as the sequence code does (set-up only, not timed).
     detail::parallel_for(static_cast<std::size_t>(frames), 0,
-                 [&](std::size_t f) { v[f] = d.extract(sequence().frames[f]); });
+                         [&](std::size_t f) { v[f] = d.extract(sequence().frames[f]); });
     it = cache.emplace(name, std::move(v)).first;
   }
   return it->second;
@@ -75,7 +74,8 @@ void BM_Extract(benchmark::State& st, const std::string& name) {
     f = (f + 17) % frames;
   }
   st.counters["vertices"] = static_cast<double>(num_vertices(sequence().frames[0]));
-  st.counters["frames/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_Distance(benchmark::State& st, const std::string& name) {
@@ -87,7 +87,8 @@ void BM_Distance(benchmark::State& st, const std::string& name) {
     i = (i + 1) % frames;
     j = (j + 3) % frames;
   }
-  st.counters["pairs/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["pairs/s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_SimilarityMatrix(benchmark::State& st, const std::string& name, unsigned threads) {
@@ -114,7 +115,8 @@ const Eigen::MatrixXd& matrix(Eigen::Index n) {
     Eigen::MatrixXd S(n, n);
     for (Eigen::Index i = 0; i < n; ++i)
       for (Eigen::Index j = 0; j < n; ++j)
-        S(i, j) = 1.0 - std::cos(0.07 * static_cast<double>(i - j)) + 0.01 * static_cast<double>((i * 31 + j * 17) % 7);
+        S(i, j) = 1.0 - std::cos(0.07 * static_cast<double>(i - j)) +
+                  0.01 * static_cast<double>((i * 31 + j * 17) % 7);
     it = cache.emplace(n, std::move(S)).first;
   }
   return it->second;
@@ -175,7 +177,9 @@ void register_all() {
   }
   // Separate families per frame count would give separate fits; one family per algorithm keeps
   // the table compact and the report fits each frame count itself.
-  benchmark::RegisterBenchmark("TemporalFilter/Box", BM_FilterBox)->Apply(filter_sizes)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("TemporalFilter/Box", BM_FilterBox)
+      ->Apply(filter_sizes)
+      ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("TemporalFilter/Direct", BM_FilterDirect)
       ->Apply(filter_sizes)
       ->Unit(benchmark::kMicrosecond);

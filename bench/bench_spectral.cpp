@@ -14,14 +14,6 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
-#include <filesystem>
-#include <functional>
-#include <iostream>
-#include <map>
-#include <memory>
-#include <string>
-#include <vector>
-
 #include <descry/geodesic/heat_method.hpp>
 #include <descry/io/read_mesh.hpp>
 #include <descry/linalg/cotan_laplacian.hpp>
@@ -29,6 +21,13 @@
 #include <descry/linalg/sparse_ldlt.hpp>
 #include <descry/linalg/supernodal_cholesky.hpp>
 #include <descry/spectral/laplace_beltrami_eigs.hpp>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "support/meshes.hpp"
 
@@ -87,7 +86,8 @@ const std::vector<BenchMesh>& family(const std::string& which) {
   if (it != cache.end()) return it->second;
   std::vector<BenchMesh> out;
   if (which == "ico") {
-    for (int level : {5, 6, 7}) out.push_back({"icosphere" + std::to_string(level), descry::test::icosphere(level)});
+    for (int level : {5, 6, 7})
+      out.push_back({"icosphere" + std::to_string(level), descry::test::icosphere(level)});
   } else {
     for (const char* f : {"ChineseDragon-10kv", "armadillo", "refined_elephant"})
       out.push_back({f, descry::read_mesh(descry::test::cgal_mesh(std::string("meshes/") + f + ".off"))});
@@ -191,12 +191,13 @@ const FactorCase& factor_case(const BenchMesh& m) {
   for (Eigen::Index i = 0; i < c.A.rows(); ++i) c.A.coeffRef(i, i) += 1e-3 * a[i];
   c.A.makeCompressed();
   c.order = descry::analyse_ordering(c.A, m.mesh.V);
-  c.symbolic = std::make_shared<const descry::SupernodalSymbolic>(descry::supernodal_analysis(c.A, c.order.P));
+  c.symbolic =
+      std::make_shared<const descry::SupernodalSymbolic>(descry::supernodal_analysis(c.A, c.order.P));
   return cache[m.name] = std::move(c);
 }
 
-void bm_factor_backend(benchmark::State& state, const std::string& fam, descry::LdltBackend backend, int threads,
-                       bool numeric_only, const std::string& key) {
+void bm_factor_backend(benchmark::State& state, const std::string& fam, descry::LdltBackend backend,
+                       int threads, bool numeric_only, const std::string& key) {
   const auto& m = family(fam)[state.range(0)];
   const FactorCase& c = factor_case(m);
   timed_loop(state, key, m, [&] {
@@ -319,8 +320,10 @@ void bm_heat_query(benchmark::State& state, const std::string& fam) {
 // scipy eigsh run by /usr/bin/python3 on the same mesh (written to a temporary OFF file).
 void bm_scipy(benchmark::State& state, const std::string& fam) {
   const auto& m = family(fam)[state.range(0)];
-  const std::filesystem::path script = std::filesystem::path(__FILE__).parent_path() / "baseline_scipy_eigsh.py";
-  const std::filesystem::path off = std::filesystem::temp_directory_path() / ("descry_bench_" + m.name + ".off");
+  const std::filesystem::path script =
+      std::filesystem::path(__FILE__).parent_path() / "baseline_scipy_eigsh.py";
+  const std::filesystem::path off =
+      std::filesystem::temp_directory_path() / ("descry_bench_" + m.name + ".off");
   descry::write_mesh(off, m.mesh);
   const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string cmd = python + " " + script.string() + " " + off.string() + " 3 2>/dev/null";
@@ -362,7 +365,8 @@ using CgalHeat = CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<CgalMesh
 std::unique_ptr<CgalMesh> to_cgal(const EigenMesh& m) {
   auto sm = std::make_unique<CgalMesh>();
   std::vector<CgalVertex> vs;
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i) vs.push_back(sm->add_vertex({m.V(i, 0), m.V(i, 1), m.V(i, 2)}));
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    vs.push_back(sm->add_vertex({m.V(i, 0), m.V(i, 1), m.V(i, 2)}));
   for (Eigen::Index f = 0; f < m.F.rows(); ++f) sm->add_face(vs[m.F(f, 0)], vs[m.F(f, 1)], vs[m.F(f, 2)]);
   return sm;
 }
@@ -400,9 +404,10 @@ void register_all() {
   for (const std::string fam : {"ico", "cgal"}) {
     const int count = fam == "ico" ? 3 : 4;
     // real_time: multi-threaded benchmarks are reported (and compared) in wall time.
-    auto reg = [&](const std::string& name, void (*fn)(benchmark::State&, const std::string&), bool manual = false,
-                   bool real_time = false) {
-      auto* b = benchmark::RegisterBenchmark((name + "/" + fam).c_str(), [fn, fam](benchmark::State& s) { fn(s, fam); });
+    auto reg = [&](const std::string& name, void (*fn)(benchmark::State&, const std::string&),
+                   bool manual = false, bool real_time = false) {
+      auto* b = benchmark::RegisterBenchmark((name + "/" + fam).c_str(),
+                                             [fn, fam](benchmark::State& s) { fn(s, fam); });
       b->DenseRange(0, count - 1)->Unit(benchmark::kMillisecond)->Complexity();
       if (manual)
         b->UseManualTime()->Iterations(1);
@@ -447,10 +452,12 @@ void print_ratios() {
     std::sort(v.begin(), v.end());
     return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
   };
-  std::printf("\nRatios measured in this run (descry / baseline, medians over repetitions; < 1 means descry is "
-              "faster)\n");
-  std::printf("%-22s %9s | %10s %10s %6s | %10s %10s %6s %6s | %10s %10s %6s | %6s\n", "mesh", "#V", "eigs ms",
-              "scipy ms", "ratio", "heat set", "CGAL set", "ratio", "1 thr", "heat/src", "CGAL/src", "ratio", "ND/AMD");
+  std::printf(
+      "\nRatios measured in this run (descry / baseline, medians over repetitions; < 1 means descry is "
+      "faster)\n");
+  std::printf("%-22s %9s | %10s %10s %6s | %10s %10s %6s %6s | %10s %10s %6s | %6s\n", "mesh", "#V",
+              "eigs ms", "scipy ms", "ratio", "heat set", "CGAL set", "ratio", "1 thr", "heat/src",
+              "CGAL/src", "ratio", "ND/AMD");
   for (const std::string fam : {"ico", "cgal"})
     for (const auto& m : family(fam)) {
       const double e = get("eigs_k3|" + m.name), s = get("scipy_eigsh_k3|" + m.name);
@@ -459,16 +466,19 @@ void print_ratios() {
       const double h1 = get("heat_setup_1t|" + m.name);
       const double fn = get("factor|" + m.name), fa = get("factor_amd|" + m.name);
       auto ratio = [](double a, double b) { return a > 0 && b > 0 ? a / b : -1.0; };
-      std::printf("%-22s %9d | %10.1f %10.1f %6.2f | %10.1f %10.1f %6.2f %6.2f | %10.2f %10.2f %6.2f | %6.2f\n",
-                  m.name.c_str(), static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e, 1e3 * s, ratio(e, s),
-                  1e3 * hs, 1e3 * cs, ratio(hs, cs), ratio(h1, cs), 1e3 * hq, 1e3 * cq, ratio(hq, cq), ratio(fn, fa));
+      std::printf(
+          "%-22s %9d | %10.1f %10.1f %6.2f | %10.1f %10.1f %6.2f %6.2f | %10.2f %10.2f %6.2f | %6.2f\n",
+          m.name.c_str(), static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e, 1e3 * s, ratio(e, s),
+          1e3 * hs, 1e3 * cs, ratio(hs, cs), ratio(h1, cs), 1e3 * hq, 1e3 * cq, ratio(hq, cq), ratio(fn, fa));
     }
-  std::printf("(-1: baseline not available in this build or run; '1 thr': heat set-up with parallel_setup = false;\n"
-              " ND/AMD: LDLT time with descry's ordering choice (incl. choosing) over Eigen's default AMD)\n");
-  std::printf("\nSparse Cholesky backend: descry supernodal (default); the same ratios with the Eigen "
-              "SimplicialLDLT backend:\n");
-  std::printf("%-22s %9s | %10s %6s | %10s %6s | %10s %6s\n", "mesh", "#V", "eigs ms", "ratio", "heat set", "ratio",
-              "heat/src", "ratio");
+  std::printf(
+      "(-1: baseline not available in this build or run; '1 thr': heat set-up with parallel_setup = false;\n"
+      " ND/AMD: LDLT time with descry's ordering choice (incl. choosing) over Eigen's default AMD)\n");
+  std::printf(
+      "\nSparse Cholesky backend: descry supernodal (default); the same ratios with the Eigen "
+      "SimplicialLDLT backend:\n");
+  std::printf("%-22s %9s | %10s %6s | %10s %6s | %10s %6s\n", "mesh", "#V", "eigs ms", "ratio", "heat set",
+              "ratio", "heat/src", "ratio");
   for (const std::string fam : {"ico", "cgal"})
     for (const auto& m : family(fam)) {
       auto ratio = [](double a, double b) { return a > 0 && b > 0 ? a / b : -1.0; };
@@ -476,21 +486,22 @@ void print_ratios() {
       const double hs = get("heat_setup_eigen|" + m.name), cs = get("cgal_heat_setup|" + m.name);
       const double hq = get("heat_source_eigen|" + m.name), cq = get("cgal_heat_source|" + m.name);
       std::printf("%-22s %9d | %10.1f %6.2f | %10.1f %6.2f | %10.2f %6.2f\n", m.name.c_str(),
-                  static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e, ratio(e, s), 1e3 * hs, ratio(hs, cs),
-                  1e3 * hq, ratio(hq, cq));
+                  static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e, ratio(e, s), 1e3 * hs,
+                  ratio(hs, cs), 1e3 * hq, ratio(hq, cq));
     }
   std::printf("\nFactorisation of C + 1e-3 R, one ordering: backend / Eigen SimplicialLDLT (same run)\n");
-  std::printf("%-22s %9s | %10s | %7s %7s | %7s %7s | %7s\n", "mesh", "#V", "Eigen ms", "sn 1t", "sn 2t", "num 1t",
-              "num 2t", "CHOLMOD");
+  std::printf("%-22s %9s | %10s | %7s %7s | %7s %7s | %7s\n", "mesh", "#V", "Eigen ms", "sn 1t", "sn 2t",
+              "num 1t", "num 2t", "CHOLMOD");
   for (const std::string fam : {"ico", "cgal"})
     for (const auto& m : family(fam)) {
       auto ratio = [](double a, double b) { return a > 0 && b > 0 ? a / b : -1.0; };
       const double e = get("factor_eigen|" + m.name);
       if (e < 0) continue;
       std::printf("%-22s %9d | %10.2f | %7.2f %7.2f | %7.2f %7.2f | %7.2f\n", m.name.c_str(),
-                  static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e, ratio(get("factor_sn1|" + m.name), e),
-                  ratio(get("factor_sn2|" + m.name), e), ratio(get("factor_sn_num1|" + m.name), e),
-                  ratio(get("factor_sn_num2|" + m.name), e), ratio(get("factor_cholmod|" + m.name), e));
+                  static_cast<int>(descry::num_vertices(m.mesh)), 1e3 * e,
+                  ratio(get("factor_sn1|" + m.name), e), ratio(get("factor_sn2|" + m.name), e),
+                  ratio(get("factor_sn_num1|" + m.name), e), ratio(get("factor_sn_num2|" + m.name), e),
+                  ratio(get("factor_cholmod|" + m.name), e));
     }
   std::printf("(sn: symbolic analysis + numeric factorisation; num: numeric only, one analysis reused)\n");
 }

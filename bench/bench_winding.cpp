@@ -8,13 +8,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <descry/io/read_mesh.hpp>
+#include <descry/voxel/voxelize.hpp>
 #include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <descry/io/read_mesh.hpp>
-#include <descry/voxel/voxelize.hpp>
 
 #include "support/meshes.hpp"
 
@@ -82,16 +81,16 @@ VoxelSpans voxelize_exact_per_voxel(const M& mesh, const VoxelGrid& grid, const 
     // One (never taken) branch for all six checks; the message is worked out when it is.
     const auto unv = static_cast<std::uint32_t>(nv);
     const bool bad = (static_cast<std::uint32_t>(t[0]) >= unv) | (static_cast<std::uint32_t>(t[1]) >= unv) |
-                     (static_cast<std::uint32_t>(t[2]) >= unv) | (t[0] == t[1]) | (t[1] == t[2]) | (t[0] == t[2]);
+                     (static_cast<std::uint32_t>(t[2]) >= unv) | (t[0] == t[1]) | (t[1] == t[2]) |
+                     (t[0] == t[2]);
     if (bad) [[unlikely]] {
       for (int k = 0; k < 3; ++k)
         if (t[k] < 0 || t[k] >= nv)
           throw InvalidMeshError("voxelize: face " + std::to_string(f) + " has vertex index " +
                                      std::to_string(t[k]) + " outside [0, " + std::to_string(nv) + ")",
                                  {f});
-      throw InvalidMeshError("voxelize: face " + std::to_string(f) +
-                                 " repeats a vertex (run drop_degenerate_faces first)",
-                             {f});
+      throw InvalidMeshError(
+          "voxelize: face " + std::to_string(f) + " repeats a vertex (run drop_degenerate_faces first)", {f});
     }
     if (even_odd_cycle) {
       cycle.add_face(t, opts.fill);
@@ -110,15 +109,16 @@ VoxelSpans voxelize_exact_per_voxel(const M& mesh, const VoxelGrid& grid, const 
       winding = true;
     } else {
       const auto be = boundary_edges(mesh, opts.fill);
-      std::string msg = "voxelize: the mesh is not closed (" + std::to_string(be.size()) +
-                        " boundary or unmatched edges";
+      std::string msg =
+          "voxelize: the mesh is not closed (" + std::to_string(be.size()) + " boundary or unmatched edges";
       std::vector<std::int64_t> elems;
       if (!be.empty()) {
         msg += ", e.g. edge " + std::to_string(be[0].from) + "-" + std::to_string(be[0].to);
         elems = {be[0].from, be[0].to};
       }
-      msg += "); use the generalised winding number: VoxelizeOptions::method = InsideTest::winding "
-             "(or InsideTest::automatic; CLI: --winding)";
+      msg +=
+          "); use the generalised winding number: VoxelizeOptions::method = InsideTest::winding "
+          "(or InsideTest::automatic; CLI: --winding)";
       throw InvalidMeshError(msg, std::move(elems));
     }
   }
@@ -174,7 +174,8 @@ VoxelSpans voxelize_exact_per_voxel(const M& mesh, const VoxelGrid& grid, const 
     for (std::size_t k = 0; k < ncomp; ++k) apex[k] = sum[k] / double(cnt[k]);
     std::vector<double> area(ncomp, 0.0), radius(ncomp, 0.0);
     for (Index v = 0; v < nv; ++v)
-      if (comp_of[v] >= 0) radius[comp_of[v]] = std::max(radius[comp_of[v]], (U[v] - apex[comp_of[v]]).norm());
+      if (comp_of[v] >= 0)
+        radius[comp_of[v]] = std::max(radius[comp_of[v]], (U[v] - apex[comp_of[v]]).norm());
     // Caps grouped by component (cap_offset is CSR over components).
     std::vector<std::size_t> order(be.size());
     for (std::size_t e = 0; e < be.size(); ++e) order[e] = e;
@@ -202,7 +203,9 @@ VoxelSpans voxelize_exact_per_voxel(const M& mesh, const VoxelGrid& grid, const 
     }
   }
   for (const Cap& c : caps) {
-    auto sp = [&](const Vector3& p) { return detail::ColumnRasteriser::P{R.snap(p.x()), R.snap(p.y()), p.z(), 0}; };
+    auto sp = [&](const Vector3& p) {
+      return detail::ColumnRasteriser::P{R.snap(p.x()), R.snap(p.y()), p.z(), 0};
+    };
     R.rasterise(sp(c.a), sp(c.b), sp(c.c), c.weight, raw);
   }
 
@@ -254,8 +257,9 @@ VoxelSpans voxelize_exact_per_voxel(const M& mesh, const VoxelGrid& grid, const 
         if (k0 < k1) zone_runs.push_back({j * nx + i, k0, k1});
       }
   }
-  std::sort(zone_runs.begin(), zone_runs.end(),
-            [](const ZoneRun& a, const ZoneRun& b) { return a.col < b.col || (a.col == b.col && a.k0 < b.k0); });
+  std::sort(zone_runs.begin(), zone_runs.end(), [](const ZoneRun& a, const ZoneRun& b) {
+    return a.col < b.col || (a.col == b.col && a.k0 < b.k0);
+  });
 
   VoxelSpans out;
   out.grid = grid;
@@ -298,7 +302,8 @@ VoxelSpans voxelize_exact_per_voxel(const M& mesh, const VoxelGrid& grid, const 
       const bool is = inside(w);
       if (!was && is) zin = p->z;
       if (was && !is) {
-        const Index kb = detail::first_centre_at_or_above(zin, nz), ke = detail::first_centre_at_or_above(p->z, nz);
+        const Index kb = detail::first_centre_at_or_above(zin, nz),
+                    ke = detail::first_centre_at_or_above(p->z, nz);
         if (kb < ke) base.emplace_back(kb, ke);
       }
     }
@@ -359,7 +364,9 @@ namespace {
 EigenMesh cut_holes(const EigenMesh& m, const std::vector<Vector3>& dirs, double angle) {
   std::vector<Index> keep;
   for (Index f = 0; f < num_faces(m); ++f) {
-    const Vector3 c = (Vector3(m.V.row(m.F(f, 0))) + Vector3(m.V.row(m.F(f, 1))) + Vector3(m.V.row(m.F(f, 2)))).normalized();
+    const Vector3 c =
+        (Vector3(m.V.row(m.F(f, 0))) + Vector3(m.V.row(m.F(f, 1))) + Vector3(m.V.row(m.F(f, 2))))
+            .normalized();
     bool cut = false;
     for (const Vector3& d : dirs) cut = cut || c.dot(d.normalized()) > std::cos(angle);
     if (!cut) keep.push_back(f);
@@ -423,7 +430,8 @@ const Case& mesh_case(int id) {
   Case c;
   try {
     if (id < 3) {
-      static const char* names[] = {"meshes/elephant-with-holes.off", "meshes/holes.off", "meshes/mech-holes-shark.off"};
+      static const char* names[] = {"meshes/elephant-with-holes.off", "meshes/holes.off",
+                                    "meshes/mech-holes-shark.off"};
       c.open = read_mesh(test::cgal_mesh(names[id]));
       c.closed = close_holes(c.open);
     } else {

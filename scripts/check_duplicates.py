@@ -46,7 +46,6 @@ KNOWN = {
     ("tests/cli/cli_eigen.test.cpp", "tests/cli/cli_geodesic.test.cpp"): "each subcommand's own JSON checks",
     ("tests/io/read_obj.test.cpp", "tests/io/read_off.test.cpp"): "the same properties checked per format",
     ("tests/io/read_off.test.cpp", "tests/io/read_ply.test.cpp"): "the same properties checked per format",
-    ("tests/linalg/sparse_ldlt.test.cpp", "tests/linalg/sparse_ldlt.test.cpp"): "one case per backend",
     ("tests/reeb/reeb_graph.test.cpp", "tests/reeb/reeb_graph.test.cpp"): "one hand-built graph per case",
     ("tests/linalg/cotan_laplacian.test.cpp", "tests/linalg/sparse_ldlt.test.cpp"): "small hand-written matrices",
     ("tests/linalg/cotan_laplacian.test.cpp", "tests/mesh/cleanup.test.cpp"): "small hand-written meshes",
@@ -60,6 +59,10 @@ KNOWN = {
     ("tests/linalg/sparse_ldlt.test.cpp", "tests/linalg/supernodal_cholesky.test.cpp"):
         "copy: matrix fixture, to tests/support",
     ("tests/fuzz/descriptors.cpp", "tests/fuzz/readers.cpp"): "copy: input-to-stream preamble, to harness.hpp",
+    ("examples/extend_histogram/main.cpp", "examples/extend_mds/main.cpp"):
+        "each example is one self-contained file a reader copies from, so each carries its own self-check",
+    ("examples/cli/cmd_histogram.cpp", "examples/cli/cmd_roc.cpp"): "each subcommand's own option declarations",
+    ("examples/cli/cmd_matrix.cpp", "examples/cli/cmd_mds.cpp"): "each subcommand's own option declarations",
 }
 
 ROW = re.compile(r"^D\d+\s+(\S+?):\d+-\d+\s+~\s+(\S+?):\d+-\d+(.*)$")

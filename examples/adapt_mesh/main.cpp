@@ -8,12 +8,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <vector>
-
 #include <descry/core/concepts.hpp>
 #include <descry/mesh/measures.hpp>
 #include <descry/mesh/topology.hpp>
 #include <descry/mesh/validate.hpp>
+#include <vector>
 
 namespace user {
 
@@ -33,7 +32,8 @@ inline descry::Vector3 position(const SoupMesh& m, descry::Index v) {
 }
 inline std::array<descry::Index, 3> face(const SoupMesh& m, descry::Index f) {
   const std::uint32_t* t = m.tris.data() + 3 * static_cast<std::size_t>(f);
-  return {static_cast<descry::Index>(t[0]), static_cast<descry::Index>(t[1]), static_cast<descry::Index>(t[2])};
+  return {static_cast<descry::Index>(t[0]), static_cast<descry::Index>(t[1]),
+          static_cast<descry::Index>(t[2])};
 }
 
 }  // namespace user
@@ -70,7 +70,8 @@ int main() {
   mesh.tris.resize(12);
   const descry::MeshReport open = descry::validate(mesh);
   std::printf("upper half: %zu boundary loop(s) of %zu vertices, unreferenced vertices: %zu\n",
-              open.boundary_loops.size(), open.boundary_loops.empty() ? std::size_t{0} : open.boundary_loops[0].size(),
+              open.boundary_loops.size(),
+              open.boundary_loops.empty() ? std::size_t{0} : open.boundary_loops[0].size(),
               open.unreferenced_vertices.size());
   try {
     descry::require(open, {.closed = true}, "adapt_mesh");

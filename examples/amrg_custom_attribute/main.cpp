@@ -6,7 +6,6 @@
 //   example_amrg_custom_attribute MESH_A MESH_B    (default: two generated "Y" shapes)
 
 #include <cstdio>
-
 #include <descry/amrg/amrg_matching.hpp>
 #include <descry/amrg/attributed_mrg.hpp>
 #include <descry/amrg/hilaga_attributes.hpp>
@@ -25,7 +24,9 @@ struct BoundaryLength {
     return {len};
   }
   double mass(std::span<const double> x) const { return x[0]; }
-  double similarity(std::span<const double> x, std::span<const double> y) const { return std::min(x[0], y[0]); }
+  double similarity(std::span<const double> x, std::span<const double> y) const {
+    return std::min(x[0], y[0]);
+  }
 };
 static_assert(descry::NodeAttribute<BoundaryLength>);
 
@@ -38,7 +39,8 @@ struct CentroidDistance {
 };
 
 // A user's matcher: every node takes its most similar unmatched partner in the same interval.
-double greedy_similarity(const descry::AttributedMrg& a, const descry::AttributedMrg& b, const descry::AttributeSet& s) {
+double greedy_similarity(const descry::AttributedMrg& a, const descry::AttributedMrg& b,
+                         const descry::AttributeSet& s) {
   double total = 0;
   for (std::size_t r = 0; r < a.resolutions.size(); ++r) {
     std::vector<char> used(b.resolutions[r].nodes.size(), 0);
@@ -69,7 +71,8 @@ descry::AttributedMrg amrg(const descry::EigenMesh& m, const descry::AttributeSe
 descry::EigenMesh make_y(double bend) {
   descry::synth::ImplicitSurface y;
   const auto at = descry::synth::Attachment::rigid(0);
-  for (const descry::Vector3& tip : {descry::Vector3(0, 0, -1), descry::Vector3(0.7, 0, 0.7), descry::Vector3(-0.7, bend, 0.7)})
+  for (const descry::Vector3& tip :
+       {descry::Vector3(0, 0, -1), descry::Vector3(0.7, 0, 0.7), descry::Vector3(-0.7, bend, 0.7)})
     y.primitives.push_back(descry::synth::round_cone({0, 0, 0}, tip, 0.2, 0.1, at, at, 0.05));
   return descry::synth::polygonize(y, {.cell = 0.04});
 }
@@ -81,7 +84,8 @@ int main(int argc, char** argv) {
   set.add(BoundaryLength{}, 0.3);
   const auto ga = amrg(A, set), gb = amrg(B, set);
   const descry::AmrgMatch m = descry::match_amrg(ga, gb, set);
-  std::printf("Hilaga/Tung matching: SIM = %.4f over %zu pairs; per resolution:", m.similarity, m.pairs.size());
+  std::printf("Hilaga/Tung matching: SIM = %.4f over %zu pairs; per resolution:", m.similarity,
+              m.pairs.size());
   for (double s : m.per_resolution) std::printf(" %.3f", s);
   std::printf("\ngreedy matcher:       SIM = %.4f\n", greedy_similarity(ga, gb, set));
   for (const auto& p : m.pairs)

@@ -3,16 +3,14 @@
 // two meshes under one descriptor.
 
 #include <CLI/CLI.hpp>
-
 #include <chrono>
+#include <descry/amrg/amrg_descriptor.hpp>
+#include <descry/histogram/shape_histogram_descriptor.hpp>
+#include <descry/io/read_mesh.hpp>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
-
-#include <descry/amrg/amrg_descriptor.hpp>
-#include <descry/histogram/shape_histogram_descriptor.hpp>
-#include <descry/io/read_mesh.hpp>
 
 #include "common.hpp"
 #include "sequence_common.hpp"
@@ -44,7 +42,8 @@ inline void run_distance(const DistanceArgs& args) {
   j["distance"] = d.dissimilarity(va, vb);
   // The richer APIs: the best rotation of SHvr (eq. 6 with p = A, q = B) and the aMRG's SIM.
   if (const auto* sh = d.target<ShapeHistogramDescriptor>()) {
-    const RotationMatch m = sh->match(va.get<ShapeHistogramDescriptor::Value>(), vb.get<ShapeHistogramDescriptor::Value>());
+    const RotationMatch m =
+        sh->match(va.get<ShapeHistogramDescriptor::Value>(), vb.get<ShapeHistogramDescriptor::Value>());
     j["angle_deg"] = m.angle_deg;
     j["distance_ab"] = m.distance;
   }
@@ -68,12 +67,14 @@ inline void run_distance(const DistanceArgs& args) {
 
 void register_cmd_distance(CLI::App& app) {
   auto args = std::make_shared<descry::cli::DistanceArgs>();
-  CLI::App* sub = app.add_subcommand("distance", "Dissimilarity of two meshes under a descriptor (0: same shape)");
+  CLI::App* sub =
+      app.add_subcommand("distance", "Dissimilarity of two meshes under a descriptor (0: same shape)");
   sub->add_option("a", args->a, "first mesh file")->required();
   sub->add_option("b", args->b, "second mesh file")->required();
   descry::cli::add_descriptor_options(sub, args->d);
-  sub->add_flag("--json", args->json, "machine-readable output: descriptor, parameters, distance, timings; shvr "
-                                      "adds angle_deg (rotate B by it about the vertical to match A) and "
-                                      "distance_ab (eq. 6 in that order), amrg adds similarity (SIM, eq. 10)");
+  sub->add_flag("--json", args->json,
+                "machine-readable output: descriptor, parameters, distance, timings; shvr "
+                "adds angle_deg (rotate B by it about the vertical to match A) and "
+                "distance_ab (eq. 6 in that order), amrg adds similarity (SIM, eq. 10)");
   sub->callback([args] { descry::cli::run_distance(*args); });
 }

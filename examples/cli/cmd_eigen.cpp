@@ -3,17 +3,15 @@
 // Laplace-Beltrami eigenpairs (C phi = lambda R phi, cotangent stiffness, lumped mass).
 
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <cctype>
+#include <descry/io/read_mesh.hpp>
+#include <descry/spectral/laplace_beltrami_eigs.hpp>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <descry/io/read_mesh.hpp>
-#include <descry/spectral/laplace_beltrami_eigs.hpp>
 
 #include "common.hpp"
 
@@ -30,9 +28,7 @@ struct EigenArgs {
 };
 
 /// --k: one integer >= 1. \throws InvalidArgument naming the bad value.
-inline int parse_eigen_count(const std::string& text) {
-  return parse_number<int>(text, "--k", at_least(1));
-}
+inline int parse_eigen_count(const std::string& text) { return parse_number<int>(text, "--k", at_least(1)); }
 
 /// --mass: voronoi or barycentric (any case). \throws InvalidArgument naming the bad value.
 inline MassType parse_mass_type(const std::string& text) {
@@ -45,14 +41,18 @@ inline MassType parse_mass_type(const std::string& text) {
 
 /// Writes the eigenvectors one vertex per line, k numbers per line, full precision.
 inline void write_eigenvectors(const std::string& path, const Eigen::MatrixXd& Phi) {
-  if (!Phi.allFinite()) throw NumericalError("the eigenvectors are not all finite numbers; nothing written to " + path);
-  write_output(path, [&](std::ostream& f) {
-    f << std::setprecision(17);
-    for (Eigen::Index i = 0; i < Phi.rows(); ++i) {
-      for (Eigen::Index j = 0; j < Phi.cols(); ++j) f << (j ? " " : "") << Phi(i, j);
-      f << "\n";
-    }
-  }, std::ios::out);
+  if (!Phi.allFinite())
+    throw NumericalError("the eigenvectors are not all finite numbers; nothing written to " + path);
+  write_output(
+      path,
+      [&](std::ostream& f) {
+        f << std::setprecision(17);
+        for (Eigen::Index i = 0; i < Phi.rows(); ++i) {
+          for (Eigen::Index j = 0; j < Phi.cols(); ++j) f << (j ? " " : "") << Phi(i, j);
+          f << "\n";
+        }
+      },
+      std::ios::out);
 }
 
 inline void run_eigen(const EigenArgs& a) {
@@ -87,7 +87,8 @@ inline void run_eigen(const EigenArgs& a) {
   o << a.mesh << ": " << k << " smallest Laplace-Beltrami eigenvalues (1/m^2, "
     << (mass == MassType::voronoi ? "mixed Voronoi" : "barycentric") << " mass)\n";
   for (Eigen::Index i = 0; i < r.eigenvalues.size(); ++i) o << "  " << i << "  " << r.eigenvalues[i] << "\n";
-  o << "  components " << r.num_components << ", zero eigenvalue multiplicity " << r.zero_multiplicity << "\n";
+  o << "  components " << r.num_components << ", zero eigenvalue multiplicity " << r.zero_multiplicity
+    << "\n";
   if (!a.output.empty()) o << "  eigenvectors (one vertex per line) written to " << a.output << "\n";
 }
 
@@ -96,12 +97,15 @@ inline void run_eigen(const EigenArgs& a) {
 void register_cmd_eigen(CLI::App& app) {
   auto args = std::make_shared<descry::cli::EigenArgs>();
   CLI::App* sub = app.add_subcommand(
-      "eigen", "The k smallest Laplace-Beltrami eigenpairs (cotangent stiffness, lumped mass; R-orthonormal, "
-               "ascending, sign: largest entry positive)");
+      "eigen",
+      "The k smallest Laplace-Beltrami eigenpairs (cotangent stiffness, lumped mass; R-orthonormal, "
+      "ascending, sign: largest entry positive)");
   sub->add_option("mesh", args->mesh, "mesh file (.off, .obj, .ply, .stl)")->required();
   sub->add_option("--k", args->k, "number of eigenpairs, 1 <= K <= #V (default 3)")->type_name("INT");
-  sub->add_option("--mass", args->mass, "vertex areas: voronoi (mixed, default) or barycentric")->type_name("TEXT");
-  sub->add_option("-o,--output", args->output, "write the eigenvectors: one vertex per line, k numbers per line");
+  sub->add_option("--mass", args->mass, "vertex areas: voronoi (mixed, default) or barycentric")
+      ->type_name("TEXT");
+  sub->add_option("-o,--output", args->output,
+                  "write the eigenvectors: one vertex per line, k numbers per line");
   sub->add_flag("--json", args->json, "machine-readable output on stdout");
   sub->callback([args] { descry::cli::run_eigen(*args); });
 }

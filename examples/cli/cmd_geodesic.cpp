@@ -3,18 +3,16 @@
 // geodesic distances from one or more source vertices.
 
 #include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cmath>
+#include <descry/geodesic/backend.hpp>
+#include <descry/io/read_mesh.hpp>
 #include <iomanip>
 #include <iostream>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <descry/geodesic/backend.hpp>
-#include <descry/io/read_mesh.hpp>
 
 #include "common.hpp"
 
@@ -36,7 +34,8 @@ inline void run_geodesic(const GeodesicArgs& a) {
   const EigenMesh mesh = read_mesh(a.mesh);
   check_sources(sources, num_vertices(mesh), "--source");
   const auto t0 = std::chrono::steady_clock::now();
-  const VertexField d = visit_backend(method, mesh, [&](const auto& b) { return b.distance(sources, a.radius); });
+  const VertexField d =
+      visit_backend(method, mesh, [&](const auto& b) { return b.distance(sources, a.radius); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // max and mean over the reachable vertices only (+inf marks the others: other components or
@@ -66,17 +65,21 @@ inline void run_geodesic(const GeodesicArgs& a) {
   }
   for (Index v = 0; v < d.size(); ++v)
     if (std::isnan(d[v]) || d[v] < 0)
-      throw NumericalError("the distance of vertex " + std::to_string(v) + " is not a finite non-negative number");
+      throw NumericalError("the distance of vertex " + std::to_string(v) +
+                           " is not a finite non-negative number");
   if (!a.output.empty())
-    write_output(a.output, [&](std::ostream& os) {
-      os << std::setprecision(17);
-      for (Index v = 0; v < d.size(); ++v) {
-        if (std::isfinite(d[v]))
-          os << d[v] << "\n";
-        else
-          os << "inf\n";
-      }
-    }, std::ios::out);
+    write_output(
+        a.output,
+        [&](std::ostream& os) {
+          os << std::setprecision(17);
+          for (Index v = 0; v < d.size(); ++v) {
+            if (std::isfinite(d[v]))
+              os << d[v] << "\n";
+            else
+              os << "inf\n";
+          }
+        },
+        std::ios::out);
   if (a.json) {
     print_json(j);
     return;
@@ -85,25 +88,29 @@ inline void run_geodesic(const GeodesicArgs& a) {
   o << std::setprecision(6);
   o << a.mesh << ": " << geodesic_method_name(method) << " geodesics from " << sources.size() << " source"
     << (sources.size() == 1 ? "" : "s") << " (" << seconds << " s)\n";
-  o << "  reachable " << reachable << " of " << d.size() << " vertices; over those: max " << max << " m, mean "
-    << mean << " m\n";
-  if (!a.output.empty()) o << "  distances written to " << a.output << " (one per vertex, 'inf' if unreachable)\n";
+  o << "  reachable " << reachable << " of " << d.size() << " vertices; over those: max " << max
+    << " m, mean " << mean << " m\n";
+  if (!a.output.empty())
+    o << "  distances written to " << a.output << " (one per vertex, 'inf' if unreachable)\n";
 }
 
 }  // namespace descry::cli
 
 void register_cmd_geodesic(CLI::App& app) {
   auto args = std::make_shared<descry::cli::GeodesicArgs>();
-  CLI::App* sub = app.add_subcommand("geodesic", "Geodesic distances from source vertices (multi-source: distance to "
-                                                 "the nearest source; unreachable vertices are inf)");
+  CLI::App* sub = app.add_subcommand("geodesic",
+                                     "Geodesic distances from source vertices (multi-source: distance to "
+                                     "the nearest source; unreachable vertices are inf)");
   sub->add_option("mesh", args->mesh, "mesh file")->required();
   sub->add_option("--source", args->sources, "source vertex indices, comma separated (0-based)")->required();
-  sub->add_option("--backend", args->backend, "dijkstra (default; edge graph, exact graph distances), heat, or fmm "
-                                              "(fast marching, first-order accurate)");
+  sub->add_option("--backend", args->backend,
+                  "dijkstra (default; edge graph, exact graph distances), heat, or fmm "
+                  "(fast marching, first-order accurate)");
   descry::cli::add_number(sub, "--radius", args->radius, descry::cli::non_negative(),
                           "stop at this distance in metres (farther vertices are inf)");
   sub->add_option("-o,--output", args->output, "write one distance per vertex per line to this file");
-  sub->add_flag("--json", args->json, "machine-readable output on stdout: backend, sources, max, mean (max and mean "
-                                      "over reachable vertices)");
+  sub->add_flag("--json", args->json,
+                "machine-readable output on stdout: backend, sources, max, mean (max and mean "
+                "over reachable vertices)");
   sub->callback([args] { descry::cli::run_geodesic(*args); });
 }

@@ -4,17 +4,15 @@
 //   [--up X,Y,Z] [-o FILE] [--json]`: the volumetric shape histogram SHvr of one mesh.
 
 #include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cmath>
+#include <descry/histogram/shape_histogram_descriptor.hpp>
+#include <descry/io/read_mesh.hpp>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <descry/histogram/shape_histogram_descriptor.hpp>
-#include <descry/io/read_mesh.hpp>
 
 #include "common.hpp"
 #include "estimates.hpp"
@@ -70,13 +68,16 @@ inline void run_histogram(const HistogramArgs& a) {
   // 1.46 GB for 6305 x 6573 columns).
   budget().require(ResourceBudget::product({static_cast<std::uint64_t>(grid.dims[0]),
                                             static_cast<std::uint64_t>(grid.dims[1]), 40}),
-                   "the voxel grid of " + std::to_string(grid.dims[0]) + " x " + std::to_string(grid.dims[1]) + " x " +
-                       std::to_string(grid.dims[2]) + " cells" +
-                       (a.cell > 0 ? " (--cell " + format_number(a.cell) + ")" : " (--grid " + std::to_string(a.grid) + ")"));
+                   "the voxel grid of " + std::to_string(grid.dims[0]) + " x " +
+                       std::to_string(grid.dims[1]) + " x " + std::to_string(grid.dims[2]) + " cells" +
+                       (a.cell > 0 ? " (--cell " + format_number(a.cell) + ")"
+                                   : " (--grid " + std::to_string(a.grid) + ")"));
   const VoxelSpans vox = voxelize(mesh, grid, o.histogram.voxelize);
   const auto t1 = std::chrono::steady_clock::now();
   const auto value = std::visit(
-      [&](const auto& bin) { return ShapeHistogramDescriptor::make_value(shape_histogram(vox, bin, o.histogram)); },
+      [&](const auto& bin) {
+        return ShapeHistogramDescriptor::make_value(shape_histogram(vox, bin, o.histogram));
+      },
       desc.binning());
   const auto t2 = std::chrono::steady_clock::now();
   const double t_vox = std::chrono::duration<double>(t1 - t0).count();
@@ -107,7 +108,8 @@ inline void run_histogram(const HistogramArgs& a) {
     const bool as_json = a.output.size() >= 5 && a.output.substr(a.output.size() - 5) == ".json";
     if (as_json) {
       const std::string text = to_json(true).dump() + "\n";
-      write_output(a.output, [&](std::ostream& os) { os << text; }, std::ios::out);
+      write_output(
+          a.output, [&](std::ostream& os) { os << text; }, std::ios::out);
     } else {
       write_output(a.output, [&](std::ostream& os) { desc.write(os, value); });
     }
@@ -121,9 +123,10 @@ inline void run_histogram(const HistogramArgs& a) {
   out << std::setprecision(6);
   out << a.mesh << ": " << value.binning << " shape histogram, " << value.occupied << " occupied voxels of "
       << vox.grid.dims[0] << "x" << vox.grid.dims[1] << "x" << vox.grid.dims[2] << " (cell " << vox.grid.cell
-      << " m, volume " << vox.volume() << " m^3, " << (vox.used_winding ? "winding number" : "closed") << ")\n";
-  out << "  centre " << value.centre.x() << " " << value.centre.y() << " " << value.centre.z() << "; overflow "
-      << value.overflow << " voxels beyond the bins\n";
+      << " m, volume " << vox.volume() << " m^3, " << (vox.used_winding ? "winding number" : "closed")
+      << ")\n";
+  out << "  centre " << value.centre.x() << " " << value.centre.y() << " " << value.centre.z()
+      << "; overflow " << value.overflow << " voxels beyond the bins\n";
   out << "  voxelised in " << t_vox * 1e3 << " ms, binned in " << t_hist * 1e3 << " ms\n";
   if (!a.output.empty()) out << "  written to " << a.output << "\n";
 }
@@ -132,26 +135,33 @@ inline void run_histogram(const HistogramArgs& a) {
 
 void register_cmd_histogram(CLI::App& app) {
   auto args = std::make_shared<descry::cli::HistogramArgs>();
-  CLI::App* sub = app.add_subcommand("histogram", "Volumetric shape histogram SHvr (Huang et al. eq. 1-6) of a mesh");
+  CLI::App* sub =
+      app.add_subcommand("histogram", "Volumetric shape histogram SHvr (Huang et al. eq. 1-6) of a mesh");
   sub->add_option("mesh", args->mesh, "mesh file (closed, or use --winding)")->required();
   auto* grid = descry::cli::add_number(sub, "--grid", args->grid, descry::cli::between(1, 4096),
                                        "N_g: voxels per axis over the bounding cube (default 200)");
   descry::cli::add_number(sub, "--cell", args->cell, descry::cli::positive(),
                           "fixed voxel size in metres instead of --grid")
       ->excludes(grid);
-  sub->add_option("--bins", args->bins, "bin counts R,T,P (spherical r,theta,phi; shell uses R; sector T,P; "
-                                        "cylindrical rho,z,phi), default 5,10,20");
-  descry::cli::add_number(sub, "--rmax", args->rmax, descry::cli::positive(),
-                          "outer radius of the bins in metres (cylindrical: radius and half-height), default 1.5");
+  sub->add_option("--bins", args->bins,
+                  "bin counts R,T,P (spherical r,theta,phi; shell uses R; sector T,P; "
+                  "cylindrical rho,z,phi), default 5,10,20");
+  descry::cli::add_number(
+      sub, "--rmax", args->rmax, descry::cli::positive(),
+      "outer radius of the bins in metres (cylindrical: radius and half-height), default 1.5");
   sub->add_option("--binning", args->binning, "spherical (default), shell, sector or cylindrical")
       ->check(CLI::IsMember({"spherical", "shell", "sector", "cylindrical"}));
-  sub->add_flag("--winding", args->winding, "generalised winding number inside test (meshes that are not closed)");
+  sub->add_flag("--winding", args->winding,
+                "generalised winding number inside test (meshes that are not closed)");
   sub->add_flag("--auto-inside", args->automatic, "winding number only if the mesh is not closed");
-  sub->add_flag("--scale-normalised", args->scale, "fit the bins to the shape (r_max = largest occupied radius)");
+  sub->add_flag("--scale-normalised", args->scale,
+                "fit the bins to the shape (r_max = largest occupied radius)");
   sub->add_option("--up", args->up, "vertical axis X,Y,Z (default 0,0,1)");
-  sub->add_option("-o,--output", args->output, "write the descriptor: FILE.json as JSON with SH* ('fine'), any other "
-                                                "name as descry's binary shvr value");
-  sub->add_flag("--json", args->json, "machine-readable output: bins, occupied, overflow, centre, histogram (SH "
-                                      "normalised by N_o, flattened r-major), ...");
+  sub->add_option("-o,--output", args->output,
+                  "write the descriptor: FILE.json as JSON with SH* ('fine'), any other "
+                  "name as descry's binary shvr value");
+  sub->add_flag("--json", args->json,
+                "machine-readable output: bins, occupied, overflow, centre, histogram (SH "
+                "normalised by N_o, flattened r-major), ...");
   sub->callback([args] { descry::cli::run_histogram(*args); });
 }

@@ -2,15 +2,13 @@
 // `descry info MESH [--json]`: counts, topology and measures of a mesh file.
 
 #include <CLI/CLI.hpp>
-
+#include <descry/io/read_mesh.hpp>
+#include <descry/mesh/measures.hpp>
+#include <descry/mesh/validate.hpp>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
-
-#include <descry/io/read_mesh.hpp>
-#include <descry/mesh/measures.hpp>
-#include <descry/mesh/validate.hpp>
 
 #include "common.hpp"
 
@@ -58,19 +56,22 @@ inline void run_info(const InfoArgs& a) {
   o << a.mesh << "\n";
   o << "  vertices " << r.num_vertices << ", faces " << r.num_faces << ", edges " << r.num_edges << "\n";
   if (r.num_topology_faces != r.num_faces)
-    o << "  " << r.num_faces - r.num_topology_faces << " faces left out of the topology (" << r.repeated_index_faces.size()
-      << " with a repeated vertex, " << r.out_of_range_faces.size() << " with an index out of range): Euler "
+    o << "  " << r.num_faces - r.num_topology_faces << " faces left out of the topology ("
+      << r.repeated_index_faces.size() << " with a repeated vertex, " << r.out_of_range_faces.size()
+      << " with an index out of range): Euler "
       << "characteristic, components and genus count the other " << r.num_topology_faces << "\n";
   o << "  components " << r.components.size() << ", boundary loops " << r.boundary_loops.size()
-    << ", Euler characteristic " << r.euler_characteristic << ", genus (closed components) " << r.genus << "\n";
+    << ", Euler characteristic " << r.euler_characteristic << ", genus (closed components) " << r.genus
+    << "\n";
   o << "  " << (r.closed ? "closed" : "open") << ", " << (r.manifold ? "manifold" : "non-manifold") << ", "
-    << (r.consistently_oriented ? "consistently oriented" : (r.orientable ? "orientable but inconsistently oriented"
-                                                                           : "not orientable"))
+    << (r.consistently_oriented
+            ? "consistently oriented"
+            : (r.orientable ? "orientable but inconsistently oriented" : "not orientable"))
     << "\n";
   o << "  area " << area << " m^2, signed volume " << volume << " m^3\n";
   if (!box.empty())
-    o << "  bbox [" << box.min.x() << ", " << box.min.y() << ", " << box.min.z() << "] .. [" << box.max.x() << ", "
-      << box.max.y() << ", " << box.max.z() << "]\n";
+    o << "  bbox [" << box.min.x() << ", " << box.min.y() << ", " << box.min.z() << "] .. [" << box.max.x()
+      << ", " << box.max.y() << ", " << box.max.z() << "]\n";
   auto line = [&](std::size_t n, const char* what) {
     if (n) o << "  warning: " << n << " " << what << "\n";
   };
@@ -87,8 +88,9 @@ inline void run_info(const InfoArgs& a) {
 
 void register_cmd_info(CLI::App& app) {
   auto args = std::make_shared<descry::cli::InfoArgs>();
-  CLI::App* sub = app.add_subcommand("info", "Counts, topology (components, boundary loops, Euler characteristic, "
-                                             "genus, manifoldness) and measures (area, volume, box) of a mesh");
+  CLI::App* sub = app.add_subcommand("info",
+                                     "Counts, topology (components, boundary loops, Euler characteristic, "
+                                     "genus, manifoldness) and measures (area, volume, box) of a mesh");
   sub->add_option("mesh", args->mesh, "mesh file (.off, .obj, .ply, .stl)")->required();
   sub->add_flag("--json", args->json, "machine-readable output on stdout");
   sub->callback([args] { descry::cli::run_info(*args); });

@@ -4,13 +4,11 @@
 // with the rate-distortion curve.
 
 #include <CLI/CLI.hpp>
-
+#include <descry/sequence/csv.hpp>
+#include <descry/sequence/keyframes.hpp>
 #include <iostream>
 #include <memory>
 #include <string>
-
-#include <descry/sequence/csv.hpp>
-#include <descry/sequence/keyframes.hpp>
 
 #include "common.hpp"
 #include "sequence_common.hpp"
@@ -59,7 +57,8 @@ inline void run_keyframes(const KeyframesArgs& args) {
   for (std::size_t k = 0; k < r.keyframes.size(); ++k)
     std::cout << "  frame " << r.keyframes[k] << " (" << files[k].get<std::string>() << ") for frames "
               << r.segment_begin[k] << ".."
-              << (k + 1 < r.keyframes.size() ? r.segment_begin[k + 1] - 1 : static_cast<Eigen::Index>(s.size()) - 1)
+              << (k + 1 < r.keyframes.size() ? r.segment_begin[k + 1] - 1
+                                             : static_cast<Eigen::Index>(s.size()) - 1)
               << "\n";
 }
 
@@ -68,14 +67,16 @@ inline void run_keyframes(const KeyframesArgs& args) {
 void register_cmd_keyframes(CLI::App& app) {
   auto args = std::make_shared<descry::cli::KeyframesArgs>();
   CLI::App* sub = app.add_subcommand(
-      "keyframes", "Key-frames summarising a sequence: optimal contiguous segments and their medoids, with the "
-                   "rate-distortion curve (default K: the knee of the curve)");
+      "keyframes",
+      "Key-frames summarising a sequence: optimal contiguous segments and their medoids, with the "
+      "rate-distortion curve (default K: the knee of the curve)");
   sub->add_option("seq", args->seq, "folder of frames")->required();
   descry::cli::add_descriptor_options(sub, args->d);
   descry::cli::add_filter_options(sub, args->filter);
   namespace c = descry::cli;
   const double frames = c::max_filter_frames;  // no sequence is longer
-  auto* count = c::add_number(sub, "--count", args->k.count, c::between(1, frames), "exactly this many key-frames");
+  auto* count =
+      c::add_number(sub, "--count", args->k.count, c::between(1, frames), "exactly this many key-frames");
   auto* dist = c::add_number(sub, "--max-distortion", args->k.max_distortion, c::positive(),
                              "fewest key-frames with mean distortion <= this");
   auto* lambda = c::add_number(sub, "--lambda", args->k.lambda, c::non_negative(),
@@ -92,7 +93,8 @@ void register_cmd_keyframes(CLI::App& app) {
   sub->callback([args, count, max_count] {
     if (count->count() && max_count->count() && args->k.count > args->k.max_count)
       throw descry::InvalidArgument("--count " + std::to_string(args->k.count) + " is above --max-count " +
-                                    std::to_string(args->k.max_count) + " (the curve is computed up to --max-count)");
+                                    std::to_string(args->k.max_count) +
+                                    " (the curve is computed up to --max-count)");
     descry::cli::run_keyframes(*args);
   });
 }

@@ -4,16 +4,14 @@
 // sequence against itself or against another.
 
 #include <CLI/CLI.hpp>
-
 #include <chrono>
+#include <descry/sequence/csv.hpp>
+#include <descry/sequence/matrix_image.hpp>
+#include <descry/sequence/npy.hpp>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
-
-#include <descry/sequence/csv.hpp>
-#include <descry/sequence/matrix_image.hpp>
-#include <descry/sequence/npy.hpp>
 
 #include "common.hpp"
 #include "sequence_common.hpp"
@@ -65,11 +63,13 @@ inline void run_matrix(const MatrixArgs& args) {
     w.print(args.json);
     return;
   }
-  budget().require(descriptors, "the " + d.name() + " descriptors of " + std::to_string(w.frames) + " frames");
-  budget().require(matrices, "a " + std::to_string(na) + " x " + std::to_string(nb) + " dissimilarity matrix");
+  budget().require(descriptors,
+                   "the " + d.name() + " descriptors of " + std::to_string(w.frames) + " frames");
+  budget().require(matrices,
+                   "a " + std::to_string(na) + " x " + std::to_string(nb) + " dissimilarity matrix");
   if (!args.png.empty())
-    budget().require(png, "--png of a " + std::to_string(na) + " x " + std::to_string(nb) + " matrix at --scale " +
-                              std::to_string(args.scale));
+    budget().require(png, "--png of a " + std::to_string(na) + " x " + std::to_string(nb) +
+                              " matrix at --scale " + std::to_string(args.scale));
   const auto t0 = std::chrono::steady_clock::now();
   const auto va = sequence_descriptors(d, sa, args.d);
   std::vector<AnyDescriptorValue> vb;
@@ -83,7 +83,8 @@ inline void run_matrix(const MatrixArgs& args) {
   const Eigen::MatrixXd S0 = frame_matrix(d, va, args.b.empty() ? nullptr : &vb, args.d);
   const Eigen::MatrixXd S = apply_filter(S0, args.filter);
   const double t_mat = seconds_since(t1);
-  if (!S.allFinite()) throw NumericalError("the dissimilarity matrix has non-finite entries; nothing written");
+  if (!S.allFinite())
+    throw NumericalError("the dissimilarity matrix has non-finite entries; nothing written");
   if (!args.npy.empty()) write_npy(args.npy, S);
   if (!args.csv.empty()) write_csv(args.csv, S);
   if (!args.png.empty()) write_matrix_png(args.png, S, {.colormap = cmap, .scale = args.scale});
@@ -120,18 +121,23 @@ inline void run_matrix(const MatrixArgs& args) {
 void register_cmd_matrix(CLI::App& app) {
   auto args = std::make_shared<descry::cli::MatrixArgs>();
   CLI::App* sub = app.add_subcommand(
-      "matrix", "Dissimilarity matrix s_ij = s(p_i, q_j) of the frames of sequence folder A against B (or A)");
+      "matrix",
+      "Dissimilarity matrix s_ij = s(p_i, q_j) of the frames of sequence folder A against B (or A)");
   sub->add_option("seq_a", args->a, "folder of frames (mesh files, natural name order)")->required();
   sub->add_option("seq_b", args->b, "second folder (default: A itself, a symmetric self-similarity matrix)");
   descry::cli::add_descriptor_options(sub, args->d);
   descry::cli::add_filter_options(sub, args->filter);
   sub->add_option("-o,--npy", args->npy, "write the matrix as .npy (float64, numpy.load)");
   sub->add_option("--csv", args->csv, "write the matrix as CSV");
-  sub->add_option("--png", args->png, "write the matrix as a PNG image (row i = frame i of A, top to bottom)");
-  sub->add_option("--colormap", args->colormap, "PNG colours: gray (similar = dark), gray-inverted, viridis, hot");
-  descry::cli::add_number(sub, "--scale", args->scale, descry::cli::at_least(1), "PNG pixels per entry (with --png)");
-  sub->add_flag("--dry-run", args->dry_run, "print the predicted work (frames, descriptor extractions, matrix "
-                                            "pairs, memory) without computing");
+  sub->add_option("--png", args->png,
+                  "write the matrix as a PNG image (row i = frame i of A, top to bottom)");
+  sub->add_option("--colormap", args->colormap,
+                  "PNG colours: gray (similar = dark), gray-inverted, viridis, hot");
+  descry::cli::add_number(sub, "--scale", args->scale, descry::cli::at_least(1),
+                          "PNG pixels per entry (with --png)");
+  sub->add_flag("--dry-run", args->dry_run,
+                "print the predicted work (frames, descriptor extractions, matrix "
+                "pairs, memory) without computing");
   sub->add_flag("--values", args->values, "include the matrix itself (JSON key matrix, or printed)");
   sub->add_flag("--json", args->json,
                 "machine-readable output: rows, cols, min, max, mean, filter, timings, output files");

@@ -3,22 +3,20 @@
 // the MDS canonical form (bending-invariant signature) of a mesh.
 
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
-#include <thread>
-#include <iomanip>
-#include <iostream>
-#include <memory>
-#include <string>
-#include <utility>
-#include <vector>
-
 #include <descry/io/read_mesh.hpp>
 #include <descry/io/write_mesh.hpp>
 #include <descry/mds/canonical_form.hpp>
 #include <descry/mds/landmark_mds.hpp>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "common.hpp"
 
@@ -49,11 +47,14 @@ struct MdsPlan {
 inline MdsPlan plan_mds(const CanonicalFormOptions& o, Index nv, bool json_points) {
   MdsPlan p;
   p.vertices = nv;
-  if (nv < 4) throw InvalidMeshError("mds: the canonical form needs at least 4 vertices, the mesh has " + std::to_string(nv));
+  if (nv < 4)
+    throw InvalidMeshError("mds: the canonical form needs at least 4 vertices, the mesh has " +
+                           std::to_string(nv));
   const auto n = static_cast<std::uint64_t>(nv);
   const bool fits = full_mds_bytes(static_cast<std::size_t>(nv)) <= o.max_bytes;
   p.method = o.method;
-  if (p.method == MdsMethod::automatic) p.method = (nv <= o.full_limit && fits) ? MdsMethod::full : MdsMethod::landmark;
+  if (p.method == MdsMethod::automatic)
+    p.method = (nv <= o.full_limit && fits) ? MdsMethod::full : MdsMethod::landmark;
   // The mesh's own fields: positions, the distance field of a query, the result points.
   std::uint64_t b = ResourceBudget::product({n, 8 * sizeof(double)});
   if (p.method == MdsMethod::full) {
@@ -64,14 +65,17 @@ inline MdsPlan plan_mds(const CanonicalFormOptions& o, Index nv, bool json_point
     p.landmarks = o.landmarks;
     if (p.landmarks < 4 || p.landmarks > nv)
       throw InvalidArgument("--landmarks: landmarks " + std::to_string(p.landmarks) + " outside [4, " +
-                            std::to_string(nv) + "] (landmark MDS of a " + std::to_string(nv) + "-vertex mesh)");
+                            std::to_string(nv) + "] (landmark MDS of a " + std::to_string(nv) +
+                            "-vertex mesh)");
     p.samples = std::max(p.landmarks, o.keep_points);
     const LandmarkMdsOptions lo;
-    const auto rows = distance_matrix_bytes(static_cast<std::size_t>(p.landmarks), static_cast<std::size_t>(nv));
+    const auto rows =
+        distance_matrix_bytes(static_cast<std::size_t>(p.landmarks), static_cast<std::size_t>(nv));
     p.geodesic_queries = 1 + static_cast<std::uint64_t>(p.samples) +
                          static_cast<std::uint64_t>(p.landmarks) * (rows <= lo.row_cache_bytes ? 1 : 2);
     const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-    b = add_bytes(b, landmark_mds_bytes(static_cast<std::size_t>(p.landmarks), n, threads, lo.row_cache_bytes));
+    b = add_bytes(b,
+                  landmark_mds_bytes(static_cast<std::size_t>(p.landmarks), n, threads, lo.row_cache_bytes));
   }
   if (json_points) b = add_bytes(b, json_numbers_bytes(3 * n));
   p.bytes = b;
@@ -93,7 +97,8 @@ inline void run_mds(const MdsArgs& a) {
   const EigenMesh mesh = read_mesh(a.mesh);
   const Index nv = num_vertices(mesh);
   const MdsPlan plan = plan_mds(o, nv, a.json);
-  const std::string what = mds_method_name(plan.method) + std::string(" MDS of ") + std::to_string(nv) + " vertices";
+  const std::string what =
+      mds_method_name(plan.method) + std::string(" MDS of ") + std::to_string(nv) + " vertices";
   if (a.dry_run) {
     json j;
     j["dry_run"] = true;
@@ -105,7 +110,8 @@ inline void run_mds(const MdsArgs& a) {
     j["landmarks"] = plan.landmarks;
     j["samples"] = plan.samples;
     j["geodesic_queries"] = plan.geodesic_queries;
-    j["geodesic_vertex_visits"] = ResourceBudget::product({plan.geodesic_queries, static_cast<std::uint64_t>(nv)});
+    j["geodesic_vertex_visits"] =
+        ResourceBudget::product({plan.geodesic_queries, static_cast<std::uint64_t>(nv)});
     j["predicted_bytes"] = plan.bytes;
     j["predicted_memory"] = ResourceBudget::human(plan.bytes);
     j["memory_budget"] = ResourceBudget::human(budget().bytes);
@@ -114,7 +120,8 @@ inline void run_mds(const MdsArgs& a) {
       print_json(j);
       return;
     }
-    std::cout << a.mesh << ": dry run: " << what << " from " << geodesic_method_name(o.backend) << " geodesics";
+    std::cout << a.mesh << ": dry run: " << what << " from " << geodesic_method_name(o.backend)
+              << " geodesics";
     if (plan.landmarks) std::cout << ", " << plan.landmarks << " landmarks";
     std::cout << "; " << plan.geodesic_queries << " single-source geodesic queries over " << nv
               << " vertices; about " << ResourceBudget::human(plan.bytes) << " (budget "
@@ -130,7 +137,8 @@ inline void run_mds(const MdsArgs& a) {
     cf = canonical_form(mesh, o);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!cf.points.allFinite()) throw NumericalError("the canonical form has non-finite coordinates (a degenerate mesh)");
+  if (!cf.points.allFinite())
+    throw NumericalError("the canonical form has non-finite coordinates (a degenerate mesh)");
 
   if (!a.output.empty()) {
     // The canonical form as a mesh: same faces, embedded positions (all vertices are kept).
@@ -183,20 +191,25 @@ inline void run_mds(const MdsArgs& a) {
 
 void register_cmd_mds(CLI::App& app) {
   auto args = std::make_shared<descry::cli::MdsArgs>();
-  CLI::App* sub = app.add_subcommand("mds", "MDS canonical form (Elad & Kimmel): geodesic distances embedded in R^3 "
-                                            "by classical or landmark MDS, centred on its principal axes");
+  CLI::App* sub = app.add_subcommand("mds",
+                                     "MDS canonical form (Elad & Kimmel): geodesic distances embedded in R^3 "
+                                     "by classical or landmark MDS, centred on its principal axes");
   sub->add_option("mesh", args->mesh, "mesh file (one connected component)")->required();
-  sub->add_option("--landmarks", args->landmarks,
-                  "landmark MDS with N farthest-point landmarks (4 <= N <= #V); 0 = full MDS; default: full up to "
-                  "2000 vertices, else 150 landmarks")
+  sub->add_option(
+         "--landmarks", args->landmarks,
+         "landmark MDS with N farthest-point landmarks (4 <= N <= #V); 0 = full MDS; default: full up to "
+         "2000 vertices, else 150 landmarks")
       ->type_name("INT")
       ->each([args](const std::string&) { args->landmarks_given = true; });
   sub->add_option("--backend", args->backend, "geodesic backend: fmm (default), dijkstra or heat");
-  sub->add_option("-o,--output", args->output, "write the canonical form as a mesh (same faces), e.g. canonical.off");
-  sub->add_flag("--dry-run", args->dry_run, "print the predicted work (method, landmarks, geodesic queries, memory) "
-                                            "without computing");
+  sub->add_option("-o,--output", args->output,
+                  "write the canonical form as a mesh (same faces), e.g. canonical.off");
+  sub->add_flag("--dry-run", args->dry_run,
+                "print the predicted work (method, landmarks, geodesic queries, memory) "
+                "without computing");
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
-  sub->add_flag("--json", args->json, "machine-readable output: points (the canonical form, [x, y, z] per vertex), "
-                                      "vertices (their count), eigenvalues, stress, strain, ...");
+  sub->add_flag("--json", args->json,
+                "machine-readable output: points (the canonical form, [x, y, z] per vertex), "
+                "vertices (their count), eigenvalues, stress, strain, ...");
   sub->callback([args] { descry::cli::run_mds(*args); });
 }

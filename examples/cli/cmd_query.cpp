@@ -4,13 +4,11 @@
 // sequence and its thresholded local minima (Figure 7 of Huang, Tung et al.).
 
 #include <CLI/CLI.hpp>
-
+#include <descry/sequence/csv.hpp>
+#include <descry/sequence/query.hpp>
 #include <iostream>
 #include <memory>
 #include <string>
-
-#include <descry/sequence/csv.hpp>
-#include <descry/sequence/query.hpp>
 
 #include "common.hpp"
 #include "sequence_common.hpp"
@@ -38,7 +36,8 @@ inline void run_query(const QueryArgs& args) {
   // target frames; the truncated filter of that band equals the full matrix's row (see
   // temporal_filter.hpp: the window of row i only reaches rows i +- K).
   const int K = filter_half_width(args.filter);
-  const int lo = std::max(0, args.frame - K), hi = std::min<int>(static_cast<int>(sq.size()) - 1, args.frame + K);
+  const int lo = std::max(0, args.frame - K),
+            hi = std::min<int>(static_cast<int>(sq.size()) - 1, args.frame + K);
   std::vector<std::filesystem::path> band(sq.frames().begin() + lo, sq.frames().begin() + hi + 1);
   const Sequence sband(band, sq.name());
   const auto vq = sequence_descriptors(d, sband, args.d);
@@ -78,12 +77,12 @@ inline void run_query(const QueryArgs& args) {
     print_json(j);
     return;
   }
-  std::cout << "query " << sq.name() << " frame " << args.frame << " against " << st.name() << " (" << d.name()
-            << "): " << r.matches.size() << " match" << (r.matches.size() == 1 ? "" : "es") << " below "
-            << args.q.threshold << "\n";
+  std::cout << "query " << sq.name() << " frame " << args.frame << " against " << st.name() << " ("
+            << d.name() << "): " << r.matches.size() << " match" << (r.matches.size() == 1 ? "" : "es")
+            << " below " << args.q.threshold << "\n";
   for (const auto& e : matches)
-    std::cout << "  frame " << e["frame"] << " (" << e["file"].get<std::string>() << "): " << e["value"].get<double>()
-              << "\n";
+    std::cout << "  frame " << e["frame"] << " (" << e["file"].get<std::string>()
+              << "): " << e["value"].get<double>() << "\n";
 }
 
 }  // namespace descry::cli
@@ -94,7 +93,8 @@ void register_cmd_query(CLI::App& app) {
       "query", "Similarity curve of one frame against a sequence and its local minima below a threshold");
   sub->add_option("seq", args->seq, "folder of frames holding the query frame")->required();
   namespace c = descry::cli;
-  c::add_number(sub, "--frame", args->frame, c::non_negative(), "index of the query frame (0-based)")->required();
+  c::add_number(sub, "--frame", args->frame, c::non_negative(), "index of the query frame (0-based)")
+      ->required();
   sub->add_option("--target", args->target, "folder of frames to search (default: the query's own sequence)");
   descry::cli::add_descriptor_options(sub, args->d);
   descry::cli::add_filter_options(sub, args->filter);
@@ -105,6 +105,7 @@ void register_cmd_query(CLI::App& app) {
   c::add_number(sub, "--max-matches", args->q.max_matches, c::between(-1, c::max_filter_frames),
                 "report at most this many (-1: all)");
   sub->add_option("--csv", args->csv, "write the curve (frame, dissimilarity, normalised) as CSV");
-  sub->add_flag("--json", args->json, "machine-readable output: curve (normalised), matches [{frame, file, value}]");
+  sub->add_flag("--json", args->json,
+                "machine-readable output: curve (normalised), matches [{frame, file, value}]");
   sub->callback([args] { descry::cli::run_query(*args); });
 }

@@ -115,9 +115,11 @@ inline void run_reeb(const ReebArgs& a) {
   if (srg && !a.output.empty() && std::filesystem::path(a.output).extension() == ".json")
     throw InvalidArgument("-o: the srg variant writes .obj or .ply polylines");
   // The cuts (one double each) and at least one region node per interval, at every resolution.
-  const std::uint64_t intervals = a.levels > 0 ? static_cast<std::uint64_t>(a.levels) : (std::uint64_t{1} << a.resolution);
-  budget().require(ResourceBudget::product({intervals, 8 + 2 * 128}),
-                   a.levels > 0 ? "--levels " + std::to_string(a.levels) : "--resolution " + std::to_string(a.resolution));
+  const std::uint64_t intervals =
+      a.levels > 0 ? static_cast<std::uint64_t>(a.levels) : (std::uint64_t{1} << a.resolution);
+  budget().require(
+      ResourceBudget::product({intervals, 8 + 2 * 128}),
+      a.levels > 0 ? "--levels " + std::to_string(a.levels) : "--resolution " + std::to_string(a.resolution));
   ReebArgs args = a;
   if (args.morse.empty()) args.morse = srg ? "fiedler" : "integral-geodesic";
   const EigenMesh mesh = read_mesh(a.mesh);
@@ -125,8 +127,8 @@ inline void run_reeb(const ReebArgs& a) {
   const VertexField f = reeb_morse_values(args, mesh);
   for (Index v = 0; v < f.size(); ++v)
     if (!std::isfinite(f[v]))
-      throw NumericalError("the Morse function (" + args.morse + ") is not finite at vertex " + std::to_string(v) +
-                           " (a degenerate or too extreme mesh)");
+      throw NumericalError("the Morse function (" + args.morse + ") is not finite at vertex " +
+                           std::to_string(v) + " (a degenerate or too extreme mesh)");
   const auto t1 = std::chrono::steady_clock::now();
   const ReebSummary s = srg ? run_srg(a, mesh, f) : run_mrg(a, mesh, f);
   const auto t2 = std::chrono::steady_clock::now();

@@ -10,7 +10,9 @@
 // sub-folder of mesh files per class.
 
 #include <CLI/CLI.hpp>
-
+#include <descry/sequence/csv.hpp>
+#include <descry/sequence/npy.hpp>
+#include <descry/sequence/retrieval.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -18,10 +20,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <descry/sequence/csv.hpp>
-#include <descry/sequence/npy.hpp>
-#include <descry/sequence/retrieval.hpp>
 
 #include "common.hpp"
 #include "sequence_common.hpp"
@@ -71,7 +69,8 @@ inline LabelledShapes read_labelled_shapes(const std::filesystem::path& root) {
       if (!line.empty() && line.back() == '\r') line.pop_back();
       const auto c = line.find(',');
       if (line.empty()) continue;
-      if (c == std::string::npos) throw IoError(p.string(), "line " + std::to_string(lineno), "expected file,class");
+      if (c == std::string::npos)
+        throw IoError(p.string(), "line " + std::to_string(lineno), "expected file,class");
       const std::string f = line.substr(0, c), k = line.substr(c + 1);
       if (lineno == 1 && (f == "file" || f == "path")) continue;  // header
       out.files.push_back(root / f);
@@ -99,7 +98,8 @@ inline LabelledShapes read_labelled_shapes(const std::filesystem::path& root) {
     }
   }
   if (out.files.empty())
-    throw IoError(root.string(), "", "no labels.json/labels.csv manifest and no class sub-folders of mesh files");
+    throw IoError(root.string(), "",
+                  "no labels.json/labels.csv manifest and no class sub-folders of mesh files");
   return out;
 }
 
@@ -144,8 +144,9 @@ inline void run_retrieve(const RetrieveArgs& args) {
         dcg += r.per_query[i].dcg;
         ++n;
       }
-    if (n) per_class[names[c]] = {{"count", n}, {"nn", nn / n}, {"first_tier", ft / n}, {"second_tier", st / n},
-                                  {"dcg", dcg / n}};
+    if (n)
+      per_class[names[c]] = {
+          {"count", n}, {"nn", nn / n}, {"first_tier", ft / n}, {"second_tier", st / n}, {"dcg", dcg / n}};
   }
   int diagonal_smallest = 0;
   for (Eigen::Index a = 0; a < T.rows(); ++a) {
@@ -171,7 +172,8 @@ inline void run_retrieve(const RetrieveArgs& args) {
   json table = json::array();
   for (Eigen::Index a = 0; a < T.rows(); ++a) {
     json row = json::array();
-    for (Eigen::Index b = 0; b < T.cols(); ++b) row.push_back(std::isfinite(T(a, b)) ? json(T(a, b)) : json());
+    for (Eigen::Index b = 0; b < T.cols(); ++b)
+      row.push_back(std::isfinite(T(a, b)) ? json(T(a, b)) : json());
     table.push_back(row);
   }
   j["class_table"] = table;
@@ -183,12 +185,13 @@ inline void run_retrieve(const RetrieveArgs& args) {
     print_json(j);
     return;
   }
-  std::cout << "retrieval with " << d.name() << " over " << shapes.files.size() << " shapes in " << names.size()
-            << " classes: NN " << r.nn << ", first tier " << r.first_tier << ", second tier " << r.second_tier
-            << ", E " << r.e_measure << ", DCG " << r.dcg << "\n  precision at recall 0, 0.1, .., 1:";
+  std::cout << "retrieval with " << d.name() << " over " << shapes.files.size() << " shapes in "
+            << names.size() << " classes: NN " << r.nn << ", first tier " << r.first_tier << ", second tier "
+            << r.second_tier << ", E " << r.e_measure << ", DCG " << r.dcg
+            << "\n  precision at recall 0, 0.1, .., 1:";
   for (double p : r.precision) std::cout << " " << p;
-  std::cout << "\n  class table: smallest entry on the diagonal in " << diagonal_smallest << " of " << T.rows()
-            << " rows\n";
+  std::cout << "\n  class table: smallest entry on the diagonal in " << diagonal_smallest << " of "
+            << T.rows() << " rows\n";
 }
 
 }  // namespace descry::cli
@@ -196,14 +199,17 @@ inline void run_retrieve(const RetrieveArgs& args) {
 void register_cmd_retrieve(CLI::App& app) {
   auto args = std::make_shared<descry::cli::RetrieveArgs>();
   CLI::App* sub = app.add_subcommand(
-      "retrieve", "Leave-one-out retrieval over labelled shapes: NN, first/second tier, E, DCG, precision-recall");
-  sub->add_option("shapes", args->shapes, "folder: manifest labels.json/labels.csv, or one sub-folder per class")
+      "retrieve",
+      "Leave-one-out retrieval over labelled shapes: NN, first/second tier, E, DCG, precision-recall");
+  sub->add_option("shapes", args->shapes,
+                  "folder: manifest labels.json/labels.csv, or one sub-folder per class")
       ->required();
   descry::cli::add_descriptor_options(sub, args->d);
   sub->add_option("--csv", args->csv, "write the precision-recall curve (recall, precision) as CSV");
   sub->add_option("--matrix", args->matrix, "write the shape-by-shape dissimilarity matrix as .npy");
   sub->add_option("--table", args->table, "write the class-by-class mean dissimilarity table as CSV");
-  sub->add_flag("--json", args->json, "machine-readable output: nn, first_tier, second_tier, e_measure, dcg, "
-                                      "precision, recall, per_class, class_table");
+  sub->add_flag("--json", args->json,
+                "machine-readable output: nn, first_tier, second_tier, e_measure, dcg, "
+                "precision, recall, per_class, class_table");
   sub->callback([args] { descry::cli::run_retrieve(*args); });
 }

@@ -15,21 +15,19 @@
 // "Ground truth and temporal windows").
 
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <descry/io/read_mesh.hpp>
+#include <descry/sequence/csv.hpp>
+#include <descry/sequence/roc.hpp>
+#include <descry/synth/ground_truth.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <descry/io/read_mesh.hpp>
-#include <descry/sequence/csv.hpp>
-#include <descry/sequence/roc.hpp>
-#include <descry/synth/ground_truth.hpp>
 
 #include "common.hpp"
 #include "sequence_common.hpp"
@@ -47,8 +45,8 @@ inline std::vector<DatabaseSequence> find_sequences(const std::filesystem::path&
   std::error_code ec;
   if (!std::filesystem::is_directory(root, ec)) throw IoError(root.string(), "", "not a folder");
   std::vector<DatabaseSequence> out;
-  for (auto it = std::filesystem::recursive_directory_iterator(root, ec); it != std::filesystem::recursive_directory_iterator();
-       it.increment(ec)) {
+  for (auto it = std::filesystem::recursive_directory_iterator(root, ec);
+       it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
     if (ec) break;
     if (!it->is_directory() || it.depth() > 3) continue;
     bool has_mesh = false;
@@ -93,23 +91,27 @@ inline Eigen::MatrixXd sequence_ground_truth(const Sequence& seq, const std::fil
     else if (j.contains("gt_distance"))
       m = &j["gt_distance"];
     if (m) {
-      if (!m->is_array()) throw IoError(manifest.string(), "", "the ground-truth matrix is not an array of rows");
+      if (!m->is_array())
+        throw IoError(manifest.string(), "", "the ground-truth matrix is not an array of rows");
       const auto n = static_cast<Eigen::Index>(m->size());
       Eigen::MatrixXd D(n, n);
       for (Eigen::Index i = 0; i < n; ++i) {
-        if (!(*m)[static_cast<std::size_t>(i)].is_array() || (*m)[static_cast<std::size_t>(i)].size() != static_cast<std::size_t>(n))
+        if (!(*m)[static_cast<std::size_t>(i)].is_array() ||
+            (*m)[static_cast<std::size_t>(i)].size() != static_cast<std::size_t>(n))
           throw IoError(manifest.string(), "", "ground-truth matrix is not square");
         for (Eigen::Index k = 0; k < n; ++k) {
           const json& e = (*m)[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
           if (!e.is_number())
-            throw IoError(manifest.string(), "", "ground-truth entry (" + std::to_string(i) + ", " + std::to_string(k) +
-                                                     ") is not a number");
+            throw IoError(
+                manifest.string(), "",
+                "ground-truth entry (" + std::to_string(i) + ", " + std::to_string(k) + ") is not a number");
           D(i, k) = e.get<double>();
         }
       }
       if (static_cast<std::size_t>(n) != seq.size())
-        throw IoError(manifest.string(), "", "ground truth has " + std::to_string(n) + " frames, the folder " +
-                                                 std::to_string(seq.size()));
+        throw IoError(
+            manifest.string(), "",
+            "ground truth has " + std::to_string(n) + " frames, the folder " + std::to_string(seq.size()));
       return D;
     }
   }
@@ -117,8 +119,9 @@ inline Eigen::MatrixXd sequence_ground_truth(const Sequence& seq, const std::fil
   for (const auto& f : seq.frames()) {
     frames.push_back(read_mesh(f).V);
     if (frames.back().rows() != frames.front().rows())
-      throw InvalidArgument(dir.string() + ": frames differ in vertex count; the ground truth needs corresponded "
-                                           "frames or a sequence.json holding it");
+      throw InvalidArgument(dir.string() +
+                            ": frames differ in vertex count; the ground truth needs corresponded "
+                            "frames or a sequence.json holding it");
   }
   return synth::ground_truth_matrix(frames);
 }
@@ -142,8 +145,9 @@ struct RocArgs {
 inline void run_roc(const RocArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   const AnyDescriptor d = make_descriptor(args.d);
-  std::vector<int> windows = !args.windows_given ? std::vector<int>{args.window}
-                                                  : parse_list<int>(args.windows, "--windows", between(0, max_filter_frames));
+  std::vector<int> windows = !args.windows_given
+                                 ? std::vector<int>{args.window}
+                                 : parse_list<int>(args.windows, "--windows", between(0, max_filter_frames));
   // The resampled curve of every N_t: fpr, tpr and threshold, as doubles and as JSON.
   budget().require(ResourceBudget::product({windows.size(), static_cast<std::uint64_t>(args.points),
                                             3 * (sizeof(double) + 16 + 24)}),
@@ -162,7 +166,8 @@ inline void run_roc(const RocArgs& args) {
       if (args.people > 0 && static_cast<int>(people.size()) >= args.people) continue;
       people.push_back(s.person);
     }
-    if (!motions_keep.empty() && std::find(motions_keep.begin(), motions_keep.end(), s.motion) == motions_keep.end())
+    if (!motions_keep.empty() &&
+        std::find(motions_keep.begin(), motions_keep.end(), s.motion) == motions_keep.end())
       continue;
     seqs.push_back(s);
   }
@@ -195,8 +200,8 @@ inline void run_roc(const RocArgs& args) {
       w.print(args.json);
       return;
     }
-    budget().require(w.bytes, "the matrices and ground truth of " + std::to_string(seqs.size()) + " sequences (" +
-                                  std::to_string(w.frames) + " frames)");
+    budget().require(w.bytes, "the matrices and ground truth of " + std::to_string(seqs.size()) +
+                                  " sequences (" + std::to_string(w.frames) + " frames)");
   }
   // Descriptors and frame-to-frame matrices, ground truth.
   std::vector<Eigen::MatrixXd> S(seqs.size()), G(seqs.size());
@@ -231,8 +236,9 @@ inline void run_roc(const RocArgs& args) {
   for (int w : windows) {
     const auto tr = std::chrono::steady_clock::now();
     RocAccumulator acc;
-    const PairSelection sel{.upper_triangle = true, .exclude_band = args.exclude_window ? std::max(w, args.exclude_band)
-                                                                                         : args.exclude_band};
+    const PairSelection sel{
+        .upper_triangle = true,
+        .exclude_band = args.exclude_window ? std::max(w, args.exclude_band) : args.exclude_band};
     for (std::size_t k = 0; k < seqs.size(); ++k) {
       const Eigen::MatrixXd St = BoxFilter{w}.apply(S[k]);
       const Eigen::MatrixXd Gt = BoxFilter{w}.apply(G[k]) / gt_scale;
@@ -300,35 +306,43 @@ inline void run_roc(const RocArgs& args) {
 void register_cmd_roc(CLI::App& app) {
   auto args = std::make_shared<descry::cli::RocArgs>();
   CLI::App* sub = app.add_subcommand(
-      "roc", "ROC curve and AUC of a descriptor against the ground truth of a synthetic database (all people and "
-             "motions pooled)");
-  sub->add_option("database", args->database, "database folder (DATABASE/<person>/<motion>/frames)")->required();
+      "roc",
+      "ROC curve and AUC of a descriptor against the ground truth of a synthetic database (all people and "
+      "motions pooled)");
+  sub->add_option("database", args->database, "database folder (DATABASE/<person>/<motion>/frames)")
+      ->required();
   descry::cli::add_descriptor_options(sub, args->d);
   namespace c = descry::cli;
   auto* win = c::add_number(sub, "--window", args->window, c::between(0, c::max_filter_frames),
                             "temporal filter half-width N_t (eq. 11) for matrix and ground truth");
-  sub->add_option("--windows", args->windows, "several N_t at once, e.g. 0,2,5,9 (JSON key runs; descriptors "
-                                              "and matrices computed once)")
+  sub->add_option("--windows", args->windows,
+                  "several N_t at once, e.g. 0,2,5,9 (JSON key runs; descriptors "
+                  "and matrices computed once)")
       ->excludes(win)
       ->each([args](const std::string&) { args->windows_given = true; });
-  auto* thr = c::add_number(sub, "--gt-threshold", args->gt_threshold, c::positive().at_most(1),
-                            "ground truth: similar when d / d_max < this (d: mean vertex distance, d_max over the "
-                            "database)");
+  auto* thr =
+      c::add_number(sub, "--gt-threshold", args->gt_threshold, c::positive().at_most(1),
+                    "ground truth: similar when d / d_max < this (d: mean vertex distance, d_max over the "
+                    "database)");
   c::add_number(sub, "--gt-distance", args->gt_distance, c::positive(),
                 "ground truth: similar when d < this many metres (instead of --gt-threshold)")
       ->excludes(thr);
   c::add_number(sub, "--exclude-band", args->exclude_band, c::between(-1, c::max_filter_frames),
                 "ignore pairs with |i - j| <= this (0: only the diagonal; -1: keep it)");
-  sub->add_flag("--exclude-window", args->exclude_window, "ignore pairs with |i - j| <= N_t (overlapping windows)");
+  sub->add_flag("--exclude-window", args->exclude_window,
+                "ignore pairs with |i - j| <= N_t (overlapping windows)");
   c::add_number(sub, "--people", args->people, c::at_least(1), "use only the first N people");
   sub->add_option("--motions", args->motions, "use only these motions, comma separated")
       ->each([args](const std::string&) { args->motions_given = true; });
-  sub->add_option("--csv", args->csv, "write the curve (fpr, tpr, threshold); with --windows one file per N_t "
-                                      "(_ntN suffix)");
+  sub->add_option("--csv", args->csv,
+                  "write the curve (fpr, tpr, threshold); with --windows one file per N_t "
+                  "(_ntN suffix)");
   c::add_number(sub, "--points", args->points, c::at_least(2), "points of the resampled curve in JSON/CSV");
-  sub->add_flag("--dry-run", args->dry_run, "print the predicted work (sequences, frames, descriptor extractions, "
-                                            "matrix pairs, memory) without computing");
-  sub->add_flag("--json", args->json, "machine-readable output: auc, tpr, fpr, threshold, eer, positives, negatives, "
-                                      "runs (with --windows), timings");
+  sub->add_flag("--dry-run", args->dry_run,
+                "print the predicted work (sequences, frames, descriptor extractions, "
+                "matrix pairs, memory) without computing");
+  sub->add_flag("--json", args->json,
+                "machine-readable output: auc, tpr, fpr, threshold, eer, positives, negatives, "
+                "runs (with --windows), timings");
   sub->callback([args] { descry::cli::run_roc(*args); });
 }

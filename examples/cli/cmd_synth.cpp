@@ -15,10 +15,12 @@
 // ("file,class" lines) + DIR/classes.json.
 
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <descry/synth/export.hpp>
+#include <descry/synth/sequence.hpp>
+#include <descry/synth/shapes.hpp>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -26,10 +28,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <descry/synth/export.hpp>
-#include <descry/synth/sequence.hpp>
-#include <descry/synth/shapes.hpp>
 
 #include "common.hpp"
 
@@ -62,7 +60,8 @@ inline int parse_person(const std::string& s) {
     if (pos == s.size() && i >= 0 && i < synth::person_count) return i;
   } catch (const std::exception&) {
   }
-  throw InvalidArgument("--person: '" + s + "' is neither an index in [0, " + std::to_string(synth::person_count) +
+  throw InvalidArgument("--person: '" + s + "' is neither an index in [0, " +
+                        std::to_string(synth::person_count) +
                         ") nor a person name (see `descry synth people`)");
 }
 
@@ -140,7 +139,8 @@ inline synth::SequenceOptions sequence_options(const GenArgs& a) {
 }
 
 inline void check_common(const GenArgs& a) {
-  if (a.format != "off" && a.format != "obj") throw InvalidArgument("--format: '" + a.format + "' (choose off or obj)");
+  if (a.format != "off" && a.format != "obj")
+    throw InvalidArgument("--format: '" + a.format + "' (choose off or obj)");
   if (a.out.empty()) throw InvalidArgument("-o DIR is required");
   std::error_code ec;
   if (std::filesystem::exists(a.out, ec) && !std::filesystem::is_directory(a.out, ec))
@@ -152,7 +152,8 @@ inline void check_common(const GenArgs& a) {
 /// computation (two frames x frames matrices) and the skeleton of every frame.
 inline std::uint64_t sequence_bytes(const GenArgs& a) {
   const auto f = static_cast<std::uint64_t>(a.frames), v = static_cast<std::uint64_t>(a.vertices);
-  const std::uint64_t frames = ResourceBudget::product({f, v + v / 10, 3 * sizeof(double) + 2 * 3 * sizeof(Index)});
+  const std::uint64_t frames =
+      ResourceBudget::product({f, v + v / 10, 3 * sizeof(double) + 2 * 3 * sizeof(Index)});
   return add_bytes(add_bytes(frames, ResourceBudget::product({2, f, f, sizeof(double)})),
                    ResourceBudget::product({f, 64 * 3 * sizeof(double)}));
 }
@@ -164,14 +165,17 @@ inline std::string size_flags(const GenArgs& a) {
 
 /// The numeric options of sequence and database, validated by add_number.
 inline void add_gen_numbers(CLI::App* sub, GenArgs& a, bool database) {
-  add_number(sub, "--frames", a.frames, at_least(1), database ? "frames per sequence" : "number of frames (25 per second)");
-  add_number(sub, "--vertices", a.vertices, at_least(100),
-             database ? "vertices per mesh" : "vertices of the mesh (rest mesh; unstructured frames vary by 10%)");
+  add_number(sub, "--frames", a.frames, at_least(1),
+             database ? "frames per sequence" : "number of frames (25 per second)");
+  add_number(
+      sub, "--vertices", a.vertices, at_least(100),
+      database ? "vertices per mesh" : "vertices of the mesh (rest mesh; unstructured frames vary by 10%)");
   auto* unstructured = sub->add_flag("--unstructured", a.unstructured,
                                      database ? "re-polygonise every frame (slow: ~0.3 s per frame)"
                                               : "re-polygonise every frame (no correspondence, parts merge)");
   add_number(sub, "--noise", a.noise, between(0, 1),
-             database ? "unstructured: surface noise, metres" : "unstructured: normal surface noise, metres (standard deviation)")
+             database ? "unstructured: surface noise, metres"
+                      : "unstructured: normal surface noise, metres (standard deviation)")
       ->needs(unstructured);
   add_number(sub, "--seed", a.seed, any_number(), "seed of the unstructured frames");
 }
@@ -188,7 +192,8 @@ void register_cmd_synth(CLI::App& app) {
   using namespace descry;
   using namespace descry::cli;
   using namespace descry::cli::synth_cli;
-  auto* synth_cmd = app.add_subcommand("synth", "synthetic 3D video of people and an articulated-shape benchmark");
+  auto* synth_cmd =
+      app.add_subcommand("synth", "synthetic 3D video of people and an articulated-shape benchmark");
   synth_cmd->require_subcommand(1);
 
   // --- people ---
@@ -202,12 +207,13 @@ void register_cmd_synth(CLI::App& app) {
       print_json(json{{"people", list}, {"motions", synth::database_motions()}});
       return;
     }
-    std::printf("%-3s %-11s %-30s %-6s %6s %5s %-15s %s\n", "#", "folder", "name", "gender", "height", "build", "lower",
-                "hair");
+    std::printf("%-3s %-11s %-30s %-6s %6s %5s %-15s %s\n", "#", "folder", "name", "gender", "height",
+                "build", "lower", "hair");
     for (const auto& p : list)
-      std::printf("%-3d %-11s %-30s %-6s %6.2f %5.2f %-15s %s\n", p["index"].get<int>(), p["folder"].get<std::string>().c_str(),
-                  p["name"].get<std::string>().c_str(), p["gender"].get<std::string>().c_str(), p["height"].get<double>(),
-                  p["build"].get<double>(), p["lower"].get<std::string>().c_str(), p["long_hair"].get<bool>() ? "long" : "short");
+      std::printf("%-3d %-11s %-30s %-6s %6.2f %5.2f %-15s %s\n", p["index"].get<int>(),
+                  p["folder"].get<std::string>().c_str(), p["name"].get<std::string>().c_str(),
+                  p["gender"].get<std::string>().c_str(), p["height"].get<double>(), p["build"].get<double>(),
+                  p["lower"].get<std::string>().c_str(), p["long_hair"].get<bool>() ? "long" : "short");
     std::printf("motions:");
     for (auto n : synth::motion_names) std::printf(" %s", std::string(n).c_str());
     std::printf("\n");
@@ -215,7 +221,8 @@ void register_cmd_synth(CLI::App& app) {
 
   // --- sequence ---
   auto sa = std::make_shared<GenArgs>();
-  auto* seq = synth_cmd->add_subcommand("sequence", "one person performing one motion: frames + sequence.json");
+  auto* seq =
+      synth_cmd->add_subcommand("sequence", "one person performing one motion: frames + sequence.json");
   seq->add_option("--person", sa->person, "person index (0-13) or name")->required();
   seq->add_option("--motion", sa->motion, "motion name (see `descry synth people`)")->required();
   add_gen_numbers(seq, *sa, false);
@@ -232,7 +239,8 @@ void register_cmd_synth(CLI::App& app) {
     po.vertices = sa->vertices;
     const synth::PersonModel model = synth::make_person_model(synth::person(p), po);
     const synth::Sequence s = synth::make_sequence(model, sa->motion, sequence_options(*sa));
-    const Eigen::MatrixXd D = synth::write_sequence(s, {p, synth::person(p), sa->seed, "." + sa->format}, sa->out);
+    const Eigen::MatrixXd D =
+        synth::write_sequence(s, {p, synth::person(p), sa->seed, "." + sa->format}, sa->out);
     json j;
     j["output"] = sa->out;
     j["person"] = person_json(p, synth::person(p));
@@ -244,25 +252,29 @@ void register_cmd_synth(CLI::App& app) {
     j["max_ground_truth"] = D.maxCoeff();
     j["seconds"] = seconds(t0);
     check_finite(j);
-    if (sa->json) print_json(j);
+    if (sa->json)
+      print_json(j);
     else
-      std::printf("wrote %zu frames of %s / %s (%d vertices) to %s; max ground-truth distance %.3f m\n", s.frames.size(),
-                  synth::person(p).name.c_str(), sa->motion.c_str(), static_cast<int>(num_vertices(model.rest_mesh)),
-                  sa->out.c_str(), D.maxCoeff());
+      std::printf("wrote %zu frames of %s / %s (%d vertices) to %s; max ground-truth distance %.3f m\n",
+                  s.frames.size(), synth::person(p).name.c_str(), sa->motion.c_str(),
+                  static_cast<int>(num_vertices(model.rest_mesh)), sa->out.c_str(), D.maxCoeff());
   });
 
   // --- database ---
   auto da = std::make_shared<GenArgs>();
-  auto* db = synth_cmd->add_subcommand("database", "people x motions sequences (default 14 x 28 x 100 frames)");
+  auto* db =
+      synth_cmd->add_subcommand("database", "people x motions sequences (default 14 x 28 x 100 frames)");
   add_number(db, "--people", da->people, between(1, synth::person_count), "first N people (1-14)");
-  db->add_option("--motions", da->motions, "comma-separated motions (default: the 28 of the paper; 'all' adds run)")
+  db->add_option("--motions", da->motions,
+                 "comma-separated motions (default: the 28 of the paper; 'all' adds run)")
       ->each([da](const std::string&) { da->motions_given = true; });
   add_gen_numbers(db, *da, true);
   db->add_option("--format", da->format, "frame format: off or obj");
   add_number(db, "--threads", da->threads, between(0, 1024), "worker threads (default: all cores)");
   db->add_option("-o,--output", da->out, "output folder")->required();
   db->add_flag("--json", da->json, "machine-readable summary");
-  db->add_flag("--dry-run", da->dry_run, "print the predicted work (sequences, frames, memory) without computing");
+  db->add_flag("--dry-run", da->dry_run,
+               "print the predicted work (sequences, frames, memory) without computing");
   db->add_flag("--quiet", da->quiet, "no progress bar on stderr");
   db->callback([da] {
     check_common(*da);
@@ -272,10 +284,11 @@ void register_cmd_synth(CLI::App& app) {
       // Sequences are made `threads` at a time; the person models (one per person) stay.
       const std::uint64_t n = static_cast<std::uint64_t>(da->people) * motions.size();
       const std::uint64_t in_flight = std::min<std::uint64_t>(threads, n);
-      const std::uint64_t models =
-          ResourceBudget::product({static_cast<std::uint64_t>(da->people), static_cast<std::uint64_t>(da->vertices),
-                                   3 * sizeof(double) + 2 * 3 * sizeof(Index) + 64});
-      const std::uint64_t bytes = add_bytes(models, ResourceBudget::product({in_flight, sequence_bytes(*da)}));
+      const std::uint64_t models = ResourceBudget::product({static_cast<std::uint64_t>(da->people),
+                                                            static_cast<std::uint64_t>(da->vertices),
+                                                            3 * sizeof(double) + 2 * 3 * sizeof(Index) + 64});
+      const std::uint64_t bytes =
+          add_bytes(models, ResourceBudget::product({in_flight, sequence_bytes(*da)}));
       if (da->dry_run) {
         json j;
         j["dry_run"] = true;
@@ -294,24 +307,26 @@ void register_cmd_synth(CLI::App& app) {
         if (da->json) {
           print_json(j);
         } else {
-          std::printf("dry run: %llu sequences (%d people x %zu motions) of %d frames, %llu frames of %lld vertices; "
-                      "about %s (budget %s)\n",
-                      static_cast<unsigned long long>(n), da->people, motions.size(), da->frames,
-                      static_cast<unsigned long long>(j["frames"].get<std::uint64_t>()),
-                      static_cast<long long>(da->vertices), ResourceBudget::human(bytes).c_str(),
-                      ResourceBudget::human(budget().bytes).c_str());
+          std::printf(
+              "dry run: %llu sequences (%d people x %zu motions) of %d frames, %llu frames of %lld vertices; "
+              "about %s (budget %s)\n",
+              static_cast<unsigned long long>(n), da->people, motions.size(), da->frames,
+              static_cast<unsigned long long>(j["frames"].get<std::uint64_t>()),
+              static_cast<long long>(da->vertices), ResourceBudget::human(bytes).c_str(),
+              ResourceBudget::human(budget().bytes).c_str());
         }
         return;
       }
-      budget().require(bytes, "a database of " + std::to_string(n) + " sequences of " + size_flags(*da) + " (" +
-                                  std::to_string(in_flight) + " made at a time)");
+      budget().require(bytes, "a database of " + std::to_string(n) + " sequences of " + size_flags(*da) +
+                                  " (" + std::to_string(in_flight) + " made at a time)");
     }
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::unique_ptr<synth::PersonModel>> models(static_cast<std::size_t>(da->people));
     parallel_for(models.size(), threads, [&](std::size_t i) {
       synth::PersonModelOptions po;
       po.vertices = da->vertices;
-      models[i] = std::make_unique<synth::PersonModel>(synth::make_person_model(synth::person(static_cast<int>(i)), po));
+      models[i] = std::make_unique<synth::PersonModel>(
+          synth::make_person_model(synth::person(static_cast<int>(i)), po));
     });
     const double t_models = seconds(t0);
     const std::size_t n = models.size() * motions.size();
@@ -332,18 +347,22 @@ void register_cmd_synth(CLI::App& app) {
     });
     bar.finish();
     // database.json, deterministic (fixed formats, fixed order).
-    std::string j = "{\n  \"format\": \"descry-synth-database/1\",\n  \"frames\": " + std::to_string(da->frames) +
-                    ",\n  \"vertices\": " + std::to_string(da->vertices) + ",\n  \"unstructured\": " +
-                    (da->unstructured ? "true" : "false") + ",\n  \"seed\": " + std::to_string(da->seed) +
-                    ",\n  \"up\": [0, 0, 1],\n  \"units\": \"m\",\n  \"people\": [\n";
+    std::string j =
+        "{\n  \"format\": \"descry-synth-database/1\",\n  \"frames\": " + std::to_string(da->frames) +
+        ",\n  \"vertices\": " + std::to_string(da->vertices) +
+        ",\n  \"unstructured\": " + (da->unstructured ? "true" : "false") +
+        ",\n  \"seed\": " + std::to_string(da->seed) +
+        ",\n  \"up\": [0, 0, 1],\n  \"units\": \"m\",\n  \"people\": [\n";
     for (std::size_t p = 0; p < models.size(); ++p) {
       const synth::Person P = synth::person(static_cast<int>(p));
       char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    "    {\"index\": %zu, \"folder\": \"%s\", \"name\": \"%s\", \"gender\": \"%s\", \"height\": %.4f, "
-                    "\"build\": %.4f, \"lower\": \"%s\", \"long_hair\": %s}%s\n",
-                    p, folder_of(static_cast<int>(p)).c_str(), P.name.c_str(), synth::to_string(P.gender), P.height, P.build,
-                    synth::to_string(P.lower), P.long_hair ? "true" : "false", p + 1 < models.size() ? "," : "");
+      std::snprintf(
+          buf, sizeof buf,
+          "    {\"index\": %zu, \"folder\": \"%s\", \"name\": \"%s\", \"gender\": \"%s\", \"height\": %.4f, "
+          "\"build\": %.4f, \"lower\": \"%s\", \"long_hair\": %s}%s\n",
+          p, folder_of(static_cast<int>(p)).c_str(), P.name.c_str(), synth::to_string(P.gender), P.height,
+          P.build, synth::to_string(P.lower), P.long_hair ? "true" : "false",
+          p + 1 < models.size() ? "," : "");
       j += buf;
     }
     j += "  ],\n  \"motions\": [";
@@ -354,9 +373,11 @@ void register_cmd_synth(CLI::App& app) {
       const std::size_t p = k / motions.size(), m = k % motions.size();
       all_max = std::max(all_max, dmax[k]);
       char buf[256];
-      std::snprintf(buf, sizeof buf, "    {\"person\": \"%s\", \"motion\": \"%s\", \"path\": \"%s/%s\", \"max_ground_truth\": %.6f}%s\n",
-                    folder_of(static_cast<int>(p)).c_str(), motions[m].c_str(), folder_of(static_cast<int>(p)).c_str(),
-                    motions[m].c_str(), dmax[k], k + 1 < n ? "," : "");
+      std::snprintf(
+          buf, sizeof buf,
+          "    {\"person\": \"%s\", \"motion\": \"%s\", \"path\": \"%s/%s\", \"max_ground_truth\": %.6f}%s\n",
+          folder_of(static_cast<int>(p)).c_str(), motions[m].c_str(), folder_of(static_cast<int>(p)).c_str(),
+          motions[m].c_str(), dmax[k], k + 1 < n ? "," : "");
       j += buf;
     }
     char buf[64];
@@ -376,10 +397,11 @@ void register_cmd_synth(CLI::App& app) {
     out["seconds_models"] = t_models;
     out["seconds"] = seconds(t0);
     check_finite(out);
-    if (da->json) print_json(out);
+    if (da->json)
+      print_json(out);
     else
-      std::printf("wrote %zu sequences (%d people x %zu motions x %d frames) to %s in %.1f s\n", n, da->people,
-                  motions.size(), da->frames, da->out.c_str(), seconds(t0));
+      std::printf("wrote %zu sequences (%d people x %zu motions x %d frames) to %s in %.1f s\n", n,
+                  da->people, motions.size(), da->frames, da->out.c_str(), seconds(t0));
   });
 
   // --- shapes ---
@@ -392,9 +414,13 @@ void register_cmd_synth(CLI::App& app) {
     bool json = false, classes_given = false;
   };
   auto ha = std::make_shared<ShapeArgs>();
-  auto* sh = synth_cmd->add_subcommand("shapes", "McGill-like articulated-shape benchmark (10 classes) + classes.csv");
-  add_number(sh, "--per-class", ha->per_class, at_least(1), "instances per class (>= 1; the benchmark uses 20)");
-  sh->add_option("--classes", ha->classes, "comma-separated subset of: human,hand,octopus,spider,ant,crab,pliers,spectacles,snake,teddy")
+  auto* sh = synth_cmd->add_subcommand("shapes",
+                                       "McGill-like articulated-shape benchmark (10 classes) + classes.csv");
+  add_number(sh, "--per-class", ha->per_class, at_least(1),
+             "instances per class (>= 1; the benchmark uses 20)");
+  sh->add_option(
+        "--classes", ha->classes,
+        "comma-separated subset of: human,hand,octopus,spider,ant,crab,pliers,spectacles,snake,teddy")
       ->each([ha](const std::string&) { ha->classes_given = true; });
   add_number(sh, "--vertices", ha->vertices, at_least(100), "vertices per shape");
   add_number(sh, "--seed", ha->seed, any_number(), "benchmark seed");
@@ -419,12 +445,15 @@ void register_cmd_synth(CLI::App& app) {
       if (std::filesystem::exists(ha->out, ec) && !std::filesystem::is_directory(ha->out, ec))
         throw IoError(ha->out, "", "-o: exists and is not a folder");
       // The file list and manifests (about 150 bytes per shape), and the shapes made at a time.
-      const std::uint64_t n = ResourceBudget::product({cls.size(), static_cast<std::uint64_t>(ha->per_class)});
+      const std::uint64_t n =
+          ResourceBudget::product({cls.size(), static_cast<std::uint64_t>(ha->per_class)});
       const std::uint64_t at_once = std::min<std::uint64_t>(thread_count(ha->threads), n);
       const std::uint64_t bytes =
           add_bytes(ResourceBudget::product({n, 150}),
-                    ResourceBudget::product({at_once, static_cast<std::uint64_t>(ha->vertices), 8 * 3 * sizeof(double)}));
-      budget().require(bytes, std::to_string(n) + " shapes (--per-class " + std::to_string(ha->per_class) + ")");
+                    ResourceBudget::product(
+                        {at_once, static_cast<std::uint64_t>(ha->vertices), 8 * 3 * sizeof(double)}));
+      budget().require(bytes,
+                       std::to_string(n) + " shapes (--per-class " + std::to_string(ha->per_class) + ")");
     }
     const auto t0 = std::chrono::steady_clock::now();
     const std::filesystem::path root = ha->out;
@@ -459,7 +488,10 @@ void register_cmd_synth(CLI::App& app) {
     out["redraws"] = redraws;
     out["seconds"] = seconds(t0);
     check_finite(out);
-    if (ha->json) print_json(out);
-    else std::printf("wrote %zu shapes (%zu classes) and classes.csv to %s in %.1f s\n", n, cls.size(), ha->out.c_str(), seconds(t0));
+    if (ha->json)
+      print_json(out);
+    else
+      std::printf("wrote %zu shapes (%zu classes) and classes.csv to %s in %.1f s\n", n, cls.size(),
+                  ha->out.c_str(), seconds(t0));
   });
 }

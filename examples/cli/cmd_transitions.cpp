@@ -4,13 +4,11 @@
 // sequence A to sequence B (minima of their temporal dissimilarity, §5 of Huang, Tung et al.).
 
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
+#include <descry/sequence/transitions.hpp>
 #include <iostream>
 #include <memory>
 #include <string>
-
-#include <descry/sequence/transitions.hpp>
 
 #include "common.hpp"
 #include "sequence_common.hpp"
@@ -53,8 +51,9 @@ inline void run_transitions(TransitionsArgs args) {
   parse_range(args.b_range, args.b_range_given, sb.size(), args.t.b_begin, args.t.b_end, "--b-range");
   const std::size_t shortest = std::min(sa.size(), sb.size());
   if (2 * static_cast<std::size_t>(args.t.margin) >= shortest)
-    throw InvalidArgument("--margin: " + std::to_string(args.t.margin) + " frames at both ends leave no frame of a " +
-                          std::to_string(shortest) + "-frame sequence");
+    throw InvalidArgument("--margin: " + std::to_string(args.t.margin) +
+                          " frames at both ends leave no frame of a " + std::to_string(shortest) +
+                          "-frame sequence");
   const bool same = std::filesystem::equivalent(args.a, args.b);
   const auto va = sequence_descriptors(d, sa, args.d);
   const auto vb = same ? va : sequence_descriptors(d, sb, args.d);
@@ -88,9 +87,9 @@ inline void run_transitions(TransitionsArgs args) {
   std::cout << "transitions " << sa.name() << " -> " << sb.name() << " (" << d.name() << ", "
             << filter_json(args.filter).dump() << "):\n";
   for (const auto& e : list)
-    std::cout << "  A frame " << e["from_frame"] << " (" << e["from_file"].get<std::string>() << ") -> B frame "
-              << e["to_frame"] << " (" << e["to_file"].get<std::string>() << "), cost " << e["cost"].get<double>()
-              << " (" << e["normalised_cost"].get<double>() << " of max)\n";
+    std::cout << "  A frame " << e["from_frame"] << " (" << e["from_file"].get<std::string>()
+              << ") -> B frame " << e["to_frame"] << " (" << e["to_file"].get<std::string>() << "), cost "
+              << e["cost"].get<double>() << " (" << e["normalised_cost"].get<double>() << " of max)\n";
   if (list.empty()) std::cout << "  none in the allowed range\n";
 }
 
@@ -99,7 +98,8 @@ inline void run_transitions(TransitionsArgs args) {
 void register_cmd_transitions(CLI::App& app) {
   auto args = std::make_shared<descry::cli::TransitionsArgs>();
   CLI::App* sub = app.add_subcommand(
-      "transitions", "Best transition frames from sequence A to B: minima of the time-filtered dissimilarity");
+      "transitions",
+      "Best transition frames from sequence A to B: minima of the time-filtered dissimilarity");
   sub->add_option("seq_a", args->a, "folder of frames to leave")->required();
   sub->add_option("seq_b", args->b, "folder of frames to enter (may equal A: loops)")->required();
   descry::cli::add_descriptor_options(sub, args->d);
@@ -111,7 +111,8 @@ void register_cmd_transitions(CLI::App& app) {
                 "exclude this many frames at both ends of both sequences");
   c::add_number(sub, "--separation", args->t.min_separation, c::between(0, frames),
                 "frames between two reported transitions");
-  sub->add_option("--a-range", args->a_range, "allowed frames of A, BEGIN:END (half-open, either side optional)")
+  sub->add_option("--a-range", args->a_range,
+                  "allowed frames of A, BEGIN:END (half-open, either side optional)")
       ->each([args](const std::string&) { args->a_range_given = true; });
   sub->add_option("--b-range", args->b_range, "allowed frames of B, BEGIN:END")
       ->each([args](const std::string&) { args->b_range_given = true; });

@@ -14,10 +14,9 @@
 //   * progress: `ProgressBar` (stderr, only on a terminal) and `ProgressTicker` for work whose
 //     steps cannot be counted from outside.
 
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -25,25 +24,25 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <functional>
-#include <iostream>
-#include <limits>
-#include <memory>
-#include <mutex>
-#include <optional>
-#include <sstream>
-#include <string>
-#include <thread>
-#include <type_traits>
-#include <vector>
-
 #include <descry/core/atomic_file.hpp>
 #include <descry/core/error.hpp>
 #include <descry/core/format.hpp>
 #include <descry/core/resource_budget.hpp>
 #include <descry/core/types.hpp>
 #include <descry/core/version.hpp>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <type_traits>
+#include <vector>
 
 namespace descry::cli {
 
@@ -74,15 +73,17 @@ inline void check_finite(const json& j) {
   std::string first;
   detail::find_non_finite(j, "", first);
   if (!first.empty())
-    throw NumericalError("the result '" + first +
-                         "' is not a finite number (the input is too extreme for double precision, or degenerate)");
+    throw NumericalError(
+        "the result '" + first +
+        "' is not a finite number (the input is too extreme for double precision, or degenerate)");
 }
 
 /// A single result value checked as `check_finite` does; returns it.
 inline double finite(double v, const std::string& what) {
   if (!std::isfinite(v))
-    throw NumericalError("the result '" + what +
-                         "' is not a finite number (the input is too extreme for double precision, or degenerate)");
+    throw NumericalError(
+        "the result '" + what +
+        "' is not a finite number (the input is too extreme for double precision, or degenerate)");
   return v;
 }
 
@@ -136,7 +137,8 @@ inline std::string show(double v) {
 inline std::string describe(const Range& r) {
   const bool lo = std::isfinite(r.lo), hi = std::isfinite(r.hi);
   if (lo && hi)
-    return std::string("in ") + (r.lo_open ? "(" : "[") + show(r.lo) + ", " + show(r.hi) + (r.hi_open ? ")" : "]");
+    return std::string("in ") + (r.lo_open ? "(" : "[") + show(r.lo) + ", " + show(r.hi) +
+           (r.hi_open ? ")" : "]");
   if (lo) return std::string(r.lo_open ? "> " : ">= ") + show(r.lo);
   if (hi) return std::string(r.hi_open ? "< " : "<= ") + show(r.hi);
   return "finite";
@@ -229,7 +231,8 @@ T parse_number(const std::string& text, const std::string& flag, Range r = {}) {
 /// Parses "1,2,3" into numbers in `r`, refusing empty entries ("0,", ",1", "0,,1"); `count` > 0
 /// requires exactly that many. \throws InvalidArgument naming the flag and the bad entry.
 template <class T>
-std::vector<T> parse_list(const std::string& s, const std::string& flag, Range r = {}, std::size_t count = 0) {
+std::vector<T> parse_list(const std::string& s, const std::string& flag, Range r = {},
+                          std::size_t count = 0) {
   if (s.empty()) throw InvalidArgument(flag + ": empty list");
   std::vector<T> out;
   std::size_t begin = 0;
@@ -239,7 +242,9 @@ std::vector<T> parse_list(const std::string& s, const std::string& flag, Range r
     if (tok.empty()) throw InvalidArgument(flag + ": '" + s + "' has an empty entry");
     T v{};
     const std::string problem = detail::number_problem<T>(tok, r, v);
-    if (!problem.empty()) throw InvalidArgument(flag + ": " + problem + (comma == std::string::npos && begin == 0 ? "" : " (in '" + s + "')"));
+    if (!problem.empty())
+      throw InvalidArgument(flag + ": " + problem +
+                            (comma == std::string::npos && begin == 0 ? "" : " (in '" + s + "')"));
     out.push_back(v);
     if (comma == std::string::npos) break;
     begin = comma + 1;
@@ -356,11 +361,13 @@ class ProgressBar {
     if (!enabled_) return;
     std::lock_guard<std::mutex> lock(mutex_);
     const auto now = clock::now();
-    if (now - start_ < std::chrono::milliseconds(500) || (done < total && now - last_ < std::chrono::milliseconds(100)))
+    if (now - start_ < std::chrono::milliseconds(500) ||
+        (done < total && now - last_ < std::chrono::milliseconds(100)))
       return;
     last_ = now;
     const int width = 30, fill = total ? static_cast<int>(width * done / total) : width;
-    std::fprintf(stderr, "\r%s [%s%s] %zu/%zu", label_.c_str(), std::string(static_cast<std::size_t>(fill), '#').c_str(),
+    std::fprintf(stderr, "\r%s [%s%s] %zu/%zu", label_.c_str(),
+                 std::string(static_cast<std::size_t>(fill), '#').c_str(),
                  std::string(static_cast<std::size_t>(width - fill), ' ').c_str(), done, total);
     std::fflush(stderr);
     drawn_ = true;

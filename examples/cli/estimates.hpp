@@ -7,12 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <descry/core/resource_budget.hpp>
+#include <descry/histogram/shape_histogram_descriptor.hpp>
 #include <string>
 #include <utility>
 #include <variant>
-
-#include <descry/core/resource_budget.hpp>
-#include <descry/histogram/shape_histogram_descriptor.hpp>
 
 namespace descry::cli {
 
@@ -22,8 +21,11 @@ namespace descry::cli {
 /// cells, N azimuth bins and S fine bins per coarse bin. \throws InvalidArgument for bad bins.
 inline std::uint64_t shvr_value_bytes(const ShapeHistogramDescriptorOptions& o) {
   const AnyBinning b = make_binning(o.binning, o.bins, o.r_max);
-  const auto [counts, periodic] =
-      std::visit([](const auto& x) { return std::pair{x.counts(), x.periodic_dim() == 2}; }, b);
+  const auto [counts, periodic] = std::visit(
+      [](const auto& x) {
+        return std::pair{x.counts(), x.periodic_dim() == 2};
+      },
+      b);
   const auto C = static_cast<std::uint64_t>(counts[0]) * static_cast<std::uint64_t>(counts[1]);
   const auto N = static_cast<std::uint64_t>(counts[2]);
   const double az = static_cast<double>(std::max<Index>(1, o.histogram.azimuth_resolution));

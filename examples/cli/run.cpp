@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MPL-2.0
 // descry::cli::run: the command line to every capability of the library, over a descriptor
 // registry. Subcommands live in cmd_*.cpp; main.cpp runs it with descry's own descriptors.
-#include <CLI/CLI.hpp>
+#include "run.hpp"
 
+#include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
 #include <new>
@@ -12,7 +13,6 @@
 
 #include "commands.inc"
 #include "common.hpp"
-#include "run.hpp"
 
 namespace {
 // One line, so scripts can show it as is.
@@ -79,7 +79,8 @@ int descry::cli::run(int argc, char** argv, const DescriptorRegistry& registry) 
   } catch (const CLI::Success& e) {  // --help, --version
     return app.exit(e);
   } catch (const CLI::RequiredError& e) {
-    if (std::string(e.what()).rfind("A subcommand", 0) == 0) return report_error(missing_subcommand_message(app));
+    if (std::string(e.what()).rfind("A subcommand", 0) == 0)
+      return report_error(missing_subcommand_message(app));
     return report_error(std::string(e.what()) + " (see descry --help)");
   } catch (const CLI::ValidationError& e) {
     // Ours: "--cell: '0' is out of range (must be > 0)", already in the user's terms.
@@ -91,11 +92,13 @@ int descry::cli::run(int argc, char** argv, const DescriptorRegistry& registry) 
   } catch (const std::bad_alloc&) {
     // Last resort: every size derived from arguments is checked against the budget first, so
     // this is an allocation the machine could not satisfy below the budget.
-    return report_error("out of memory: an allocation failed although the request was within the memory budget "
-                        "of " + descry::ResourceBudget::human(descry::cli::budget_state().resolved
-                                                                   ? descry::cli::budget_state().resolved->bytes
-                                                                   : descry::ResourceBudget::default_bytes) +
-                        " (the machine has less free; lower the sizes or --max-memory)");
+    return report_error(
+        "out of memory: an allocation failed although the request was within the memory budget "
+        "of " +
+        descry::ResourceBudget::human(descry::cli::budget_state().resolved
+                                          ? descry::cli::budget_state().resolved->bytes
+                                          : descry::ResourceBudget::default_bytes) +
+        " (the machine has less free; lower the sizes or --max-memory)");
   } catch (const std::length_error& e) {
     return report_error(std::string("request too large: ") + e.what());
   } catch (const std::exception& e) {

@@ -4,28 +4,26 @@
 // keyframes, query): descriptor selection from the registry, the stderr progress bar, and
 // sequence descriptors with threads and an optional disk cache.
 
-#include <CLI/CLI.hpp>
-
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
-#include <filesystem>
-#include <iostream>
-#include <memory>
-#include <mutex>
-#include <string>
-#include <vector>
-
+#include <cstring>
 #include <descry/descriptor/any_descriptor.hpp>
 #include <descry/descriptor/registry.hpp>
 #include <descry/sequence/descriptor_cache.hpp>
 #include <descry/sequence/sequence.hpp>
 #include <descry/sequence/similarity_matrix.hpp>
 #include <descry/sequence/temporal_filter.hpp>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
 
 #include "common.hpp"
 
@@ -34,7 +32,7 @@ namespace descry::cli {
 /// Options every sequence subcommand shares.
 struct DescriptorArgs {
   std::string descriptor;
-  std::string metric;               // forwarded as setting "metric" when given
+  std::string metric;                 // forwarded as setting "metric" when given
   std::vector<std::string> settings;  // KEY=VALUE
   unsigned threads = 0;
   std::string cache;
@@ -56,7 +54,8 @@ std::uint64_t descriptor_value_bytes(const AnyDescriptor& d);
 
 inline void add_descriptor_options(CLI::App* sub, DescriptorArgs& a) {
   sub->add_option("--descriptor", a.descriptor, "descriptor: " + descriptor_names())->required();
-  sub->add_option("--metric", a.metric, "distance of the descriptor where it has a choice (shvr: l1|l2|chi2)");
+  sub->add_option("--metric", a.metric,
+                  "distance of the descriptor where it has a choice (shvr: l1|l2|chi2)");
   sub->add_option("--set", a.settings, "descriptor setting KEY=VALUE (repeatable)");
   add_number(sub, "--threads", a.threads, between(0, 1024), "worker threads (default: all cores)");
   sub->add_option("--cache", a.cache, "folder caching descriptors on disk between runs");
@@ -80,8 +79,9 @@ inline std::unique_ptr<DescriptorCache> open_cache(const DescriptorArgs& a) {
 /// checked against the budget first.
 inline std::vector<AnyDescriptorValue> sequence_descriptors(const AnyDescriptor& d, const Sequence& seq,
                                                             const DescriptorArgs& a) {
-  budget().require(seq.size(), descriptor_value_bytes(d),
-                   "the " + d.name() + " descriptors of the " + std::to_string(seq.size()) + " frames of " + seq.name());
+  budget().require(
+      seq.size(), descriptor_value_bytes(d),
+      "the " + d.name() + " descriptors of the " + std::to_string(seq.size()) + " frames of " + seq.name());
   const std::unique_ptr<DescriptorCache> cache = open_cache(a);
   ProgressBar bar(d.name() + " " + seq.name(), !a.quiet);
   return seq.descriptors(d, {.threads = a.threads, .progress = bar.callback(), .cache = cache.get()});
@@ -106,7 +106,8 @@ inline Eigen::MatrixXd frame_matrix(const AnyDescriptor& d, const std::vector<An
   ProgressBar bar(label, !args.quiet);
   const SimilarityOptions o{.threads = args.threads, .progress = bar.callback()};
   if (!b) return self_similarity_matrix(d, std::span<const AnyDescriptorValue>(a), o);
-  return similarity_matrix(d, std::span<const AnyDescriptorValue>(a), std::span<const AnyDescriptorValue>(*b), o);
+  return similarity_matrix(d, std::span<const AnyDescriptorValue>(a), std::span<const AnyDescriptorValue>(*b),
+                           o);
 }
 
 /// Temporal-filter options: --window N_t (box, eq. 11) or --gaussian SIGMA, not both.

@@ -7,18 +7,9 @@
 // by ROC against the temporal ground truth, pooled over all sequences as in Figure 6 of Huang,
 // Tung et al. It then finds the best walk -> run transition. Everything it prints is also
 // written to OUT (default out/demo): summary.json, one PNG and .npy per matrix, ROC CSVs.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <exception>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <algorithm>
-#include <map>
-#include <string>
-#include <thread>
-#include <vector>
-
 #include <descry/registry/builtin_descriptors.hpp>
 #include <descry/sequence/matrix_image.hpp>
 #include <descry/sequence/npy.hpp>
@@ -28,6 +19,14 @@
 #include <descry/sequence/transitions.hpp>
 #include <descry/synth/ground_truth.hpp>
 #include <descry/synth/sequence.hpp>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -63,7 +62,8 @@ int main(int argc, char** argv) try {
       descry::synth::SequenceOptions so;
       so.frames = frames;
       auto seq = descry::synth::make_sequence(model, m, so);
-      clips.push_back({seq.person, m, std::move(seq.frames), descry::synth::ground_truth_matrix(seq.corresponded)});
+      clips.push_back(
+          {seq.person, m, std::move(seq.frames), descry::synth::ground_truth_matrix(seq.corresponded)});
     }
   }
   std::printf("generated %zu sequences x %d frames (%d vertices each) in %.1f s\n", clips.size(), frames,
@@ -75,7 +75,8 @@ int main(int argc, char** argv) try {
   // 2. Every built-in descriptor: self-similarity matrices, temporal filter, pooled ROC.
   const auto registry = descry::builtin_descriptors();
   std::ofstream summary(out / "summary.json");
-  summary << "{\n  \"frames\": " << frames << ", \"sequences\": " << clips.size() << ",\n  \"descriptors\": {";
+  summary << "{\n  \"frames\": " << frames << ", \"sequences\": " << clips.size()
+          << ",\n  \"descriptors\": {";
   std::map<std::string, std::vector<Eigen::MatrixXd>> matrices;
   bool first_desc = true;
   std::printf("\n%-8s %10s", "descr.", "extract/s");
@@ -85,8 +86,9 @@ int main(int argc, char** argv) try {
     if (!registry.contains(name)) continue;
     // MDS on landmarks: a full 1000 x 1000 eigenproblem per frame would dominate the demo.
     const descry::DescriptorSettings settings =
-        name == "mds" ? descry::DescriptorSettings{{"method", "landmark"}, {"landmarks", "100"}, {"points", "300"}}
-                      : descry::DescriptorSettings{};
+        name == "mds"
+            ? descry::DescriptorSettings{{"method", "landmark"}, {"landmarks", "100"}, {"points", "300"}}
+            : descry::DescriptorSettings{};
     const auto d = registry.create(name, settings);
     t0 = Clock::now();
     std::size_t extracted = 0;
@@ -108,11 +110,13 @@ int main(int argc, char** argv) try {
       for (const auto& e : failed)
         if (e) std::rethrow_exception(e);
       extracted += values.size();
-      matrices[name].push_back(descry::self_similarity_matrix(d, std::span<const descry::AnyDescriptor::Value>(values)));
+      matrices[name].push_back(
+          descry::self_similarity_matrix(d, std::span<const descry::AnyDescriptor::Value>(values)));
     }
     const double rate = static_cast<double>(extracted) / seconds_since(t0);
     std::printf("%-8s %10.1f", name.c_str(), rate);
-    summary << (first_desc ? "" : ",") << "\n    \"" << name << "\": {\"frames_per_second\": " << rate << ", \"auc\": {";
+    summary << (first_desc ? "" : ",") << "\n    \"" << name << "\": {\"frames_per_second\": " << rate
+            << ", \"auc\": {";
     first_desc = false;
     for (std::size_t k = 0; k < windows.size(); ++k) {
       const descry::BoxFilter filter{windows[k]};
@@ -125,7 +129,8 @@ int main(int argc, char** argv) try {
         descry::PairSelection sel;
         sel.upper_triangle = true;
         sel.exclude_band = 0;
-        acc.add(descry::normalise_dissimilarity(filtered[c], s_max), descry::classify_similar(gt, gt_nu), sel);
+        acc.add(descry::normalise_dissimilarity(filtered[c], s_max), descry::classify_similar(gt, gt_nu),
+                sel);
       }
       const auto roc = acc.curve();
       std::printf("   %10.3f", roc.auc);
@@ -151,18 +156,20 @@ int main(int argc, char** argv) try {
     std::vector<descry::AnyDescriptor::Value> a, b;
     for (const auto& f : clips[0].frames) a.push_back(d.extract(f));
     for (const auto& f : clips[1].frames) b.push_back(d.extract(f));
-    const Eigen::MatrixXd S = descry::BoxFilter{3}.apply(descry::similarity_matrix(
-        d, std::span<const descry::AnyDescriptor::Value>(a), std::span<const descry::AnyDescriptor::Value>(b)));
+    const Eigen::MatrixXd S = descry::BoxFilter{3}.apply(
+        descry::similarity_matrix(d, std::span<const descry::AnyDescriptor::Value>(a),
+                                  std::span<const descry::AnyDescriptor::Value>(b)));
     descry::TransitionOptions to;
     to.margin = 3;
     const auto best = descry::find_transitions(S, to).at(0);
-    std::printf("\nbest walk -> run transition (SHvr, N_t = 3): leave walk after frame %ld, enter run at %ld "
-                "(dissimilarity %.4f; GT pose distance %.3f m)\n",
-                static_cast<long>(best.i), static_cast<long>(best.j), best.cost,
-                descry::synth::ground_truth_distance(clips[0].frames[best.i].V, clips[1].frames[best.j].V));
+    std::printf(
+        "\nbest walk -> run transition (SHvr, N_t = 3): leave walk after frame %ld, enter run at %ld "
+        "(dissimilarity %.4f; GT pose distance %.3f m)\n",
+        static_cast<long>(best.i), static_cast<long>(best.j), best.cost,
+        descry::synth::ground_truth_distance(clips[0].frames[best.i].V, clips[1].frames[best.j].V));
     descry::write_matrix_png(out / "transition_walk_run_shvr.png", S);
-    summary << "  \"transition_walk_run\": {\"i\": " << best.i << ", \"j\": " << best.j << ", \"cost\": " << best.cost
-            << "}\n";
+    summary << "  \"transition_walk_run\": {\"i\": " << best.i << ", \"j\": " << best.j
+            << ", \"cost\": " << best.cost << "}\n";
   }
   summary << "}\n";
   std::printf("\nwrote %s (summary.json, matrices as PNG and .npy, ROC CSVs)\n", out.string().c_str());

@@ -11,13 +11,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <iostream>
-#include <numbers>
-#include <sstream>
-
 #include <descry/histogram/shape_histogram_descriptor.hpp>
 #include <descry/registry/builtin_descriptors.hpp>
 #include <descry/synth/sequence.hpp>
+#include <iostream>
+#include <numbers>
+#include <sstream>
 
 #include "run.hpp"
 
@@ -42,7 +41,9 @@ struct LatitudeBinning {
 // A distance: Hellinger, sqrt(sum (sqrt a - sqrt b)^2), gentler than L1 on small bins.
 struct Hellinger {
   static constexpr std::string_view name() { return "hellinger"; }
-  double term(double a, double b) const { return (std::sqrt(a) - std::sqrt(b)) * (std::sqrt(a) - std::sqrt(b)); }
+  double term(double a, double b) const {
+    return (std::sqrt(a) - std::sqrt(b)) * (std::sqrt(a) - std::sqrt(b));
+  }
   double finish(double s, double, double) const { return std::sqrt(s); }
 };
 
@@ -58,7 +59,8 @@ LatitudeShvr make(const DescriptorSettings& s) {
 // Two frames of one walk are closer than another person; a value survives write/read.
 int self_check() {
   auto frames = [](int who, int n) {
-    return synth::make_sequence(synth::make_person_model(synth::person(who), {.vertices = 600}), "walk", {.frames = n})
+    return synth::make_sequence(synth::make_person_model(synth::person(who), {.vertices = 600}), "walk",
+                                {.frames = n})
         .frames;
   };
   const auto walk = frames(0, 8), other = frames(1, 1);
@@ -76,7 +78,7 @@ int self_check() {
 int main(int argc, char** argv) {
   if (argc == 2 && std::strcmp(argv[1], "self-check") == 0) return user::self_check();
   descry::DescriptorRegistry registry = descry::builtin_descriptors();
-  descry::register_descriptor<user::LatitudeShvr>(registry, "latitude-shvr",
-                                                  "shape histogram of latitude bands, Hellinger", {"bands"}, user::make);
+  descry::register_descriptor<user::LatitudeShvr>(
+      registry, "latitude-shvr", "shape histogram of latitude bands, Hellinger", {"bands"}, user::make);
   return descry::cli::run(argc, argv, registry);
 }

@@ -8,13 +8,12 @@
 //   example_extend_mds synth database --people 2 --motions walk,run --frames 6 -o DB
 //   example_extend_mds roc DB --descriptor chord-mds --set points=150 --json
 #include <cstring>
-#include <iostream>
-#include <span>
-#include <sstream>
-
 #include <descry/mds/mds_descriptor.hpp>
 #include <descry/registry/builtin_descriptors.hpp>
 #include <descry/synth/sequence.hpp>
+#include <iostream>
+#include <span>
+#include <sstream>
 
 #include "run.hpp"
 
@@ -53,14 +52,16 @@ ChordMds make(const DescriptorSettings& s) {
   ChordMds::Options o;
   o.form.method = MdsMethod::landmark;
   o.form.landmarks = 40;
-  o.form.keep_points = static_cast<Index>(setting_number("chord-mds", s, "points", 200, {.lo = 4, .integer = true}));
+  o.form.keep_points =
+      static_cast<Index>(setting_number("chord-mds", s, "points", 200, {.lo = 4, .integer = true}));
   return ChordMds(o);
 }
 
 // Two frames of one walk are closer than another person; a value survives write/read.
 int self_check() {
   auto frames = [](int who, int n) {
-    return synth::make_sequence(synth::make_person_model(synth::person(who), {.vertices = 600}), "walk", {.frames = n})
+    return synth::make_sequence(synth::make_person_model(synth::person(who), {.vertices = 600}), "walk",
+                                {.frames = n})
         .frames;
   };
   const auto walk = frames(0, 8), other = frames(1, 1);
@@ -70,7 +71,8 @@ int self_check() {
   d.write(bytes, a);
   const double round_trip = d.dissimilarity(d.read(bytes), a);
   std::cout << d.parameters() << "\nwalk frames 0, 4: " << d.dissimilarity(a, b)
-            << " m\nanother person: " << d.dissimilarity(a, c) << " m\nafter write/read: " << round_trip << "\n";
+            << " m\nanother person: " << d.dissimilarity(a, c) << " m\nafter write/read: " << round_trip
+            << "\n";
   return round_trip == 0.0 && d.dissimilarity(a, c) > 0.0 ? 0 : 1;
 }
 }  // namespace user

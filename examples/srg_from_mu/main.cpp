@@ -6,19 +6,19 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <numeric>
-
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/io/read_mesh.hpp>
 #include <descry/morse/integral_geodesic.hpp>
 #include <descry/srg/endpoint_dissimilarity.hpp>
 #include <descry/srg/spectral_reeb_graph.hpp>
 #include <descry/synth/polygonize.hpp>
+#include <numeric>
 
 // A user's matcher: sort both endpoint sets by relative area and pair them in that order.
 struct SortedByArea {
   static std::string name() { return "sorted-area"; }
-  descry::EndpointMatch operator()(const descry::EndpointFeatures& a, const descry::EndpointFeatures& b) const {
+  descry::EndpointMatch operator()(const descry::EndpointFeatures& a,
+                                   const descry::EndpointFeatures& b) const {
     auto order = [](const descry::EndpointFeatures& f) {
       std::vector<descry::Index> o(static_cast<std::size_t>(f.size()));
       std::iota(o.begin(), o.end(), 0);
@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
     const auto at = descry::synth::Attachment::rigid(0);
     for (int k = 0; k < 5; ++k) {
       const double a = 2 * 3.14159265 * k / 5, len = 0.8 + 0.15 * k;
-      star.primitives.push_back(descry::synth::round_cone({0, 0, 0}, {len * std::cos(a), len * std::sin(a), 0}, 0.14,
-                                                          0.06, at, at, 0.05));
+      star.primitives.push_back(descry::synth::round_cone(
+          {0, 0, 0}, {len * std::cos(a), len * std::sin(a), 0}, 0.14, 0.06, at, at, 0.05));
     }
     mesh = descry::synth::polygonize(star, {.cell = 0.04});
   }
@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
     std::printf("%s: %d skeleton nodes (from %d), %d endpoints\n", g == &from_mu ? "mu  " : "phi2",
                 g->skeleton.num_nodes(), g->raw_nodes, g->features.size());
     for (descry::Index i = 0; i < g->features.size(); ++i)
-      std::printf("  a = %.4f  dv = %.4f  dc = %.4f\n", g->features.w(i, 0), g->features.w(i, 1), g->features.w(i, 2));
+      std::printf("  a = %.4f  dv = %.4f  dc = %.4f\n", g->features.w(i, 0), g->features.w(i, 1),
+                  g->features.w(i, 2));
   }
   std::printf("D(mu, phi2): assignment %.4f, eq. 6 %.4f, sorted by area %.4f\n",
               descry::AssignmentMatching{}(from_mu.features, from_phi2.features).distance,

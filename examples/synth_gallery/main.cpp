@@ -8,13 +8,12 @@
 
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <string>
-#include <vector>
-
 #include <descry/synth/render.hpp>
 #include <descry/synth/sequence.hpp>
 #include <descry/synth/shapes.hpp>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 using namespace descry;
 using namespace descry::synth;
@@ -22,14 +21,22 @@ using namespace descry::synth;
 namespace {
 
 Rgb part_color(int part, int person_index) {
-  static const Rgb shirts[] = {{70, 110, 170}, {180, 60, 60}, {80, 150, 90}, {150, 100, 170}, {200, 150, 60}, {90, 90, 90}, {60, 140, 150}};
+  static const Rgb shirts[] = {{70, 110, 170}, {180, 60, 60}, {80, 150, 90}, {150, 100, 170},
+                               {200, 150, 60}, {90, 90, 90},  {60, 140, 150}};
   switch (part) {
-    case part_head: case part_hand: return {230, 190, 160};
-    case part_hair: return {110, 70, 40};
-    case part_leg: return {60, 70, 100};
-    case part_foot: return {50, 40, 35};
-    case part_skirt: return {170, 50, 90};
-    default: return shirts[person_index % 7];
+    case part_head:
+    case part_hand:
+      return {230, 190, 160};
+    case part_hair:
+      return {110, 70, 40};
+    case part_leg:
+      return {60, 70, 100};
+    case part_foot:
+      return {50, 40, 35};
+    case part_skirt:
+      return {170, 50, 90};
+    default:
+      return shirts[person_index % 7];
   }
 }
 
@@ -37,13 +44,18 @@ Rgb part_color(int part, int person_index) {
 std::vector<Rgb> face_colors(const PersonModel& m, int person_index) {
   std::vector<Rgb> out;
   for (Index f = 0; f < num_faces(m.rest_mesh); ++f) {
-    const Vector3 c = (position(m.rest_mesh, m.rest_mesh.F(f, 0)) + position(m.rest_mesh, m.rest_mesh.F(f, 1)) +
-                       position(m.rest_mesh, m.rest_mesh.F(f, 2))) / 3.0;
+    const Vector3 c =
+        (position(m.rest_mesh, m.rest_mesh.F(f, 0)) + position(m.rest_mesh, m.rest_mesh.F(f, 1)) +
+         position(m.rest_mesh, m.rest_mesh.F(f, 2))) /
+        3.0;
     double best = infinity;
     int part = 0;
     for (const Primitive& p : m.rest_solid.primitives) {
       const double d = primitive_distance(p, c);
-      if (d < best) { best = d; part = p.part; }
+      if (d < best) {
+        best = d;
+        part = p.part;
+      }
     }
     out.push_back(part_color(part, person_index));
   }
@@ -64,9 +76,12 @@ int main(int argc, char** argv) {
   Index vertices = 1000;
   std::string only;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--vertices") && i + 1 < argc) vertices = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
-    else out = argv[i];
+    if (!std::strcmp(argv[i], "--vertices") && i + 1 < argc)
+      vertices = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
+      only = argv[++i];
+    else
+      out = argv[i];
   }
   std::filesystem::create_directories(out);
   const double ppm = 150;  // pixels per metre
@@ -89,8 +104,8 @@ int main(int argc, char** argv) {
     save(img, out / "synth_people.png");
   }
   if (only.empty() || only == "motions") {  // frame strips, side view
-    const std::vector<std::string> motions = {"walk", "run", "sprint", "sneak", "walk-march", "walk-elderly",
-                                              "vogue", "faint", "rock-n-roll", "shoot"};
+    const std::vector<std::string> motions = {"walk",         "run",   "sprint", "sneak",       "walk-march",
+                                              "walk-elderly", "vogue", "faint",  "rock-n-roll", "shoot"};
     const int cols = 10, cw = 150, ch = 300;
     Image img(cols * cw, static_cast<int>(motions.size()) * ch);
     PersonModelOptions po;
@@ -105,7 +120,8 @@ int main(int argc, char** argv) {
         const int f = c * 10 + 5 * (c > 0);
         const int fr = std::min(f, static_cast<int>(s.frames.size()) - 1);
         EigenMesh mesh = s.frames[static_cast<std::size_t>(fr)];
-        const Eigen::RowVector3d root(s.joints[static_cast<std::size_t>(fr)][pelvis].x(), s.joints[static_cast<std::size_t>(fr)][pelvis].y(), 0);
+        const Eigen::RowVector3d root(s.joints[static_cast<std::size_t>(fr)][pelvis].x(),
+                                      s.joints[static_cast<std::size_t>(fr)][pelvis].y(), 0);
         mesh.V.rowwise() -= root;
         OrthoView v;
         v.forward = Vector3::UnitY();

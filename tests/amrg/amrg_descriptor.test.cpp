@@ -2,12 +2,11 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <descry/amrg/amrg_descriptor.hpp>
+#include <descry/descriptor/descriptor.hpp>
 #include <numbers>
 #include <sstream>
 #include <vector>
-
-#include <descry/amrg/amrg_descriptor.hpp>
-#include <descry/descriptor/descriptor.hpp>
 
 #include "support/amrg.hpp"
 #include "support/meshes.hpp"

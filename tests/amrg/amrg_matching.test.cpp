@@ -2,13 +2,12 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <numbers>
-#include <sstream>
-#include <vector>
-
 #include <descry/amrg/amrg_matching.hpp>
 #include <descry/amrg/hilaga_attributes.hpp>
 #include <descry/amrg/tung_attributes.hpp>
+#include <numbers>
+#include <sstream>
+#include <vector>
 
 #include "support/amrg.hpp"
 #include "support/meshes.hpp"
@@ -38,7 +37,8 @@ TEST_SUITE("amrg") {
     const auto h = height_amrg(test::humanoid(0.05), 3, set);
     const auto t = height_amrg(test::torus(40, 20, 1.0, 0.35), 3, set);
     const auto s = height_amrg(test::spider(0.05), 3, set);
-    const double ht = amrg_similarity(h, t, set), hs = amrg_similarity(h, s, set), ts = amrg_similarity(t, s, set);
+    const double ht = amrg_similarity(h, t, set), hs = amrg_similarity(h, s, set),
+                 ts = amrg_similarity(t, s, set);
     for (double x : {ht, hs, ts}) {
       CHECK(x >= 0.0);
       CHECK(x < 0.999);
@@ -47,7 +47,8 @@ TEST_SUITE("amrg") {
     CHECK(hs == amrg_similarity(s, h, set));
     // Pairs returned only between same-range nodes.
     for (const auto& p : match_amrg(h, s, set).pairs)
-      CHECK(h.resolutions[p.resolution].nodes[p.first].interval == s.resolutions[p.resolution].nodes[p.second].interval);
+      CHECK(h.resolutions[p.resolution].nodes[p.first].interval ==
+            s.resolutions[p.resolution].nodes[p.second].interval);
   }
 
   TEST_CASE("compared resolutions and topology options") {
@@ -65,7 +66,7 @@ TEST_SUITE("amrg") {
     CHECK(match_amrg(a, b, set, strict).similarity <= match_amrg(a, b, set).similarity + 1e-12);
     CHECK_THROWS_AS(match_amrg(a, b, set, {.resolutions = {7}}), InvalidArgument);
     const auto c = height_amrg(test::humanoid(0.05), 2, set);
-    CHECK_THROWS_AS(match_amrg(a, c, set), InvalidArgument);      // different R
+    CHECK_THROWS_AS(match_amrg(a, c, set), InvalidArgument);                // different R
     CHECK_THROWS_AS(match_amrg(a, a, tung_attributes()), InvalidArgument);  // wrong set
   }
 
@@ -108,7 +109,8 @@ TEST_SUITE("amrg") {
       g.resolutions[0].num_intervals = 1;
       g.resolutions[0].nodes = {node(0, -1, 1.0, {}, {})};
       g.resolutions[1].num_intervals = 2;
-      for (std::size_t i = 0; i < fine.size(); ++i) g.resolutions[0].nodes[0].children.push_back(static_cast<Index>(i));
+      for (std::size_t i = 0; i < fine.size(); ++i)
+        g.resolutions[0].nodes[0].children.push_back(static_cast<Index>(i));
       g.resolutions[1].nodes = std::move(fine);
       for (auto& r : g.resolutions) r.attribute_totals = {1.0, 1.0};
       return g;
@@ -122,7 +124,7 @@ TEST_SUITE("amrg") {
     const auto grouped = match_amrg(A, B, set);
     CHECK(grouped.per_resolution[1] == doctest::Approx(1.0));
     CHECK(grouped.similarity == doctest::Approx(1.0));
-    CHECK(grouped.pairs.size() == 4);  // r0, a0-b0, a1-b1, a1-b2
+    CHECK(grouped.pairs.size() == 4);                                 // r0, a0-b0, a1-b1, a1-b2
     CHECK(match_amrg(B, A, set).similarity == doctest::Approx(1.0));  // the group may sit on either side
   }
 }

@@ -2,12 +2,11 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <descry/amrg/attributed_mrg.hpp>
+#include <descry/amrg/tung_attributes.hpp>
 #include <numbers>
 #include <sstream>
 #include <vector>
-
-#include <descry/amrg/attributed_mrg.hpp>
-#include <descry/amrg/tung_attributes.hpp>
 
 #include "support/amrg.hpp"
 #include "support/meshes.hpp"
@@ -30,7 +29,8 @@ TEST_SUITE("amrg") {
     // Raw totals of the extensive histogram attributes agree at every resolution (same surface).
     for (std::size_t k : {0u, 3u, 4u, 5u, 6u})
       for (const auto& res : a.resolutions)
-        CHECK(res.attribute_totals[k] == doctest::Approx(a.resolutions.back().attribute_totals[k]).epsilon(1e-9));
+        CHECK(res.attribute_totals[k] ==
+              doctest::Approx(a.resolutions.back().attribute_totals[k]).epsilon(1e-9));
     // Torus with a tilted height: finest graph has a loop; end-node counts are consistent.
     const auto& fin = a.resolutions.back();
     Index ends_up = 0;

@@ -2,13 +2,12 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <numbers>
-#include <sstream>
-#include <vector>
-
 #include <descry/amrg/hilaga_attributes.hpp>
 #include <descry/amrg/node_attribute.hpp>
 #include <descry/amrg/tung_attributes.hpp>
+#include <numbers>
+#include <sstream>
+#include <vector>
 
 #include "support/amrg.hpp"
 #include "support/meshes.hpp"

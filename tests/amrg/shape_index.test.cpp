@@ -2,11 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <descry/amrg/shape_index.hpp>
 #include <numbers>
 #include <sstream>
 #include <vector>
-
-#include <descry/amrg/shape_index.hpp>
 
 #include "support/amrg.hpp"
 #include "support/meshes.hpp"

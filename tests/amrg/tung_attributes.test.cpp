@@ -2,11 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <descry/amrg/tung_attributes.hpp>
 #include <numbers>
 #include <sstream>
 #include <vector>
-
-#include <descry/amrg/tung_attributes.hpp>
 
 #include "support/amrg.hpp"
 #include "support/meshes.hpp"
@@ -26,8 +25,8 @@ TEST_SUITE("amrg") {
       const Vector3 p = m.V.row(m.F(f, 0)), q = m.V.row(m.F(f, 1)), s = m.V.row(m.F(f, 2));
       area += 0.5 * (q - p).cross(s - p).norm();
     }
-    CHECK(r0.attribute_totals[0] == doctest::Approx(area));                                 // area
-    CHECK(r0.attribute_totals[1] == doctest::Approx(1.0).epsilon(1e-9));                    // mu extent of [0,1]
+    CHECK(r0.attribute_totals[0] == doctest::Approx(area));               // area
+    CHECK(r0.attribute_totals[1] == doctest::Approx(1.0).epsilon(1e-9));  // mu extent of [0,1]
     CHECK(r0.attribute_totals[2] == doctest::Approx(4.0 / 3 * std::numbers::pi * r * r * r).epsilon(0.02));
     // Cords from the centre of a sphere all have length r = radius: everything in the last bin.
     const auto& cord = r0.nodes[0].attributes[3];

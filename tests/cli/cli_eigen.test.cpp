@@ -4,12 +4,11 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <descry/spectral/laplace_beltrami_eigs.hpp>
 #include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <descry/spectral/laplace_beltrami_eigs.hpp>
 
 #include "cli/cli_files.hpp"
 #include "support/meshes.hpp"
@@ -106,7 +105,8 @@ TEST_SUITE("cli") {
     CHECK(jv["eigenvalues"][1].get<double>() != jb["eigenvalues"][1].get<double>());
 
     const auto two = tc::write_scratch_mesh(
-        "eig_two.off", descry::test::disjoint_union(descry::test::icosphere(1), descry::test::icosphere(1), {3, 0, 0}));
+        "eig_two.off",
+        descry::test::disjoint_union(descry::test::icosphere(1), descry::test::icosphere(1), {3, 0, 0}));
     const auto jt = tc::run_cli_json("eigen " + shell_quoted(two) + " --k 3");
     CHECK(jt["components"] == 2);
     CHECK(jt["zero_multiplicity"] == 2);

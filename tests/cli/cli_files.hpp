@@ -7,22 +7,20 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <descry/core/types.hpp>
+#include <descry/io/write_mesh.hpp>
+#include <descry/mesh/eigen_mesh.hpp>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include <descry/core/types.hpp>
-#include <descry/io/write_mesh.hpp>
-#include <descry/mesh/eigen_mesh.hpp>
-
-#include "support/temp_dir.hpp"
 #include "support/cli.hpp"
 #include "support/meshes.hpp"
+#include "support/temp_dir.hpp"
 
 namespace descry::test::cli {
 

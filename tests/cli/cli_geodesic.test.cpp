@@ -5,12 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <descry/geodesic/backend.hpp>
+#include <descry/geodesic/dijkstra.hpp>
 #include <numbers>
 #include <string>
 #include <vector>
-
-#include <descry/geodesic/backend.hpp>
-#include <descry/geodesic/dijkstra.hpp>
 
 #include "cli/cli_files.hpp"
 #include "support/meshes.hpp"
@@ -152,6 +151,7 @@ TEST_SUITE("cli") {
     tc::check_cli_error("geodesic " + f + " --source 1,x", "--source: 'x' is not a number");
     tc::check_cli_error("geodesic " + f + " --source 0 --backend astar",
                         "unknown geodesic backend 'astar' (valid: dijkstra, heat, fmm)");
-    tc::check_cli_error("geodesic " + f + " --source 0 --radius -1", "--radius: '-1' is out of range (must be >= 0)");
+    tc::check_cli_error("geodesic " + f + " --source 0 --radius -1",
+                        "--radius: '-1' is out of range (must be >= 0)");
   }
 }

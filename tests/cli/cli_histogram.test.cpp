@@ -33,7 +33,8 @@ TEST_SUITE("cli") {
     for (const auto& x : j["histogram"]) sum += x.get<double>();
     CHECK(sum == doctest::Approx(1.0));
 
-    const CliRun s = run(exe + " histogram " + mesh + " --grid 32 --binning shell --bins 4,1,1 --rmax 0.2 --json");
+    const CliRun s =
+        run(exe + " histogram " + mesh + " --grid 32 --binning shell --bins 4,1,1 --rmax 0.2 --json");
     REQUIRE(s.status == 0);
     const auto k = nlohmann::json::parse(s.out);
     CHECK(k["bins"] == nlohmann::json::array({4, 1, 1}));
@@ -43,15 +44,17 @@ TEST_SUITE("cli") {
 
   TEST_CASE("descry histogram: clear errors") {
     const std::string exe = cli_executable();
-    const CliRun r = run(exe + " histogram " + shell_quoted(descry::test::cgal_mesh("meshes/elephant-with-holes.off")) +
-                      " --grid 16");
+    const CliRun r =
+        run(exe + " histogram " + shell_quoted(descry::test::cgal_mesh("meshes/elephant-with-holes.off")) +
+            " --grid 16");
     CHECK(r.status == 1);
     CHECK(r.out.find("--winding") != std::string::npos);
     const CliRun w = run(exe + " histogram " + shell_quoted(descry::test::cgal_mesh("meshes/open_cube.off")) +
-                      " --grid 16 --winding --json");
+                         " --grid 16 --winding --json");
     CHECK(w.status == 0);
     CHECK(w.out.find("\"inside_test\": \"winding\"") != std::string::npos);
-    const CliRun b = run(exe + " histogram " + shell_quoted(descry::test::cgal_mesh("meshes/elephant.off")) + " --bins 5,10");
+    const CliRun b = run(exe + " histogram " + shell_quoted(descry::test::cgal_mesh("meshes/elephant.off")) +
+                         " --bins 5,10");
     CHECK(b.status == 1);
     CHECK(r.out.find("descry: error:") != std::string::npos);
   }

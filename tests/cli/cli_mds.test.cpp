@@ -4,11 +4,10 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <numbers>
-#include <string>
-
 #include <descry/io/read_mesh.hpp>
 #include <descry/mds/canonical_form.hpp>
+#include <numbers>
+#include <string>
 
 #include "cli/cli_files.hpp"
 #include "support/meshes.hpp"
@@ -128,7 +127,8 @@ TEST_SUITE("cli") {
     tc::check_cli_error("mds " + f + " --landmarks 2", "landmarks 2 outside [4, 42]");
     tc::check_cli_error("mds " + f + " --landmarks 43", "landmarks 43 outside [4, 42]");
     const auto two = tc::write_scratch_mesh(
-        "mds_two.off", descry::test::disjoint_union(descry::test::icosphere(1), descry::test::icosphere(1), {3, 0, 0}));
+        "mds_two.off",
+        descry::test::disjoint_union(descry::test::icosphere(1), descry::test::icosphere(1), {3, 0, 0}));
     tc::check_cli_error("mds " + shell_quoted(two) + " --backend dijkstra", "the mesh is not connected");
   }
 }

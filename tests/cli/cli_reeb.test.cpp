@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 // Runs the built `descry reeb` (path in env DESCRY_CLI, set by ctest) on CGAL meshes.
 #include <doctest/doctest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,8 +13,8 @@
 namespace {
 using descry::test::cli_executable;
 using descry::test::CliRun;
-using descry::test::shell_quoted;
 using descry::test::run_command;
+using descry::test::shell_quoted;
 }  // namespace
 
 TEST_SUITE("reeb") {

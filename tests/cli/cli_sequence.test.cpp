@@ -3,14 +3,12 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <descry/sequence/npy.hpp>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
-
-#include <nlohmann/json.hpp>
-
-#include <descry/sequence/npy.hpp>
 
 #include "support/cli.hpp"
 #include "support/meshes.hpp"
@@ -19,8 +17,8 @@
 namespace {
 using descry::test::cli_executable;
 using descry::test::CliRun;
-using descry::test::shell_quoted;
 using descry::test::run_command;
+using descry::test::shell_quoted;
 // A toy gait (support/sequences.hpp): an ellipsoid whose x radius and height follow the phase.
 std::filesystem::path toy_sequence(const std::filesystem::path& root, const std::string& name, int frames,
                                    int shift) {
@@ -43,8 +41,9 @@ TEST_SUITE("sequence") {
     const auto a = toy_sequence(root, "A", 30, 0), b = toy_sequence(root, "B", 30, 7);
     const std::string d = cli_executable();
     // matrix: symmetric self-similarity, npy readable, png written.
-    CliRun r = run_command(d + " matrix " + shell_quoted(a) + " --descriptor extent --window 2 -o " + shell_quoted(root / "S.npy") +
-                " --png " + shell_quoted(root / "S.png") + " --json --quiet");
+    CliRun r = run_command(d + " matrix " + shell_quoted(a) + " --descriptor extent --window 2 -o " +
+                           shell_quoted(root / "S.npy") + " --png " + shell_quoted(root / "S.png") +
+                           " --json --quiet");
     REQUIRE(r.status == 0);
     auto j = nlohmann::json::parse(r.out);
     CHECK(j["rows"] == 30);
@@ -56,8 +55,9 @@ TEST_SUITE("sequence") {
     CHECK(S(3, 23) < 1e-9);  // one period (20 frames) apart
     CHECK(std::filesystem::file_size(root / "S.png") > 30 * 30);
     // transitions A -> B: B(j) is A(j + 7).
-    r = run_command(d + " transitions " + shell_quoted(a) + " " + shell_quoted(b) + " --descriptor extent --window 2 --count 2 --margin 2 "
-                "--separation 4 --json --quiet");
+    r = run_command(d + " transitions " + shell_quoted(a) + " " + shell_quoted(b) +
+                    " --descriptor extent --window 2 --count 2 --margin 2 "
+                    "--separation 4 --json --quiet");
     REQUIRE(r.status == 0);
     j = nlohmann::json::parse(r.out);
     REQUIRE(j["transitions"].size() == 2);
@@ -72,7 +72,8 @@ TEST_SUITE("sequence") {
     CHECK(j["keyframes"].size() == 4);
     CHECK(j["rate_distortion"]["count"].size() == j["rate_distortion"]["distortion"].size());
     // query frame 5 of A in A: itself and one period later.
-    r = run_command(d + " query " + shell_quoted(a) + " --frame 5 --descriptor extent --window 1 --threshold 0.05 --json --quiet");
+    r = run_command(d + " query " + shell_quoted(a) +
+                    " --frame 5 --descriptor extent --window 1 --threshold 0.05 --json --quiet");
     REQUIRE(r.status == 0);
     j = nlohmann::json::parse(r.out);
     CHECK(j["curve"].size() == 30);
@@ -80,8 +81,8 @@ TEST_SUITE("sequence") {
     CHECK(j["matches"][0]["frame"].get<int>() % 20 == 5);
     CHECK(j["matches"][1]["frame"].get<int>() % 20 == 5);
     // distance between two frames; errors are one line, exit 1.
-    r = run_command(d + " distance " + shell_quoted(a / "frame_0000.off") + " " + shell_quoted(a / "frame_0020.off") +
-            " --descriptor extent --json");
+    r = run_command(d + " distance " + shell_quoted(a / "frame_0000.off") + " " +
+                    shell_quoted(a / "frame_0020.off") + " --descriptor extent --json");
     REQUIRE(r.status == 0);
     CHECK(nlohmann::json::parse(r.out)["distance"].get<double>() < 1e-9);
     r = run_command(d + " matrix " + shell_quoted(a) + " --descriptor nope 2>&1");

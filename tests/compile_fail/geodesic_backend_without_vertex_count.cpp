@@ -2,10 +2,9 @@
 // Must not compile: a backend with no vertex count (neither vertex_count() nor num_vertices())
 // is not a GeodesicBackend, so distance_matrix refuses it (the control build adds
 // vertex_count() and compiles).
-#include <span>
-
 #include <descry/geodesic/distance_matrix.hpp>
 #include <descry/geodesic/geodesic_backend.hpp>
+#include <span>
 
 struct NoVertexCount {
   struct Options {};
@@ -13,7 +12,9 @@ struct NoVertexCount {
   descry::Index vertex_count() const { return 1; }
 #endif
   descry::VertexField distance(std::span<const descry::Index>) const { return descry::VertexField::Zero(1); }
-  descry::VertexField distance(std::span<const descry::Index>, double) const { return descry::VertexField::Zero(1); }
+  descry::VertexField distance(std::span<const descry::Index>, double) const {
+    return descry::VertexField::Zero(1);
+  }
 };
 
 descry::DistanceMatrix use(const NoVertexCount& b) { return descry::distance_matrix(b); }

@@ -12,5 +12,6 @@ struct NoFinish {
 };
 
 std::string use() {
-  return descry::BasicShapeHistogram<descry::SphericalBinning, NoFinish>(descry::SphericalBinning{}).parameters();
+  return descry::BasicShapeHistogram<descry::SphericalBinning, NoFinish>(descry::SphericalBinning{})
+      .parameters();
 }

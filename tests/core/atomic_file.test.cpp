@@ -2,7 +2,6 @@
 #include <doctest/doctest.h>
 
 #include <descry/core/atomic_file.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -58,7 +57,7 @@ TEST_CASE("atomic file: the target appears only on commit, whole; an abandoned w
 }
 
 TEST_CASE("atomic file: an unwritable folder is an IoError naming the target") {
-  CHECK_THROWS_WITH_AS(AtomicFile(test::scratch_dir() / "no" / "such" / "dir" / "x.npy"), doctest::Contains("x.npy"),
-                       IoError);
+  CHECK_THROWS_WITH_AS(AtomicFile(test::scratch_dir() / "no" / "such" / "dir" / "x.npy"),
+                       doctest::Contains("x.npy"), IoError);
   CHECK_THROWS_AS(write_file_atomically(test::scratch_dir() / "missing-dir" / "y", "z"), IoError);
 }

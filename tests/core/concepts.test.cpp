@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <descry/core/concepts.hpp>
-
 #include <array>
+#include <descry/core/concepts.hpp>
 #include <vector>
 
 namespace concepts_test {

@@ -2,7 +2,6 @@
 #include <doctest/doctest.h>
 
 #include <descry/core/error.hpp>
-
 #include <string>
 #include <type_traits>
 

@@ -2,7 +2,6 @@
 #include <doctest/doctest.h>
 
 #include <descry/core/format.hpp>
-
 #include <limits>
 
 TEST_CASE("format_number: small, huge and whole numbers as a user writes them") {

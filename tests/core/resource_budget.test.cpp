@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <descry/core/resource_budget.hpp>
-
 #include <cstdlib>
+#include <descry/core/resource_budget.hpp>
 
 using namespace descry;
 
@@ -24,7 +23,8 @@ TEST_CASE("resource budget: products saturate, sizes parse, requests above the b
   CHECK_THROWS_WITH_AS(b.require(1 << 18, 8, "--bins 400,400,400"),
                        doctest::Contains("--bins 400,400,400 needs 2 MiB, above the memory budget of 1 MiB"),
                        ResourceError);
-  CHECK_THROWS_WITH_AS(b.require(ResourceBudget::saturated, "x"), doctest::Contains("more than 16 EiB"), ResourceError);
+  CHECK_THROWS_WITH_AS(b.require(ResourceBudget::saturated, "x"), doctest::Contains("more than 16 EiB"),
+                       ResourceError);
   CHECK(ResourceBudget{}.bytes == ResourceBudget::default_bytes);
 }
 

@@ -2,7 +2,6 @@
 #include <doctest/doctest.h>
 
 #include <descry/core/union_find.hpp>
-
 #include <vector>
 
 TEST_CASE("UnionFind: singletons, then unions in any order; the representative is the smallest element") {

@@ -2,10 +2,9 @@
 #include <doctest/doctest.h>
 
 #include <descry/core/up_axis.hpp>
+#include <limits>
 
 #include "support/fpe.hpp"
-
-#include <limits>
 
 namespace {
 void check_frame(const descry::VerticalFrame& fr, const descry::Vector3& up) {
@@ -38,7 +37,9 @@ TEST_SUITE("core") {
     using namespace descry;
     const test::UntrappedFpe untrapped;  // infinities on purpose (support/fpe.hpp)
     CHECK_THROWS_AS(make_vertical_frame(Vector3::Zero()), InvalidArgument);
-    CHECK_THROWS_AS(make_vertical_frame(Vector3(0, 0, std::numeric_limits<double>::infinity())), InvalidArgument);
-    CHECK_THROWS_AS(make_vertical_frame(Vector3(0, std::numeric_limits<double>::quiet_NaN(), 1)), InvalidArgument);
+    CHECK_THROWS_AS(make_vertical_frame(Vector3(0, 0, std::numeric_limits<double>::infinity())),
+                    InvalidArgument);
+    CHECK_THROWS_AS(make_vertical_frame(Vector3(0, std::numeric_limits<double>::quiet_NaN(), 1)),
+                    InvalidArgument);
   }
 }

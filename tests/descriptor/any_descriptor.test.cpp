@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <descry/descriptor/any_descriptor.hpp>
+#include <descry/descriptor/extent.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <descry/descriptor/any_descriptor.hpp>
-#include <descry/descriptor/extent.hpp>
 
 #include "support/descriptors.hpp"
 #include "support/meshes.hpp"

@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <descry/descriptor/descriptor.hpp>
 #include <sstream>
 #include <string>
-
-#include <descry/descriptor/descriptor.hpp>
 
 #include "support/descriptors.hpp"
 #include "support/meshes.hpp"

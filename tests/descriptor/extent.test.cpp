@@ -4,14 +4,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <descry/descriptor/extent.hpp>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <span>
 #include <sstream>
 #include <vector>
-
-#include <descry/descriptor/extent.hpp>
 
 #include "support/sequences.hpp"
 

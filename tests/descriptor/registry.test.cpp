@@ -2,15 +2,14 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <span>
-#include <sstream>
-#include <string>
-#include <vector>
-
 #include <descry/descriptor/extent.hpp>
 #include <descry/descriptor/registry.hpp>
 #include <descry/registry/builtin_descriptors.hpp>
 #include <descry/sequence/similarity_matrix.hpp>
+#include <span>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "support/descriptors.hpp"
 #include "support/meshes.hpp"
@@ -29,11 +28,13 @@ struct ScaledHeight {
 }  // namespace
 
 TEST_SUITE("descriptor") {
-  TEST_CASE("DescriptorRegistry: add, contains, sorted names, descriptions, create; unknown names list the valid") {
+  TEST_CASE(
+      "DescriptorRegistry: add, contains, sorted names, descriptions, create; unknown names list the valid") {
     DescriptorRegistry reg;
     CHECK(reg.names().empty());
     CHECK_THROWS_WITH_AS(reg.create("x"), "unknown descriptor 'x' (valid: )", InvalidArgument);
-    reg.add("zeta", [](const DescriptorSettings&) { return AnyDescriptor(CentroidHeight{}); }, "last");
+    reg.add(
+        "zeta", [](const DescriptorSettings&) { return AnyDescriptor(CentroidHeight{}); }, "last");
     reg.add("alpha", [](const DescriptorSettings& s) {
       check_settings("alpha", s, {"k"});
       return AnyDescriptor(CentroidHeight{});
@@ -44,30 +45,34 @@ TEST_SUITE("descriptor") {
     CHECK(reg.description("zeta") == "last");
     CHECK(reg.description("alpha").empty());
     CHECK(reg.create("alpha", {{"k", "1"}}).name() == "centroid-height");
-    CHECK_THROWS_WITH_AS(reg.create("alpha", {{"q", "1"}}), "descriptor 'alpha' has no setting 'q' (valid: k)",
+    CHECK_THROWS_WITH_AS(reg.create("alpha", {{"q", "1"}}),
+                         "descriptor 'alpha' has no setting 'q' (valid: k)", InvalidArgument);
+    CHECK_THROWS_WITH_AS(reg.create("beta"), "unknown descriptor 'beta' (valid: alpha, zeta)",
                          InvalidArgument);
-    CHECK_THROWS_WITH_AS(reg.create("beta"), "unknown descriptor 'beta' (valid: alpha, zeta)", InvalidArgument);
-    reg.add("zeta", [](const DescriptorSettings&) { return AnyDescriptor(CentroidHeight{}); }, "replaced");
+    reg.add(
+        "zeta", [](const DescriptorSettings&) { return AnyDescriptor(CentroidHeight{}); }, "replaced");
     CHECK(reg.description("zeta") == "replaced");
     CHECK(reg.names().size() == 2);
   }
 
   TEST_CASE("check_settings and setting_number: unknown keys, numbers, integers and ranges named as typed") {
     CHECK_NOTHROW(check_settings("d", {{"a", "1"}}, {"a", "b"}));
-    CHECK_THROWS_WITH_AS(check_settings("d", {{"c", "1"}}, {}), "descriptor 'd' has no setting 'c' (valid: none)",
-                         InvalidArgument);
-    const DescriptorSettings s = {{"n", "12"}, {"x", "0.5"}, {"bad", "12abc"}, {"inf", "inf"}, {"half", "2.5"}};
+    CHECK_THROWS_WITH_AS(check_settings("d", {{"c", "1"}}, {}),
+                         "descriptor 'd' has no setting 'c' (valid: none)", InvalidArgument);
+    const DescriptorSettings s = {
+        {"n", "12"}, {"x", "0.5"}, {"bad", "12abc"}, {"inf", "inf"}, {"half", "2.5"}};
     CHECK(setting_number("d", s, "n", 3) == 12);
     CHECK(setting_number("d", s, "missing", 3) == 3);
     CHECK(setting_number("d", s, "x", 0, {.lo = 0, .hi = 1, .lo_open = true}) == 0.5);
-    CHECK_THROWS_WITH_AS(setting_number("d", s, "bad", 0), "descriptor 'd': setting bad='12abc' is not a number",
-                         InvalidArgument);
-    CHECK_THROWS_WITH_AS(setting_number("d", s, "inf", 0), "descriptor 'd': setting inf='inf' is not a finite number",
-                         InvalidArgument);
+    CHECK_THROWS_WITH_AS(setting_number("d", s, "bad", 0),
+                         "descriptor 'd': setting bad='12abc' is not a number", InvalidArgument);
+    CHECK_THROWS_WITH_AS(setting_number("d", s, "inf", 0),
+                         "descriptor 'd': setting inf='inf' is not a finite number", InvalidArgument);
     CHECK_THROWS_WITH_AS(setting_number("d", s, "half", 0, {.integer = true}),
                          "descriptor 'd': setting half='2.5' is not an integer", InvalidArgument);
     CHECK_THROWS_WITH_AS(setting_number("d", s, "n", 0, {.lo = 0, .hi = 10}),
-                         "descriptor 'd': setting n='12' is out of range (must be in [0, 10])", InvalidArgument);
+                         "descriptor 'd': setting n='12' is out of range (must be in [0, 10])",
+                         InvalidArgument);
     CHECK_THROWS_WITH_AS(setting_number("d", s, "x", 0, {.lo = 0.5, .lo_open = true}),
                          "descriptor 'd': setting x='0.5' is out of range (must be > 0.5)", InvalidArgument);
     CHECK_THROWS_WITH_AS(setting_number("d", s, "n", 0, {.hi = 4}),
@@ -76,10 +81,9 @@ TEST_SUITE("descriptor") {
 
   TEST_CASE("register_descriptor: a composed descriptor by name, settings checked, serialisation derived") {
     DescriptorRegistry reg;
-    register_descriptor<ScaledHeight>(reg, "scaled", "centroid height times a scale", {"scale"},
-                                      [](const DescriptorSettings& s) {
-                                        return ScaledHeight{setting_number("scaled", s, "scale", 1.0)};
-                                      });
+    register_descriptor<ScaledHeight>(
+        reg, "scaled", "centroid height times a scale", {"scale"},
+        [](const DescriptorSettings& s) { return ScaledHeight{setting_number("scaled", s, "scale", 1.0)}; });
     CHECK(reg.description("scaled") == "centroid height times a scale");
     const AnyDescriptor d = reg.create("scaled", {{"scale", "2"}});
     CHECK(d.name() == "scaled");
@@ -96,7 +100,8 @@ TEST_SUITE("descriptor") {
   }
 
   // With the built-in descriptors (registry/builtin_descriptors.hpp) and the generic code over them.
-  TEST_CASE("the built-in registry plus a user descriptor: type-erased values, unknown names list the valid ones") {
+  TEST_CASE(
+      "the built-in registry plus a user descriptor: type-erased values, unknown names list the valid ones") {
     DescriptorRegistry reg = builtin_descriptors();
     CHECK(reg.contains("extent"));
     reg.add("centroid-height", [](const DescriptorSettings& s) {
@@ -116,7 +121,8 @@ TEST_SUITE("descriptor") {
     const AnyDescriptor e = reg.create("extent");
     CHECK_THROWS_AS(d.dissimilarity(d.extract(a), e.extract(a)), InvalidArgument);
     CHECK_THROWS_WITH_AS(reg.create("nope"), doctest::Contains("centroid-height, extent"), InvalidArgument);
-    CHECK_THROWS_WITH_AS(reg.create("extent", {{"bins", "3"}}), doctest::Contains("no setting 'bins'"), InvalidArgument);
+    CHECK_THROWS_WITH_AS(reg.create("extent", {{"bins", "3"}}), doctest::Contains("no setting 'bins'"),
+                         InvalidArgument);
     // The type-erased descriptor drives the same generic code.
     const std::vector<AnyDescriptorValue> vals = {e.extract(a), e.extract(b)};
     const Eigen::MatrixXd S = self_similarity_matrix(e, std::span<const AnyDescriptorValue>(vals));

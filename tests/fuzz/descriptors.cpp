@@ -8,6 +8,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <descry/registry/builtin_descriptors.hpp>
+#include <descry/sequence/checksum.hpp>
+#include <descry/sequence/descriptor_cache.hpp>
+#include <descry/sequence/npy.hpp>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -16,11 +20,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <descry/registry/builtin_descriptors.hpp>
-#include <descry/sequence/checksum.hpp>
-#include <descry/sequence/descriptor_cache.hpp>
-#include <descry/sequence/npy.hpp>
 
 #include "harness.hpp"
 
@@ -130,20 +129,23 @@ int descriptor_cache(const std::uint8_t* data, std::size_t size) {
     const auto mtime = std::filesystem::last_write_time(scene.mesh, ec);
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(mtime.time_since_epoch()).count();
     const auto canon = std::filesystem::weakly_canonical(std::filesystem::absolute(scene.mesh), ec).string();
-    const std::string key = canon + '\n' + std::to_string(fsize) + '\n' + std::to_string(ns) + '\n' + d.name() + '\n' +
-                            d.parameters() + '\n' + version_string;
+    const std::string key = canon + '\n' + std::to_string(fsize) + '\n' + std::to_string(ns) + '\n' +
+                            d.name() + '\n' + d.parameters() + '\n' + version_string;
     file.assign("DSCRYDC\0", 8);
     put_le(file, DescriptorCache::kFormatVersion, 4);
     put_le(file, key.size(), 4);
     file += key;
     put_le(file, rest.size(), 8);
     file += rest;
-    put_le(file, crc32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(rest.data()), rest.size())),
-           4);
+    put_le(
+        file,
+        crc32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(rest.data()), rest.size())),
+        4);
   } else {
     file = rest;
   }
-  std::ofstream(entry, std::ios::binary | std::ios::trunc).write(file.data(), static_cast<std::streamsize>(file.size()));
+  std::ofstream(entry, std::ios::binary | std::ios::trunc)
+      .write(file.data(), static_cast<std::streamsize>(file.size()));
   try {
     const auto v = cache.load(d, scene.mesh);
     if (v) (void)write_value(d, *v);
@@ -190,7 +192,8 @@ int npy(const std::uint8_t* data, std::size_t size) {
     // Re-encoding and decoding is exact.
     const Eigen::MatrixXd N = decode_npy(encode_npy(M), "again.npy");
     if (N.rows() != M.rows() || N.cols() != M.cols() ||
-        (M.size() > 0 && std::memcmp(N.data(), M.data(), sizeof(double) * static_cast<std::size_t>(M.size())) != 0))
+        (M.size() > 0 &&
+         std::memcmp(N.data(), M.data(), sizeof(double) * static_cast<std::size_t>(M.size())) != 0))
       violation("npy", "encode/decode round trip differs");
   } catch (const IoError&) {
   }

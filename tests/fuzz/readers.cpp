@@ -3,14 +3,13 @@
 // Contract: an IoError, or a mesh with finite coordinates and face indices in [0, #V).
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
-#include <string>
-#include <string_view>
-
 #include <descry/io/read_obj.hpp>
 #include <descry/io/read_off.hpp>
 #include <descry/io/read_ply.hpp>
 #include <descry/io/read_stl.hpp>
+#include <exception>
+#include <string>
+#include <string_view>
 
 #include "harness.hpp"
 
@@ -33,7 +32,8 @@ int run_reader(const char* harness, Parse parse, const std::uint8_t* data, std::
     if (m.F.size() > 0 && (m.F.minCoeff() < 0 || m.F.maxCoeff() >= m.V.rows()))
       violation(harness, "face index outside [0, #V)");
   } catch (const IoError& e) {
-    if (std::string_view(e.what()).find('\n') != std::string_view::npos) violation(harness, "multi-line message");
+    if (std::string_view(e.what()).find('\n') != std::string_view::npos)
+      violation(harness, "multi-line message");
     if (e.file() != "fuzz") violation(harness, "IoError without the file name");
   }
   return 0;

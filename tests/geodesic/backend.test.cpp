@@ -2,10 +2,9 @@
 #include <doctest/doctest.h>
 
 #include <array>
-#include <string>
-
 #include <descry/geodesic/backend.hpp>
 #include <descry/geodesic/distance_matrix.hpp>
+#include <string>
 
 #include "support/meshes.hpp"
 
@@ -13,7 +12,8 @@ using namespace descry;
 
 TEST_SUITE("geodesic") {
   TEST_CASE("backend names parse and print") {
-    for (const char* n : geodesic_method_names) CHECK(std::string(geodesic_method_name(parse_geodesic_method(n))) == n);
+    for (const char* n : geodesic_method_names)
+      CHECK(std::string(geodesic_method_name(parse_geodesic_method(n))) == n);
     CHECK(parse_geodesic_method("dijkstra") == GeodesicMethod::dijkstra);
     CHECK(parse_geodesic_method("heat") == GeodesicMethod::heat);
     CHECK(parse_geodesic_method("fmm") == GeodesicMethod::fmm);
@@ -46,7 +46,8 @@ TEST_SUITE("geodesic") {
       CHECK(any.method() == method);
       CHECK(any.num_vertices() == 162);
       CHECK(any.distance(src) == expect);
-      CHECK(any.distance(src, 0.5) == visit_backend(method, m, [&](const auto& b) { return b.distance(src, 0.5); }));
+      CHECK(any.distance(src, 0.5) ==
+            visit_backend(method, m, [&](const auto& b) { return b.distance(src, 0.5); }));
       const AnyGeodesicBackend copy = any;
       CHECK(copy.distance(src) == expect);
       // the type-erased backend works with the generic matrix builder

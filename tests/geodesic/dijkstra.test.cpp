@@ -1,20 +1,19 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <descry/geodesic/dijkstra.hpp>
+#include <descry/io/read_mesh.hpp>
+#include <descry/mesh/adjacency.hpp>
 #include <functional>
 #include <numeric>
 #include <queue>
 #include <random>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <descry/geodesic/dijkstra.hpp>
-#include <descry/io/read_mesh.hpp>
-#include <descry/mesh/adjacency.hpp>
 
 #include "support/meshes.hpp"
 
@@ -161,7 +160,8 @@ TEST_SUITE("geodesic") {
   }
 
   TEST_CASE("disconnected mesh: other component is +inf and the query returns") {
-    const auto m = test::disjoint_union(test::tetrahedron(), test::tetrahedron(), {10, 0, 0});  // two components
+    const auto m =
+        test::disjoint_union(test::tetrahedron(), test::tetrahedron(), {10, 0, 0});  // two components
     const DijkstraGeodesics dj(m);
     const VertexField d = dj.distance(std::array<Index, 1>{1});
     for (Index v = 0; v < 4; ++v) CHECK(std::isfinite(d[v]));
@@ -299,8 +299,8 @@ VertexField reference(const EigenMesh& m, const std::vector<Index>& sources) {
 
 std::vector<DijkstraOptions> all_options() {
   std::vector<DijkstraOptions> out;
-  for (DijkstraHeap h : {DijkstraHeap::quaternary, DijkstraHeap::quaternary_decrease_key, DijkstraHeap::lazy_binary,
-                         DijkstraHeap::radix})
+  for (DijkstraHeap h : {DijkstraHeap::quaternary, DijkstraHeap::quaternary_decrease_key,
+                         DijkstraHeap::lazy_binary, DijkstraHeap::radix})
     for (bool reorder : {true, false}) {
       DijkstraOptions o;
       o.heap = h;
@@ -320,7 +320,8 @@ void check_tree(const EigenMesh& m, const DijkstraTree& t, const std::vector<Ind
   for (Index v = 0; v < nv; ++v) {
     const Index p = t.predecessor[v];
     const bool source = std::find(sources.begin(), sources.end(), v) != sources.end();
-    if (source) bad += (p == -1 && t.distance[v] == 0.0) ? 0 : 1;
+    if (source)
+      bad += (p == -1 && t.distance[v] == 0.0) ? 0 : 1;
     else if (std::isfinite(t.distance[v]))
       bad += (p >= 0 && t.distance[p] + edge_length(m, p, v) == t.distance[v]) ? 0 : 1;
     else

@@ -3,11 +3,10 @@
 
 #include <array>
 #include <cmath>
-#include <vector>
-
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/geodesic/distance_matrix.hpp>
 #include <descry/geodesic/fast_marching.hpp>
+#include <vector>
 
 #include "support/meshes.hpp"
 
@@ -89,7 +88,8 @@ TEST_SUITE("geodesic") {
   TEST_CASE("memory is stated and a too large request is refused before allocating") {
     CHECK(distance_matrix_bytes(0, 10) == 0);
     CHECK(distance_matrix_bytes(1000, 1000) == 8'000'000);
-    CHECK(distance_matrix_bytes(std::size_t{1} << 40, std::size_t{1} << 40) == std::numeric_limits<std::size_t>::max());
+    CHECK(distance_matrix_bytes(std::size_t{1} << 40, std::size_t{1} << 40) ==
+          std::numeric_limits<std::size_t>::max());
     const auto m = test::icosphere(2);
     const DijkstraGeodesics dj(m);
     DistanceMatrixOptions tiny;

@@ -4,12 +4,11 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
+#include <descry/geodesic/dijkstra.hpp>
+#include <descry/geodesic/fast_marching.hpp>
 #include <numeric>
 #include <random>
 #include <vector>
-
-#include <descry/geodesic/dijkstra.hpp>
-#include <descry/geodesic/fast_marching.hpp>
 
 #include "support/meshes.hpp"
 
@@ -68,7 +67,8 @@ TEST_SUITE("geodesic") {
       const int n = 10;
       const auto m = sheared_grid(n, n, shear);
       const FastMarchingGeodesics fm(m);
-      if (shear > 0) CHECK(fm.num_obtuse_corners() == 2 * n * n);  // the diagonal is the long side of both triangles
+      if (shear > 0)
+        CHECK(fm.num_obtuse_corners() == 2 * n * n);  // the diagonal is the long side of both triangles
       std::vector<Index> bottom(n + 1);
       std::iota(bottom.begin(), bottom.end(), 0);
       const VertexField d = fm.distance(bottom);
@@ -142,7 +142,8 @@ TEST_SUITE("geodesic") {
     const FastMarchingGeodesics without(m, off);
     CHECK(with.num_unfolded_corners() > 0);
     CHECK(without.num_unfolded_corners() == 0);
-    const double ew = (with.distance(s) - e).cwiseAbs().mean(), eo = (without.distance(s) - e).cwiseAbs().mean();
+    const double ew = (with.distance(s) - e).cwiseAbs().mean(),
+                 eo = (without.distance(s) - e).cwiseAbs().mean();
     MESSAGE("sheared grid mean error: unfolded ", ew, ", edges only ", eo);
     CHECK(ew < 0.5 * eo);
     CHECK((with.distance(s) - e).minCoeff() > -1e-9);  // unfolded paths are real surface paths
@@ -166,7 +167,8 @@ TEST_SUITE("geodesic") {
     // rigid motion
     EigenMesh moved = m;
     const Eigen::Matrix3d R =
-        (Eigen::AngleAxisd(0.7, Vector3::UnitX()) * Eigen::AngleAxisd(-0.4, Vector3::UnitZ())).toRotationMatrix();
+        (Eigen::AngleAxisd(0.7, Vector3::UnitX()) * Eigen::AngleAxisd(-0.4, Vector3::UnitZ()))
+            .toRotationMatrix();
     moved.V = (m.V * R.transpose()).rowwise() + Eigen::RowVector3d(1, 2, 3);
     CHECK((FastMarchingGeodesics(moved).distance(src) - full).cwiseAbs().maxCoeff() < 1e-10);
 
@@ -203,11 +205,13 @@ TEST_SUITE("geodesic") {
     const FastMarchingGeodesics fm(m);
     const std::array<Index, 2> src{0, 400};
     const VertexField both = fm.distance(src);
-    const VertexField mn = fm.distance(std::array<Index, 1>{0}).cwiseMin(fm.distance(std::array<Index, 1>{400}));
+    const VertexField mn =
+        fm.distance(std::array<Index, 1>{0}).cwiseMin(fm.distance(std::array<Index, 1>{400}));
     // Not bitwise (fronts from two sources interact in triangles where they meet), but close.
     CHECK((both - mn).cwiseAbs().maxCoeff() < 0.02);
     CHECK((both.array() <= mn.array() + 1e-12).all());
-    const double dij = fm.distance(std::array<Index, 1>{7})[300], dji = fm.distance(std::array<Index, 1>{300})[7];
+    const double dij = fm.distance(std::array<Index, 1>{7})[300],
+                 dji = fm.distance(std::array<Index, 1>{300})[7];
     CHECK(dij == doctest::Approx(dji).epsilon(0.02));
   }
 }

@@ -3,12 +3,11 @@
 
 #include <algorithm>
 #include <array>
-#include <span>
-#include <vector>
-
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/geodesic/distance_matrix.hpp>
 #include <descry/geodesic/geodesic_backend.hpp>
+#include <span>
+#include <vector>
 
 #include "support/meshes.hpp"
 
@@ -42,7 +41,9 @@ struct NoOptions {
 struct FloatDistances {
   struct Options {};
   Index vertex_count() const { return 1; }
-  Eigen::VectorXf distance(std::span<const Index>, double = infinity) const { return Eigen::VectorXf::Zero(1); }
+  Eigen::VectorXf distance(std::span<const Index>, double = infinity) const {
+    return Eigen::VectorXf::Zero(1);
+  }
 };
 }  // namespace
 

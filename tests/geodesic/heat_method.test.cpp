@@ -2,15 +2,13 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
+#include <descry/geodesic/heat_method.hpp>
 #include <numeric>
 #include <random>
 #include <thread>
 #include <vector>
-
-#include <descry/geodesic/heat_method.hpp>
 
 #include "support/meshes.hpp"
 
@@ -73,19 +71,20 @@ TEST_SUITE("geodesic") {
     const auto [mean2, max2] = sphere_errors(2, 0);
     const auto [mean3, max3] = sphere_errors(3, 0);
     const auto [mean4, max4] = sphere_errors(4, 0);
-    MESSAGE("sphere mean/max error, icosphere 2/3/4: " << mean2 << "/" << max2 << " " << mean3 << "/" << max3 << " "
-                                                         << mean4 << "/" << max4);
+    MESSAGE("sphere mean/max error, icosphere 2/3/4: " << mean2 << "/" << max2 << " " << mean3 << "/" << max3
+                                                       << " " << mean4 << "/" << max4);
     CHECK(mean3 < mean2);
     CHECK(mean4 < mean3);
     CHECK(max4 < max2);
-    CHECK(mean4 < 0.02);   // on a diameter of pi
+    CHECK(mean4 < 0.02);  // on a diameter of pi
     CHECK(max4 < 0.06);
   }
 
   TEST_CASE("plane: heat distance approaches Euclidean distance; boundary modes") {
     const double e16 = plane_error(16, HeatBoundary::average), e32 = plane_error(32, HeatBoundary::average);
     const double n32 = plane_error(32, HeatBoundary::neumann), d32 = plane_error(32, HeatBoundary::dirichlet);
-    MESSAGE("plane mean error: avg 16/32 " << e16 << " " << e32 << ", neumann " << n32 << ", dirichlet " << d32);
+    MESSAGE("plane mean error: avg 16/32 " << e16 << " " << e32 << ", neumann " << n32 << ", dirichlet "
+                                           << d32);
     CHECK(e32 < e16);
     CHECK(e32 < 0.02);
     CHECK(e32 <= n32);  // the average beats the pure Neumann solution (the paper's observation)
@@ -135,7 +134,8 @@ TEST_SUITE("geodesic") {
       d.push_back(hm.distance(s));
     }
     for (int a = 0; a < 4; ++a)
-      for (int b = a + 1; b < 4; ++b) CHECK(std::abs(d[a][pick[b]] - d[b][pick[a]]) < 0.02 * d[a][pick[b]] + 1e-3);
+      for (int b = a + 1; b < 4; ++b)
+        CHECK(std::abs(d[a][pick[b]] - d[b][pick[a]]) < 0.02 * d[a][pick[b]] + 1e-3);
     const std::vector<Index> two{pick[0], pick[2]};
     const VertexField dm = hm.distance(two);
     double worst = 0.0, mean = 0.0;
@@ -208,10 +208,12 @@ TEST_SUITE("geodesic") {
     std::shuffle(perm.begin(), perm.end(), rng);
     std::vector<Index> inv(perm.size());
     for (Index i = 0; i < n; ++i) inv[perm[i]] = i;
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 2).normalized()).toRotationMatrix();
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 2).normalized()).toRotationMatrix();
     EigenMesh q;
     q.V.resize(n, 3);
-    for (Index i = 0; i < n; ++i) q.V.row(i) = (R * m.V.row(perm[i]).transpose()).transpose() + Eigen::RowVector3d(1, 2, 3);
+    for (Index i = 0; i < n; ++i)
+      q.V.row(i) = (R * m.V.row(perm[i]).transpose()).transpose() + Eigen::RowVector3d(1, 2, 3);
     q.F = m.F;
     for (Index f = 0; f < q.F.rows(); ++f)
       for (int k = 0; k < 3; ++k) q.F(f, k) = inv[m.F(f, k)];

@@ -2,11 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <descry/histogram/rotation_distance.hpp>
 #include <numbers>
 #include <random>
 #include <utility>
-
-#include <descry/histogram/rotation_distance.hpp>
 
 #include "histogram/support.hpp"
 
@@ -51,10 +50,11 @@ void check_fast_equals_naive(std::array<Index, 3> counts, Index sub, std::mt1993
 
 /// Fast (table) and naive searches on explicit fine histograms; both must agree bit for bit.
 template <class D>
-RotationMatch check_pair(const std::vector<double>& fp, const std::vector<double>& fq, std::array<Index, 3> counts,
-                         Index sub, const D& d) {
+RotationMatch check_pair(const std::vector<double>& fp, const std::vector<double>& fq,
+                         std::array<Index, 3> counts, Index sub, const D& d) {
   const auto cp = rebin(fp, counts, sub), cq = rebin(fq, counts, sub);
-  const auto fast = rotation_distance(make_rotation_table(cp, fp, counts, sub), make_rotation_table(cq, fq, counts, sub), d);
+  const auto fast = rotation_distance(make_rotation_table(cp, fp, counts, sub),
+                                      make_rotation_table(cq, fq, counts, sub), d);
   const auto naive = rotation_distance_naive(cp, fp, fq, counts, sub, d);
   CHECK(fast.distance == naive.distance);
   CHECK(fast.shift == naive.shift);
@@ -96,12 +96,14 @@ void check_all_regimes(const D& d, std::mt19937& rng) {
   // Half-turn symmetric q: D(n) = D(n + 180) in exact arithmetic (near-ties at two shifts).
   auto h = q;
   for (Index k = 0; k < C; ++k)
-    for (Index f = F / 2; f < F; ++f) h[static_cast<std::size_t>(k) * F + f] = h[static_cast<std::size_t>(k) * F + f - F / 2];
+    for (Index f = F / 2; f < F; ++f)
+      h[static_cast<std::size_t>(k) * F + f] = h[static_cast<std::size_t>(k) * F + f - F / 2];
   check_pair(p, h, c, S, d);
   // p a rotated copy of h, plus a little noise: the minimum is near-tied between two shifts.
   std::vector<double> r(n);
   for (Index k = 0; k < C; ++k)
-    for (Index f = 0; f < F; ++f) r[static_cast<std::size_t>(k) * F + (f + 77) % F] = h[static_cast<std::size_t>(k) * F + f];
+    for (Index f = 0; f < F; ++f)
+      r[static_cast<std::size_t>(k) * F + (f + 77) % F] = h[static_cast<std::size_t>(k) * F + f];
   for (std::size_t i = 0; i < n; i += 97) r[i] *= 1.001;
   const auto m = check_pair(r, h, c, S, d);
   CHECK((m.shift == 77 || m.shift == 77 + 180));
@@ -131,7 +133,8 @@ TEST_SUITE("histogram") {
     check_pair(a, b, c, 5, L1Distance{});
     // Odd coarse counts (rows padded to whole vectors) and one fine bin per coarse bin.
     check_pair(random_hist(7 * 3 * 9 * 4, rng), random_hist(7 * 3 * 9 * 4, rng), {7, 3, 9}, 4, L1Distance{});
-    check_pair(random_hist(2 * 5 * 13, rng), random_hist(2 * 5 * 13, rng), {2, 5, 13}, 1, IntersectionDistance{});
+    check_pair(random_hist(2 * 5 * 13, rng), random_hist(2 * 5 * 13, rng), {2, 5, 13}, 1,
+               IntersectionDistance{});
   }
 
   TEST_CASE("the 8-bit stage: saturated bytes, rounding half-points, other masses, ties within its error") {
@@ -153,7 +156,8 @@ TEST_SUITE("histogram") {
         if (U(rng) < 0.4) continue;
         const double amp = U(rng), mu = 2 * std::numbers::pi * U(rng);
         for (Index f = 0; f < F; ++f)
-          total += h[static_cast<std::size_t>(k) * F + f] = amp * std::exp(4.0 * std::cos(2 * std::numbers::pi * f / F - mu));
+          total += h[static_cast<std::size_t>(k) * F + f] =
+              amp * std::exp(4.0 * std::cos(2 * std::numbers::pi * f / F - mu));
       }
       for (auto& x : h) x /= total;
       return h;
@@ -161,7 +165,8 @@ TEST_SUITE("histogram") {
     auto rotate = [&](const std::vector<double>& h, Index by) {
       std::vector<double> r(n);
       for (Index k = 0; k < C; ++k)
-        for (Index f = 0; f < F; ++f) r[static_cast<std::size_t>(k) * F + (f + by) % F] = h[static_cast<std::size_t>(k) * F + f];
+        for (Index f = 0; f < F; ++f)
+          r[static_cast<std::size_t>(k) * F + (f + by) % F] = h[static_cast<std::size_t>(k) * F + f];
       return r;
     };
     const auto p = bumps(), q = bumps();
@@ -281,8 +286,8 @@ TEST_SUITE("histogram") {
     for (double v : fq) REQUIRE(v >= 0.0);
     const auto cp = rebin(fp, c, S), cq = rebin(fq, c, S);
     const auto tp = make_rotation_table(cp, fp, c, S), tq = make_rotation_table(cq, fq, c, S);
-    REQUIRE(tq.cache.scale16 == 1.0 / u);        // q's values are whole words
-    REQUIRE(tp.cache.scale16 == 32.0 / u);       // p's words are shifted by 5 bits
+    REQUIRE(tq.cache.scale16 == 1.0 / u);   // q's values are whole words
+    REQUIRE(tp.cache.scale16 == 32.0 / u);  // p's words are shifted by 5 bits
     const auto fast = rotation_distance(tp, tq);
     const auto naive = rotation_distance_naive(cp, fp, fq, c, S);
     CHECK(naive.shift % S >= 9);
@@ -362,7 +367,8 @@ TEST_SUITE("histogram") {
       const double eps = 0.01 * (1 + t);
       for (Index k = 0; k < C; ++k) {
         const double base = U(rng) < 0.4 ? 0.0 : U(rng);
-        for (Index f = 0; f < F; ++f) total += q[static_cast<std::size_t>(k) * F + f] = base * (1.0 + eps * (U(rng) - 0.5));
+        for (Index f = 0; f < F; ++f)
+          total += q[static_cast<std::size_t>(k) * F + f] = base * (1.0 + eps * (U(rng) - 0.5));
       }
       for (auto& x : q) x /= total;
       const auto p = bumps(2.0 + t);
@@ -394,9 +400,11 @@ TEST_SUITE("histogram") {
     o.grid.placement = GridPlacement::fixed_cell;
     o.grid.cell_size = 0.03;
     const auto fig = shape_histogram(test::figure(), SphericalBinning{}, o);
-    const auto ball = shape_histogram(test::translated(test::icosphere(3, 0.5), {0, 0, 1}), SphericalBinning{}, o);
+    const auto ball =
+        shape_histogram(test::translated(test::icosphere(3, 0.5), {0, 0, 1}), SphericalBinning{}, o);
     const Eigen::Matrix3d tip = Eigen::AngleAxisd(1.2, Vector3::UnitX()).toRotationMatrix();
-    const auto tipped = shape_histogram(test::translated(test::rotated(test::figure(), tip), {0, 0, 1}), SphericalBinning{}, o);
+    const auto tipped = shape_histogram(test::translated(test::rotated(test::figure(), tip), {0, 0, 1}),
+                                        SphericalBinning{}, o);
     for (const auto* a : {&fig, &ball, &tipped})
       for (const auto* b : {&fig, &ball, &tipped}) {
         if (a == b) continue;
@@ -501,7 +509,8 @@ TEST_SUITE("histogram") {
     const std::array<Index, 3> c{2, 3, 4};
     const auto f = random_hist(72, rng), g = random_hist(72, rng);
     const auto cf = rebin(f, c, 3), cg = rebin(g, c, 3);
-    const auto fast = rotation_distance(make_rotation_table(cf, f, c, 3), make_rotation_table(cg, g, c, 3), Linf{});
+    const auto fast =
+        rotation_distance(make_rotation_table(cf, f, c, 3), make_rotation_table(cg, g, c, 3), Linf{});
     const auto naive = rotation_distance_naive(cf, f, g, c, 3, Linf{});
     CHECK(fast.distance == naive.distance);
     CHECK(fast.shift == naive.shift);
@@ -551,7 +560,8 @@ std::vector<double> bump_hist(Index cells, Index fine, double kappa, std::mt1993
     if (U(rng) < 0.4 && k > 0) continue;
     const double amp = U(rng), mu = 2 * std::numbers::pi * U(rng);
     for (Index f = 0; f < fine; ++f)
-      total += h[static_cast<std::size_t>(k) * fine + f] = amp * std::exp(kappa * std::cos(2 * std::numbers::pi * f / fine - mu));
+      total += h[static_cast<std::size_t>(k) * fine + f] =
+          amp * std::exp(kappa * std::cos(2 * std::numbers::pi * f / fine - mu));
   }
   for (auto& x : h) x /= total;
   return h;
@@ -590,7 +600,8 @@ TEST_SUITE("histogram") {
 }
 
 TEST_SUITE("histogram") {
-  TEST_CASE("byte windows from p's side: values on the window edges and half-points, spikes, q shifted by k bits") {
+  TEST_CASE(
+      "byte windows from p's side: values on the window edges and half-points, spikes, q shifted by k bits") {
     // Built on the grids exactly: p's coarse values are (b_c + j) 2^-19 (j in 0..255, so p's own
     // scale is 2^19 and its window of cell c starts at b_c), q's are whole words w 2^-(19+k) (its
     // largest value 30000 words: q's word scale 2^(19+k), k bits finer than p's bytes). q takes
@@ -613,13 +624,27 @@ TEST_SUITE("histogram") {
           const long bk = long(b) << k;
           long w = 0;
           switch ((ph + cell) % 8) {
-            case 0: w = bk; break;                                         // p's lower edge
-            case 1: w = std::min(30000L, bk + (255L << k)); break;         // upper edge
-            case 2: w = bk + (37L << k) + (k > 0 ? 1L << (k - 1) : 0); break;  // a half-point
-            case 3: w = std::max(0L, bk - 1 - W(rng)); break;              // below
-            case 4: w = 30000; break;                                      // far above (q's largest)
-            case 5: w = 0; break;
-            default: w = std::min(30000L, bk + (long(J(rng)) << k) + (W(rng) % (1L << k))); break;
+            case 0:
+              w = bk;
+              break;  // p's lower edge
+            case 1:
+              w = std::min(30000L, bk + (255L << k));
+              break;  // upper edge
+            case 2:
+              w = bk + (37L << k) + (k > 0 ? 1L << (k - 1) : 0);
+              break;  // a half-point
+            case 3:
+              w = std::max(0L, bk - 1 - W(rng));
+              break;  // below
+            case 4:
+              w = 30000;
+              break;  // far above (q's largest)
+            case 5:
+              w = 0;
+              break;
+            default:
+              w = std::min(30000L, bk + (long(J(rng)) << k) + (W(rng) % (1L << k)));
+              break;
           }
           fq[cell * F + ph * S] = double(std::min(w, 30000L)) * uq;
         }
@@ -633,7 +658,8 @@ TEST_SUITE("histogram") {
       CAPTURE(k);
       REQUIRE(tp.cache.own_scale8 == 1.0 / up);
       REQUIRE(tq.cache.scale16 == 1.0 / uq);
-      if (k < 8) CHECK(tp.cache.own_scale8 >= 16.0 * tq.cache.scale8);  // p's windows first (k = 9: not usable)
+      if (k < 8)
+        CHECK(tp.cache.own_scale8 >= 16.0 * tq.cache.scale8);  // p's windows first (k = 9: not usable)
       check_pair(fp, fq, c, S, L1Distance{});
       check_pair(fp, fq, c, S, IntersectionDistance{});
       check_pair(fq, fp, c, S, L1Distance{});
@@ -669,7 +695,8 @@ TEST_SUITE("histogram") {
   }
 
 #ifdef DESCRY_HISTOGRAM_SAD
-  TEST_CASE("re-quantising q's words into p's byte windows: vector and scalar kernels against the definition") {
+  TEST_CASE(
+      "re-quantising q's words into p's byte windows: vector and scalar kernels against the definition") {
     std::mt19937 rng(9);
     std::uniform_int_distribution<int> U(0, 32767), B(0, 255);
     for (int k = 0; k <= 8; ++k)
@@ -679,13 +706,15 @@ TEST_SUITE("histogram") {
         std::vector<std::uint16_t> w(rows * wpitch + 16), base(row_words), mask(row_words);
         for (auto& x : w) x = static_cast<std::uint16_t>(trial == 3 ? (U(rng) >> 4) : U(rng));
         for (std::size_t i = 0; i < row_words; ++i) {
-          base[i] = static_cast<std::uint16_t>(std::min(32767L, long(B(rng) * 97 % 32768 >> (k / 2)) << (k / 2)));
+          base[i] =
+              static_cast<std::uint16_t>(std::min(32767L, long(B(rng) * 97 % 32768 >> (k / 2)) << (k / 2)));
           mask[i] = i % 7 == 6 ? 0 : 0xffff;
         }
         // Words on the window edges and on half-points.
         w[0] = base[0];
         w[1] = static_cast<std::uint16_t>(std::min(32767L, long(base[1]) + (255L << k)));
-        w[2] = static_cast<std::uint16_t>(std::min(32767L, long(base[2]) + (3L << k) + (k ? 1L << (k - 1) : 0)));
+        w[2] =
+            static_cast<std::uint16_t>(std::min(32767L, long(base[2]) + (3L << k) + (k ? 1L << (k - 1) : 0)));
         std::uint64_t ex_ref = 0, er_ref = 0;
         std::vector<std::uint8_t> ref(rows * dpitch + row_words, 0), got = ref, scal = ref;
         for (Index r = 0; r < rows; ++r)
@@ -700,9 +729,10 @@ TEST_SUITE("histogram") {
         // Rows are written in increasing order, each over the previous one's tail: compare the
         // bytes every row keeps (the last row's in full).
         std::uint64_t ex = 0, er = 0, ex_s = 0, er_s = 0;
-        detail::requantise_words(w.data(), wpitch, rows, row_words, base.data(), mask.data(), k, got.data(), dpitch, &ex, &er);
-        detail::requantise_words_scalar(w.data(), wpitch, rows, row_words, base.data(), mask.data(), k, scal.data(), dpitch,
-                                        &ex_s, &er_s);
+        detail::requantise_words(w.data(), wpitch, rows, row_words, base.data(), mask.data(), k, got.data(),
+                                 dpitch, &ex, &er);
+        detail::requantise_words_scalar(w.data(), wpitch, rows, row_words, base.data(), mask.data(), k,
+                                        scal.data(), dpitch, &ex_s, &er_s);
         CHECK(ex == ex_ref);
         CHECK(er == er_ref);
         CHECK(ex_s == ex_ref);
@@ -727,8 +757,8 @@ namespace {
 /// both classes get the same sum there); values in units u. With
 /// wide > 0, cell 2 alternates 0 and `wide` over the blocks (the complement takes it too): q's
 /// byte windows coarse.
-std::vector<double> two_class_q(const std::vector<double>& a, const std::vector<double>& b, double K, double u,
-                                Index cells, double wide = 0.0) {
+std::vector<double> two_class_q(const std::vector<double>& a, const std::vector<double>& b, double K,
+                                double u, Index cells, double wide = 0.0) {
   const Index N = 20, S = 18, F = 360;
   std::vector<double> A(N), B(N);
   B[0] = 40;
@@ -767,7 +797,9 @@ TEST_SUITE("histogram") {
       const auto cp = rebin(fp, c, S), cq = rebin(fq, c, S);
       const auto tp = make_rotation_table(cp, fp, c, S), tq = make_rotation_table(cq, fq, c, S);
       REQUIRE(tq.cache.scale16 == 1.0 / u);
-      REQUIRE(std::ilogb(tq.cache.scale16) - std::min(std::ilogb(tp.cache.own_scale8), std::ilogb(tq.cache.scale16)) == k);
+      REQUIRE(std::ilogb(tq.cache.scale16) -
+                  std::min(std::ilogb(tp.cache.own_scale8), std::ilogb(tq.cache.scale16)) ==
+              k);
       REQUIRE(tp.cache.own_scale8 >= 16.0 * tq.cache.scale8);  // p's windows first
       const auto naive = rotation_distance_naive(cp, fp, fq, c, S);
       CHECK(naive.shift == 9);

@@ -2,11 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <random>
-
 #include <descry/histogram/binning.hpp>
 #include <descry/histogram/rotation_distance.hpp>
 #include <descry/histogram/shape_histogram.hpp>
+#include <random>
 
 #include "histogram/support.hpp"
 
@@ -42,7 +41,8 @@ TEST_SUITE("histogram") {
     CHECK(a.coarse == b.coarse);
     CHECK(a.overflow == b.overflow);
     const auto c = shape_histogram(vox, CylindricalBinning(4, 6, 12, 0.6, -1.0, 1.0), o);
-    const auto d = shape_histogram(vox, PointOnly<CylindricalBinning>{CylindricalBinning(4, 6, 12, 0.6, -1.0, 1.0)}, o);
+    const auto d =
+        shape_histogram(vox, PointOnly<CylindricalBinning>{CylindricalBinning(4, 6, 12, 0.6, -1.0, 1.0)}, o);
     CHECK(c.fine == d.fine);
     CHECK(c.overflow == d.overflow);
     CHECK(c.overflow > 0);

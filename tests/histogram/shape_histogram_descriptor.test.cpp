@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <sstream>
-
 #include <descry/histogram/shape_histogram_descriptor.hpp>
+#include <sstream>
 
 #include "histogram/support.hpp"
 
@@ -87,7 +86,8 @@ TEST_SUITE("histogram") {
       p.binning = k;
       const ShapeHistogramDescriptor e(p);
       const auto v = e.extract(test::figure());
-      CHECK(v.counts == (k == BinningKind::shell ? std::array<Index, 3>{5, 1, 1} : std::array<Index, 3>{1, 10, 20}));
+      CHECK(v.counts ==
+            (k == BinningKind::shell ? std::array<Index, 3>{5, 1, 1} : std::array<Index, 3>{1, 10, 20}));
       CHECK(e.dissimilarity(v, v) == 0.0);
     }
     ShapeHistogramDescriptorOptions bad;
@@ -128,7 +128,9 @@ struct MaxishDistance {
 static_assert(HistogramDistance<MaxishDistance> && !MergeBoundedDistance<MaxishDistance>);
 
 template <class D>
-concept has_lower_bound = requires(const D& d, const ShapeHistogramValue& v) { d.lower_bound(v, v); };
+concept has_lower_bound = requires(const D& d, const ShapeHistogramValue& v) {
+  d.lower_bound(v, v);
+};
 }  // namespace
 
 TEST_SUITE("histogram") {

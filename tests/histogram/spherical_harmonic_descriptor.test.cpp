@@ -8,9 +8,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <descry/registry/builtin_descriptors.hpp>
 #include <descry/histogram/spherical_harmonic_descriptor.hpp>
 #include <descry/io/read_mesh.hpp>
+#include <descry/registry/builtin_descriptors.hpp>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -164,7 +164,9 @@ TEST_SUITE("histogram") {
     };
     bad([](auto& o) { o.radii = 0; });
     bad([](auto& o) { o.bands = 0; });
-    bad([](auto& o) { o.bands = 129; });  // beyond the descriptor's cap (the transform's tables grow as bands^2)
+    bad([](auto& o) {
+      o.bands = 129;
+    });  // beyond the descriptor's cap (the transform's tables grow as bands^2)
     bad([](auto& o) { o.azimuths = 1025; });
     bad([](auto& o) { o.r_max = -1; });
     bad([](auto& o) { o.smoothing = NAN; });

@@ -1,7 +1,6 @@
 // Built against the *installed* descry: proves the package config, include paths and
 // dependencies work from outside the source tree.
 #include <descry/descry.hpp>
-
 #include <iostream>
 
 int main() {

@@ -5,15 +5,14 @@
 
 #include <cctype>
 #include <cstring>
-#include <limits>
-#include <random>
-#include <sstream>
-#include <string>
-
 #include <descry/io/read_mesh.hpp>
 #include <descry/io/write_mesh.hpp>
 #include <descry/mesh/measures.hpp>
 #include <descry/mesh/validate.hpp>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
 
 #include "support/io_files.hpp"
 
@@ -47,7 +46,8 @@ TEST_SUITE("io") {
       expect(std::string("empty") + ext, "", "", "file is empty");
     }
     std::filesystem::create_directories(test::scratch_dir() / "dir.off");
-    CHECK_THROWS_WITH_AS(read_mesh(test::scratch_dir() / "dir.off"), doctest::Contains("is a directory"), IoError);
+    CHECK_THROWS_WITH_AS(read_mesh(test::scratch_dir() / "dir.off"), doctest::Contains("is a directory"),
+                         IoError);
     expect("mesh.xyz", tet_off, "", "unknown mesh extension '.xyz'");
     expect("noext", tet_off, "", "unknown mesh extension ''");
     CHECK_THROWS_WITH_AS(write_mesh(test::scratch_dir() / "out.stl", test::tetrahedron()),
@@ -96,7 +96,8 @@ TEST_SUITE("io") {
         }
       };
       const std::size_t header = s.parse == parse_ply ? s.bytes.find("end_header") + 11 : 0;
-      for (std::size_t n = 0; n < s.bytes.size(); ++n) attempt(s.bytes.substr(0, n), s.counted_binary && n >= header);
+      for (std::size_t n = 0; n < s.bytes.size(); ++n)
+        attempt(s.bytes.substr(0, n), s.counted_binary && n >= header);
       for (int trial = 0; trial < 300; ++trial) {
         std::string b = s.bytes;
         const int flips = 1 + static_cast<int>(rng() % 4);

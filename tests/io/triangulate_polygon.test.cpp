@@ -6,13 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <descry/io/read_off.hpp>
+#include <descry/io/triangulate_polygon.hpp>
 #include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <descry/io/read_off.hpp>
-#include <descry/io/triangulate_polygon.hpp>
 
 using namespace descry;
 
@@ -40,7 +39,8 @@ TEST_SUITE("io") {
       const std::vector<Vector3> p = star(n);
       std::vector<Index> poly(n), out;
       for (std::size_t i = 0; i < n; ++i) poly[i] = static_cast<Index>(i);
-      triangulate_polygon(poly, [&](Index i) { return p[static_cast<std::size_t>(i)]; }, out);
+      triangulate_polygon(
+          poly, [&](Index i) { return p[static_cast<std::size_t>(i)]; }, out);
       REQUIRE(out.size() == 3 * (n - 2));
       if (n <= max_ear_clipping_corners) {  // ear clipping: the star's area exactly, all CCW
         double area = 0, shoelace = 0;
@@ -50,7 +50,8 @@ TEST_SUITE("io") {
           CHECK(z > 0);
           area += z / 2;
         }
-        for (std::size_t i = 0; i < n; ++i) shoelace += p[i].x() * p[(i + 1) % n].y() - p[(i + 1) % n].x() * p[i].y();
+        for (std::size_t i = 0; i < n; ++i)
+          shoelace += p[i].x() * p[(i + 1) % n].y() - p[(i + 1) % n].x() * p[i].y();
         CHECK(area == doctest::Approx(shoelace / 2).epsilon(1e-12));
       }
     }
@@ -95,7 +96,8 @@ TEST_SUITE("io") {
     m.V << 0, 0, 0, 2, 0, 0, 2, 1, 0, 1, 1, 0, 1, 2, 0, 0, 2, 0;
     std::vector<Index> tris;
     const std::vector<Index> poly{3, 4, 5, 0, 1, 2};  // starts at the reflex corner
-    triangulate_polygon(poly, [&](Index i) -> Vector3 { return m.V.row(i).transpose(); }, tris);
+    triangulate_polygon(
+        poly, [&](Index i) -> Vector3 { return m.V.row(i).transpose(); }, tris);
     REQUIRE(tris.size() == 12);
     double area = 0;
     for (std::size_t t = 0; t < 4; ++t) {
@@ -108,8 +110,9 @@ TEST_SUITE("io") {
     // Collinear polygon: fan, still n - 2 triangles, no hang.
     m.V << 0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0, 4, 0, 0, 5, 0, 0;
     tris.clear();
-    triangulate_polygon(std::vector<Index>{0, 1, 2, 3, 4, 5}, [&](Index i) -> Vector3 { return m.V.row(i).transpose(); },
-                        tris);
+    triangulate_polygon(
+        std::vector<Index>{0, 1, 2, 3, 4, 5}, [&](Index i) -> Vector3 { return m.V.row(i).transpose(); },
+        tris);
     CHECK(tris.size() == 12);
   }
 }

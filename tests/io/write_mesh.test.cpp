@@ -3,13 +3,12 @@
 #include <doctest/doctest.h>
 
 #include <cstring>
+#include <descry/io/read_mesh.hpp>
+#include <descry/io/write_mesh.hpp>
 #include <limits>
 #include <random>
 #include <sstream>
 #include <string>
-
-#include <descry/io/read_mesh.hpp>
-#include <descry/io/write_mesh.hpp>
 
 #include "support/io_files.hpp"
 
@@ -25,7 +24,8 @@ TEST_SUITE("io") {
       write_mesh(p, m);
       check_same(m, read_mesh(p));
     }
-    for (const PlyEncoding enc : {PlyEncoding::ascii, PlyEncoding::binary_little_endian, PlyEncoding::binary_big_endian}) {
+    for (const PlyEncoding enc :
+         {PlyEncoding::ascii, PlyEncoding::binary_little_endian, PlyEncoding::binary_big_endian}) {
       const auto p = test::scratch_dir() / "rt_enc.ply";
       write_mesh(p, m, {.ply_encoding = enc});
       check_same(m, read_mesh(p));

@@ -2,12 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Dense>
-
 #include <cmath>
-#include <random>
-
 #include <descry/linalg/cotan_laplacian.hpp>
 #include <descry/linalg/mass_matrix.hpp>
+#include <random>
 
 #include "support/meshes.hpp"
 
@@ -95,14 +93,14 @@ TEST_SUITE("linalg") {
     // three vertices coincide with each other.
     EigenMesh m;
     m.V.resize(9, 3);
-    m.V << 0, 0, 0,  //
-        1, 0, 0,     //
-        0, 1, 0,     //
-        2, 0, 0,     // collinear with 0 and 1
+    m.V << 0, 0, 0,   //
+        1, 0, 0,      //
+        0, 1, 0,      //
+        2, 0, 0,      // collinear with 0 and 1
         1e-13, 1, 0,  // needle with 0 and 2
-        5, 5, 5,     //
-        5, 5, 5,     // coincident with 5
-        5, 5, 5,     // coincident with 5
+        5, 5, 5,      //
+        5, 5, 5,      // coincident with 5
+        5, 5, 5,      // coincident with 5
         -1, -1, 0;
     m.F.resize(6, 3);
     m.F << 0, 1, 2,  //
@@ -141,8 +139,8 @@ TEST_SUITE("linalg") {
     for (int k = 0; k < plain.C.outerSize(); ++k)
       for (Eigen::SparseMatrix<double>::InnerIterator it(plain.C, k); it; ++it)
         if (it.row() != it.col() && it.value() > 1e-12) ++negative_plain;
-    CHECK(negative_plain > 0);       // the jittered grid has non-Delaunay edges ...
-    CHECK(negative_delaunay == 0);   // ... which the flips remove (c_ij >= 0 everywhere)
+    CHECK(negative_plain > 0);      // the jittered grid has non-Delaunay edges ...
+    CHECK(negative_delaunay == 0);  // ... which the flips remove (c_ij >= 0 everywhere)
     CHECK(asymmetry(r.C) < 1e-13);
     CHECK(max_row_sum(r.C) < 1e-12);
     // A planar mesh stays planar intrinsically: linear functions keep their exact energy.
@@ -155,7 +153,8 @@ TEST_SUITE("linalg") {
     CHECK((rs.C - cotan_laplacian(s)).norm() < 1e-10 * rs.C.norm());
   }
 
-  TEST_CASE("cotan Laplacian: direct assembly equals summed triplets (boundary, unreferenced vertex, intrinsic)") {
+  TEST_CASE(
+      "cotan Laplacian: direct assembly equals summed triplets (boundary, unreferenced vertex, intrinsic)") {
     auto m = test::grid(7, 5);
     m.V.conservativeResize(m.V.rows() + 1, 3);
     m.V.row(m.V.rows() - 1) << 9.0, 9.0, 1.0;  // in no face: an empty column

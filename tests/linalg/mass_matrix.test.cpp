@@ -2,7 +2,6 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-
 #include <descry/linalg/mass_matrix.hpp>
 
 #include "support/meshes.hpp"
@@ -23,7 +22,8 @@ TEST_SUITE("linalg") {
     double area = 0.0;
     for (Index f = 0; f < num_faces(s); ++f) {
       const auto t = face(s, f);
-      area += 0.5 * (position(s, t[1]) - position(s, t[0])).cross(position(s, t[2]) - position(s, t[0])).norm();
+      area +=
+          0.5 * (position(s, t[1]) - position(s, t[0])).cross(position(s, t[2]) - position(s, t[0])).norm();
     }
     CHECK(vertex_areas(s).sum() == doctest::Approx(area).epsilon(1e-13));
     CHECK(vertex_areas(s, {.type = MassType::barycentric}).sum() == doctest::Approx(area).epsilon(1e-13));

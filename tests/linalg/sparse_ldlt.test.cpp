@@ -2,12 +2,11 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
-#include <thread>
-#include <vector>
-
 #include <descry/linalg/cotan_laplacian.hpp>
 #include <descry/linalg/mass_matrix.hpp>
 #include <descry/linalg/sparse_ldlt.hpp>
+#include <thread>
+#include <vector>
 
 #include "support/meshes.hpp"
 
@@ -49,11 +48,14 @@ TEST_SUITE("linalg") {
     CHECK((x - amd.solve(b)).norm() < 1e-9 * x.norm());
     // The predicted fill is exact; the chosen ordering is never worse than either candidate.
     CHECK(ldlt_fill(A, P).first == doctest::Approx(static_cast<double>(nd.factor_nonzeros())));
-    CHECK(ldlt_fill(A, amd_ordering(A)).first == doctest::Approx(static_cast<double>(amd.matrixL().nestedExpression().nonZeros())));
+    CHECK(ldlt_fill(A, amd_ordering(A)).first ==
+          doctest::Approx(static_cast<double>(amd.matrixL().nestedExpression().nonZeros())));
     const auto best = fill_reducing_ordering(A, m.V, FillOrdering::automatic, LdltBackend::eigen);
-    CHECK(ldlt_fill(A, best).second <= std::min(ldlt_fill(A, P).second, ldlt_fill(A, amd_ordering(A)).second) * (1 + 1e-12) + 1.0);
+    CHECK(ldlt_fill(A, best).second <=
+          std::min(ldlt_fill(A, P).second, ldlt_fill(A, amd_ordering(A)).second) * (1 + 1e-12) + 1.0);
     // Fill is compared on large meshes in bench/bench_spectral.cpp (on a mesh this small AMD wins).
-    MESSAGE("fill: nested dissection " << nd.factor_nonzeros() << ", AMD " << amd.matrixL().nestedExpression().nonZeros());
+    MESSAGE("fill: nested dissection " << nd.factor_nonzeros() << ", AMD "
+                                       << amd.matrixL().nestedExpression().nonZeros());
     // A singular matrix is reported.
     Eigen::SparseMatrix<double> Z(3, 3);
     Z.insert(0, 0) = 1.0;
@@ -78,7 +80,8 @@ TEST_SUITE("linalg") {
     CHECK(s.backend() == LdltBackend::supernodal);
     CHECK(s.symbolic() != nullptr);
     CHECK_FALSE(SparseLdlt(A, amd_ordering(A), "t", LdltBackend::eigen).parallel_solve_available());
-    if (!cholmod_available) CHECK_THROWS_AS(SparseLdlt(A, amd_ordering(A), "t", LdltBackend::cholmod), InvalidArgument);
+    if (!cholmod_available)
+      CHECK_THROWS_AS(SparseLdlt(A, amd_ordering(A), "t", LdltBackend::cholmod), InvalidArgument);
   }
 
   TEST_CASE("SparseLdlt: CHOLMOD and Eigen give the same solution and the same fill for one ordering") {
@@ -176,7 +179,8 @@ TEST_SUITE("linalg") {
 }
 
 TEST_SUITE("linalg") {
-  TEST_CASE("analyse_ordering: the predicted factor size is exact; an analysed ordering factors like a plain one") {
+  TEST_CASE(
+      "analyse_ordering: the predicted factor size is exact; an analysed ordering factors like a plain one") {
     const auto m = test::torus(48, 20);
     const auto C = cotan_laplacian(m);
     const auto a = vertex_areas(m);
@@ -196,7 +200,8 @@ TEST_SUITE("linalg") {
         // Without a reason to try nested dissection, automatic is AMD.
         if (how == FillOrdering::automatic && o.flops_per_entry() >= 0.0 &&
             o.flops_per_entry() < kNestedDissectionMinFlopsPerEntry)
-          CHECK(fill.first == doctest::Approx(ldlt_fill(A, analyse_ordering(A, m.V, FillOrdering::amd, backend).P).first));
+          CHECK(fill.first ==
+                doctest::Approx(ldlt_fill(A, analyse_ordering(A, m.V, FillOrdering::amd, backend).P).first));
         const SparseLdlt s(A, o, "t", backend);
         CHECK(s.backend() == resolve_backend(backend));
         const Eigen::VectorXd x = s.solve(b);

@@ -362,7 +362,8 @@ std::vector<int> etree(const Eigen::SparseMatrix<double>& A, const std::vector<i
 const descry::SupernodalAmalgamation kNoRelax{{0, 0, 0}, {0.0, 0.0, 0.0}};
 
 // The fundamental supernodes of A in its own order (its elimination tree post-ordered already).
-descry::detail::FundamentalSupernodes fundamental(const Eigen::SparseMatrix<double>& A, std::vector<int>& par) {
+descry::detail::FundamentalSupernodes fundamental(const Eigen::SparseMatrix<double>& A,
+                                                  std::vector<int>& par) {
   const int n = static_cast<int>(A.rows());
   const std::vector<int> pos = identity_positions(n);
   const auto rows = descry::detail::permuted_lower_rows(A, pos.data());
@@ -415,7 +416,7 @@ TEST_SUITE("linalg") {
     CHECK(K.ptr == std::vector<int>{0, 0, 0, 0, 1, 4});
     CHECK(K.idx == std::vector<int>{1, 0, 2, 3});
     CHECK(detail::tree_postorder({-1, 0, -1, 2}) == std::vector<int>{1, 0, 3, 2});  // a forest
-    CHECK(detail::tree_postorder({1, 2, 3, -1}) == std::vector<int>{0, 1, 2, 3});  // a path
+    CHECK(detail::tree_postorder({1, 2, 3, -1}) == std::vector<int>{0, 1, 2, 3});   // a path
     CHECK(detail::tree_postorder({}).empty());
   }
 

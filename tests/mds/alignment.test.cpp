@@ -1,14 +1,13 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <descry/mds/alignment.hpp>
 #include <numbers>
 #include <numeric>
 #include <random>
 #include <sstream>
-
-#include <Eigen/Geometry>
-#include <descry/mds/alignment.hpp>
 
 #include "support/mds.hpp"
 #include "support/meshes.hpp"
@@ -21,7 +20,8 @@ TEST_SUITE("mds") {
     std::mt19937 rng(3);
     const PointMatrix X = random_points(300, rng);
     const Eigen::Matrix3d R =
-        (Eigen::AngleAxisd(0.9, Vector3(1, 2, 3).normalized()) * Eigen::AngleAxisd(2.0, Vector3::UnitZ())).toRotationMatrix();
+        (Eigen::AngleAxisd(0.9, Vector3(1, 2, 3).normalized()) * Eigen::AngleAxisd(2.0, Vector3::UnitZ()))
+            .toRotationMatrix();
     for (bool reflect : {false, true}) {
       PointMatrix Y = (X * R.transpose()).rowwise() + Eigen::RowVector3d(5, -3, 2);
       if (reflect) Y.col(1) = -Y.col(1);
@@ -60,14 +60,17 @@ TEST_SUITE("mds") {
     for (int i = 0; i < 60; ++i) C.row(i) << 1 + N(rng), N(rng), 0.5 * N(rng);
     PointMatrix X(180, 3);
     for (int k = 0; k < 3; ++k)
-      X.middleRows(60 * k, 60) = C * Eigen::AngleAxisd(2 * k * std::numbers::pi / 3, Vector3::UnitZ()).toRotationMatrix().transpose();
+      X.middleRows(60 * k, 60) =
+          C *
+          Eigen::AngleAxisd(2 * k * std::numbers::pi / 3, Vector3::UnitZ()).toRotationMatrix().transpose();
     const PointMatrix Y = X * Eigen::AngleAxisd(0.3, Vector3::UnitZ()).toRotationMatrix().transpose();
     const double pca = aligned_distance(X, Y).distance;
     AlignmentOptions icp;
     icp.method = AlignmentMethod::principal_axes_icp;
     icp.icp_iterations = 100;
     const AlignedDistance r = aligned_distance(X, Y, icp);
-    MESSAGE("principal axes only ", pca, ", with ICP ", r.distance, " after ", r.icp_iterations, " iterations");
+    MESSAGE("principal axes only ", pca, ", with ICP ", r.distance, " after ", r.icp_iterations,
+            " iterations");
     CHECK(r.icp_iterations > 1);
     CHECK(r.distance < 1e-6);
     CHECK(r.distance < 0.01 * pca);

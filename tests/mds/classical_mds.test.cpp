@@ -1,16 +1,15 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <descry/geodesic/dijkstra.hpp>
+#include <descry/geodesic/distance_matrix.hpp>
+#include <descry/mds/classical_mds.hpp>
 #include <numbers>
 #include <numeric>
 #include <random>
 #include <sstream>
-
-#include <Eigen/Geometry>
-#include <descry/geodesic/dijkstra.hpp>
-#include <descry/geodesic/distance_matrix.hpp>
-#include <descry/mds/classical_mds.hpp>
 
 #include "support/mds.hpp"
 #include "support/meshes.hpp"

@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <descry/geodesic/dijkstra.hpp>
+#include <descry/mds/farthest_point_sampling.hpp>
 #include <numbers>
 #include <numeric>
 #include <random>
 #include <sstream>
-
-#include <Eigen/Geometry>
-#include <descry/geodesic/dijkstra.hpp>
-#include <descry/mds/farthest_point_sampling.hpp>
 
 #include "support/mds.hpp"
 #include "support/meshes.hpp"
@@ -25,7 +24,8 @@ TEST_SUITE("mds") {
     REQUIRE(r.samples.size() == 12);
     CHECK(r.samples[0] == 0);
     CHECK(r.samples[1] == 120);  // the opposite corner: 10 sqrt2 cells along the diagonals, the others 10
-    for (std::size_t k = 1; k < r.covering_radius.size(); ++k) CHECK(r.covering_radius[k] <= r.covering_radius[k - 1]);
+    for (std::size_t k = 1; k < r.covering_radius.size(); ++k)
+      CHECK(r.covering_radius[k] <= r.covering_radius[k - 1]);
     CHECK(r.distance.maxCoeff() == doctest::Approx(r.covering_radius.back()));
     // every vertex is within the covering radius of a sample, exactly as brute force says
     VertexField mn = VertexField::Constant(dj.num_vertices(), infinity);

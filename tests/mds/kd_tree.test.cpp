@@ -1,14 +1,13 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <descry/mds/kd_tree.hpp>
 #include <numbers>
 #include <numeric>
 #include <random>
 #include <sstream>
-
-#include <Eigen/Geometry>
-#include <descry/mds/kd_tree.hpp>
 
 #include "support/mds.hpp"
 #include "support/meshes.hpp"

@@ -1,13 +1,8 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <cmath>
-#include <numbers>
-#include <numeric>
-#include <random>
-#include <sstream>
-
 #include <Eigen/Geometry>
+#include <cmath>
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/geodesic/distance_matrix.hpp>
 #include <descry/mds/canonical_form.hpp>
@@ -15,6 +10,10 @@
 #include <descry/mds/farthest_point_sampling.hpp>
 #include <descry/mds/landmark_mds.hpp>
 #include <descry/mds/mds_descriptor.hpp>
+#include <numbers>
+#include <numeric>
+#include <random>
+#include <sstream>
 
 #include "support/mds.hpp"
 #include "support/meshes.hpp"
@@ -70,6 +69,7 @@ TEST_SUITE("mds") {
     const double h = aligned_distance(a.points, b.points).distance;
     MESSAGE("landmark vs full: aligned Hausdorff ", h, ", extent ", extent);
     CHECK(h < 0.05 * extent);
-    CHECK(a.mds.eigenvalues[0] == doctest::Approx(b.mds.eigenvalues[0] * a.points.rows() / 40.0).epsilon(0.15));
+    CHECK(a.mds.eigenvalues[0] ==
+          doctest::Approx(b.mds.eigenvalues[0] * a.points.rows() / 40.0).epsilon(0.15));
   }
 }

@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <descry/descriptor/descriptor.hpp>
+#include <descry/mds/mds_descriptor.hpp>
 #include <numbers>
 #include <numeric>
 #include <random>
 #include <sstream>
-
-#include <Eigen/Geometry>
-#include <descry/descriptor/descriptor.hpp>
-#include <descry/mds/mds_descriptor.hpp>
 
 #include "support/mds.hpp"
 #include "support/meshes.hpp"
@@ -27,7 +26,8 @@ TEST_SUITE("mds") {
     CHECK(d.parameters().find("mds:backend=fmm") == 0);
     CHECK(d.parameters().find("points=100") != std::string::npos);
     const EigenMesh strip = test::grid(16, 6, 3.0, 1.0);
-    const auto a = d.extract(strip), b = d.extract(rolled(strip, 3.0)), c = d.extract(test::icosphere(2, 0.6));
+    const auto a = d.extract(strip), b = d.extract(rolled(strip, 3.0)),
+               c = d.extract(test::icosphere(2, 0.6));
     CHECK(a.rows() == 100);
     CHECK(d.dissimilarity(a, a) == 0.0);
     CHECK(d.dissimilarity(a, b) == doctest::Approx(d.dissimilarity(b, a)).epsilon(1e-12));
@@ -59,10 +59,9 @@ TEST_SUITE("mds") {
 // MdsDescriptor as the same template with GeodesicMethod and MdsDistance.
 #include <doctest/doctest.h>
 
-#include <sstream>
-
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/mds/mds_descriptor.hpp>
+#include <sstream>
 
 #include "support/meshes.hpp"
 

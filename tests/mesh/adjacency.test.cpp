@@ -30,7 +30,8 @@ TEST_SUITE("mesh") {
     for (Index f = 0; f < num_faces(m); ++f)
       for (int k = 0; k < 3; ++k) {
         const Index e = A.face_edges(f, k);
-        const Index a = std::min(m.F(f, k), m.F(f, (k + 1) % 3)), b = std::max(m.F(f, k), m.F(f, (k + 1) % 3));
+        const Index a = std::min(m.F(f, k), m.F(f, (k + 1) % 3)),
+                    b = std::max(m.F(f, k), m.F(f, (k + 1) % 3));
         CHECK(A.edges(e, 0) == a);
         CHECK(A.edges(e, 1) == b);
       }

@@ -3,7 +3,6 @@
 
 #include <descry/mesh/check.hpp>
 #include <descry/mesh/eigen_mesh.hpp>
-
 #include <limits>
 #include <string>
 

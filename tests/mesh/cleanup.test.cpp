@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <random>
-
 #include <descry/io/read_mesh.hpp>
 #include <descry/mesh/cleanup.hpp>
 #include <descry/mesh/measures.hpp>
 #include <descry/mesh/validate.hpp>
+#include <random>
 
 #include "support/meshes.hpp"
 
@@ -112,7 +111,8 @@ TEST_SUITE("mesh") {
     CHECK(all.mesh.F.rows() == 12);
     CHECK(all.removed_faces == 3);
     CHECK(all.removed_vertices == 2);
-    for (std::size_t j = 0; j < all.face_map.size(); ++j) CHECK(all.face_map[j] < 12);  // the originals survive
+    for (std::size_t j = 0; j < all.face_map.size(); ++j)
+      CHECK(all.face_map[j] < 12);  // the originals survive
     CHECK(signed_volume(all.mesh) == doctest::Approx(1.0));
   }
   TEST_CASE("keep the largest component by area or by face count") {

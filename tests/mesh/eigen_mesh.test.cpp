@@ -2,7 +2,6 @@
 #include <doctest/doctest.h>
 
 #include <descry/mesh/eigen_mesh.hpp>
-
 #include <type_traits>
 
 #include "support/meshes.hpp"

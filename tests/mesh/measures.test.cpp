@@ -1,11 +1,9 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
-
-#include <descry/mesh/measures.hpp>
-
 #include <fenv.h>
 
 #include <cmath>
+#include <descry/mesh/measures.hpp>
 
 #include "support/meshes.hpp"
 
@@ -41,7 +39,8 @@ TEST_CASE("measures: area and volume of a unit shape, and of the same shape at e
   const UntrappedInvalid untrapped;
   // The squared edge cross product leaves the double range although the area does not.
   CHECK(surface_area(corner_tetrahedron(1e150)) / 1e300 == doctest::Approx(kArea));
-  CHECK(surface_area(corner_tetrahedron(1e-160)) / 1e-320 == doctest::Approx(kArea).epsilon(1e-3));  // subnormal
+  CHECK(surface_area(corner_tetrahedron(1e-160)) / 1e-320 ==
+        doctest::Approx(kArea).epsilon(1e-3));  // subnormal
   CHECK(signed_volume(corner_tetrahedron(1e100)) / 1e300 == doctest::Approx(1.0 / 6));
   CHECK(signed_volume(corner_tetrahedron(1e-100)) / 1e-300 == doctest::Approx(1.0 / 6));
   // Results beyond the double range are infinite, never NaN (the caller refuses them).

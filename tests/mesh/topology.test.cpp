@@ -2,12 +2,11 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <numbers>
-#include <set>
-
 #include <descry/io/read_mesh.hpp>
 #include <descry/mesh/measures.hpp>
 #include <descry/mesh/topology.hpp>
+#include <numbers>
+#include <set>
 
 #include "support/meshes.hpp"
 
@@ -30,7 +29,8 @@ EigenMesh moebius(int n) {
     const double t = 2 * std::numbers::pi * i / n;
     for (int s = -1; s <= 1; s += 2) {
       const double w = 0.3 * s;
-      V.emplace_back((1 + w * std::cos(t / 2)) * std::cos(t), (1 + w * std::cos(t / 2)) * std::sin(t), w * std::sin(t / 2));
+      V.emplace_back((1 + w * std::cos(t / 2)) * std::cos(t), (1 + w * std::cos(t / 2)) * std::sin(t),
+                     w * std::sin(t / 2));
     }
   }
   for (int i = 0; i < n; ++i) {
@@ -132,7 +132,8 @@ TEST_SUITE("mesh") {
 
   TEST_CASE("non-manifold edge and bowtie vertex") {
     // Three triangles on edge (0,1).
-    const auto fin = make({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
+    const auto fin =
+        make({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
     const auto T = analyze_topology(fin);
     REQUIRE(T.non_manifold_edges.size() == 1);
     CHECK(T.adjacency.edges(T.non_manifold_edges[0], 0) == 0);

@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <limits>
-
 #include <descry/io/read_mesh.hpp>
 #include <descry/mesh/validate.hpp>
+#include <limits>
 
 #include "support/meshes.hpp"
 
@@ -21,20 +20,21 @@ TEST_SUITE("mesh") {
     CHECK(r.euler_characteristic == 2);
     CHECK(r.genus == 0);
     CHECK(r.num_edges == 480);
-    CHECK_NOTHROW(require(r, {.manifold = true, .oriented = true, .closed = true, .single_component = true}, "t"));
+    CHECK_NOTHROW(
+        require(r, {.manifold = true, .oriented = true, .closed = true, .single_component = true}, "t"));
   }
   TEST_CASE("validate never throws and names every defect") {
     EigenMesh m = test::box();  // 8 vertices, 12 faces
     m.V.conservativeResize(11, 3);
-    m.V.row(8) = m.V.row(3);                                                // duplicate vertex
-    m.V.row(9) << std::numeric_limits<double>::quiet_NaN(), 0, 0;          // NaN
-    m.V.row(10) << 5, 5, 5;                                                 // unreferenced
+    m.V.row(8) = m.V.row(3);                                       // duplicate vertex
+    m.V.row(9) << std::numeric_limits<double>::quiet_NaN(), 0, 0;  // NaN
+    m.V.row(10) << 5, 5, 5;                                        // unreferenced
     m.F.conservativeResize(17, 3);
-    m.F.row(12) << 0, 1, 42;   // out of range
-    m.F.row(13) << 0, 0, 1;    // repeated index
-    m.F.row(14) = m.F.row(2);  // duplicate face
+    m.F.row(12) << 0, 1, 42;                         // out of range
+    m.F.row(13) << 0, 0, 1;                          // repeated index
+    m.F.row(14) = m.F.row(2);                        // duplicate face
     m.F.row(15) << m.F(2, 1), m.F(2, 0), m.F(2, 2);  // duplicate, opposite orientation
-    m.F.row(16) << 9, 0, 1;    // touches the NaN vertex
+    m.F.row(16) << 9, 0, 1;                          // touches the NaN vertex
     MeshReport r;
     REQUIRE_NOTHROW(r = validate(m));
     CHECK(r.nonfinite_vertices == std::vector<Index>{9});
@@ -60,7 +60,7 @@ TEST_SUITE("mesh") {
   TEST_CASE("validate: zero-area and needle faces by relative tolerance") {
     EigenMesh m;
     m.V.resize(6, 3);
-    m.V << 0, 0, 0, 1, 0, 0, 2, 0, 0,  // collinear
+    m.V << 0, 0, 0, 1, 0, 0, 2, 0, 0,      // collinear
         0, 0, 1, 1e6, 0, 1, 1e6, 1e-9, 1;  // needle: 2A / l^2 = 1e-15
     m.F.resize(2, 3);
     m.F << 0, 1, 2, 3, 4, 5;
@@ -82,7 +82,8 @@ TEST_SUITE("mesh") {
     const EigenMesh two = test::disjoint_union(test::tetrahedron(), test::tetrahedron(), {10, 10, 10});
     CHECK_THROWS_WITH_AS(require_valid(two, {.single_component = true}, "mds"),
                          doctest::Contains("2 connected components"), InvalidMeshError);
-    CHECK_THROWS_WITH_AS(require(validate(EigenMesh{}), {}, "x"), doctest::Contains("empty"), InvalidMeshError);
+    CHECK_THROWS_WITH_AS(require(validate(EigenMesh{}), {}, "x"), doctest::Contains("empty"),
+                         InvalidMeshError);
     auto flipped = test::icosphere(1);
     std::swap(flipped.F(0, 0), flipped.F(0, 1));
     CHECK_THROWS_WITH_AS(require_valid(flipped, {.oriented = true}, "x"),

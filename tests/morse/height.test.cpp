@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <cmath>
-
 #include <Eigen/Geometry>
+#include <cmath>
 #include <descry/morse/height.hpp>
 
 #include "support/meshes.hpp"

@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <cmath>
-
 #include <Eigen/Geometry>
+#include <cmath>
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/geodesic/fast_marching.hpp>
 #include <descry/geodesic/heat_method.hpp>

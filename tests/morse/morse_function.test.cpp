@@ -2,10 +2,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <descry/morse/morse_function.hpp>
 #include <limits>
 #include <string>
-
-#include <descry/morse/morse_function.hpp>
 
 #include "support/meshes.hpp"
 
@@ -34,9 +33,11 @@ TEST_SUITE("morse") {
     VertexField f(3);
     f << 0, 1, 2;
     CHECK_NOTHROW(check_vertex_field(f, 3, "t"));
-    CHECK_THROWS_WITH_AS(check_vertex_field(f, 4, "t"), "t: 3 values for a mesh of 4 vertices", InvalidArgument);
+    CHECK_THROWS_WITH_AS(check_vertex_field(f, 4, "t"), "t: 3 values for a mesh of 4 vertices",
+                         InvalidArgument);
     f(1) = std::numeric_limits<double>::quiet_NaN();
-    CHECK_THROWS_WITH_AS(check_vertex_field(f, 3, "t"), "t: value of vertex 1 is not finite", InvalidArgument);
+    CHECK_THROWS_WITH_AS(check_vertex_field(f, 3, "t"), "t: value of vertex 1 is not finite",
+                         InvalidArgument);
     f(1) = -std::numeric_limits<double>::infinity();
     CHECK_THROWS_AS(check_vertex_field(f, 3, "t"), InvalidArgument);
   }

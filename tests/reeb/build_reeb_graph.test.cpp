@@ -321,7 +321,8 @@ TEST_SUITE("reeb") {
 }
 
 TEST_SUITE("reeb") {
-  TEST_CASE("sweep stages on two triangles: pieces, regions, contours, then the array sweep equals the template") {
+  TEST_CASE(
+      "sweep stages on two triangles: pieces, regions, contours, then the array sweep equals the template") {
     // A unit square split along its diagonal (0, 2); the height x crosses cuts 0.25 and 0.75.
     const std::vector<std::array<Index, 3>> F{{0, 1, 2}, {0, 2, 3}};
     const std::vector<Vector3> P{Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(1, 1, 0), Vector3(0, 1, 0)};

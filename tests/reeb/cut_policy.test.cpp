@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <vector>
-
 #include <descry/reeb/cut_policy.hpp>
+#include <vector>
 
 using namespace descry;
 
 TEST_SUITE("reeb") {
-  TEST_CASE("cut policies: uniform defers to the builder, quantiles follow the values, user cuts are checked") {
+  TEST_CASE(
+      "cut policies: uniform defers to the builder, quantiles follow the values, user cuts are checked") {
     VertexField f(9);
     f << 0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.5, 1.0;  // most vertices near 0
     CHECK(UniformCuts{}.cuts(f, 4).empty());

@@ -2,7 +2,6 @@
 #include <doctest/doctest.h>
 
 #include <descry/reeb/reeb_graph.hpp>
-
 #include <vector>
 
 using namespace descry;

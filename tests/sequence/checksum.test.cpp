@@ -2,11 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <cstdint>
+#include <descry/sequence/checksum.hpp>
 #include <span>
 #include <string_view>
 #include <vector>
-
-#include <descry/sequence/checksum.hpp>
 
 namespace {
 std::span<const std::uint8_t> bytes_of(std::string_view s) {

@@ -2,11 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <cstring>
+#include <descry/sequence/csv.hpp>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <descry/sequence/csv.hpp>
 
 #include "support/sequences.hpp"
 

@@ -1,18 +1,17 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
+#include <descry/sequence/descriptor_cache.hpp>
+#include <descry/sequence/sequence.hpp>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
-
-#include <descry/sequence/descriptor_cache.hpp>
-#include <descry/sequence/sequence.hpp>
-#include <sys/wait.h>
 
 #include "support/descriptors.hpp"
 #include "support/meshes.hpp"
@@ -41,7 +40,8 @@ struct CacheProbe {
   }
   Value read(std::istream& is) const {
     std::uint32_t n = 0;
-    if (!is.read(reinterpret_cast<char*>(&n), sizeof n) || n != 64) throw IoError("<cache>", "", "bad length");
+    if (!is.read(reinterpret_cast<char*>(&n), sizeof n) || n != 64)
+      throw IoError("<cache>", "", "bad length");
     Value a(n);
     if (!is.read(reinterpret_cast<char*>(a.data()), static_cast<std::streamsize>(n * sizeof(double))))
       throw IoError("<cache>", "", "short");
@@ -124,8 +124,8 @@ TEST_CASE("descriptor cache: a corrupt entry is recomputed and replaced, never m
   const std::string whole = slurp(entry);
   REQUIRE(whole.size() > 100);
   // Each kind of damage: truncated, a flipped value byte (checksum), a wrong key, garbage, empty.
-  std::vector<std::string> damaged = {whole.substr(0, whole.size() / 2), whole, whole, std::string(whole.size(), 'x'),
-                                      ""};
+  std::vector<std::string> damaged = {whole.substr(0, whole.size() / 2), whole, whole,
+                                      std::string(whole.size(), 'x'), ""};
   damaged[1][whole.size() - 20] ^= 0x40;
   damaged[2][20] ^= 0x01;
   int expected_calls = 1;
@@ -171,7 +171,8 @@ TEST_SUITE("sequence") {
     EigenMesh m = test::tetrahedron();
     m.V.col(2).array() += 100.0;
     write_off(seq.frame(3), m);
-    std::filesystem::last_write_time(seq.frame(3), std::filesystem::last_write_time(seq.frame(3)) + std::chrono::seconds(5));
+    std::filesystem::last_write_time(
+        seq.frame(3), std::filesystem::last_write_time(seq.frame(3)) + std::chrono::seconds(5));
     const auto v3 = seq.descriptors(d, {.cache = &cache});
     CHECK(calls == 7);
     CHECK(v3[3] == doctest::Approx(base + 100));

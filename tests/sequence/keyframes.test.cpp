@@ -4,15 +4,14 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <descry/sequence/keyframes.hpp>
+#include <descry/sequence/similarity_matrix.hpp>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <span>
 #include <sstream>
 #include <vector>
-
-#include <descry/sequence/keyframes.hpp>
-#include <descry/sequence/similarity_matrix.hpp>
 
 #include "support/descriptors.hpp"
 
@@ -32,7 +31,8 @@ TEST_SUITE("sequence") {
     CHECK(r.segment_begin == std::vector<Eigen::Index>{0, 4, 7});
     CHECK(r.distortion == 0);
     CHECK(r.rd_distortion.front() > r.rd_distortion[1]);
-    for (std::size_t k = 1; k < r.rd_distortion.size(); ++k) CHECK(r.rd_distortion[k] <= r.rd_distortion[k - 1] + 1e-15);
+    for (std::size_t k = 1; k < r.rd_distortion.size(); ++k)
+      CHECK(r.rd_distortion[k] <= r.rd_distortion[k - 1] + 1e-15);
     // K = 1: the medoid of everything is a '2' frame (sum |.-2| = 4*2 + 3*3 = 17 is least).
     const KeyframeResult one = select_keyframes(D, {.count = 1});
     CHECK(one.keyframes.size() == 1);

@@ -2,11 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <cstring>
+#include <descry/sequence/matrix_image.hpp>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <descry/sequence/matrix_image.hpp>
 
 #include "support/sequences.hpp"
 
@@ -15,8 +14,10 @@ using namespace descry::test;
 
 TEST_SUITE("sequence") {
   TEST_CASE("png: signature, chunk CRCs, zlib stored blocks, Adler-32, pixel values") {
-    CHECK(crc32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>("123456789"), 9)) == 0xCBF43926u);
-    CHECK(adler32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>("Wikipedia"), 9)) == 0x11E60398u);
+    CHECK(crc32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>("123456789"), 9)) ==
+          0xCBF43926u);
+    CHECK(adler32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>("Wikipedia"), 9)) ==
+          0x11E60398u);
     // 300 x 250 so the scanlines (75250 bytes) need two stored blocks.
     Eigen::MatrixXd M(250, 300);
     for (int i = 0; i < 250; ++i)
@@ -29,7 +30,8 @@ TEST_SUITE("sequence") {
     std::vector<std::uint8_t> idat;
     while (at < png.size()) {
       const std::uint32_t len = be32(png, at);
-      const std::string type(png.begin() + static_cast<long>(at + 4), png.begin() + static_cast<long>(at + 8));
+      const std::string type(png.begin() + static_cast<long>(at + 4),
+                             png.begin() + static_cast<long>(at + 8));
       types.push_back(type);
       const std::uint32_t crc = be32(png, at + 8 + len);
       CHECK(crc == crc32(std::span<const std::uint8_t>(png.data() + at + 4, len + 4)));
@@ -39,7 +41,9 @@ TEST_SUITE("sequence") {
         CHECK(png[at + 16] == 8);
         CHECK(png[at + 17] == 0);  // grayscale
       }
-      if (type == "IDAT") idat.insert(idat.end(), png.begin() + static_cast<long>(at + 8), png.begin() + static_cast<long>(at + 8 + len));
+      if (type == "IDAT")
+        idat.insert(idat.end(), png.begin() + static_cast<long>(at + 8),
+                    png.begin() + static_cast<long>(at + 8 + len));
       at += 12 + len;
     }
     CHECK(at == png.size());
@@ -55,7 +59,8 @@ TEST_SUITE("sequence") {
       CHECK((idat[p] >> 1) == 0);  // BTYPE stored
       const std::size_t len = idat[p + 1] | (idat[p + 2] << 8), nlen = idat[p + 3] | (idat[p + 4] << 8);
       CHECK((len ^ 0xffff) == nlen);
-      raw.insert(raw.end(), idat.begin() + static_cast<long>(p + 5), idat.begin() + static_cast<long>(p + 5 + len));
+      raw.insert(raw.end(), idat.begin() + static_cast<long>(p + 5),
+                 idat.begin() + static_cast<long>(p + 5 + len));
       p += 5 + len;
       ++blocks;
     }

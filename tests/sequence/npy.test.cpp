@@ -2,11 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <cstring>
+#include <descry/sequence/npy.hpp>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <descry/sequence/npy.hpp>
 
 #include "support/sequences.hpp"
 
@@ -51,12 +50,14 @@ TEST_SUITE("sequence") {
     const Eigen::MatrixXd M = decode_npy(b);
     CHECK(M(0, 1) == 2.0);
     CHECK(M(1, 0) == 3.0);
-    const Eigen::MatrixXd v = decode_npy(npy("{'descr': '<f4', 'fortran_order': False, 'shape': (4,), }", {1, 2, 3, 4}));
+    const Eigen::MatrixXd v =
+        decode_npy(npy("{'descr': '<f4', 'fortran_order': False, 'shape': (4,), }", {1, 2, 3, 4}));
     CHECK(v.rows() == 4);
     CHECK(v.cols() == 1);
     CHECK(v(3, 0) == 4.0);
     CHECK_THROWS_AS(decode_npy("not a numpy file at all"), IoError);
     CHECK_THROWS_AS(decode_npy(b.substr(0, b.size() - 3)), IoError);
-    CHECK_THROWS_AS(decode_npy(npy("{'descr': '<i8', 'fortran_order': False, 'shape': (1,), }", {1, 2})), IoError);
+    CHECK_THROWS_AS(decode_npy(npy("{'descr': '<i8', 'fortran_order': False, 'shape': (1,), }", {1, 2})),
+                    IoError);
   }
 }

@@ -4,14 +4,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <descry/sequence/query.hpp>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <span>
 #include <sstream>
 #include <vector>
-
-#include <descry/sequence/query.hpp>
 
 using namespace descry;
 using namespace descry::test;

@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <descry/sequence/retrieval.hpp>
-
 #include <cmath>
+#include <descry/sequence/retrieval.hpp>
 
 using namespace descry;
 
@@ -11,10 +10,11 @@ TEST_SUITE("sequence") {
   TEST_CASE("one ranking: NN, tiers, DCG, E-measure and interpolated PR by hand") {
     // C = 3 relevant; ranking R N R N N R (1-based ranks 1, 3, 6 relevant).
     const std::vector<std::uint8_t> rel = {1, 0, 1, 0, 0, 1};
-    const QueryRetrieval q = score_ranking(rel, 3, {.recall_levels = {0, 0.2, 1.0 / 3, 0.5, 2.0 / 3, 0.9, 1.0}});
+    const QueryRetrieval q =
+        score_ranking(rel, 3, {.recall_levels = {0, 0.2, 1.0 / 3, 0.5, 2.0 / 3, 0.9, 1.0}});
     CHECK(q.nn == 1);
-    CHECK(q.first_tier == doctest::Approx(2.0 / 3));   // ranks 1 and 3 within top 3
-    CHECK(q.second_tier == doctest::Approx(1.0));      // all three within top 6
+    CHECK(q.first_tier == doctest::Approx(2.0 / 3));  // ranks 1 and 3 within top 3
+    CHECK(q.second_tier == doctest::Approx(1.0));     // all three within top 6
     const double dcg = 1 + 1 / std::log2(3.0) + 1 / std::log2(6.0), ideal = 1 + 1 + 1 / std::log2(3.0);
     CHECK(q.dcg == doctest::Approx(dcg / ideal));
     // E over the top 32 (all 6 results): P = 3/6, R = 1 -> 2 / (2 + 1).
@@ -25,7 +25,8 @@ TEST_SUITE("sequence") {
   }
   TEST_CASE("interpolation takes the best precision at higher recall") {
     // ranks 2, 3 relevant of C = 2: precision 1/2 at recall 1/2, 2/3 at recall 1.
-    const QueryRetrieval q = score_ranking(std::vector<std::uint8_t>{0, 1, 1}, 2, {.recall_levels = {0, 0.5, 1}});
+    const QueryRetrieval q =
+        score_ranking(std::vector<std::uint8_t>{0, 1, 1}, 2, {.recall_levels = {0, 0.5, 1}});
     CHECK(q.nn == 0);
     CHECK(q.precision[0] == doctest::Approx(2.0 / 3));
     CHECK(q.precision[1] == doctest::Approx(2.0 / 3));

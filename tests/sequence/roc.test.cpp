@@ -2,7 +2,6 @@
 #include <doctest/doctest.h>
 
 #include <descry/sequence/roc.hpp>
-
 #include <random>
 
 using namespace descry;
@@ -21,7 +20,7 @@ TEST_SUITE("sequence") {
     GroundTruthMatrix gt(3, 3);
     gt << 1, 1, 0, 1, 1, 0, 0, 0, 1;
     const GroundTruthMatrix c = classify_similar(N, 0.5);  // s' < 0.5: 0, 0.25 -> similar; 0.5, 0.75 not
-    CHECK(c(0, 2) == 0);  // s' = 0.5 is not < 0.5
+    CHECK(c(0, 2) == 0);                                   // s' = 0.5 is not < 0.5
     CHECK(c(0, 1) == 1);
     // All 9 pairs: similar pred = {diag x3, (0,1),(1,0)}; GT similar = {diag, (0,1),(1,0)}: perfect.
     auto k = count_confusion(N, gt, 0.5);
@@ -50,7 +49,8 @@ TEST_SUITE("sequence") {
     REQUIRE(c.fpr.size() == 7);
     CHECK(c.positives == 3);
     CHECK(c.negatives == 3);
-    const std::vector<double> tpr = {0, 1. / 3, 1. / 3, 2. / 3, 1, 1, 1}, fpr = {0, 0, 1. / 3, 1. / 3, 1. / 3, 2. / 3, 1};
+    const std::vector<double> tpr = {0, 1. / 3, 1. / 3, 2. / 3, 1, 1, 1},
+                              fpr = {0, 0, 1. / 3, 1. / 3, 1. / 3, 2. / 3, 1};
     for (std::size_t k = 0; k < 7; ++k) {
       CHECK(c.tpr[k] == doctest::Approx(tpr[k]));
       CHECK(c.fpr[k] == doctest::Approx(fpr[k]));

@@ -4,14 +4,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <descry/sequence/sequence.hpp>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <span>
 #include <sstream>
 #include <vector>
-
-#include <descry/sequence/sequence.hpp>
 
 #include "support/descriptors.hpp"
 #include "support/meshes.hpp"
@@ -28,7 +27,8 @@ TEST_SUITE("sequence") {
     CHECK(natural_less("a", "b"));
     CHECK(!natural_less("a", "a"));
     const auto dir = fresh_dir("list");
-    for (const char* n : {"f10.off", "f2.OFF", "f1.off", "notes.txt", "sequence.json"}) std::ofstream(dir / n) << "x";
+    for (const char* n : {"f10.off", "f2.OFF", "f1.off", "notes.txt", "sequence.json"})
+      std::ofstream(dir / n) << "x";
     const auto frames = list_frames(dir);
     REQUIRE(frames.size() == 3);
     CHECK(frames[0].filename() == "f1.off");

@@ -2,7 +2,6 @@
 #include <doctest/doctest.h>
 
 #include <descry/sequence/temporal_filter.hpp>
-
 #include <random>
 
 using namespace descry;
@@ -36,7 +35,8 @@ Eigen::MatrixXd random_matrix(int r, int c, std::mt19937& g) {
 TEST_SUITE("sequence") {
   TEST_CASE("box filter equals the direct eq. 11 for every N_t 0..9, square and non-square") {
     std::mt19937 g(7);
-    const std::vector<std::pair<int, int>> sizes = {{1, 1}, {1, 7}, {7, 1}, {5, 5}, {12, 30}, {31, 9}, {25, 25}};
+    const std::vector<std::pair<int, int>> sizes = {{1, 1},   {1, 7},  {7, 1},  {5, 5},
+                                                    {12, 30}, {31, 9}, {25, 25}};
     for (const auto& size : sizes) {
       const int r = size.first, c = size.second;  // CAPTURE of a structured binding needs Clang >= 16
       const Eigen::MatrixXd S = random_matrix(r, c, g);
@@ -45,7 +45,8 @@ TEST_SUITE("sequence") {
         CAPTURE(c);
         CAPTURE(nt);
         const Eigen::MatrixXd fast = BoxFilter{nt}.apply(S);
-        const Eigen::MatrixXd ref = direct_filter(S, std::vector<double>(static_cast<std::size_t>(2 * nt + 1), 1.0));
+        const Eigen::MatrixXd ref =
+            direct_filter(S, std::vector<double>(static_cast<std::size_t>(2 * nt + 1), 1.0));
         CHECK((fast - ref).cwiseAbs().maxCoeff() < 1e-13);
         // The user-filter path with uniform weights is the same filter.
         const Eigen::MatrixXd weighted =

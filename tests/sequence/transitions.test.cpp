@@ -7,13 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <numbers>
-#include <span>
-#include <sstream>
-#include <vector>
-
 #include <descry/descriptor/extent.hpp>
 #include <descry/registry/builtin_descriptors.hpp>
 #include <descry/sequence/similarity_matrix.hpp>
@@ -21,6 +14,12 @@
 #include <descry/sequence/transitions.hpp>
 #include <descry/synth/ground_truth.hpp>
 #include <descry/synth/sequence.hpp>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <span>
+#include <sstream>
+#include <vector>
 
 #include "support/sequences.hpp"
 
@@ -38,7 +37,8 @@ TEST_SUITE("sequence") {
       a.push_back(d.extract(toy_frame(tau * k)));
       b.push_back(d.extract(toy_frame(tau * (k + shift) + 0.05)));  // slightly off-phase: no exact tie
     }
-    const Eigen::MatrixXd S = similarity_matrix(d, std::span<const Eigen::Vector3d>(a), std::span<const Eigen::Vector3d>(b));
+    const Eigen::MatrixXd S =
+        similarity_matrix(d, std::span<const Eigen::Vector3d>(a), std::span<const Eigen::Vector3d>(b));
     const Eigen::MatrixXd St = BoxFilter{3}.apply(S);
     const auto t = find_transitions(St, {.count = 3, .margin = 3, .min_separation = 5});
     REQUIRE(t.size() == 3);
@@ -56,8 +56,8 @@ TEST_SUITE("sequence") {
     CHECK(r[0].i < 15);
     CHECK(((r[0].i - r[0].j - shift) % 20 + 20) % 20 == 0);
     // Self-transitions (loops) outside the trivial band: one period apart.
-    const Eigen::MatrixXd Saa = BoxFilter{3}.apply(
-        self_similarity_matrix(d, std::span<const Eigen::Vector3d>(a)));
+    const Eigen::MatrixXd Saa =
+        BoxFilter{3}.apply(self_similarity_matrix(d, std::span<const Eigen::Vector3d>(a)));
     const auto loop = find_transitions(Saa, {.margin = 3, .exclude_band = 5});
     REQUIRE(loop.size() == 1);
     CHECK(std::abs(loop[0].i - loop[0].j) % 20 == 0);
@@ -74,7 +74,8 @@ TEST_SUITE("sequence") {
     const AnyDescriptor d = builtin_descriptors().create("shvr", {{"grid", "48"}});
     std::vector<AnyDescriptorValue> all;
     for (const auto& f : walk.frames) all.push_back(d.extract(f));
-    const std::vector<AnyDescriptorValue> a(all.begin(), all.begin() + n), b(all.begin() + shift, all.begin() + shift + n);
+    const std::vector<AnyDescriptorValue> a(all.begin(), all.begin() + n),
+        b(all.begin() + shift, all.begin() + shift + n);
     const Eigen::MatrixXd S = BoxFilter{3}.apply(
         similarity_matrix(d, std::span<const AnyDescriptorValue>(a), std::span<const AnyDescriptorValue>(b)));
     const auto t = find_transitions(S, {.count = 3, .margin = 3, .min_separation = 6});

@@ -2,15 +2,13 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
+#include <descry/spectral/laplace_beltrami_eigs.hpp>
 #include <numbers>
 #include <numeric>
 #include <random>
 #include <vector>
-
-#include <descry/spectral/laplace_beltrami_eigs.hpp>
 
 #include "support/meshes.hpp"
 
@@ -109,7 +107,8 @@ TEST_SUITE("spectral") {
     const double a = 2.0, b = 1.3;
     std::vector<double> exact;
     for (int p = 0; p < 6; ++p)
-      for (int q = 0; q < 6; ++q) exact.push_back(std::numbers::pi * std::numbers::pi * (p * p / (a * a) + q * q / (b * b)));
+      for (int q = 0; q < 6; ++q)
+        exact.push_back(std::numbers::pi * std::numbers::pi * (p * p / (a * a) + q * q / (b * b)));
     std::sort(exact.begin(), exact.end());
     double prev_err = 1e9;
     for (int n : {10, 20}) {
@@ -136,7 +135,8 @@ TEST_SUITE("spectral") {
     m.V.col(2) *= 0.6;  // an ellipsoid: simple eigenvalues, so phi_2 is unique up to sign
     const auto r = laplace_beltrami_eigs(m, {.k = 6});
     // Rotate, translate and permute the vertices.
-    const Eigen::Matrix3d Rot = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    const Eigen::Matrix3d Rot =
+        Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
     const Index n = num_vertices(m);
     std::vector<Index> perm(static_cast<std::size_t>(n));
     std::iota(perm.begin(), perm.end(), Index{0});
@@ -146,14 +146,16 @@ TEST_SUITE("spectral") {
     for (Index i = 0; i < n; ++i) inv[perm[i]] = i;
     EigenMesh q;
     q.V.resize(n, 3);
-    for (Index i = 0; i < n; ++i) q.V.row(i) = (Rot * m.V.row(perm[i]).transpose() + Eigen::Vector3d(3, -2, 5)).transpose();
+    for (Index i = 0; i < n; ++i)
+      q.V.row(i) = (Rot * m.V.row(perm[i]).transpose() + Eigen::Vector3d(3, -2, 5)).transpose();
     q.F = m.F;
     for (Index f = 0; f < q.F.rows(); ++f)
       for (int k = 0; k < 3; ++k) q.F(f, k) = inv[m.F(f, k)];
     const auto s = laplace_beltrami_eigs(q, {.k = 6});
     for (int j = 0; j < 6; ++j) CHECK(s.eigenvalues[j] == doctest::Approx(r.eigenvalues[j]).epsilon(1e-8));
     // The sign convention does not depend on the vertex order: phi_2 maps to phi_2.
-    for (Index i = 0; i < n; ++i) CHECK(s.eigenvectors(i, 1) == doctest::Approx(r.eigenvectors(perm[i], 1)).epsilon(1e-5));
+    for (Index i = 0; i < n; ++i)
+      CHECK(s.eigenvectors(i, 1) == doctest::Approx(r.eigenvectors(perm[i], 1)).epsilon(1e-5));
     const auto f1 = fiedler_vector(m), f2 = fiedler_vector(q);
     CHECK(std::abs(f1.maxCoeff() - f2.maxCoeff()) < 1e-6);
   }

@@ -2,10 +2,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <vector>
-
 #include <descry/srg/endpoint_dissimilarity.hpp>
 #include <descry/srg/endpoint_features.hpp>
+#include <vector>
 
 #include "support/skeletons.hpp"
 

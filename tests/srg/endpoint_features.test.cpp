@@ -2,10 +2,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <vector>
-
 #include <descry/srg/endpoint_features.hpp>
 #include <descry/srg/prune_skeleton.hpp>
+#include <vector>
 
 #include "support/skeletons.hpp"
 
@@ -15,7 +14,8 @@ using namespace descry::test;
 TEST_SUITE("srg") {
   TEST_CASE("endpoint features of a star follow eq. 5") {
     const auto raw = star({1.0, 2.0, 3.0}, 4);
-    const auto g = prune_skeleton(raw, {.contract_chains = true, .min_branch_length = 0, .min_branch_area = 0});
+    const auto g =
+        prune_skeleton(raw, {.contract_chains = true, .min_branch_length = 0, .min_branch_area = 0});
     CHECK(g.num_nodes() == 4);  // centre + 3 tips
     CHECK(g.num_edges() == 3);
     CHECK(total_length(g) == doctest::Approx(6.0));

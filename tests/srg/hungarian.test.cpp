@@ -2,10 +2,9 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <descry/srg/hungarian.hpp>
 #include <numeric>
 #include <random>
-
-#include <descry/srg/hungarian.hpp>
 
 using namespace descry;
 

@@ -2,10 +2,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <vector>
-
 #include <descry/srg/endpoint_features.hpp>
 #include <descry/srg/prune_skeleton.hpp>
+#include <vector>
 
 #include "support/skeletons.hpp"
 
@@ -45,7 +44,8 @@ TEST_SUITE("srg") {
     // Two junctions joined by two parallel paths (a handle) plus two leaves.
     SkeletonGraph g;
     for (int i = 0; i < 6; ++i) g.nodes.push_back({Vector3(i, 0, 0), 0, 0, -1});
-    g.edges = {{0, 1, 1, 1, 0}, {1, 2, 1, 1, 0}, {2, 3, 1, 1, 0}, {1, 4, 1, 1, 0}, {4, 3, 1, 1, 0}, {3, 5, 1, 1, 0}};
+    g.edges = {{0, 1, 1, 1, 0}, {1, 2, 1, 1, 0}, {2, 3, 1, 1, 0},
+               {1, 4, 1, 1, 0}, {4, 3, 1, 1, 0}, {3, 5, 1, 1, 0}};
     g.total_area = 6;
     g.root = 2;
     const auto p = prune_skeleton(g, {.min_branch_length = 0, .min_branch_area = 0});

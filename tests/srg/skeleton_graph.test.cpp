@@ -2,11 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <vector>
-
 #include <descry/srg/endpoint_features.hpp>
 #include <descry/srg/prune_skeleton.hpp>
 #include <descry/srg/skeleton_graph.hpp>
+#include <vector>
 
 #include "support/skeletons.hpp"
 

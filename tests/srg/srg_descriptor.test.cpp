@@ -5,16 +5,15 @@
 // default's parameters unchanged.
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <initializer_list>
-#include <sstream>
-#include <string>
-
-#include <Eigen/Geometry>
 #include <descry/descriptor/descriptor.hpp>
 #include <descry/registry/builtin_descriptors.hpp>
 #include <descry/srg/srg_descriptor.hpp>
+#include <initializer_list>
+#include <sstream>
+#include <string>
 
 #include "support/meshes.hpp"
 #include "support/shapes.hpp"
@@ -54,8 +53,8 @@ TEST_SUITE("srg") {
     REQUIRE(g.features.size() == 2);
     for (int i = 0; i < 2; ++i) {
       CHECK(g.features.w(i, 0) == doctest::Approx(0.5).epsilon(0.03));  // half the surface each
-      CHECK(g.features.w(i, 1) == doctest::Approx(1.0).epsilon(1e-9));   // L / L
-      CHECK(g.features.w(i, 2) == doctest::Approx(0.5).epsilon(0.03));   // root in the middle
+      CHECK(g.features.w(i, 1) == doctest::Approx(1.0).epsilon(1e-9));  // L / L
+      CHECK(g.features.w(i, 2) == doctest::Approx(0.5).epsilon(0.03));  // root in the middle
     }
     const auto p = endpoint_positions(g);
     CHECK(std::abs(p[0].x()) > 0.6);
@@ -73,7 +72,7 @@ TEST_SUITE("srg") {
     CHECK(head == 1);
     CHECK(hands == 2);
     CHECK(feet == 2);
-    CHECK(g.features.w.col(0).sum() < 1.0);          // the branches do not cover the torso
+    CHECK(g.features.w.col(0).sum() < 1.0);  // the branches do not cover the torso
     CHECK(g.features.w.col(2).sum() == doctest::Approx(1.0));
   }
   TEST_CASE("spider: eight feet plus the two body ends") {
@@ -238,7 +237,7 @@ TEST_SUITE("srg") {
     const EigenMesh m = test::humanoid(0.04);
     const SrgDescriptor base({.levels = 24});
     const BasicSrgDescriptor<AssignmentMatching, FiedlerMorse, UserCuts> user({.levels = 24}, {}, {},
-                                                                            UserCuts{midpoint_cuts(24)});
+                                                                              UserCuts{midpoint_cuts(24)});
     const auto a = base.extract(m), b = user.extract(m);
     std::ostringstream wa, wb;
     base.write(wa, a);

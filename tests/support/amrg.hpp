@@ -3,18 +3,16 @@
 // Attributed multiresolution Reeb graphs for the aMRG tests: graphs of a tilted height function,
 // a node count, a rigid motion with scaling, a user attribute and fast descriptor options.
 
-#include <algorithm>
-#include <span>
-#include <string>
-#include <vector>
-
 #include <Eigen/Geometry>
-
+#include <algorithm>
 #include <descry/amrg/amrg_descriptor.hpp>
 #include <descry/amrg/attributed_mrg.hpp>
 #include <descry/amrg/node_attribute.hpp>
 #include <descry/morse/height.hpp>
 #include <descry/reeb/build_reeb_graph.hpp>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "support/meshes.hpp"
 
@@ -50,7 +48,9 @@ struct VertexCount {
     return {n};
   }
   double mass(std::span<const double> x) const { return x[0]; }
-  double similarity(std::span<const double> x, std::span<const double> y) const { return std::min(x[0], y[0]); }
+  double similarity(std::span<const double> x, std::span<const double> y) const {
+    return std::min(x[0], y[0]);
+  }
 };
 static_assert(NodeAttribute<VertexCount>);
 

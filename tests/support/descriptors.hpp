@@ -5,13 +5,12 @@
 
 #include <atomic>
 #include <cmath>
-#include <istream>
-#include <ostream>
-#include <string>
-
 #include <descry/core/error.hpp>
 #include <descry/descriptor/descriptor.hpp>
 #include <descry/mesh/eigen_mesh.hpp>
+#include <istream>
+#include <ostream>
+#include <string>
 
 namespace descry::test {
 
@@ -25,7 +24,9 @@ struct CentroidHeight {
     return m.V.col(2).mean();
   }
   double dissimilarity(Value a, Value b) const { return std::abs(a - b); }
-  void write(std::ostream& os, const Value& a) const { os.write(reinterpret_cast<const char*>(&a), sizeof a); }
+  void write(std::ostream& os, const Value& a) const {
+    os.write(reinterpret_cast<const char*>(&a), sizeof a);
+  }
   Value read(std::istream& is) const {
     Value a;
     if (!is.read(reinterpret_cast<char*>(&a), sizeof a)) throw IoError("<stream>", "", "short");

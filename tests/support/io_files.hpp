@@ -7,13 +7,12 @@
 
 #include <cctype>
 #include <cstdint>
-#include <sstream>
-#include <string>
-#include <string_view>
-
 #include <descry/core/error.hpp>
 #include <descry/io/read_mesh.hpp>
 #include <descry/mesh/eigen_mesh.hpp>
+#include <sstream>
+#include <string>
+#include <string_view>
 
 #include "support/bytes.hpp"
 #include "support/meshes.hpp"
@@ -36,7 +35,8 @@ inline EigenMesh awkward() {
   return m;
 }
 /// Binary STL of the given triangles (normals zero).
-inline std::string binary_stl(const EigenMesh& m, const std::string& header = "binary STL by the descry tests") {
+inline std::string binary_stl(const EigenMesh& m,
+                              const std::string& header = "binary STL by the descry tests") {
   std::string s = header;
   s.resize(80, ' ');
   put<std::uint32_t>(s, static_cast<std::uint32_t>(m.F.rows()));
@@ -55,7 +55,8 @@ inline std::string ascii_stl(const EigenMesh& m) {
   for (Index f = 0; f < m.F.rows(); ++f) {
     o << "  facet normal 0 0 1\n    outer loop\n";
     for (int c = 0; c < 3; ++c)
-      o << "      vertex " << m.V(m.F(f, c), 0) << ' ' << m.V(m.F(f, c), 1) << ' ' << m.V(m.F(f, c), 2) << "\n";
+      o << "      vertex " << m.V(m.F(f, c), 0) << ' ' << m.V(m.F(f, c), 1) << ' ' << m.V(m.F(f, c), 2)
+        << "\n";
     o << "    endloop\n  endfacet\n";
   }
   o << "endsolid test\n";
@@ -77,17 +78,21 @@ inline std::string error_of(const std::string& name, std::string_view bytes) {
   return {};
 }
 /// Checks that the error message has the location and the reason.
-inline void expect(const std::string& name, std::string_view bytes, const std::string& where, const std::string& reason) {
+inline void expect(const std::string& name, std::string_view bytes, const std::string& where,
+                   const std::string& reason) {
   CAPTURE(name);
   const std::string msg = error_of(name, bytes);
   CAPTURE(msg);
   // "line 2" must not match "line 23"; a bare "byte" matches any offset.
-  if (!where.empty()) CHECK(msg.find(":" + where + (std::isdigit(static_cast<unsigned char>(where.back())) ? ": " : " ")) != std::string::npos);
+  if (!where.empty())
+    CHECK(msg.find(":" + where + (std::isdigit(static_cast<unsigned char>(where.back())) ? ": " : " ")) !=
+          std::string::npos);
   CHECK(msg.find(reason) != std::string::npos);
   CHECK(msg.find('\n') == std::string::npos);
 }
-inline const char* ply_head = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+inline const char* ply_head =
+    "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+    "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
 inline std::string ply_triangle(float z0 = 0.f, std::uint8_t corners = 3, std::int32_t last = 2) {
   std::string s = ply_head;
   const float v[9] = {0, 0, z0, 1, 0, 0, 0, 1, 0};
@@ -106,6 +111,7 @@ inline std::string stl_binary(std::uint32_t announced, std::uint32_t actual, flo
   }
   return s;
 }
-inline const std::string tet_off = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n";
+inline const std::string tet_off =
+    "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n";
 
 }  // namespace descry::test

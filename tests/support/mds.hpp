@@ -6,16 +6,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
-#include <random>
-#include <span>
-
 #include <descry/geodesic/distance_matrix.hpp>
 #include <descry/geodesic/geodesic_backend.hpp>
 #include <descry/mds/alignment.hpp>
 #include <descry/mds/canonical_form.hpp>
 #include <descry/mds/classical_mds.hpp>
 #include <descry/mesh/eigen_mesh.hpp>
+#include <numbers>
+#include <random>
+#include <span>
 
 namespace descry::test {
 
@@ -105,7 +104,9 @@ inline EigenMesh joint(const EigenMesh& tube, double z0, double len, double angl
   return m;
 }
 
-inline double hd(const CanonicalForm& a, const CanonicalForm& b) { return aligned_distance(a.points, b.points).distance; }
+inline double hd(const CanonicalForm& a, const CanonicalForm& b) {
+  return aligned_distance(a.points, b.points).distance;
+}
 
 // With ICP: needed when two principal variances coincide (a tube's round cross-section), where
 // the principal axes in that plane are arbitrary.

@@ -5,14 +5,13 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <descry/mesh/eigen_mesh.hpp>
 #include <filesystem>
 #include <map>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <descry/mesh/eigen_mesh.hpp>
 
 namespace descry::test {
 
@@ -30,7 +29,8 @@ inline std::filesystem::path cgal_mesh(const std::string& rel) {
   return p;
 }
 
-/// Flat nx by ny grid of squares split into triangles, spanning [0,w] x [0,h] at z = 0. Open, 1 boundary loop.
+/// Flat nx by ny grid of squares split into triangles, spanning [0,w] x [0,h] at z = 0. Open, 1 boundary
+/// loop.
 inline EigenMesh grid(int nx, int ny, double w = 1.0, double h = 1.0) {
   EigenMesh m;
   m.V.resize((nx + 1) * (ny + 1), 3);
@@ -50,8 +50,8 @@ inline EigenMesh grid(int nx, int ny, double w = 1.0, double h = 1.0) {
 /// Unit icosphere (radius r) after `subdivisions` 1-to-4 splits: 10*4^s + 2 vertices, genus 0.
 inline EigenMesh icosphere(int subdivisions, double r = 1.0) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Vector3> V = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                            {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Vector3> V = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                            {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   std::vector<std::array<Index, 3>> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                          {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                          {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -153,7 +153,8 @@ inline EigenMesh cylinder(int nu, int nv, double r = 1.0, double h = 1.0) {
 
 /// The disjoint union of two meshes as one (b's vertices moved by `shift_b`, its indices shifted):
 /// a mesh with (at least) two components.
-inline EigenMesh disjoint_union(const EigenMesh& a, const EigenMesh& b, const Vector3& shift_b = Vector3::Zero()) {
+inline EigenMesh disjoint_union(const EigenMesh& a, const EigenMesh& b,
+                                const Vector3& shift_b = Vector3::Zero()) {
   EigenMesh m;
   m.V.resize(a.V.rows() + b.V.rows(), 3);
   m.V << a.V, (b.V.rowwise() + shift_b.transpose());
@@ -166,7 +167,8 @@ inline EigenMesh disjoint_union(const EigenMesh& a, const EigenMesh& b, const Ve
 /// transform for invariance tests.
 inline EigenMesh rigidly_moved(const EigenMesh& m, double scale, const Eigen::Matrix3d& R, const Vector3& t) {
   EigenMesh out = m;
-  for (Index v = 0; v < num_vertices(m); ++v) out.V.row(v) = (scale * R * Vector3(m.V.row(v).transpose()) + t).transpose();
+  for (Index v = 0; v < num_vertices(m); ++v)
+    out.V.row(v) = (scale * R * Vector3(m.V.row(v).transpose()) + t).transpose();
   return out;
 }
 

@@ -4,12 +4,11 @@
 
 #include <cmath>
 #include <cstdint>
+#include <descry/mesh/eigen_mesh.hpp>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <descry/mesh/eigen_mesh.hpp>
 
 #include "support/meshes.hpp"
 
@@ -21,7 +20,8 @@ inline void write_off(const std::filesystem::path& p, const EigenMesh& m) {
   os.precision(17);
   os << "OFF\n" << m.V.rows() << " " << m.F.rows() << " 0\n";
   for (int v = 0; v < m.V.rows(); ++v) os << m.V(v, 0) << " " << m.V(v, 1) << " " << m.V(v, 2) << "\n";
-  for (int f = 0; f < m.F.rows(); ++f) os << "3 " << m.F(f, 0) << " " << m.F(f, 1) << " " << m.F(f, 2) << "\n";
+  for (int f = 0; f < m.F.rows(); ++f)
+    os << "3 " << m.F(f, 0) << " " << m.F(f, 1) << " " << m.F(f, 2) << "\n";
 }
 
 /// An empty folder <tmp>/descry_test_sequence_<name> (removed first if it exists).
@@ -52,7 +52,8 @@ inline std::filesystem::path temp_file(const std::string& name) {
 
 /// The big-endian 32-bit word at byte `at` of `b` (PNG lengths and CRCs).
 inline std::uint32_t be32(const std::vector<std::uint8_t>& b, std::size_t at) {
-  return (std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) | (std::uint32_t{b[at + 2]} << 8) | b[at + 3];
+  return (std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) | (std::uint32_t{b[at + 2]} << 8) |
+         b[at + 3];
 }
 
 }  // namespace descry::test

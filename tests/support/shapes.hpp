@@ -4,11 +4,10 @@
 // smooth unions of round cones (synth/implicit.hpp) polygonised by marching tetrahedra.
 
 #include <cmath>
-#include <numbers>
-
 #include <descry/synth/implicit.hpp>
 #include <descry/synth/polygonize.hpp>
 #include <descry/synth/topology.hpp>
+#include <numbers>
 
 namespace descry::test {
 
@@ -27,8 +26,8 @@ inline synth::Primitive limb(const Vector3& a, const Vector3& b, double ra, doub
 /// two legs. Five protrusions: head, hands, feet.
 inline EigenMesh humanoid(double cell = 0.03) {
   synth::ImplicitSurface s;
-  s.primitives.push_back(limb({0, 0, 0.95}, {0, 0, 1.42}, 0.16, 0.14, 0.05));   // torso
-  s.primitives.push_back(limb({0, 0, 1.50}, {0, 0, 1.66}, 0.10, 0.11, 0.05));   // neck + head
+  s.primitives.push_back(limb({0, 0, 0.95}, {0, 0, 1.42}, 0.16, 0.14, 0.05));  // torso
+  s.primitives.push_back(limb({0, 0, 1.50}, {0, 0, 1.66}, 0.10, 0.11, 0.05));  // neck + head
   for (double side : {-1.0, 1.0}) {
     s.primitives.push_back(limb({side * 0.10, 0, 0.95}, {side * 0.17, 0, 0.06}, 0.08, 0.055));  // leg
     s.primitives.push_back(limb({side * 0.20, 0, 1.38}, {side * 0.52, 0, 0.82}, 0.06, 0.045));  // arm
@@ -61,7 +60,8 @@ inline EigenMesh star(int arms, double cell = 0.03) {
   synth::ImplicitSurface s;
   s.primitives.push_back(limb({0, 0, 0}, {0, 0, 0.05}, 0.22, 0.22, 0.05));
   for (int k = 0; k < arms; ++k) {
-    const double a = 2 * std::numbers::pi * (k + 0.15 * std::sin(3.0 * k)) / arms, len = 0.8 + 0.12 * ((k * 5) % 7) / 6.0;
+    const double a = 2 * std::numbers::pi * (k + 0.15 * std::sin(3.0 * k)) / arms,
+                 len = 0.8 + 0.12 * ((k * 5) % 7) / 6.0;
     s.primitives.push_back(limb({0, 0, 0}, {len * std::cos(a), len * std::sin(a), 0.0}, 0.08, 0.05));
   }
   return polygonize_solid(s, cell);

@@ -3,9 +3,8 @@
 // Hand-made skeleton graphs with known endpoints, lengths and areas for the SRG tests.
 
 #include <cmath>
-#include <vector>
-
 #include <descry/srg/skeleton_graph.hpp>
+#include <vector>
 
 namespace descry::test {
 // A star: centre node 0 at the origin, `arms` arms of `steps` nodes each along directions in the

@@ -2,9 +2,8 @@
 #pragma once
 // Small, coarse synthetic person models for the synth tests, built once per process.
 
-#include <map>
-
 #include <descry/synth/sequence.hpp>
+#include <map>
 
 namespace descry::test {
 

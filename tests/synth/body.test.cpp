@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <descry/synth/body.hpp>
 #include <limits>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <descry/synth/body.hpp>
 
 using namespace descry;
 using namespace descry::synth;

@@ -2,7 +2,6 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-
 #include <descry/mesh/measures.hpp>
 #include <descry/synth/decimate.hpp>
 #include <descry/synth/topology.hpp>

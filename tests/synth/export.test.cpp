@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <descry/io/read_mesh.hpp>
+#include <descry/synth/export.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <descry/io/read_mesh.hpp>
-#include <descry/synth/export.hpp>
 
 using namespace descry;
 using namespace descry::synth;
@@ -17,7 +17,8 @@ std::string slurp(const std::filesystem::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 std::filesystem::path temp_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("descry_synth_test_" + std::to_string(::getpid()) + "_" + name);
+  const auto d = std::filesystem::temp_directory_path() /
+                 ("descry_synth_test_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(d);
   return d;
 }

@@ -1,16 +1,15 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <vector>
-
-#include <Eigen/Geometry>
 #include <descry/sequence/roc.hpp>
 #include <descry/sequence/temporal_filter.hpp>
 #include <descry/synth/ground_truth.hpp>
 #include <descry/synth/sequence.hpp>
+#include <limits>
+#include <vector>
 
 #include "support/synth_models.hpp"
 
@@ -36,7 +35,8 @@ TEST_SUITE("synth") {
     const Eigen::MatrixXd D2 = ground_truth_matrix(turned);
     CHECK((D - D2).cwiseAbs().maxCoeff() < 1e-9);
     // A frame against itself rotated: 0; against a tilted copy: > 0 (only vertical rotations are free).
-    const VertexMatrix tilted = s.corresponded[0] * Eigen::AngleAxisd(0.3, Vector3::UnitX()).toRotationMatrix().transpose();
+    const VertexMatrix tilted =
+        s.corresponded[0] * Eigen::AngleAxisd(0.3, Vector3::UnitX()).toRotationMatrix().transpose();
     CHECK(ground_truth_distance(s.corresponded[0], turned[0]) < 1e-12);
     CHECK(ground_truth_distance(s.corresponded[0], tilted) > 0.05);
     CHECK_THROWS_AS(ground_truth_distance(s.corresponded[0], VertexMatrix(3, 3)), InvalidArgument);

@@ -1,12 +1,10 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <cmath>
-#include <vector>
-
 #include <Eigen/Geometry>
-
+#include <cmath>
 #include <descry/synth/implicit.hpp>
+#include <vector>
 
 using namespace descry;
 using namespace descry::synth;
@@ -43,7 +41,7 @@ TEST_SUITE("synth") {
   }
 
   TEST_CASE("smooth_min, Box3 and the smooth union of an ImplicitSurface") {
-    CHECK(smooth_min(1.0, 3.0, 0.5) == 1.0);        // |a - b| >= k: the plain minimum
+    CHECK(smooth_min(1.0, 3.0, 0.5) == 1.0);                   // |a - b| >= k: the plain minimum
     CHECK(smooth_min(1.0, 1.0, 0.4) == doctest::Approx(0.9));  // min - k/4 at a tie
     CHECK(smooth_min(2.0, 1.0, 0.0) == 1.0);
     Box3 box;

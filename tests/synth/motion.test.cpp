@@ -48,7 +48,8 @@ TEST_SUITE("synth") {
 
   TEST_CASE("walks: one foot always down, and the supporting foot alternates") {
     const Skeleton s = make_body(person(0)).skeleton;
-    for (auto name : {"walk", "walk-slow", "walk-fast", "walk-turn-left", "walk-march", "walk-elderly", "sneak"}) {
+    for (auto name :
+         {"walk", "walk-slow", "walk-fast", "walk-turn-left", "walk-march", "walk-elderly", "sneak"}) {
       CAPTURE(name);
       const Ankles a = ankle_heights(s, make_motion(s, name));
       int switches = 0, prev = 0;
@@ -60,8 +61,8 @@ TEST_SUITE("synth") {
         if (side != 0 && prev != 0 && side != prev) ++switches;
         if (side != 0) prev = side;
       }
-      CHECK(max_low < 0.03);   // the lower ankle never leaves the ground by more than 3 cm
-      CHECK(switches >= 3);    // left, right, left, ... over 4 s
+      CHECK(max_low < 0.03);  // the lower ankle never leaves the ground by more than 3 cm
+      CHECK(switches >= 3);   // left, right, left, ... over 4 s
     }
   }
 

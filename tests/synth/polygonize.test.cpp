@@ -20,8 +20,8 @@ ImplicitSurface ring(double R, double r, int n) {
   for (int i = 0; i < n; ++i) {
     const double a0 = 2 * M_PI * i / n, a1 = 2 * M_PI * (i + 1) / n;
     s.primitives.push_back(round_cone(Vector3(R * std::cos(a0), R * std::sin(a0), 0),
-                                      Vector3(R * std::cos(a1), R * std::sin(a1), 0), r, r, Attachment::rigid(0),
-                                      Attachment::rigid(0), 0.01));
+                                      Vector3(R * std::cos(a1), R * std::sin(a1), 0), r, r,
+                                      Attachment::rigid(0), Attachment::rigid(0), 0.01));
   }
   return s;
 }
@@ -44,10 +44,10 @@ TEST_SUITE("synth") {
     CHECK(capped_cone_distance(Vector3(0.1, 0, 0.5), Vector3::Zero(), Vector3::UnitZ(), 0.2, 0.2, 0.0) ==
           doctest::Approx(-0.1));
     // Ellipsoid: exact on the surface and for spheres.
-    CHECK(ellipsoid_distance(Vector3(0.5, 0, 0), Vector3::Zero(), Vector3(0.5, 0.2, 0.1), Eigen::Matrix3d::Identity()) ==
-          doctest::Approx(0.0));
-    CHECK(ellipsoid_distance(Vector3(0, 0.7, 0), Vector3::Zero(), Vector3::Constant(0.5), Eigen::Matrix3d::Identity()) ==
-          doctest::Approx(0.2));
+    CHECK(ellipsoid_distance(Vector3(0.5, 0, 0), Vector3::Zero(), Vector3(0.5, 0.2, 0.1),
+                             Eigen::Matrix3d::Identity()) == doctest::Approx(0.0));
+    CHECK(ellipsoid_distance(Vector3(0, 0.7, 0), Vector3::Zero(), Vector3::Constant(0.5),
+                             Eigen::Matrix3d::Identity()) == doctest::Approx(0.2));
     CHECK(smooth_min(1.0, 2.0, 0.5) == 1.0);
     CHECK(smooth_min(1.0, 1.0, 0.4) == doctest::Approx(0.9));
   }
@@ -63,9 +63,12 @@ TEST_SUITE("synth") {
     CHECK(t.edges * 2 == t.faces * 3);
     double max_err = 0, volume = 0;
     const Vector3 c(0.1, -0.2, 0.3);
-    for (Index v = 0; v < num_vertices(m); ++v) max_err = std::max(max_err, std::abs((position(m, v) - c).norm() - r));
+    for (Index v = 0; v < num_vertices(m); ++v)
+      max_err = std::max(max_err, std::abs((position(m, v) - c).norm() - r));
     for (Index f = 0; f < num_faces(m); ++f)
-      volume += (position(m, m.F(f, 0)) - c).dot((position(m, m.F(f, 1)) - c).cross(position(m, m.F(f, 2)) - c)) / 6;
+      volume +=
+          (position(m, m.F(f, 0)) - c).dot((position(m, m.F(f, 1)) - c).cross(position(m, m.F(f, 2)) - c)) /
+          6;
     CHECK(max_err < 0.25 * po.cell);  // linear interpolation error of a curved level set
     CHECK(volume > 0);                // counter-clockwise seen from outside
     CHECK(volume == doctest::Approx(4.0 / 3.0 * M_PI * r * r * r).epsilon(0.08));

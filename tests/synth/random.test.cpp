@@ -3,9 +3,8 @@
 
 #include <cmath>
 #include <cstdint>
-#include <vector>
-
 #include <descry/synth/random.hpp>
+#include <vector>
 
 using namespace descry::synth;
 

@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <vector>
-
-#include <Eigen/Geometry>
 #include <descry/synth/body.hpp>
 #include <descry/synth/remesh.hpp>
 #include <descry/synth/topology.hpp>
+#include <limits>
+#include <vector>
 
 using namespace descry;
 using namespace descry::synth;

@@ -2,9 +2,8 @@
 #include <doctest/doctest.h>
 
 #include <cstdint>
-#include <vector>
-
 #include <descry/synth/render.hpp>
+#include <vector>
 
 using namespace descry;
 using namespace descry::synth;

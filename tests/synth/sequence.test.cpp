@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <vector>
-
-#include <Eigen/Geometry>
 #include <descry/synth/ground_truth.hpp>
 #include <descry/synth/sequence.hpp>
 #include <descry/synth/topology.hpp>
+#include <limits>
+#include <vector>
 
 #include "support/synth_models.hpp"
 

@@ -10,8 +10,8 @@ TEST_SUITE("synth") {
   TEST_CASE("every benchmark class gives closed genus-0 single-component instances") {
     // Coarser grids than the benchmark default keep this fast; under ASan only the cheap classes.
 #if defined(__SANITIZE_ADDRESS__)
-    const std::vector<ShapeClass> classes = {ShapeClass::hand, ShapeClass::pliers, ShapeClass::spectacles, ShapeClass::snake,
-                                             ShapeClass::teddy};
+    const std::vector<ShapeClass> classes = {ShapeClass::hand, ShapeClass::pliers, ShapeClass::spectacles,
+                                             ShapeClass::snake, ShapeClass::teddy};
 #else
     std::vector<ShapeClass> classes;
     for (int c = 0; c < shape_class_count; ++c) classes.push_back(static_cast<ShapeClass>(c));
@@ -42,7 +42,8 @@ TEST_SUITE("synth") {
     const Box3 ba = bounds_of(a.mesh), bb = bounds_of(b.mesh);
     CHECK((ba.hi - ba.lo - (bb.hi - bb.lo)).norm() > 1e-3);
     // Another seed, another benchmark.
-    const ShapeInstance c = make_shape(ShapeClass::pliers, 0, {.vertices = 200, .seed = 7, .cell_scale = 2.0});
+    const ShapeInstance c =
+        make_shape(ShapeClass::pliers, 0, {.vertices = 200, .seed = 7, .cell_scale = 2.0});
     CHECK((bounds_of(c.mesh).hi - ba.hi).norm() > 1e-4);
     CHECK_THROWS_AS(make_shape(ShapeClass::snake, -1), InvalidArgument);
     CHECK_THROWS_AS(make_shape(ShapeClass::snake, 0, {.vertices = 10}), InvalidArgument);

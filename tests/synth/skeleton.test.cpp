@@ -1,14 +1,13 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <vector>
-
-#include <Eigen/Geometry>
 #include <descry/synth/body.hpp>
 #include <descry/synth/skeleton.hpp>
+#include <limits>
+#include <vector>
 
 using namespace descry;
 using namespace descry::synth;
@@ -19,7 +18,7 @@ TEST_SUITE("synth") {
     const auto J = joint_positions(b.skeleton, zero_pose(b.skeleton));
     for (int j = 0; j < joint_count; ++j) CHECK((J[j] - b.skeleton.rest[j]).norm() < 1e-12);
     CHECK(b.skeleton.rest[head].z() < b.person.height);
-    CHECK(b.skeleton.rest[l_shoulder].y() > 0);  // left is +Y
+    CHECK(b.skeleton.rest[l_shoulder].y() > 0);                         // left is +Y
     CHECK(b.skeleton.rest[l_foot].x() > b.skeleton.rest[l_ankle].x());  // facing +X
     // The solid reaches the ground and the head top at the person's height.
     const Box3 box = b.solid.bounds();

@@ -1,14 +1,13 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <vector>
-
-#include <Eigen/Geometry>
 #include <descry/synth/sequence.hpp>
 #include <descry/synth/skinning.hpp>
+#include <limits>
+#include <vector>
 
 #include "support/synth_models.hpp"
 
@@ -23,7 +22,8 @@ TEST_SUITE("synth") {
       CHECK(m.weights.weights.row(v).sum() == doctest::Approx(1.0));
       CHECK(m.weights.weights.row(v).minCoeff() >= 0.0);
     }
-    const VertexMatrix V = skin(m.rest_mesh.V, m.weights, rest_to_pose(m.body.skeleton, m.body.rest_pose, m.body.rest_pose));
+    const VertexMatrix V =
+        skin(m.rest_mesh.V, m.weights, rest_to_pose(m.body.skeleton, m.body.rest_pose, m.body.rest_pose));
     CHECK((V - m.rest_mesh.V).cwiseAbs().maxCoeff() < 1e-12);
     // Hands follow the wrists: vertices mostly weighted to l_wrist move with it.
     const Sequence s = make_sequence(m, "shoot", {.frames = 10});

@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MPL-2.0
 #include <doctest/doctest.h>
 
-#include <utility>
-
 #include <descry/synth/topology.hpp>
+#include <utility>
 
 #include "support/meshes.hpp"
 
@@ -33,7 +32,8 @@ TEST_SUITE("synth") {
     CHECK(!g.closed_manifold());
     CHECK(g.genus() == -1);
 
-    const SurfaceTopology two = surface_topology(test::disjoint_union(test::box(), test::tetrahedron(), {5, 0, 0}));
+    const SurfaceTopology two =
+        surface_topology(test::disjoint_union(test::box(), test::tetrahedron(), {5, 0, 0}));
     CHECK(two.components == 2);
     CHECK(two.euler == 4);
     CHECK(two.closed_manifold());
@@ -70,7 +70,8 @@ TEST_SUITE("synth") {
     CHECK(num_faces(big) == 80);
     CHECK(num_vertices(big) == 42);
     CHECK(big.F == test::icosphere(1).F);  // the second block, indices shifted back by 4
-    CHECK((big.V.rowwise() - Eigen::RowVector3d(4, 0, 0) - test::icosphere(1).V).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK((big.V.rowwise() - Eigen::RowVector3d(4, 0, 0) - test::icosphere(1).V).cwiseAbs().maxCoeff() <
+          1e-12);
     CHECK(num_faces(largest_component(EigenMesh{})) == 0);
   }
 }

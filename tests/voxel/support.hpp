@@ -5,11 +5,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <numbers>
-#include <vector>
-
 #include <descry/mesh/eigen_mesh.hpp>
 #include <descry/voxel/voxel_grid.hpp>
+#include <numbers>
+#include <vector>
 
 namespace descry::test {
 
@@ -36,14 +35,16 @@ inline std::vector<std::uint8_t> brute_force_winding_labels(const EigenMesh& m, 
           const double ax = q[0] - px, ay = q[1] - py, az = q[2] - pz;
           const double bx = q[3] - px, by = q[4] - py, bz = q[5] - pz;
           const double cx = q[6] - px, cy = q[7] - py, cz = q[8] - pz;
-          const double la = std::sqrt(ax * ax + ay * ay + az * az), lb = std::sqrt(bx * bx + by * by + bz * bz),
+          const double la = std::sqrt(ax * ax + ay * ay + az * az),
+                       lb = std::sqrt(bx * bx + by * by + bz * bz),
                        lc = std::sqrt(cx * cx + cy * cy + cz * cz);
           const double num = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
-          const double den = la * lb * lc + (ax * bx + ay * by + az * bz) * lc + (ax * cx + ay * cy + az * cz) * lb +
-                             (bx * cx + by * cy + bz * cz) * la;
+          const double den = la * lb * lc + (ax * bx + ay * by + az * bz) * lc +
+                             (ax * cx + ay * cy + az * cz) * lb + (bx * cx + by * cy + bz * cz) * la;
           w += 2.0 * std::atan2(num, den);
         }
-        d[(static_cast<std::size_t>(k) * g.dims[1] + j) * g.dims[0] + i] = std::abs(w / (4 * std::numbers::pi)) > 0.5;
+        d[(static_cast<std::size_t>(k) * g.dims[1] + j) * g.dims[0] + i] =
+            std::abs(w / (4 * std::numbers::pi)) > 0.5;
       }
   return d;
 }

@@ -2,11 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <numbers>
-#include <random>
-
 #include <descry/io/read_mesh.hpp>
 #include <descry/voxel/voxelize.hpp>
+#include <numbers>
+#include <random>
 
 #include "support.hpp"
 #include "support/meshes.hpp"
@@ -97,7 +96,8 @@ TEST_SUITE("voxel") {
     // A finer triangulation with many vertices on column centres: the 1x1 grid patch of test::grid
     // closed by 5 more faces is hard to build, so use translated copies of the box instead: each
     // unit cube of a 2x2x1 block shares faces with its neighbours (internal faces cancel).
-    auto block = merged(merged(m, translated(m, {1, 0, 0})), merged(translated(m, {0, 1, 0}), translated(m, {1, 1, 0})));
+    auto block = merged(merged(m, translated(m, {1, 0, 0})),
+                        merged(translated(m, {0, 1, 0}), translated(m, {1, 1, 0})));
     g.dims = {10, 10, 6};
     const auto v = voxelize(block, g);
     CHECK(v.occupied == 8 * 8 * 4);
@@ -231,7 +231,8 @@ TEST_SUITE("voxel") {
     CHECK_NOTHROW(voxelize(two, o));
     auto both = base;
     both.F.conservativeResize(2 * base.F.rows(), 3);
-    for (Index f = 0; f < num_faces(base); ++f) both.F.row(base.F.rows() + f) << base.F(f, 0), base.F(f, 2), base.F(f, 1);
+    for (Index f = 0; f < num_faces(base); ++f)
+      both.F.row(base.F.rows() + f) << base.F(f, 0), base.F(f, 2), base.F(f, 1);
     CHECK(faces_form_cycle(both));
     CHECK(voxelize(both, o).occupied == 0);
   }
@@ -354,7 +355,9 @@ EigenMesh keep_faces(const EigenMesh& m, const std::vector<Index>& keep) {
 EigenMesh holes_in_sphere(const EigenMesh& s, const std::vector<Vector3>& dirs, double angle) {
   std::vector<Index> keep;
   for (Index f = 0; f < num_faces(s); ++f) {
-    const Vector3 c = (Vector3(s.V.row(s.F(f, 0))) + Vector3(s.V.row(s.F(f, 1))) + Vector3(s.V.row(s.F(f, 2)))).normalized();
+    const Vector3 c =
+        (Vector3(s.V.row(s.F(f, 0))) + Vector3(s.V.row(s.F(f, 1))) + Vector3(s.V.row(s.F(f, 2))))
+            .normalized();
     bool cut = false;
     for (const Vector3& d : dirs) cut = cut || c.dot(d.normalized()) > std::cos(angle);
     if (!cut) keep.push_back(f);
@@ -492,9 +495,8 @@ TEST_SUITE("voxel") {
     const auto be = boundary_edges(s);
     REQUIRE_FALSE(be.empty());
     // One component per hole: group by the hole direction of the edge.
-    const detail::CapWinding cw = caps_by_hole(s, be, 2, [&](const BoundaryEdge& e) -> std::size_t {
-      return s.V(e.from, 2) > 0.3 ? 0 : 1;
-    });
+    const detail::CapWinding cw = caps_by_hole(
+        s, be, 2, [&](const BoundaryEdge& e) -> std::size_t { return s.V(e.from, 2) > 0.3 ? 0 : 1; });
     auto wd = [&](const Vector3& p) { return cw.component_winding(0, p) + cw.component_winding(1, p); };
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> U(-3.0, 3.0);
@@ -540,7 +542,8 @@ TEST_SUITE("voxel") {
   TEST_CASE("cap bounds: seven holes, estimate (far, near, exact) and |w_D| bound against exact values") {
     // Sphere with 7 holes, points near and far (the dipole / area branches of far caps), and the
     // vectorised exact sum (tolerance 0) against the plain one.
-    const std::vector<Vector3> dirs{{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}, {1, 1, 1}};
+    const std::vector<Vector3> dirs{{0, 0, 1},  {1, 0, 0},  {0, 1, 0}, {-1, 0, 0},
+                                    {0, -1, 0}, {0, 0, -1}, {1, 1, 1}};
     const auto s = holes_in_sphere(test::icosphere(2), dirs, 0.35);
     const auto be = boundary_edges(s);
     REQUIRE_FALSE(be.empty());

@@ -30,8 +30,8 @@
 #include <algorithm>
 #include <concepts>
 #include <cstdint>
-#include <optional>
 #include <istream>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -42,13 +42,13 @@
 #include "descry/amrg/attributed_mrg.hpp"
 #include "descry/amrg/node_attribute.hpp"
 #include "descry/amrg/tung_attributes.hpp"
+#include "descry/core/binary_io.hpp"
 #include "descry/geodesic/dijkstra.hpp"
 #include "descry/mesh/eigen_mesh.hpp"
 #include "descry/morse/integral_geodesic.hpp"
 #include "descry/reeb/build_reeb_graph.hpp"
 #include "descry/reeb/cut_policy.hpp"
 #include "descry/reeb/reeb_matcher.hpp"
-#include "descry/core/binary_io.hpp"
 
 namespace descry {
 
@@ -73,14 +73,16 @@ struct AmrgOptions {
 ///   attribute set and `AmrgOptions::matching`);
 /// - `Cuts`: any `CutPolicy` (default `UniformCuts`).
 /// The node attributes are the run-time `AttributeSet` (Tung's by default, or any user set).
-template <class Morse = IntegralGeodesic<DijkstraGeodesics>, class Matcher = TungMatcher, CutPolicy Cuts = UniformCuts>
-  requires ReebMatcher<Matcher, AttributedMrg>
+template <class Morse = IntegralGeodesic<DijkstraGeodesics>, class Matcher = TungMatcher,
+          CutPolicy Cuts = UniformCuts>
+requires ReebMatcher<Matcher, AttributedMrg>
 class BasicAmrgDescriptor {
  public:
   using Value = AttributedMrg;
 
   /// Tung and Schmitt's attribute set with `opts.weights`.
-  explicit BasicAmrgDescriptor(AmrgOptions opts = {}) : BasicAmrgDescriptor(opts, tung_attributes(opts.weights)) {}
+  explicit BasicAmrgDescriptor(AmrgOptions opts = {})
+      : BasicAmrgDescriptor(opts, tung_attributes(opts.weights)) {}
   /// A custom attribute set (e.g. hilaga_attributes(), or one with a user attribute), and
   /// optionally the policies (a default `Morse` is built from `opts.mu`, a default `TungMatcher`
   /// from `set` and `opts.matching`).
@@ -102,19 +104,16 @@ class BasicAmrgDescriptor {
   template <TriangleMesh M>
   Value extract(const M& mesh) const {
     const VertexField values = morse_.values(mesh);
-    const Index intervals = Index(1) << std::clamp<Index>(opts_.resolution, 0, 10);  // build_amrg refuses R > 10
+    const Index intervals =
+        Index(1) << std::clamp<Index>(opts_.resolution, 0, 10);  // build_amrg refuses R > 10
     return build_amrg(mesh, values, opts_.resolution, set_, opts_.context, cuts_.cuts(values, intervals));
   }
   /// The matching of a against b (one order), with its pairs. \throws as match_amrg.
-  AmrgMatch match(const Value& a, const Value& b) const
-    requires std::same_as<Matcher, TungMatcher>
-  {
+  AmrgMatch match(const Value& a, const Value& b) const requires std::same_as<Matcher, TungMatcher> {
     return matcher_.match(a, b);
   }
   /// SIM in [0, 1], symmetric. \throws as match_amrg.
-  double similarity(const Value& a, const Value& b) const
-    requires std::same_as<Matcher, TungMatcher>
-  {
+  double similarity(const Value& a, const Value& b) const requires std::same_as<Matcher, TungMatcher> {
     return matcher_.similarity(a, b);
   }
   /// The matcher's dissimilarity (1 - SIM for TungMatcher).
@@ -140,10 +139,13 @@ class BasicAmrgDescriptor {
   /// Every parameter value, e.g. "R=2;c=0.005;norm=0;w=area:0.2,...;S=all;topo=100".
   std::string parameters() const {
     std::ostringstream s;
-    s << "R=" << opts_.resolution << ";c=" << opts_.mu.c << ";norm=" << static_cast<int>(opts_.mu.normalization)
-      << ";diffusion=" << opts_.context.curvature.diffusion_passes << ";attributes=" << set_.describe() << ";S=";
+    s << "R=" << opts_.resolution << ";c=" << opts_.mu.c
+      << ";norm=" << static_cast<int>(opts_.mu.normalization)
+      << ";diffusion=" << opts_.context.curvature.diffusion_passes << ";attributes=" << set_.describe()
+      << ";S=";
     if (opts_.matching.resolutions.empty()) s << "all";
-    for (std::size_t i = 0; i < opts_.matching.resolutions.size(); ++i) s << (i ? "," : "") << opts_.matching.resolutions[i];
+    for (std::size_t i = 0; i < opts_.matching.resolutions.size(); ++i)
+      s << (i ? "," : "") << opts_.matching.resolutions[i];
     const auto& t = opts_.matching.topology;
     s << ";topo=" << t.same_end_status << t.same_neighbour_counts << t.same_end_node_counts;
     if constexpr (!std::same_as<Morse, IntegralGeodesic<DijkstraGeodesics>>) s << ";f=" << morse_tag(morse_);
@@ -176,6 +178,5 @@ class BasicAmrgDescriptor {
 
 /// Today's aMRG: mu_N, Tung's matching, uniform cuts.
 using AmrgDescriptor = BasicAmrgDescriptor<>;
-
 
 }  // namespace descry

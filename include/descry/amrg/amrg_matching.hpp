@@ -21,7 +21,8 @@
 ///    (identical mu range), (b) parents matched to each other (directly or through a group),
 ///    (c) the same MLIST label set, and
 ///    (d) Tung and Schmitt's consistency: the checks selected in `TopologyConsistency`.
-/// 4. The candidate (or candidate group, below) of largest mat(x, y) = -loss(x, y) - loss(up(x), up(y)) - loss(down(x),
+/// 4. The candidate (or candidate group, below) of largest mat(x, y) = -loss(x, y) - loss(up(x), up(y)) -
+/// loss(down(x),
 ///    down(y)) is matched, with loss(m, n) = (sim(m, m) + sim(n, n)) / 2 - sim(m, n) and up(.)
 ///    / down(.) the attribute sums of the neighbours in the next higher / lower interval.
 /// 5. Label propagation: the new pair gets id p; every node reachable from x by a strictly
@@ -50,9 +51,9 @@
 #include <vector>
 
 #include "descry/amrg/attributed_mrg.hpp"
-#include "descry/reeb/reeb_matcher.hpp"
 #include "descry/amrg/node_attribute.hpp"
 #include "descry/core/error.hpp"
+#include "descry/reeb/reeb_matcher.hpp"
 
 namespace descry {
 
@@ -110,8 +111,8 @@ struct AmrgSimilarity {
 
 // Attribute sums over `ids` (all-zero values of the right lengths when `ids` is empty, so an
 // attribute never sees an empty vector).
-inline std::vector<std::vector<double>> amrg_sum(const std::vector<AmrgNode>& nodes, const std::vector<Index>& ids,
-                                                 std::size_t na) {
+inline std::vector<std::vector<double>> amrg_sum(const std::vector<AmrgNode>& nodes,
+                                                 const std::vector<Index>& ids, std::size_t na) {
   std::vector<std::vector<double>> s(na);
   if (!nodes.empty())
     for (std::size_t k = 0; k < na && k < nodes.front().attributes.size(); ++k)
@@ -152,8 +153,8 @@ namespace detail {
 inline void check_matchable(const AttributedMrg& a, const AttributedMrg& b, const AttributeSet& set) {
   const Index R = a.num_resolutions();
   if (R != b.num_resolutions() || R == 0)
-    throw InvalidArgument("match_amrg: the graphs have different (or no) resolutions: " + std::to_string(R) + " and " +
-                          std::to_string(b.num_resolutions()));
+    throw InvalidArgument("match_amrg: the graphs have different (or no) resolutions: " + std::to_string(R) +
+                          " and " + std::to_string(b.num_resolutions()));
   for (Index r = 0; r < R; ++r)
     if (a.resolutions[r].num_intervals != b.resolutions[r].num_intervals)
       throw InvalidArgument("match_amrg: resolution " + std::to_string(r) + " has different interval counts");
@@ -162,19 +163,22 @@ inline void check_matchable(const AttributedMrg& a, const AttributedMrg& b, cons
     throw InvalidArgument("match_amrg: the attribute set does not match the graphs' attributes");
   for (std::size_t k = 0; k < na; ++k)
     if (a.attribute_names[k] != set.entries()[k].name || b.attribute_names[k] != set.entries()[k].name)
-      throw InvalidArgument("match_amrg: attribute " + std::to_string(k) + " is '" + a.attribute_names[k] + "' / '" +
-                            b.attribute_names[k] + "', the set has '" + set.entries()[k].name + "'");
+      throw InvalidArgument("match_amrg: attribute " + std::to_string(k) + " is '" + a.attribute_names[k] +
+                            "' / '" + b.attribute_names[k] + "', the set has '" + set.entries()[k].name +
+                            "'");
 }
 
 // lambda_k: the attribute weights over the attributes present (total > 0) in both graphs, summing to 1.
-inline AmrgSimilarity present_weights(const AttributedMrg& a, const AttributedMrg& b, const AttributeSet& set) {
+inline AmrgSimilarity present_weights(const AttributedMrg& a, const AttributedMrg& b,
+                                      const AttributeSet& set) {
   const std::size_t na = set.size();
   AmrgSimilarity S{set, std::vector<double>(na, 0.0)};
   double wsum = 0;
   for (std::size_t k = 0; k < na; ++k) {
     bool present = true;
     for (Index r = 0; r < a.num_resolutions(); ++r)
-      present = present && a.resolutions[r].attribute_totals[k] > 0 && b.resolutions[r].attribute_totals[k] > 0;
+      present =
+          present && a.resolutions[r].attribute_totals[k] > 0 && b.resolutions[r].attribute_totals[k] > 0;
     if (present) {
       S.lambda[k] = set.entries()[k].weight;
       wsum += S.lambda[k];
@@ -208,7 +212,8 @@ struct AmrgSideState {
       up_sum[r].resize(nodes.size()), down_sum[r].resize(nodes.size());
       up_self[r].resize(nodes.size()), down_self[r].resize(nodes.size());
       for (std::size_t i = 0; i < nodes.size(); ++i) {
-        if (nodes[i].attributes.size() != na) throw InvalidArgument("match_amrg: a node lacks attribute values");
+        if (nodes[i].attributes.size() != na)
+          throw InvalidArgument("match_amrg: a node lacks attribute values");
         importance[r][i] = S.sim(nodes[i].attributes, nodes[i].attributes);
         up_sum[r][i] = amrg_sum(nodes, nodes[i].up, na);
         down_sum[r][i] = amrg_sum(nodes, nodes[i].down, na);
@@ -225,11 +230,16 @@ class AmrgSearch {
  public:
   using Attrs = std::vector<std::vector<double>>;
 
-  AmrgSearch(const AttributedMrg& a, const AttributedMrg& b, const AmrgSimilarity& S, const AmrgMatchOptions& opts,
-             Index finest_matched)
-      : S_(S), opts_(opts), finest_(finest_matched), G_{&a, &b}, st_{AmrgSideState(a, S), AmrgSideState(b, S)} {
+  AmrgSearch(const AttributedMrg& a, const AttributedMrg& b, const AmrgSimilarity& S,
+             const AmrgMatchOptions& opts, Index finest_matched)
+      : S_(S),
+        opts_(opts),
+        finest_(finest_matched),
+        G_{&a, &b},
+        st_{AmrgSideState(a, S), AmrgSideState(b, S)} {
     for (int s = 0; s < 2; ++s)
-      for (Index i = 0; i < static_cast<Index>(G_[s]->resolutions[0].nodes.size()); ++i) list_[s].emplace_back(0, i);
+      for (Index i = 0; i < static_cast<Index>(G_[s]->resolutions[0].nodes.size()); ++i)
+        list_[s].emplace_back(0, i);
     out_.per_resolution.assign(static_cast<std::size_t>(a.num_resolutions()), 0.0);
   }
 
@@ -275,8 +285,10 @@ class AmrgSearch {
 
   bool consistent(const AmrgNode& x, const AmrgNode& y) const {
     const TopologyConsistency& tc = opts_.topology;
-    if (tc.same_end_status && ((x.up.empty() != y.up.empty()) || (x.down.empty() != y.down.empty()))) return false;
-    if (tc.same_neighbour_counts && (x.up.size() != y.up.size() || x.down.size() != y.down.size())) return false;
+    if (tc.same_end_status && ((x.up.empty() != y.up.empty()) || (x.down.empty() != y.down.empty())))
+      return false;
+    if (tc.same_neighbour_counts && (x.up.size() != y.up.size() || x.down.size() != y.down.size()))
+      return false;
     if (tc.same_end_node_counts && (x.up_end_nodes != y.up_end_nodes || x.down_end_nodes != y.down_end_nodes))
       return false;
     return true;
@@ -295,7 +307,8 @@ class AmrgSearch {
 
   // Step 3-4 for single candidates: the eligible nodes of the other list (same resolution and
   // interval, matched parents, same labels), and among the consistent ones the best by mat.
-  std::vector<std::size_t> best_single(int side, int r, int x, std::vector<std::size_t>& best, double& best_mat) const {
+  std::vector<std::size_t> best_single(int side, int r, int x, std::vector<std::size_t>& best,
+                                       double& best_mat) const {
     const int o = 1 - side;
     const AmrgNode& X = G_[side]->resolutions[r].nodes[static_cast<std::size_t>(x)];
     const auto& xl = st_[side].labels[r][static_cast<std::size_t>(x)];
@@ -314,8 +327,8 @@ class AmrgSearch {
       if (!consistent(X, Y)) continue;
       const std::size_t yi = static_cast<std::size_t>(y);
       const AmrgSideState& so = st_[o];
-      const double m = mat(side, r, x, Y.attributes, so.importance[r][yi], so.up_sum[r][yi], so.up_self[r][yi],
-                           so.down_sum[r][yi], so.down_self[r][yi]);
+      const double m = mat(side, r, x, Y.attributes, so.importance[r][yi], so.up_sum[r][yi],
+                           so.up_self[r][yi], so.down_sum[r][yi], so.down_self[r][yi]);
       if (m > best_mat) best_mat = m, best = {p};
     }
     return eligible;
@@ -323,12 +336,14 @@ class AmrgSearch {
 
   // Hilaga's candidate groups: eligible nodes sharing a neighbour, matched jointly (at most
   // max_group of them, the most important first).
-  void best_group(int side, int r, int x, const std::vector<std::size_t>& eligible, std::vector<std::size_t>& best,
-                  double& best_mat) const {
+  void best_group(int side, int r, int x, const std::vector<std::size_t>& eligible,
+                  std::vector<std::size_t>& best, double& best_mat) const {
     const int o = 1 - side;
     const auto& ys = G_[o]->resolutions[r].nodes;
     const std::size_t na = S_.lambda.size();
-    auto node_at = [&](std::size_t p) -> const AmrgNode& { return ys[static_cast<std::size_t>(list_[o][p].second)]; };
+    auto node_at = [&](std::size_t p) -> const AmrgNode& {
+      return ys[static_cast<std::size_t>(list_[o][p].second)];
+    };
     std::vector<std::pair<Index, bool>> shared;  // (neighbour, above)
     for (std::size_t p : eligible) {
       for (Index z : node_at(p).up) shared.emplace_back(z, true);
@@ -347,7 +362,8 @@ class AmrgSearch {
         return st_[o].importance[r][static_cast<std::size_t>(list_[o][u].second)] >
                st_[o].importance[r][static_cast<std::size_t>(list_[o][v].second)];
       });
-      if (group.size() > static_cast<std::size_t>(opts_.max_group)) group.resize(static_cast<std::size_t>(opts_.max_group));
+      if (group.size() > static_cast<std::size_t>(opts_.max_group))
+        group.resize(static_cast<std::size_t>(opts_.max_group));
       std::vector<Index> ids, up_ids, down_ids;
       for (std::size_t p : group) {
         ids.push_back(list_[o][p].second);
@@ -390,8 +406,9 @@ class AmrgSearch {
       pr.first = side == 0 ? x : y;
       pr.second = side == 0 ? y : x;
       // A group's similarity is shared among its members in proportion to their importance.
-      pr.similarity = ids.size() == 1 ? joint_sim
-                                      : (joint_self > 0 ? joint_sim * st_[o].importance[r][yi] / joint_self : 0.0);
+      pr.similarity = ids.size() == 1
+                          ? joint_sim
+                          : (joint_self > 0 ? joint_sim * st_[o].importance[r][yi] / joint_self : 0.0);
       out_.pairs.push_back(pr);
       out_.per_resolution[static_cast<std::size_t>(r)] += pr.similarity;
       amrg_propagate(ys, y, true, label, st_[o].labels[r]);
@@ -436,7 +453,8 @@ inline AmrgMatch match_amrg(const AttributedMrg& a, const AttributedMrg& b, cons
   const detail::AmrgSimilarity S = detail::present_weights(a, b, set);
   AmrgMatch out = detail::AmrgSearch(a, b, S, opts, finest_scored).run();
   for (Index r = 0; r < R; ++r)
-    if (scored[static_cast<std::size_t>(r)]) out.similarity += out.per_resolution[static_cast<std::size_t>(r)];
+    if (scored[static_cast<std::size_t>(r)])
+      out.similarity += out.per_resolution[static_cast<std::size_t>(r)];
   out.similarity = std::clamp(out.similarity / static_cast<double>(num_scored), 0.0, 1.0);
   return out;
 }
@@ -472,9 +490,13 @@ struct TungMatcher {
     return amrg_similarity(a, b, set, options);
   }
   /// 1 - SIM. \throws as match_amrg.
-  double dissimilarity(const AttributedMrg& a, const AttributedMrg& b) const { return 1.0 - similarity(a, b); }
+  double dissimilarity(const AttributedMrg& a, const AttributedMrg& b) const {
+    return 1.0 - similarity(a, b);
+  }
   /// The matching of a against b (one order), with its pairs.
-  AmrgMatch match(const AttributedMrg& a, const AttributedMrg& b) const { return match_amrg(a, b, set, options); }
+  AmrgMatch match(const AttributedMrg& a, const AttributedMrg& b) const {
+    return match_amrg(a, b, set, options);
+  }
 };
 
 static_assert(ReebMatcher<TungMatcher, AttributedMrg>);

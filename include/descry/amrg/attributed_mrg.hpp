@@ -103,7 +103,8 @@ inline void read_value(BinaryReader& rd, AttributedMrg& v) {
   for (auto& r : v.resolutions) {
     r.num_intervals = rd.get<std::int32_t>();
     r.attribute_totals = rd.get_vector<double>(v.attribute_names.size());
-    if (r.attribute_totals.size() != v.attribute_names.size()) rd.fail("attribute totals do not match the names");
+    if (r.attribute_totals.size() != v.attribute_names.size())
+      rd.fail("attribute totals do not match the names");
     // Nodes are appended as they are read (a forged count must not allocate them up front).
     const std::size_t num_nodes = rd.count(std::uint64_t{1} << 26);
     for (std::size_t i = 0; i < num_nodes; ++i) {
@@ -208,11 +209,13 @@ inline AttributedMrg attribute_mrg(const MrgContext& ctx, const AttributeSet& se
         const auto& ent = set.entries()[k];
         std::vector<double> x = ent.compute(ctx, v);
         for (double c : x)
-          if (!std::isfinite(c)) throw InvalidArgument("attribute_mrg: attribute '" + ent.name + "' is not finite");
+          if (!std::isfinite(c))
+            throw InvalidArgument("attribute_mrg: attribute '" + ent.name + "' is not finite");
         if (i > 0 && x.size() != ar.nodes[0].attributes[k].size())
           throw InvalidArgument("attribute_mrg: attribute '" + ent.name + "' changes length between nodes");
         const double m = ent.mass(x);
-        if (!(m >= 0)) throw InvalidArgument("attribute_mrg: attribute '" + ent.name + "' has a negative mass");
+        if (!(m >= 0))
+          throw InvalidArgument("attribute_mrg: attribute '" + ent.name + "' has a negative mass");
         ar.attribute_totals[k] += m;
         ar.nodes[i].attributes[k] = std::move(x);
       }

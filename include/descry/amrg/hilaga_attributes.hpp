@@ -32,7 +32,9 @@ struct RelativeArea {
     return {a};
   }
   double mass(std::span<const double> x) const { return x.empty() ? 0.0 : std::max(0.0, x[0]); }
-  double similarity(std::span<const double> x, std::span<const double> y) const { return scalar_similarity(x, y); }
+  double similarity(std::span<const double> x, std::span<const double> y) const {
+    return scalar_similarity(x, y);
+  }
 };
 
 /// Hilaga's mu-length of a node.
@@ -47,7 +49,9 @@ struct MuLength {
     return {l};
   }
   double mass(std::span<const double> x) const { return x.empty() ? 0.0 : std::max(0.0, x[0]); }
-  double similarity(std::span<const double> x, std::span<const double> y) const { return scalar_similarity(x, y); }
+  double similarity(std::span<const double> x, std::span<const double> y) const {
+    return scalar_similarity(x, y);
+  }
 };
 
 static_assert(NodeAttribute<RelativeArea>);

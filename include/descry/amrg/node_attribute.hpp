@@ -32,6 +32,7 @@
 /// std::function, so an aMRG value, its serialisation and the matcher need no template
 /// parameters; examples/amrg_custom_attribute adds a user's attribute in a few lines.
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <concepts>
@@ -41,8 +42,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
 
 #include "descry/amrg/shape_index.hpp"
 #include "descry/core/error.hpp"
@@ -84,7 +83,8 @@ class MrgContext {
     const ReebResolution& fin = graph.finest();
     for (const auto& n : fin.nodes)
       if (n.faces.empty() && n.area > 0)
-        throw InvalidArgument("MrgContext: the Reeb graph was built without its regions (keep_regions = false)");
+        throw InvalidArgument(
+            "MrgContext: the Reeb graph was built without its regions (keep_regions = false)");
     // Pieces of every finest node, clipped with the builder's rules (vertex_order.hpp).
     const Index nv = num_vertices(mesh);
     std::vector<Index> vint(static_cast<std::size_t>(nv));
@@ -142,8 +142,8 @@ class MrgContext {
   /// The same over any other TriangleMesh model: the context keeps an EigenMesh copy of it (so
   /// attributes see one mesh type), O(V + F).
   template <TriangleMesh M>
-    requires(!std::same_as<M, EigenMesh>)
-  MrgContext(const M& mesh, const VertexField& values, const ReebGraph& graph, const MrgContextOptions& opts = {})
+  requires(!std::same_as<M, EigenMesh>) MrgContext(const M& mesh, const VertexField& values,
+                                                   const ReebGraph& graph, const MrgContextOptions& opts = {})
       : MrgContext(std::make_shared<const EigenMesh>(to_eigen_mesh(mesh)), values, graph, opts) {}
 
   const EigenMesh& mesh() const { return mesh_; }
@@ -203,7 +203,8 @@ struct MrgNodeView {
 
 /// What a node attribute provides (see the file comment).
 template <class A>
-concept NodeAttribute = requires(const A& a, const MrgContext& ctx, const MrgNodeView& v, std::span<const double> x) {
+concept NodeAttribute = requires(const A& a, const MrgContext& ctx, const MrgNodeView& v,
+                                 std::span<const double> x) {
   { a.name() } -> std::convertible_to<std::string>;
   { a.compute(ctx, v) } -> std::convertible_to<std::vector<double>>;
   { a.mass(x) } -> std::convertible_to<double>;
@@ -276,14 +277,17 @@ class AttributeSet {
   template <NodeAttribute A>
   AttributeSet& add(A attribute, double weight) {
     if (!(weight >= 0) || !std::isfinite(weight))
-      throw InvalidArgument("AttributeSet: weight of '" + std::string(attribute.name()) + "' must be finite and >= 0");
+      throw InvalidArgument("AttributeSet: weight of '" + std::string(attribute.name()) +
+                            "' must be finite and >= 0");
     auto a = std::make_shared<const A>(std::move(attribute));
     Entry e;
     e.name = a->name();
     for (const auto& x : entries_)
       if (x.name == e.name) throw InvalidArgument("AttributeSet: attribute '" + e.name + "' added twice");
     e.weight = weight;
-    e.compute = [a](const MrgContext& c, const MrgNodeView& v) { return std::vector<double>(a->compute(c, v)); };
+    e.compute = [a](const MrgContext& c, const MrgNodeView& v) {
+      return std::vector<double>(a->compute(c, v));
+    };
     e.mass = [a](std::span<const double> x) { return static_cast<double>(a->mass(x)); };
     e.similarity = [a](std::span<const double> x, std::span<const double> y) {
       return static_cast<double>(a->similarity(x, y));

@@ -59,7 +59,8 @@ VertexCurvatures vertex_curvatures(const M& mesh, const CurvatureOptions& opts =
   std::vector<Vector3> P(static_cast<std::size_t>(nv));
   for (Index v = 0; v < nv; ++v) P[v] = position(mesh, v);
   VertexField area = VertexField::Zero(nv), angle = VertexField::Zero(nv);
-  std::vector<Vector3> kn(static_cast<std::size_t>(nv), Vector3::Zero()), normal(static_cast<std::size_t>(nv), Vector3::Zero());
+  std::vector<Vector3> kn(static_cast<std::size_t>(nv), Vector3::Zero()),
+      normal(static_cast<std::size_t>(nv), Vector3::Zero());
   for (Index f = 0; f < nf; ++f) {
     const auto t = face(mesh, f);
     const Vector3 cr = (P[t[1]] - P[t[0]]).cross(P[t[2]] - P[t[0]]);

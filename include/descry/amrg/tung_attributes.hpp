@@ -64,12 +64,15 @@ struct RelativeVolume {
     double vol = 0;
     v.for_each_piece(ctx, [&](const MrgPiece& p) {
       for (int k = 1; k + 1 < p.polygon.size; ++k)
-        vol += (p.polygon.points[0] - b).dot((p.polygon.points[k] - b).cross(p.polygon.points[k + 1] - b)) / 6.0;
+        vol +=
+            (p.polygon.points[0] - b).dot((p.polygon.points[k] - b).cross(p.polygon.points[k + 1] - b)) / 6.0;
     });
     return {std::abs(vol)};
   }
   double mass(std::span<const double> x) const { return x.empty() ? 0.0 : std::max(0.0, x[0]); }
-  double similarity(std::span<const double> x, std::span<const double> y) const { return scalar_similarity(x, y); }
+  double similarity(std::span<const double> x, std::span<const double> y) const {
+    return scalar_similarity(x, y);
+  }
 };
 
 /// Histogram of cord lengths (see the file comment).
@@ -87,7 +90,9 @@ struct CordLengthHistogram {
     return h;
   }
   double mass(std::span<const double> x) const { return histogram_mass(x); }
-  double similarity(std::span<const double> x, std::span<const double> y) const { return histogram_similarity(x, y); }
+  double similarity(std::span<const double> x, std::span<const double> y) const {
+    return histogram_similarity(x, y);
+  }
 };
 
 /// Histogram of cord angles to a principal axis of the surface (see the file comment).
@@ -113,7 +118,9 @@ struct CordAngleHistogram {
     return h;
   }
   double mass(std::span<const double> x) const { return histogram_mass(x); }
-  double similarity(std::span<const double> x, std::span<const double> y) const { return histogram_similarity(x, y); }
+  double similarity(std::span<const double> x, std::span<const double> y) const {
+    return histogram_similarity(x, y);
+  }
 };
 
 /// Histogram of Koenderink's shape index (see the file comment).
@@ -131,7 +138,9 @@ struct CurvatureHistogram {
     return h;
   }
   double mass(std::span<const double> x) const { return histogram_mass(x); }
-  double similarity(std::span<const double> x, std::span<const double> y) const { return histogram_similarity(x, y); }
+  double similarity(std::span<const double> x, std::span<const double> y) const {
+    return histogram_similarity(x, y);
+  }
 };
 
 static_assert(NodeAttribute<RelativeVolume>);

@@ -38,7 +38,8 @@ class AtomicFile {
   explicit AtomicFile(std::filesystem::path target, std::ios::openmode mode = std::ios::binary)
       : target_(std::move(target)), temp_(temporary_name(target_, this)) {
     os_.open(temp_, mode | std::ios::out | std::ios::trunc);
-    if (!os_) throw IoError(target_.string(), "", std::string("cannot open for writing: ") + std::strerror(errno));
+    if (!os_)
+      throw IoError(target_.string(), "", std::string("cannot open for writing: ") + std::strerror(errno));
   }
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -68,7 +69,8 @@ class AtomicFile {
 
  private:
   static std::filesystem::path temporary_name(const std::filesystem::path& target, const void* self) {
-    const auto ticks = static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+    const auto ticks =
+        static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
     const auto nonce = ticks ^ static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(self));
     std::string name(1, '.');  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "." + string
     name.append(target.filename().string()).append(".tmp-").append(std::to_string(::getpid()));

@@ -48,11 +48,20 @@ struct ResourceBudget {
     double scale = 1;
     if (!s.empty()) {
       switch (std::toupper(static_cast<unsigned char>(s.back()))) {
-        case 'K': scale = 1024.0; break;
-        case 'M': scale = 1024.0 * 1024; break;
-        case 'G': scale = 1024.0 * 1024 * 1024; break;
-        case 'T': scale = 1024.0 * 1024 * 1024 * 1024; break;
-        default: break;
+        case 'K':
+          scale = 1024.0;
+          break;
+        case 'M':
+          scale = 1024.0 * 1024;
+          break;
+        case 'G':
+          scale = 1024.0 * 1024 * 1024;
+          break;
+        case 'T':
+          scale = 1024.0 * 1024 * 1024 * 1024;
+          break;
+        default:
+          break;
       }
       if (scale != 1) s.pop_back();
     }
@@ -85,8 +94,9 @@ struct ResourceBudget {
   /// example "--bins 400,400,400".
   void require(std::uint64_t request_bytes, std::string_view what) const {
     if (request_bytes <= bytes) return;
-    throw ResourceError(std::string(what) + " needs " + human(request_bytes) + ", above the memory budget of " +
-                        human(bytes) + " (raise it with --max-memory or DESCRY_MAX_MEMORY)");
+    throw ResourceError(std::string(what) + " needs " + human(request_bytes) +
+                        ", above the memory budget of " + human(bytes) +
+                        " (raise it with --max-memory or DESCRY_MAX_MEMORY)");
   }
   /// `require(bytes_of(count, element_bytes), what)`.
   void require(std::uint64_t count, std::uint64_t element_bytes, std::string_view what) const {

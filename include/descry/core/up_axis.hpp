@@ -25,7 +25,8 @@ struct VerticalFrame {
 /// \throws InvalidArgument if `up` is zero or not finite.
 inline VerticalFrame make_vertical_frame(const Vector3& up) {
   const double n = up.norm();
-  if (!(n > 0.0) || !std::isfinite(n)) throw InvalidArgument("vertical axis must be a finite non-zero vector");
+  if (!(n > 0.0) || !std::isfinite(n))
+    throw InvalidArgument("vertical axis must be a finite non-zero vector");
   VerticalFrame fr;
   fr.up = up / n;
   Eigen::Index k = 0;

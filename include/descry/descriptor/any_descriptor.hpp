@@ -29,13 +29,13 @@ namespace descry {
 
 /// A descriptor usable at run time: like `Descriptor`, but `name()` may be a member function.
 template <class D>
-concept RuntimeDescriptor = requires(const D& d, const EigenMesh& m, const typename D::Value& a, std::ostream& os,
-                                     std::istream& is) {
+concept RuntimeDescriptor = requires(const D& d, const EigenMesh& m, const typename D::Value& a,
+                                     std::ostream& os, std::istream& is) {
   typename D::Value;
   { d.name() } -> std::convertible_to<std::string>;
   { d.extract(m) } -> std::same_as<typename D::Value>;
   { d.dissimilarity(a, a) } -> std::convertible_to<double>;
-  { d.write(os, a) };
+  {d.write(os, a)};
   { d.read(is) } -> std::same_as<typename D::Value>;
   { d.parameters() } -> std::convertible_to<std::string>;
 };
@@ -73,8 +73,8 @@ class AnyDescriptor {
   using Value = AnyDescriptorValue;
 
   template <RuntimeDescriptor D>
-    requires(!std::same_as<std::remove_cvref_t<D>, AnyDescriptor>)
-  explicit AnyDescriptor(D d) : impl_(std::make_shared<const Model<D>>(std::move(d))) {}
+  requires(!std::same_as<std::remove_cvref_t<D>, AnyDescriptor>) explicit AnyDescriptor(D d)
+      : impl_(std::make_shared<const Model<D>>(std::move(d))) {}
 
   std::string name() const { return impl_->name(); }
   std::string parameters() const { return impl_->parameters(); }

@@ -33,13 +33,13 @@
 namespace descry {
 
 template <class D, class M = EigenMesh>
-concept Descriptor = TriangleMesh<M> && requires(const D& d, const M& m, const typename D::Value& a, std::ostream& os,
-                              std::istream& is) {
+concept Descriptor = TriangleMesh<M> &&
+    requires(const D& d, const M& m, const typename D::Value& a, std::ostream& os, std::istream& is) {
   typename D::Value;
   { D::name() } -> std::convertible_to<std::string>;
   { d.extract(m) } -> std::same_as<typename D::Value>;
   { d.dissimilarity(a, a) } -> std::convertible_to<double>;
-  { d.write(os, a) };
+  {d.write(os, a)};
   { d.read(is) } -> std::same_as<typename D::Value>;
   { d.parameters() } -> std::convertible_to<std::string>;
 };

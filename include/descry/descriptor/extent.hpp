@@ -41,7 +41,8 @@ class ExtentDescriptor {
 
   static std::string name() { return "extent"; }
   std::string parameters() const {
-    return "extent-v1 up=" + std::to_string(up_.x()) + "," + std::to_string(up_.y()) + "," + std::to_string(up_.z());
+    return "extent-v1 up=" + std::to_string(up_.x()) + "," + std::to_string(up_.y()) + "," +
+           std::to_string(up_.z());
   }
 
   /// Any TriangleMesh (copied to an EigenMesh first unless it is one).
@@ -80,7 +81,8 @@ class ExtentDescriptor {
     Value a;
     for (int k = 0; k < 3; ++k) a[k] = rd.get<double>();
     // extract() gives three finite lengths >= 0; anything else would turn distances into NaN.
-    if (!a.allFinite() || (a.array() < 0).any()) rd.fail("extent descriptor values are not finite lengths >= 0");
+    if (!a.allFinite() || (a.array() < 0).any())
+      rd.fail("extent descriptor values are not finite lengths >= 0");
     return a;
   }
 

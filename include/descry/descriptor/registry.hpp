@@ -39,8 +39,8 @@ inline void check_settings(const std::string& descriptor, const DescriptorSettin
     if (!known.count(k)) {
       std::string list;
       for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
-      throw InvalidArgument("descriptor '" + descriptor + "' has no setting '" + k + "' (valid: " +
-                            (list.empty() ? "none" : list) + ")");
+      throw InvalidArgument("descriptor '" + descriptor + "' has no setting '" + k +
+                            "' (valid: " + (list.empty() ? "none" : list) + ")");
     }
 }
 
@@ -54,8 +54,8 @@ struct SettingRange {
 /// The setting `key` of `s` as a finite number in `range` (`fallback` if absent).
 /// \throws InvalidArgument if present but not a number, not finite, not an integer where one is
 ///         needed, or outside the range (the message names the setting and the value as typed).
-inline double setting_number(const std::string& descriptor, const DescriptorSettings& s, const std::string& key,
-                             double fallback, const SettingRange& range = {}) {
+inline double setting_number(const std::string& descriptor, const DescriptorSettings& s,
+                             const std::string& key, double fallback, const SettingRange& range = {}) {
   const auto it = s.find(key);
   if (it == s.end()) return fallback;
   const std::string what = "descriptor '" + descriptor + "': setting " + key + "='" + it->second + "'";
@@ -70,10 +70,12 @@ inline double setting_number(const std::string& descriptor, const DescriptorSett
   if (!std::isfinite(v)) throw InvalidArgument(what + " is not a finite number");
   if (range.integer && v != std::floor(v)) throw InvalidArgument(what + " is not an integer");
   if ((range.lo_open ? !(v > range.lo) : !(v >= range.lo)) || !(v <= range.hi)) {
-    const bool lo = range.lo > -std::numeric_limits<double>::max(), hi = range.hi < std::numeric_limits<double>::max();
-    const std::string want = lo && hi ? "in [" + format_number(range.lo) + ", " + format_number(range.hi) + "]"
-                             : lo     ? std::string(range.lo_open ? "> " : ">= ") + format_number(range.lo)
-                                      : "<= " + format_number(range.hi);
+    const bool lo = range.lo > -std::numeric_limits<double>::max(),
+               hi = range.hi < std::numeric_limits<double>::max();
+    const std::string want = lo && hi
+                                 ? "in [" + format_number(range.lo) + ", " + format_number(range.hi) + "]"
+                             : lo ? std::string(range.lo_open ? "> " : ">= ") + format_number(range.lo)
+                                  : "<= " + format_number(range.hi);
     throw InvalidArgument(what + " is out of range (must be " + want + ")");
   }
   return v;
@@ -128,7 +130,7 @@ class DescriptorRegistry {
 /// Afterwards `registry.create(name, settings)` and every command taking `--descriptor NAME`
 /// use it. \throws nothing itself; the factory's InvalidArgument reaches `create`'s caller.
 template <PartialDescriptor D, class Factory>
-  requires std::is_invocable_r_v<D, Factory, const DescriptorSettings&>
+requires std::is_invocable_r_v<D, Factory, const DescriptorSettings&>
 void register_descriptor(DescriptorRegistry& registry, const std::string& name, std::string description,
                          std::set<std::string> keys, Factory factory) {
   registry.add(

@@ -47,9 +47,12 @@ enum class GeodesicMethod {
 /// The command-line name of a method: "dijkstra", "heat" or "fmm".
 inline const char* geodesic_method_name(GeodesicMethod m) {
   switch (m) {
-    case GeodesicMethod::dijkstra: return "dijkstra";
-    case GeodesicMethod::heat: return "heat";
-    case GeodesicMethod::fmm: return "fmm";
+    case GeodesicMethod::dijkstra:
+      return "dijkstra";
+    case GeodesicMethod::heat:
+      return "heat";
+    case GeodesicMethod::fmm:
+      return "fmm";
   }
   return "?";
 }
@@ -84,7 +87,8 @@ namespace detail {
 /// \tparam F a callable accepting `const B&` for every backend type B (a generic lambda).
 /// \throws whatever the backend's constructor throws (InvalidMeshError, ...) or `f` throws.
 template <TriangleMesh M, class F>
-decltype(auto) visit_backend(GeodesicMethod method, const M& mesh, F&& f, const GeodesicBackendOptions& opts = {}) {
+decltype(auto) visit_backend(GeodesicMethod method, const M& mesh, F&& f,
+                             const GeodesicBackendOptions& opts = {}) {
   switch (method) {
     case GeodesicMethod::dijkstra: {
       const DijkstraGeodesics b(mesh, opts.dijkstra);

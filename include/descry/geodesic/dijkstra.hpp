@@ -98,7 +98,8 @@ inline std::vector<Index> tree_path(const DijkstraTree& tree, Index target) {
   std::vector<Index> path;
   if (!std::isfinite(tree.distance[target])) return path;
   // A tree has at most #V vertices on a path: the bound makes a corrupted tree fail, not hang.
-  for (Index v = target; v != -1 && static_cast<Index>(path.size()) <= nv; v = tree.predecessor[v]) path.push_back(v);
+  for (Index v = target; v != -1 && static_cast<Index>(path.size()) <= nv; v = tree.predecessor[v])
+    path.push_back(v);
   if (static_cast<Index>(path.size()) > nv) throw InvalidArgument("tree_path: predecessor array has a cycle");
   std::reverse(path.begin(), path.end());
   return path;
@@ -203,7 +204,8 @@ class DijkstraGeodesics {
 
   /// Writes the #V distances into `out` (caller's numbering), allocation-free once `ws` is warm.
   /// \throws InvalidArgument as `distance`, or if `out.size() != #V`.
-  void distance_into(std::span<const Index> sources, double radius, Workspace& ws, std::span<double> out) const {
+  void distance_into(std::span<const Index> sources, double radius, Workspace& ws,
+                     std::span<double> out) const {
     if (out.size() != static_cast<std::size_t>(nv_))
       throw InvalidArgument("DijkstraGeodesics::distance_into: output has " + std::to_string(out.size()) +
                             " entries, the mesh " + std::to_string(nv_) + " vertices");
@@ -287,7 +289,8 @@ class DijkstraGeodesics {
     // 2^21 - 1 cells per axis: three coordinates in 63 bits. An extent that overflowed (finite
     // coordinates near +-1e308) or is subnormal (scale = inf) would make a cell NaN, whose
     // conversion is undefined: then every vertex is in cell 0 (the caller's order).
-    const double scale = ext > 0 && std::isfinite(ext) && std::isfinite(2097151.0 / ext) ? 2097151.0 / ext : 0.0;
+    const double scale =
+        ext > 0 && std::isfinite(ext) && std::isfinite(2097151.0 / ext) ? 2097151.0 / ext : 0.0;
     auto spread = [](std::uint64_t x) {  // bit i of x moves to bit 3i
       x &= 0x1fffff;
       x = (x | x << 32) & 0x1f00000000ffffULL;
@@ -298,12 +301,15 @@ class DijkstraGeodesics {
       return x;
     };
     auto cell = [&](double c, double l) {
-      return scale > 0.0 ? static_cast<std::uint64_t>(std::min((c - l) * scale, 2097151.0)) : std::uint64_t{0};
+      return scale > 0.0 ? static_cast<std::uint64_t>(std::min((c - l) * scale, 2097151.0))
+                         : std::uint64_t{0};
     };
     std::vector<std::pair<std::uint64_t, Index>> key(p.size());
     for (Index v = 0; v < nv_; ++v) {
       const Vector3& q = p[v];
-      key[v] = {spread(cell(q.x(), lo.x())) | spread(cell(q.y(), lo.y())) << 1 | spread(cell(q.z(), lo.z())) << 2, v};
+      key[v] = {
+          spread(cell(q.x(), lo.x())) | spread(cell(q.y(), lo.y())) << 1 | spread(cell(q.z(), lo.z())) << 2,
+          v};
     }
     std::sort(key.begin(), key.end());  // ties (equal cells) by the caller's id: deterministic
     for (Index i = 0; i < nv_; ++i) {
@@ -331,19 +337,27 @@ class DijkstraGeodesics {
   void run(std::span<const Index> sources, double radius, Workspace& ws) const {
     prepare(sources, radius, ws);
     switch (opts_.heap) {
-      case DijkstraHeap::quaternary: run_quaternary<kPred>(radius, ws); break;
-      case DijkstraHeap::quaternary_decrease_key: run_decrease_key<kPred>(radius, ws); break;
-      case DijkstraHeap::lazy_binary: run_lazy<kPred>(radius, ws); break;
-      case DijkstraHeap::radix: run_radix<kPred>(radius, ws); break;
+      case DijkstraHeap::quaternary:
+        run_quaternary<kPred>(radius, ws);
+        break;
+      case DijkstraHeap::quaternary_decrease_key:
+        run_decrease_key<kPred>(radius, ws);
+        break;
+      case DijkstraHeap::lazy_binary:
+        run_lazy<kPred>(radius, ws);
+        break;
+      case DijkstraHeap::radix:
+        run_radix<kPred>(radius, ws);
+        break;
     }
   }
 
-  // The default: a 4-ary min-heap of (key, vertex) without decrease-key: on a surface each vertex improves only
-  // ~0.1 times after its first label (about 1.1 pops per vertex), while decrease-key makes every
-  // heap move write the moved vertex's position into its (random) per-vertex slot. Here sifts only
-  // touch the small heap (a few KB: it holds the wavefront) and the per-vertex data shrink to a
-  // distance. Correctness does not depend on ties: an entry whose key is larger than the vertex's
-  // current distance is stale and skipped; keys equal to it are never pushed twice (strict `<`).
+  // The default: a 4-ary min-heap of (key, vertex) without decrease-key: on a surface each vertex improves
+  // only ~0.1 times after its first label (about 1.1 pops per vertex), while decrease-key makes every heap
+  // move write the moved vertex's position into its (random) per-vertex slot. Here sifts only touch the small
+  // heap (a few KB: it holds the wavefront) and the per-vertex data shrink to a distance. Correctness does
+  // not depend on ties: an entry whose key is larger than the vertex's current distance is stale and skipped;
+  // keys equal to it are never pushed twice (strict `<`).
   template <bool kPred>
   void run_quaternary(double radius, Workspace& ws) const {
     double* dist = ws.dist_.data();

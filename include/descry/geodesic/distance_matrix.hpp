@@ -64,11 +64,11 @@ constexpr std::size_t distance_matrix_bytes(std::size_t n_rows, std::size_t n_co
 /// Backends with caller-provided scratch and in-place output (DijkstraGeodesics,
 /// FastMarchingGeodesics); the matrix builders use it to avoid one allocation per row.
 template <class B>
-concept GeodesicBackendWithWorkspace =
-    GeodesicBackend<B> && requires(const B& b, typename B::Workspace& ws, std::span<const Index> src, double r,
-                                   std::span<double> out) {
-      { b.distance_into(src, r, ws, out) };
-    };
+concept GeodesicBackendWithWorkspace = GeodesicBackend<B> &&
+    requires(const B& b, typename B::Workspace& ws, std::span<const Index> src, double r,
+             std::span<double> out) {
+  {b.distance_into(src, r, ws, out)};
+};
 
 namespace detail {
 
@@ -76,15 +76,20 @@ inline void check_matrix_memory(std::size_t rows, std::size_t cols, const Distan
                                 const char* who) {
   const std::size_t bytes = distance_matrix_bytes(rows, cols);
   if (bytes > opts.max_bytes) {
-    auto mib = [](std::size_t b) { return std::to_string(static_cast<double>(b) / (1024.0 * 1024.0)) + " MiB"; };
+    auto mib = [](std::size_t b) {
+      return std::to_string(static_cast<double>(b) / (1024.0 * 1024.0)) + " MiB";
+    };
     throw ResourceError(std::string(who) + ": a " + std::to_string(rows) + " x " + std::to_string(cols) +
-                        " distance matrix needs " + mib(bytes) + ", more than the limit of " + mib(opts.max_bytes) +
+                        " distance matrix needs " + mib(bytes) + ", more than the limit of " +
+                        mib(opts.max_bytes) +
                         " (DistanceMatrixOptions::max_bytes); use fewer sources or landmarks");
   }
 }
 
 // The rows of a matrix on core/parallel_for.hpp's workers, one scratch per worker.
-inline unsigned resolve_threads(unsigned requested, std::size_t rows) { return resolve_thread_count(requested, rows); }
+inline unsigned resolve_threads(unsigned requested, std::size_t rows) {
+  return resolve_thread_count(requested, rows);
+}
 template <class MakeScratch, class Task>
 void parallel_rows(std::size_t rows, unsigned threads, MakeScratch make_scratch, Task task) {
   parallel_for_scratch(rows, threads, std::move(make_scratch), std::move(task));
@@ -129,7 +134,8 @@ inline void symmetrize_in_place(DistanceMatrix& D) {
 /// \throws InvalidArgument for an empty list or a source outside [0, #V) (before any work);
 ///         ResourceError if n x #V doubles exceed `opts.max_bytes`; whatever the backend throws.
 template <GeodesicBackend B>
-DistanceMatrix distance_rows(const B& backend, std::span<const Index> sources, const DistanceMatrixOptions& opts = {}) {
+DistanceMatrix distance_rows(const B& backend, std::span<const Index> sources,
+                             const DistanceMatrixOptions& opts = {}) {
   const Index nv = backend_num_vertices(backend);
   check_sources(sources, nv, "distance_rows");
   if (std::isnan(opts.radius) || opts.radius < 0) throw InvalidArgument("distance_rows: radius must be >= 0");
@@ -139,7 +145,8 @@ DistanceMatrix distance_rows(const B& backend, std::span<const Index> sources, c
   detail::parallel_rows(
       sources.size(), detail::resolve_threads(opts.threads, sources.size()), [&] { return q.make(); },
       [&](std::size_t r, auto& scratch) {
-        q(sources[r], scratch, std::span<double>(D.row(static_cast<Eigen::Index>(r)).data(), static_cast<std::size_t>(nv)));
+        q(sources[r], scratch,
+          std::span<double>(D.row(static_cast<Eigen::Index>(r)).data(), static_cast<std::size_t>(nv)));
       });
   return D;
 }
@@ -150,7 +157,8 @@ DistanceMatrix distance_rows(const B& backend, std::span<const Index> sources, c
 template <GeodesicBackend B>
 DistanceMatrix distance_matrix(const B& backend, const DistanceMatrixOptions& opts = {}) {
   const Index nv = backend_num_vertices(backend);
-  detail::check_matrix_memory(static_cast<std::size_t>(nv), static_cast<std::size_t>(nv), opts, "distance_matrix");
+  detail::check_matrix_memory(static_cast<std::size_t>(nv), static_cast<std::size_t>(nv), opts,
+                              "distance_matrix");
   if (nv == 0) return DistanceMatrix(0, 0);
   std::vector<Index> all(static_cast<std::size_t>(nv));
   for (Index v = 0; v < nv; ++v) all[v] = v;
@@ -164,10 +172,12 @@ DistanceMatrix distance_matrix(const B& backend, const DistanceMatrixOptions& op
 /// \throws InvalidArgument for an empty subset or an index outside [0, #V); ResourceError if
 ///         n^2 doubles exceed `opts.max_bytes`; whatever the backend throws.
 template <GeodesicBackend B>
-DistanceMatrix distance_matrix(const B& backend, std::span<const Index> subset, const DistanceMatrixOptions& opts = {}) {
+DistanceMatrix distance_matrix(const B& backend, std::span<const Index> subset,
+                               const DistanceMatrixOptions& opts = {}) {
   const Index nv = backend_num_vertices(backend);
   check_sources(subset, nv, "distance_matrix");
-  if (std::isnan(opts.radius) || opts.radius < 0) throw InvalidArgument("distance_matrix: radius must be >= 0");
+  if (std::isnan(opts.radius) || opts.radius < 0)
+    throw InvalidArgument("distance_matrix: radius must be >= 0");
   const std::size_t n = subset.size();
   detail::check_matrix_memory(n, n, opts, "distance_matrix");
   DistanceMatrix D(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
@@ -178,11 +188,14 @@ DistanceMatrix distance_matrix(const B& backend, std::span<const Index> subset, 
   };
   detail::parallel_rows(
       n, detail::resolve_threads(opts.threads, n),
-      [&] { return Scratch{q.make(), std::vector<double>(static_cast<std::size_t>(nv))}; },
+      [&] {
+        return Scratch{q.make(), std::vector<double>(static_cast<std::size_t>(nv))};
+      },
       [&](std::size_t r, Scratch& s) {
         q(subset[r], s.query, std::span<double>(s.row));
         for (std::size_t c = 0; c < n; ++c)
-          D(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = s.row[static_cast<std::size_t>(subset[c])];
+          D(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
+              s.row[static_cast<std::size_t>(subset[c])];
       });
   if (opts.symmetrize) detail::symmetrize_in_place(D);
   return D;

@@ -110,7 +110,8 @@ class FastMarchingGeodesics {
   ///         InvalidArgument if `opts.max_unfold_steps < 0`.
   template <TriangleMesh M>
   explicit FastMarchingGeodesics(const M& mesh, Options opts = {}) : opts_(opts) {
-    if (opts_.max_unfold_steps < 0) throw InvalidArgument("FastMarchingGeodesics: max_unfold_steps must be >= 0");
+    if (opts_.max_unfold_steps < 0)
+      throw InvalidArgument("FastMarchingGeodesics: max_unfold_steps must be >= 0");
     const MeshAdjacency adj = build_adjacency(mesh);
     nv_ = adj.num_vertices;
     const Index nf = adj.num_faces;
@@ -167,10 +168,12 @@ class FastMarchingGeodesics {
   }
 
   /// Writes the #V values into `out`. \throws InvalidArgument as `distance`, or if out.size() != #V.
-  void distance_into(std::span<const Index> sources, double radius, Workspace& ws, std::span<double> out) const {
+  void distance_into(std::span<const Index> sources, double radius, Workspace& ws,
+                     std::span<double> out) const {
     check_sources(sources, nv_, "FastMarchingGeodesics");
     if (std::isnan(radius) || radius < 0)
-      throw InvalidArgument("FastMarchingGeodesics: radius must be >= 0 (got " + std::to_string(radius) + ")");
+      throw InvalidArgument("FastMarchingGeodesics: radius must be >= 0 (got " + std::to_string(radius) +
+                            ")");
     if (out.size() != static_cast<std::size_t>(nv_))
       throw InvalidArgument("FastMarchingGeodesics::distance_into: output has " + std::to_string(out.size()) +
                             " entries, the mesh " + std::to_string(nv_) + " vertices");

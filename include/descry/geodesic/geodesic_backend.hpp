@@ -10,9 +10,10 @@
 /// | expression               | meaning |
 /// |--------------------------|---------|
 /// | `B b(mesh, opts)`        | prepare for a TriangleMesh (`opts` is `typename B::Options`) |
-/// | `backend_num_vertices(b)`| #V of the prepared mesh: the member `b.vertex_count()`, or `b.num_vertices()` |
-/// | `b.distance(src)`        | #V distances in metres from the nearest of the source vertices `src` |
-/// | `b.distance(src, r)`     | same, but the search may stop at radius `r`: vertices farther than `r` are +infinity |
+/// | `backend_num_vertices(b)`| #V of the prepared mesh: the member `b.vertex_count()`, or `b.num_vertices()`
+/// | | `b.distance(src)`        | #V distances in metres from the nearest of the source vertices `src` | |
+/// `b.distance(src, r)`     | same, but the search may stop at radius `r`: vertices farther than `r` are
+/// +infinity |
 ///
 /// Conventions shared by all backends:
 /// - multi-source distance is the minimum over the sources; sources have distance 0;
@@ -49,8 +50,8 @@ concept has_num_vertices_member = requires(const B& b) {
 /// #V of a prepared backend: `b.vertex_count()` when it has that member, else `b.num_vertices()`.
 /// O(1) for the built-in backends.
 template <class B>
-  requires(detail::has_vertex_count<B> || detail::has_num_vertices_member<B>)
-Index backend_num_vertices(const B& b) {
+requires(detail::has_vertex_count<B> || detail::has_num_vertices_member<B>) Index
+    backend_num_vertices(const B& b) {
   if constexpr (detail::has_vertex_count<B>)
     return static_cast<Index>(b.vertex_count());
   else

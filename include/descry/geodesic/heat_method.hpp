@@ -40,15 +40,14 @@
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <numeric>
 #include <span>
-#include <exception>
 #include <string>
 #include <thread>
 #include <utility>
@@ -123,9 +122,9 @@ Index mesh_num_faces(const M& m) {
 
 /// Which heat solution the heat method uses on a mesh with boundary.
 enum class HeatBoundary {
-  average,    ///< mean of the Neumann and Dirichlet solutions (the paper's recommendation)
-  neumann,    ///< zero normal derivative (natural boundary condition)
-  dirichlet   ///< u = 0 on the boundary
+  average,   ///< mean of the Neumann and Dirichlet solutions (the paper's recommendation)
+  neumann,   ///< zero normal derivative (natural boundary condition)
+  dirichlet  ///< u = 0 on the boundary
 };
 
 /// Options of HeatMethod and heat_geodesic_distance().
@@ -485,7 +484,8 @@ static_assert(GeodesicBackend<HeatMethod>);
 /// One-shot heat-method distances; prefer HeatMethod for more than one query on a mesh.
 /// \throws as HeatMethod's constructor and HeatMethod::distance().
 template <TriangleMesh M>
-VertexField heat_geodesic_distance(const M& mesh, std::span<const Index> sources, const HeatMethodOptions& opts = {}) {
+VertexField heat_geodesic_distance(const M& mesh, std::span<const Index> sources,
+                                   const HeatMethodOptions& opts = {}) {
   if (sources.empty()) throw InvalidArgument("heat_method: no source vertex given");
   for (Index s : sources)
     if (s < 0 || s >= num_vertices(mesh))

@@ -173,10 +173,14 @@ enum class HistogramMetric { l1, l2, chi2, intersection };
 
 inline std::string to_string(HistogramMetric m) {
   switch (m) {
-    case HistogramMetric::l1: return "l1";
-    case HistogramMetric::l2: return "l2";
-    case HistogramMetric::chi2: return "chi2";
-    case HistogramMetric::intersection: return "intersection";
+    case HistogramMetric::l1:
+      return "l1";
+    case HistogramMetric::l2:
+      return "l2";
+    case HistogramMetric::chi2:
+      return "chi2";
+    case HistogramMetric::intersection:
+      return "intersection";
   }
   return "?";
 }
@@ -187,17 +191,22 @@ inline HistogramMetric parse_histogram_metric(std::string_view s) {
   if (s == "l2") return HistogramMetric::l2;
   if (s == "chi2") return HistogramMetric::chi2;
   if (s == "intersection") return HistogramMetric::intersection;
-  throw InvalidArgument("unknown histogram metric '" + std::string(s) + "' (choose l1, l2, chi2 or intersection)");
+  throw InvalidArgument("unknown histogram metric '" + std::string(s) +
+                        "' (choose l1, l2, chi2 or intersection)");
 }
 
 /// Calls f(policy) with the policy object of metric m; returns what f returns.
 template <class F>
 decltype(auto) visit_metric(HistogramMetric m, F&& f) {
   switch (m) {
-    case HistogramMetric::l2: return f(L2Distance{});
-    case HistogramMetric::chi2: return f(ChiSquareDistance{});
-    case HistogramMetric::intersection: return f(IntersectionDistance{});
-    case HistogramMetric::l1: break;
+    case HistogramMetric::l2:
+      return f(L2Distance{});
+    case HistogramMetric::chi2:
+      return f(ChiSquareDistance{});
+    case HistogramMetric::intersection:
+      return f(IntersectionDistance{});
+    case HistogramMetric::l1:
+      break;
   }
   return f(L1Distance{});
 }

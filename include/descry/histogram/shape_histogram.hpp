@@ -85,10 +85,12 @@ struct ShapeHistogram {
 /// \throws InvalidMeshError if there is no occupied voxel; InvalidArgument for a bad `up` or
 ///         azimuth_resolution < 1.
 template <Binning B>
-ShapeHistogram<B> shape_histogram(const VoxelSpans& vox, const B& binning, const ShapeHistogramOptions& opts = {}) {
+ShapeHistogram<B> shape_histogram(const VoxelSpans& vox, const B& binning,
+                                  const ShapeHistogramOptions& opts = {}) {
   if (vox.occupied <= 0)
-    throw InvalidMeshError("shape_histogram: no voxel centre lies inside the mesh (N_o = 0); raise the grid "
-                           "resolution or check that the mesh encloses a volume");
+    throw InvalidMeshError(
+        "shape_histogram: no voxel centre lies inside the mesh (N_o = 0); raise the grid "
+        "resolution or check that the mesh encloses a volume");
   if (opts.azimuth_resolution < 1) throw InvalidArgument("shape_histogram: azimuth_resolution must be >= 1");
   const VerticalFrame fr = make_vertical_frame(opts.up);
   const VoxelGrid& g = vox.grid;
@@ -144,7 +146,9 @@ ShapeHistogram<B> shape_histogram(const VoxelSpans& vox, const B& binning, const
     throw InvalidArgument("shape_histogram: a binning's periodic dimension must be 2 (the last) or -1");
   const Index n2 = out.counts[2];
   out.fine_per_coarse =
-      periodic ? std::max<Index>(1, static_cast<Index>(std::lround(double(opts.azimuth_resolution) / double(n2)))) : 1;
+      periodic
+          ? std::max<Index>(1, static_cast<Index>(std::lround(double(opts.azimuth_resolution) / double(n2))))
+          : 1;
   const Index nf2 = n2 * out.fine_per_coarse;
   const B fine_binning = periodic ? out.binning.with_azimuth_bins(nf2) : out.binning;
   const std::size_t cells = static_cast<std::size_t>(out.counts[0]) * out.counts[1];

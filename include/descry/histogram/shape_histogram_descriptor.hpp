@@ -52,10 +52,14 @@ enum class BinningKind { spherical, shell, sector, cylindrical };
 
 inline std::string to_string(BinningKind k) {
   switch (k) {
-    case BinningKind::spherical: return "spherical";
-    case BinningKind::shell: return "shell";
-    case BinningKind::sector: return "sector";
-    case BinningKind::cylindrical: return "cylindrical";
+    case BinningKind::spherical:
+      return "spherical";
+    case BinningKind::shell:
+      return "shell";
+    case BinningKind::sector:
+      return "sector";
+    case BinningKind::cylindrical:
+      return "cylindrical";
   }
   return "?";
 }
@@ -66,7 +70,8 @@ inline BinningKind parse_binning_kind(std::string_view s) {
   if (s == "shell") return BinningKind::shell;
   if (s == "sector") return BinningKind::sector;
   if (s == "cylindrical") return BinningKind::cylindrical;
-  throw InvalidArgument("unknown binning '" + std::string(s) + "' (choose spherical, shell, sector or cylindrical)");
+  throw InvalidArgument("unknown binning '" + std::string(s) +
+                        "' (choose spherical, shell, sector or cylindrical)");
 }
 
 using AnyBinning = std::variant<SphericalBinning, ShellBinning, SectorBinning, CylindricalBinning>;
@@ -76,12 +81,17 @@ using AnyBinning = std::variant<SphericalBinning, ShellBinning, SectorBinning, C
 /// sector uses bins[1] x bins[2] cones over r < r_max; cylindrical (N_rho, N_z, N_phi) over
 /// rho < r_max and z in [-r_max, r_max) about the centre.
 /// \throws InvalidArgument for counts or r_max outside their domain.
-inline AnyBinning make_binning(BinningKind kind, std::array<Index, 3> bins = {5, 10, 20}, double r_max = 1.5) {
+inline AnyBinning make_binning(BinningKind kind, std::array<Index, 3> bins = {5, 10, 20},
+                               double r_max = 1.5) {
   switch (kind) {
-    case BinningKind::shell: return ShellBinning(bins[0], r_max);
-    case BinningKind::sector: return SectorBinning(bins[1], bins[2], r_max);
-    case BinningKind::cylindrical: return CylindricalBinning(bins[0], bins[1], bins[2], r_max, -r_max, r_max);
-    case BinningKind::spherical: break;
+    case BinningKind::shell:
+      return ShellBinning(bins[0], r_max);
+    case BinningKind::sector:
+      return SectorBinning(bins[1], bins[2], r_max);
+    case BinningKind::cylindrical:
+      return CylindricalBinning(bins[0], bins[1], bins[2], r_max, -r_max, r_max);
+    case BinningKind::spherical:
+      break;
   }
   return SphericalBinning(bins[0], bins[1], bins[2], r_max);
 }
@@ -98,7 +108,8 @@ struct ShapeHistogramDescriptorOptions {
 
 /// Names of the string settings `apply_shvr_setting` understands.
 inline std::vector<std::string> shvr_setting_names() {
-  return {"metric", "binning", "bins", "rmax", "grid", "cell", "padding", "inside", "fill", "scale", "up", "azimuth"};
+  return {"metric",  "binning", "bins", "rmax",  "grid", "cell",
+          "padding", "inside",  "fill", "scale", "up",   "azimuth"};
 }
 
 /// Sets one option from a string (command lines, the descriptor registry):
@@ -107,7 +118,8 @@ inline std::vector<std::string> shvr_setting_names() {
 /// inside=closed|winding|automatic, fill=nonzero|even_odd, scale=0|1 (scale-normalised),
 /// up=x,y,z, azimuth=fine bins per turn.
 /// \throws InvalidArgument for an unknown key (listing the valid ones) or a bad value.
-inline void apply_shvr_setting(ShapeHistogramDescriptorOptions& o, const std::string& key, const std::string& value) {
+inline void apply_shvr_setting(ShapeHistogramDescriptorOptions& o, const std::string& key,
+                               const std::string& value) {
   auto number = [&](const std::string& s) {
     std::istringstream is(s);
     double v = 0;
@@ -197,7 +209,8 @@ template <Binning... Bs>
 struct is_binning_variant<std::variant<Bs...>> : std::true_type {};
 
 /// The "DSHV" stream of every BasicShapeHistogram (see BasicShapeHistogram::write).
-inline void write_shape_histogram(std::ostream& os, const ShapeHistogramValue& v, std::uint32_t format_version) {
+inline void write_shape_histogram(std::ostream& os, const ShapeHistogramValue& v,
+                                  std::uint32_t format_version) {
   BinaryWriter w(os, "shvr");
   w.bytes("DSHV", 4);
   w.put(format_version);
@@ -319,19 +332,20 @@ class BasicShapeHistogram {
     const auto& h = histogram_;
     std::ostringstream s;
     s.precision(17);
-    s << "shvr v" << format_version << " binning="
-      << visit_binning(binning_, [](const auto& b) { return std::string(b.describe()); });
+    s << "shvr v" << format_version
+      << " binning=" << visit_binning(binning_, [](const auto& b) { return std::string(b.describe()); });
     if (h.grid.placement == GridPlacement::bounding_cube)
       s << " grid=cube:" << h.grid.resolution;
     else
       s << " grid=cell:" << h.grid.cell_size;
     s << " padding=" << h.grid.padding << " inside="
-      << (h.voxelize.method == InsideTest::closed ? "closed"
-                                                  : h.voxelize.method == InsideTest::winding ? "winding" : "automatic")
-      << " fill=" << (h.voxelize.fill == FillRule::nonzero ? "nonzero" : "even_odd") << " up=" << h.up.x() << ","
-      << h.up.y() << "," << h.up.z() << " scale=" << (h.scale_normalised ? 1 : 0)
-      << " azimuth=" << h.azimuth_resolution << " metric="
-      << visit_distance(distance_, [](const auto& d) { return std::string(d.name()); });
+      << (h.voxelize.method == InsideTest::closed    ? "closed"
+          : h.voxelize.method == InsideTest::winding ? "winding"
+                                                     : "automatic")
+      << " fill=" << (h.voxelize.fill == FillRule::nonzero ? "nonzero" : "even_odd") << " up=" << h.up.x()
+      << "," << h.up.y() << "," << h.up.z() << " scale=" << (h.scale_normalised ? 1 : 0)
+      << " azimuth=" << h.azimuth_resolution
+      << " metric=" << visit_distance(distance_, [](const auto& d) { return std::string(d.name()); });
     return s.str();
   }
 
@@ -373,9 +387,9 @@ class BasicShapeHistogram {
   /// Rotation-invariant lower bound of both match(a, b) and match(b, a) (k-NN pruning),
   /// O(N_r N_theta); for distances that state their merge factor (MergeBoundedDistance).
   double lower_bound(const Value& a, const Value& b) const
-    requires(MergeBoundedDistance<D> || std::same_as<D, HistogramMetric>)
-  {
-    return visit_distance(distance_, [&](const auto& d) { return rotation_lower_bound(a.table, b.table, d); });
+      requires(MergeBoundedDistance<D> || std::same_as<D, HistogramMetric>) {
+    return visit_distance(distance_,
+                          [&](const auto& d) { return rotation_lower_bound(a.table, b.table, d); });
   }
 
   /// Versioned binary form (core/binary_io.hpp, little-endian): "DSHV", version, layout, N_o,
@@ -401,7 +415,8 @@ class ShapeHistogramDescriptor : public BasicShapeHistogram<AnyBinning, Histogra
  public:
   /// \throws InvalidArgument for bins or r_max outside their domain (checked here, once).
   explicit ShapeHistogramDescriptor(ShapeHistogramDescriptorOptions o = {})
-      : BasicShapeHistogram(make_binning(o.binning, o.bins, o.r_max), o.metric, o.histogram), opts_(std::move(o)) {}
+      : BasicShapeHistogram(make_binning(o.binning, o.bins, o.r_max), o.metric, o.histogram),
+        opts_(std::move(o)) {}
 
   const ShapeHistogramDescriptorOptions& options() const { return opts_; }
 

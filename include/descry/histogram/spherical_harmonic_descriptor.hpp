@@ -476,10 +476,11 @@ class SphericalHarmonicDescriptor {
     // ~100 MB, far above the paper's 16 bands on a 64-cell grid (finer bands are voxel noise).
     constexpr Index max_bands = 128, max_samples_per_axis = 1024;
     if (o.bands < 1 || o.bands > max_bands)
-      throw InvalidArgument("sph: bands=" + std::to_string(o.bands) + " (need 1.." + std::to_string(max_bands) + ")");
+      throw InvalidArgument("sph: bands=" + std::to_string(o.bands) + " (need 1.." +
+                            std::to_string(max_bands) + ")");
     if (o.rings < 0 || o.rings > max_samples_per_axis || o.azimuths < 0 || o.azimuths > max_samples_per_axis)
-      throw InvalidArgument("sph: rings=" + std::to_string(o.rings) + ", azimuths=" + std::to_string(o.azimuths) +
-                            " (need 0..1024 each; 0 picks 2 bands and 4 bands)");
+      throw InvalidArgument("sph: rings=" + std::to_string(o.rings) + ", azimuths=" +
+                            std::to_string(o.azimuths) + " (need 0..1024 each; 0 picks 2 bands and 4 bands)");
     if (!std::isfinite(o.r_max) || !(o.r_max > 0.0))  // isfinite first: no ordered compare of a NaN
       throw InvalidArgument("sph: rmax must be a finite positive number of metres");
     if (!std::isfinite(o.smoothing) || !(o.smoothing >= 0.0 && o.smoothing <= 16.0))
@@ -492,6 +493,5 @@ class SphericalHarmonicDescriptor {
   SphericalHarmonicDescriptorOptions opts_;
   SphericalHarmonicTransform sht_;
 };
-
 
 }  // namespace descry

@@ -32,8 +32,9 @@ inline EigenMesh read_mesh(const std::filesystem::path& path) {
   if (ext == ".obj") return read_obj(path);
   if (ext == ".ply") return read_ply(path);
   if (ext == ".stl") return read_stl(path);
-  throw IoError(path.string(), "",
-                "unknown mesh extension '" + path.extension().string() + "' (expected .off, .obj, .ply or .stl)");
+  throw IoError(
+      path.string(), "",
+      "unknown mesh extension '" + path.extension().string() + "' (expected .off, .obj, .ply or .stl)");
 }
 
 }  // namespace descry

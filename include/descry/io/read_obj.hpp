@@ -39,7 +39,8 @@ inline std::vector<double> check_obj_text(std::string_view text, const std::stri
       if (c < 0x20 && c != '\n' && c != '\r' && c != '\t' && c != '\f' && c != '\v')
         throw IoError(name, "line " + std::to_string(line),
                       "binary data in a text file (byte 0x" + std::string(1, "0123456789abcdef"[c >> 4]) +
-                          std::string(1, "0123456789abcdef"[c & 15]) + " at offset " + std::to_string(i) + ")");
+                          std::string(1, "0123456789abcdef"[c & 15]) + " at offset " + std::to_string(i) +
+                          ")");
       if (at_line_start) {
         std::size_t j = i;
         while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
@@ -58,32 +59,43 @@ inline std::vector<double> check_obj_text(std::string_view text, const std::stri
     split(line, tok);
     const std::string_view kw = tok[0];
     if (kw == "v") {
-      if (tok.size() < 4) throw IoError(name, cur.where(), "vertex " + std::to_string(nv) + " has fewer than 3 coordinates");
+      if (tok.size() < 4)
+        throw IoError(name, cur.where(), "vertex " + std::to_string(nv) + " has fewer than 3 coordinates");
       for (int k = 1; k <= 3; ++k) {
         const auto x = parse_double(tok[k]);
-        if (!x) throw IoError(name, cur.where(), "vertex " + std::to_string(nv) + ": coordinate " + quote(tok[k]) + " is not a number");
+        if (!x)
+          throw IoError(
+              name, cur.where(),
+              "vertex " + std::to_string(nv) + ": coordinate " + quote(tok[k]) + " is not a number");
         if (!std::isfinite(*x))
-          throw IoError(name, cur.where(), "vertex " + std::to_string(nv) + " has " + nonfinite_coordinate(tok[k]));
+          throw IoError(name, cur.where(),
+                        "vertex " + std::to_string(nv) + " has " + nonfinite_coordinate(tok[k]));
         xyz.push_back(*x);
       }
       ++nv;
     } else if (kw == "f") {
       const std::size_t corners = tok.size() - 1;
       if (corners < 3)
-        throw IoError(name, cur.where(), "face " + std::to_string(nf) + " has " + std::to_string(corners) +
-                                             " corners (a polygon needs at least 3)");
+        throw IoError(name, cur.where(),
+                      "face " + std::to_string(nf) + " has " + std::to_string(corners) +
+                          " corners (a polygon needs at least 3)");
       if (corners > 255)
-        throw IoError(name, cur.where(), "face " + std::to_string(nf) + " has " + std::to_string(corners) +
-                                             " corners; at most 255 are supported (tinyobjloader)");
+        throw IoError(name, cur.where(),
+                      "face " + std::to_string(nf) + " has " + std::to_string(corners) +
+                          " corners; at most 255 are supported (tinyobjloader)");
       for (std::size_t k = 1; k < tok.size(); ++k) {
         const std::string_view first = tok[k].substr(0, tok[k].find('/'));
         const auto i = parse_int(first);
-        if (!i) throw IoError(name, cur.where(), "face " + std::to_string(nf) + ": vertex index " + quote(tok[k]) + " is not an integer");
+        if (!i)
+          throw IoError(
+              name, cur.where(),
+              "face " + std::to_string(nf) + ": vertex index " + quote(tok[k]) + " is not an integer");
         const std::int64_t idx = *i > 0 ? *i - 1 : nv + *i;  // negative: relative to the vertices so far
         const std::int64_t limit = *i > 0 ? total_v : nv;
         if (*i == 0 || idx < 0 || idx >= limit)
-          throw IoError(name, cur.where(), "face " + std::to_string(nf) + ": vertex index " + std::to_string(*i) +
-                                               " out of range (" + std::to_string(limit) + " vertices)");
+          throw IoError(name, cur.where(),
+                        "face " + std::to_string(nf) + ": vertex index " + std::to_string(*i) +
+                            " out of range (" + std::to_string(limit) + " vertices)");
       }
       ++nf;
     }
@@ -117,8 +129,9 @@ inline EigenMesh parse_obj(std::string_view text, const std::string& name = "<me
   }
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
   if (static_cast<std::int64_t>(attrib.vertices.size()) != 3 * nv)
-    throw IoError(name, "", "tinyobjloader read " + std::to_string(attrib.vertices.size() / 3) + " vertices, " +
-                                std::to_string(nv) + " 'v' lines found");
+    throw IoError(name, "",
+                  "tinyobjloader read " + std::to_string(attrib.vertices.size() / 3) + " vertices, " +
+                      std::to_string(nv) + " 'v' lines found");
   EigenMesh mesh;
   mesh.V.resize(static_cast<Index>(nv), 3);
   for (Index v = 0; v < static_cast<Index>(nv); ++v)
@@ -130,9 +143,11 @@ inline EigenMesh parse_obj(std::string_view text, const std::string& name = "<me
     for (const unsigned char n : s.mesh.num_face_vertices) {
       poly.clear();
       for (unsigned k = 0; k < n; ++k) {
-        if (at >= s.mesh.indices.size()) throw IoError(name, "", "tinyobjloader returned an inconsistent face list");
+        if (at >= s.mesh.indices.size())
+          throw IoError(name, "", "tinyobjloader returned an inconsistent face list");
         const int vi = s.mesh.indices[at++].vertex_index;
-        if (vi < 0 || vi >= nv) throw IoError(name, "", "face vertex index " + std::to_string(vi) + " out of range");
+        if (vi < 0 || vi >= nv)
+          throw IoError(name, "", "face vertex index " + std::to_string(vi) + " out of range");
         poly.push_back(static_cast<Index>(vi));
       }
       if (poly.size() < 3) throw IoError(name, "", "face with fewer than 3 corners");

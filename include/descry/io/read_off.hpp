@@ -76,8 +76,8 @@ inline EigenMesh parse_off(std::string_view text, const std::string& name = "<me
   detail::check_count(name, cur.where(), "vertices", nv, 2, avail);
   detail::check_count(name, cur.where(), "faces", nf, 2, avail);
   if (static_cast<std::uint64_t>(nv + nf) * 2 > avail + 1)
-    fail("header announces " + std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces but only " +
-         std::to_string(avail) + " bytes follow (file truncated or counts wrong)");
+    fail("header announces " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+         " faces but only " + std::to_string(avail) + " bytes follow (file truncated or counts wrong)");
 
   EigenMesh mesh;
   mesh.V.resize(nv, 3);
@@ -89,7 +89,8 @@ inline EigenMesh parse_off(std::string_view text, const std::string& name = "<me
     for (int k = 0; k < 3; ++k) {
       const auto x = detail::parse_double(tok[k]);
       if (!x) fail("vertex " + std::to_string(v) + ": coordinate " + quote(tok[k]) + " is not a number");
-      if (!std::isfinite(*x)) fail("vertex " + std::to_string(v) + " has " + detail::nonfinite_coordinate(tok[k]));
+      if (!std::isfinite(*x))
+        fail("vertex " + std::to_string(v) + " has " + detail::nonfinite_coordinate(tok[k]));
       mesh.V(v, k) = *x;
     }
   }
@@ -104,7 +105,9 @@ inline EigenMesh parse_off(std::string_view text, const std::string& name = "<me
     detail::split(line, tok);
     const auto n = detail::parse_int(tok[0]);
     if (!n) fail("face " + std::to_string(f) + ": corner count " + quote(tok[0]) + " is not an integer");
-    if (*n < 3) fail("face " + std::to_string(f) + " has " + std::to_string(*n) + " corners (a polygon needs at least 3)");
+    if (*n < 3)
+      fail("face " + std::to_string(f) + " has " + std::to_string(*n) +
+           " corners (a polygon needs at least 3)");
     if (*n > static_cast<std::int64_t>(tok.size()) - 1)
       fail("face " + std::to_string(f) + " announces " + std::to_string(*n) + " corners but lists " +
            std::to_string(tok.size() - 1));

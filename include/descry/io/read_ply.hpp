@@ -47,10 +47,18 @@ inline std::optional<Type> parse_type(std::string_view s) {
 }
 inline std::size_t size_of(Type t) {
   switch (t) {
-    case Type::i8: case Type::u8: return 1;
-    case Type::i16: case Type::u16: return 2;
-    case Type::i32: case Type::u32: case Type::f32: return 4;
-    case Type::f64: return 8;
+    case Type::i8:
+    case Type::u8:
+      return 1;
+    case Type::i16:
+    case Type::u16:
+      return 2;
+    case Type::i32:
+    case Type::u32:
+    case Type::f32:
+      return 4;
+    case Type::f64:
+      return 8;
   }
   return 0;
 }
@@ -58,16 +66,16 @@ inline bool is_integer(Type t) { return t != Type::f32 && t != Type::f64; }
 
 struct Property {
   std::string name;
-  Type type = Type::f32;        // item type for lists
+  Type type = Type::f32;  // item type for lists
   bool is_list = false;
-  Type count_type = Type::u8;   // lists only
-  std::int64_t line = 0;        // header line, for error messages
+  Type count_type = Type::u8;  // lists only
+  std::int64_t line = 0;       // header line, for error messages
 };
 struct Element {
   std::string name;
   std::int64_t count = 0;
   std::vector<Property> props;
-  std::int64_t line = 0;        // header line, for error messages
+  std::int64_t line = 0;  // header line, for error messages
 };
 enum class Format { ascii, binary_le, binary_be };
 
@@ -142,14 +150,43 @@ class Body {
       for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
     pos_ += n;
     switch (t) {
-      case Type::i8: { std::int8_t v; std::memcpy(&v, b, 1); return v; }
-      case Type::u8: return b[0];
-      case Type::i16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-      case Type::u16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-      case Type::i32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-      case Type::u32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-      case Type::f32: { float v; std::memcpy(&v, b, 4); return static_cast<double>(v); }
-      case Type::f64: { double v; std::memcpy(&v, b, 8); return v; }
+      case Type::i8: {
+        std::int8_t v;
+        std::memcpy(&v, b, 1);
+        return v;
+      }
+      case Type::u8:
+        return b[0];
+      case Type::i16: {
+        std::int16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case Type::u16: {
+        std::uint16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case Type::i32: {
+        std::int32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::u32: {
+        std::uint32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::f32: {
+        float v;
+        std::memcpy(&v, b, 4);
+        return static_cast<double>(v);
+      }
+      case Type::f64: {
+        double v;
+        std::memcpy(&v, b, 8);
+        return v;
+      }
     }
     return 0;
   }
@@ -170,12 +207,14 @@ class Body {
   void skip(Type t, std::int64_t n, const What& what) {
     if (n < 0) fail(what.str() + ": negative list length " + std::to_string(n));
     if (fmt_ == Format::ascii) {
-      if (static_cast<std::uint64_t>(n) > remaining() / 2 + 1) fail(what.str() + ": list longer than the file");
+      if (static_cast<std::uint64_t>(n) > remaining() / 2 + 1)
+        fail(what.str() + ": list longer than the file");
       for (std::int64_t i = 0; i < n; ++i) token(what);
       return;
     }
     if (static_cast<std::uint64_t>(n) > remaining() / size_of(t))
-      fail(what.str() + ": list of " + std::to_string(n) + " items runs past the end of the file (truncated)");
+      fail(what.str() + ": list of " + std::to_string(n) +
+           " items runs past the end of the file (truncated)");
     pos_ += static_cast<std::size_t>(n) * size_of(t);
   }
 
@@ -236,7 +275,8 @@ inline PlyLayout ply_layout(const std::vector<Element>& elements, std::int64_t e
       for (std::size_t i = 0; i < el.props.size(); ++i)
         for (int k = 0; k < 3; ++k)
           if (el.props[i].name == std::string(1, static_cast<char>('x' + k))) {
-            if (el.props[i].is_list) header_fail(el.props[i].line, "vertex property '" + el.props[i].name + "' is a list");
+            if (el.props[i].is_list)
+              header_fail(el.props[i].line, "vertex property '" + el.props[i].name + "' is a list");
             xyz[k] = static_cast<int>(i);
           }
     } else if (el.name == "face") {
@@ -271,21 +311,22 @@ inline void check_ply_counts(const std::vector<Element>& elements, const Body& b
     std::uint64_t min_bytes = 0;
     for (const Property& p : el.props) min_bytes += binary ? size_of(p.is_list ? p.count_type : p.type) : 2;
     if (el.count > std::numeric_limits<Index>::max())
-      throw IoError(name, "", "header announces " + std::to_string(el.count) + " '" + el.name +
-                                  "' elements, more than descry's index type supports");
+      throw IoError(name, "",
+                    "header announces " + std::to_string(el.count) + " '" + el.name +
+                        "' elements, more than descry's index type supports");
     need += min_bytes * static_cast<std::uint64_t>(el.count);
     if (need > body.remaining() + 1)
-      throw IoError(name, body.where(), "header announces " + std::to_string(el.count) + " '" + el.name +
-                                            "' elements but only " + std::to_string(body.remaining()) +
-                                            " bytes follow (file truncated or count wrong)");
+      throw IoError(name, body.where(),
+                    "header announces " + std::to_string(el.count) + " '" + el.name + "' elements but only " +
+                        std::to_string(body.remaining()) + " bytes follow (file truncated or count wrong)");
   }
 }
 
 // The polygons (corner lists `corners` split at `offsets`) triangulated into mesh.F, after checking
 // every index against the vertex count (faces read before the vertices are checked only here).
 // \throws IoError for an index outside [0, nv) or too many corners.
-inline void ply_triangulate(EigenMesh& mesh, const std::vector<Index>& corners, const std::vector<Index>& offsets,
-                            Index nv, const std::string& name) {
+inline void ply_triangulate(EigenMesh& mesh, const std::vector<Index>& corners,
+                            const std::vector<Index>& offsets, Index nv, const std::string& name) {
   if (corners.size() > static_cast<std::size_t>(std::numeric_limits<Index>::max()))
     throw IoError(name, "", "too many face corners");
   std::vector<Index> tris;
@@ -295,8 +336,9 @@ inline void ply_triangulate(EigenMesh& mesh, const std::vector<Index>& corners, 
     const std::span<const Index> poly(corners.data() + offsets[f], corners.data() + offsets[f + 1]);
     for (const Index v : poly)  // faces read before the vertex element are checked here
       if (v >= nv)
-        throw IoError(name, "", "face " + std::to_string(f) + ": vertex index " + std::to_string(v) + " outside [0, " +
-                                    std::to_string(nv) + ")");
+        throw IoError(name, "",
+                      "face " + std::to_string(f) + ": vertex index " + std::to_string(v) + " outside [0, " +
+                          std::to_string(nv) + ")");
     triangulate_polygon(poly, pos_of, tris);
   }
   mesh.F.resize(static_cast<Index>(tris.size() / 3), 3);
@@ -309,17 +351,20 @@ inline void ply_triangulate(EigenMesh& mesh, const std::vector<Index>& corners, 
 inline void read_ply_face(Body& body, Body::Mark before, Type type, std::int64_t n, std::int64_t i, Index nv,
                           bool binary, const std::string& name, std::vector<Index>& corners) {
   if (n < 3)
-    throw IoError(name, body.where(before), "face " + std::to_string(i) + " has " + std::to_string(n) +
-                                                " corners (a polygon needs at least 3)");
+    throw IoError(
+        name, body.where(before),
+        "face " + std::to_string(i) + " has " + std::to_string(n) + " corners (a polygon needs at least 3)");
   const std::uint64_t min_item = binary ? size_of(type) : 2;
   if (static_cast<std::uint64_t>(n) > (body.remaining() + 1) / min_item)
-    throw IoError(name, body.where(before), "face " + std::to_string(i) + " announces " + std::to_string(n) +
-                                                " corners, more than the file holds (truncated)");
+    throw IoError(name, body.where(before),
+                  "face " + std::to_string(i) + " announces " + std::to_string(n) +
+                      " corners, more than the file holds (truncated)");
   for (std::int64_t k = 0; k < n; ++k) {
     const std::int64_t d = body.integer(type, "face vertex index");
     if (d < 0 || (nv >= 0 && d >= nv) || d > std::numeric_limits<Index>::max())
-      throw IoError(name, body.where(), "face " + std::to_string(i) + ": vertex index " + std::to_string(d) +
-                                            " outside [0, " + (nv >= 0 ? std::to_string(nv) : std::string("#V")) + ")");
+      throw IoError(name, body.where(),
+                    "face " + std::to_string(i) + ": vertex index " + std::to_string(d) + " outside [0, " +
+                        (nv >= 0 ? std::to_string(nv) : std::string("#V")) + ")");
     corners.push_back(static_cast<Index>(d));
   }
 }
@@ -336,8 +381,8 @@ inline void read_ply_face(Body& body, Body::Mark before, Type type, std::int64_t
 ///   non-numeric or NaN/Inf coordinates, faces with fewer than 3 corners or indices outside
 ///   [0, #V), a missing vertex element or x/y/z property, and bytes after the last element.
 inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<memory>") {
-  using detail::Body, detail::Element, detail::Format, detail::Property, detail::Type,
-      detail::What, detail::is_integer, detail::parse_type, detail::size_of;
+  using detail::Body, detail::Element, detail::Format, detail::Property, detail::Type, detail::What,
+      detail::is_integer, detail::parse_type, detail::size_of;
   using detail::quote;
   // --- header (always ASCII lines, \n or \r\n) ---
   std::size_t pos = 0;
@@ -375,11 +420,16 @@ inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<m
     if (kw == "format") {
       if (fmt) fail("second 'format' line (the first is line " + std::to_string(format_line) + ")");
       if (tok.size() != 3) fail("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
-      if (tok[1] == "ascii") fmt = Format::ascii;
-      else if (tok[1] == "binary_little_endian") fmt = Format::binary_le;
-      else if (tok[1] == "binary_big_endian") fmt = Format::binary_be;
-      else fail("unknown PLY format " + quote(tok[1]));
-      if (tok[2] != "1.0" && tok[2] != "1") fail("PLY version " + quote(tok[2]) + " is not supported (only 1.0)");
+      if (tok[1] == "ascii")
+        fmt = Format::ascii;
+      else if (tok[1] == "binary_little_endian")
+        fmt = Format::binary_le;
+      else if (tok[1] == "binary_big_endian")
+        fmt = Format::binary_be;
+      else
+        fail("unknown PLY format " + quote(tok[1]));
+      if (tok[2] != "1.0" && tok[2] != "1")
+        fail("PLY version " + quote(tok[2]) + " is not supported (only 1.0)");
       format_line = line_no;
     } else if (kw == "element") {
       if (tok.size() != 3) fail("expected 'element NAME COUNT'");
@@ -418,7 +468,9 @@ inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<m
       fail("unknown PLY header line starting with " + quote(kw));
     }
   }
-  if (!ended) throw IoError(name, "line " + std::to_string(line_no), "header has no 'end_header' (truncated or not PLY)");
+  if (!ended)
+    throw IoError(name, "line " + std::to_string(line_no),
+                  "header has no 'end_header' (truncated or not PLY)");
   if (!fmt) throw IoError(name, "line " + std::to_string(line_no), "header has no 'format' line");
   const std::int64_t end_header_line = line_no;
 
@@ -462,8 +514,9 @@ inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<m
             for (int k = 0; k < 3; ++k)
               if (static_cast<int>(pi) == xyz[k]) {
                 if (!std::isfinite(d))
-                  throw IoError(name, body.where(), "vertex " + std::to_string(i) + " has a non-finite coordinate '" + p.name +
-                                                          "' (NaN, infinite or beyond +-1.8e308)");
+                  throw IoError(name, body.where(),
+                                "vertex " + std::to_string(i) + " has a non-finite coordinate '" + p.name +
+                                    "' (NaN, infinite or beyond +-1.8e308)");
                 mesh.V(static_cast<Index>(i), k) = d;
               }
         }

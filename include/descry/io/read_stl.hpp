@@ -80,7 +80,8 @@ inline EigenMesh parse_binary(std::string_view b, const std::string& name) {
   std::memcpy(&n, b.data() + 80, 4);
   if constexpr (std::endian::native == std::endian::big) n = __builtin_bswap32(n);
   if (n > static_cast<std::uint32_t>(std::numeric_limits<Index>::max() / 3))
-    throw IoError(name, "byte 80", "binary STL announces " + std::to_string(n) + " triangles, more than supported");
+    throw IoError(name, "byte 80",
+                  "binary STL announces " + std::to_string(n) + " triangles, more than supported");
   Welder w(static_cast<std::size_t>(n) * 3 / 2 + 1);
   std::vector<Index> tris;
   tris.reserve(static_cast<std::size_t>(n) * 3);
@@ -197,13 +198,15 @@ inline EigenMesh parse_stl(std::string_view bytes, const std::string& name = "<m
     const bool looks_binary = bytes.find('\0') != std::string_view::npos;
     if (!looks_binary) return detail::parse_ascii(bytes, name);
   }
-  if (bytes.size() < 84) throw IoError(name, "", "not an STL file (too short for binary, no 'solid' keyword)");
+  if (bytes.size() < 84)
+    throw IoError(name, "", "not an STL file (too short for binary, no 'solid' keyword)");
   std::uint32_t n = 0;
   std::memcpy(&n, bytes.data() + 80, 4);
   if constexpr (std::endian::native == std::endian::big) n = __builtin_bswap32(n);
-  throw IoError(name, "byte 80", "binary STL announces " + std::to_string(n) + " triangles (" +
-                                     std::to_string(84 + 50 * static_cast<std::uint64_t>(n)) + " bytes) but the file has " +
-                                     std::to_string(bytes.size()) + " bytes (truncated or not STL)");
+  throw IoError(name, "byte 80",
+                "binary STL announces " + std::to_string(n) + " triangles (" +
+                    std::to_string(84 + 50 * static_cast<std::uint64_t>(n)) + " bytes) but the file has " +
+                    std::to_string(bytes.size()) + " bytes (truncated or not STL)");
 }
 
 /// Reads STL from a stream (read to its end). \throws IoError as parse_stl, or if the stream is empty.

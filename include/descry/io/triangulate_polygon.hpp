@@ -8,14 +8,13 @@
 /// (self-intersecting outline), or the work bound is reached. Triangles keep the polygon's
 /// winding. Cost: O(n) for n > max_ear_clipping_corners, else at most O(n^2).
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <span>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "descry/core/types.hpp"
 
@@ -99,7 +98,8 @@ void triangulate_polygon(std::span<const Index> polygon, PositionFn&& pos, std::
       }
       --budget;
       if (q[k] == a || q[k] == b || q[k] == c) continue;  // duplicated corner positions
-      if (cross2(a, b, q[k]) >= -eps && cross2(b, c, q[k]) >= -eps && cross2(c, a, q[k]) >= -eps) return false;
+      if (cross2(a, b, q[k]) >= -eps && cross2(b, c, q[k]) >= -eps && cross2(c, a, q[k]) >= -eps)
+        return false;
     }
     return true;
   };

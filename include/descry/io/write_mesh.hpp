@@ -18,8 +18,8 @@
 #include <ostream>
 #include <string>
 
-#include "descry/core/concepts.hpp"
 #include "descry/core/atomic_file.hpp"
+#include "descry/core/concepts.hpp"
 #include "descry/core/error.hpp"
 #include "descry/io/detail/io_common.hpp"
 
@@ -43,7 +43,8 @@ void check_writable(const M& mesh, const char* who) {
   const Index nv = num_vertices(mesh), nf = num_faces(mesh);
   for (Index v = 0; v < nv; ++v)
     if (!Vector3(position(mesh, v)).allFinite())
-      throw InvalidMeshError(std::string(who) + ": vertex " + std::to_string(v) + " has a non-finite coordinate", {v});
+      throw InvalidMeshError(
+          std::string(who) + ": vertex " + std::to_string(v) + " has a non-finite coordinate", {v});
   for (Index f = 0; f < nf; ++f) {
     const std::array<Index, 3> t = face(mesh, f);
     for (const Index i : t)
@@ -174,13 +175,17 @@ void write_mesh(const std::filesystem::path& path, const M& mesh, const WriteOpt
   const std::string name = path.string();
   const std::string ext = detail::to_lower(path.extension().string());
   if (ext != ".off" && ext != ".obj" && ext != ".ply")
-    throw IoError(name, "", "cannot write extension '" + path.extension().string() + "' (expected .off, .obj or .ply)");
+    throw IoError(name, "",
+                  "cannot write extension '" + path.extension().string() + "' (expected .off, .obj or .ply)");
   detail::check_writable(mesh, "write_mesh");  // before the file is created or truncated
   AtomicFile file(path);  // an interrupted write never leaves a truncated mesh under `path`
   std::ostream& out = file.stream();
-  if (ext == ".off") write_off(out, mesh, name);
-  else if (ext == ".obj") write_obj(out, mesh, name);
-  else write_ply(out, mesh, opts.ply_encoding, name);
+  if (ext == ".off")
+    write_off(out, mesh, name);
+  else if (ext == ".obj")
+    write_obj(out, mesh, name);
+  else
+    write_ply(out, mesh, opts.ply_encoding, name);
   file.commit();
 }
 

@@ -33,7 +33,6 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCore>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -103,9 +102,9 @@ namespace detail {
 
 inline void check_laplacian_options(const CotanLaplacianOptions& o, const char* who) {
   if (!(o.area_floor >= 0.0 && o.area_floor <= 0.1))
-    throw InvalidArgument(std::string(who) + ": area_floor must be in [0, 0.1], got " + std::to_string(o.area_floor));
-  if (o.max_flips_per_edge < 1)
-    throw InvalidArgument(std::string(who) + ": max_flips_per_edge must be >= 1");
+    throw InvalidArgument(std::string(who) + ": area_floor must be in [0, 0.1], got " +
+                          std::to_string(o.area_floor));
+  if (o.max_flips_per_edge < 1) throw InvalidArgument(std::string(who) + ": max_flips_per_edge must be >= 1");
 }
 
 /// Area of a triangle from its edge lengths, Kahan's stable form of Heron's formula; 0 for
@@ -159,7 +158,8 @@ IntrinsicTriangulation make_intrinsic_triangulation(const M& mesh) {
     const Index e = static_cast<Index>(T.length.size());
     const Index s0 = he[i].slot;
     const auto t = T.faces[s0 / 3];
-    T.length.push_back((Vector3(position(mesh, t[s0 % 3])) - Vector3(position(mesh, t[(s0 % 3 + 1) % 3]))).norm());
+    T.length.push_back(
+        (Vector3(position(mesh, t[s0 % 3])) - Vector3(position(mesh, t[(s0 % 3 + 1) % 3]))).norm());
     bool flip_ok = false;
     std::array<Index, 2> sd{-1, -1};
     if (j - i == 2) {
@@ -236,7 +236,8 @@ inline std::pair<Index, bool> flip_to_delaunay(IntrinsicTriangulation& T, int ma
     if (!(lcd2 > 0.0) || !std::isfinite(lcd2)) continue;
     const double lcd = std::sqrt(lcd2);
     // Both new faces must be proper triangles in floating point.
-    if (!(area_from_lengths(lac, lad, lcd) > 0.0 && area_from_lengths(T.length[e_db], T.length[e_bc], lcd) > 0.0))
+    if (!(area_from_lengths(lac, lad, lcd) > 0.0 &&
+          area_from_lengths(T.length[e_db], T.length[e_bc], lcd) > 0.0))
       continue;
     T.faces[f0] = {c, a, d};
     T.face_edges[f0] = {e_ca, e_ad, e};

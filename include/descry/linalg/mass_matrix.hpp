@@ -20,7 +20,6 @@
 /// (documented tiny area; the vertex then forms its own component in spectral/heat code).
 
 #include <Eigen/SparseCore>
-
 #include <algorithm>
 #include <cstdint>
 #include <string>

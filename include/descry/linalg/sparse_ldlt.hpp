@@ -19,17 +19,16 @@
 ///
 /// **Backends** (LdltBackend). By default SparseLdlt factors with descry's own multifrontal
 /// supernodal LL^T (linalg/supernodal_cholesky.hpp; its timings against Eigen's SimplicialLDLT
-/// and CHOLMOD are in docs/benchmarks.md); built with SuiteSparse CHOLMOD (CMake option DESCRY_WITH_CHOLMOD, which defines DESCRY_HAS_CHOLMOD=1) it orders with
-/// CHOLMOD's AMD. Eigen's SimplicialLDLT and CHOLMOD's supernodal LL^T remain on request.
-/// CHOLMOD is used only inside the constructor, each call with its own cholmod_common; its
-/// factor is then copied into plain arrays and solved by our own (const, reentrant)
+/// and CHOLMOD are in docs/benchmarks.md); built with SuiteSparse CHOLMOD (CMake option DESCRY_WITH_CHOLMOD,
+/// which defines DESCRY_HAS_CHOLMOD=1) it orders with CHOLMOD's AMD. Eigen's SimplicialLDLT and CHOLMOD's
+/// supernodal LL^T remain on request. CHOLMOD is used only inside the constructor, each call with its own
+/// cholmod_common; its factor is then copied into plain arrays and solved by our own (const, reentrant)
 /// substitution, optionally on two threads, like the supernodal backend's. CHOLMOD's speed
 /// comes from the BLAS behind it: use an optimised one (Debian: libopenblas0-serial; the
 /// threaded libopenblas0-pthread keeps idle threads spinning after each factorisation).
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
-
 #include <algorithm>
 #include <array>
 #include <cstddef>
@@ -64,9 +63,9 @@ using SymmetricPermutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dyn
 
 namespace detail {
 
-inline void nested_dissection_rec(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X, std::vector<int>& verts,
-                                  int lo, int hi, std::vector<int>& order, std::vector<char>& side, int leaf,
-                                  std::vector<int>& scratch) {
+inline void nested_dissection_rec(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
+                                  std::vector<int>& verts, int lo, int hi, std::vector<int>& order,
+                                  std::vector<char>& side, int leaf, std::vector<int>& scratch) {
   // An explicit stack instead of recursion: depth is log2(N / leaf), but keep it bounded anyway.
   struct Range {
     int lo, hi, sep_begin, sep_end;
@@ -139,8 +138,8 @@ inline void nested_dissection_rec(const Eigen::SparseMatrix<double>& A, const Ve
 /// \param X #V by 3 vertex positions (any units).
 /// \param leaf parts of at most this many vertices are not split further.
 /// \returns P with P.indices()[v] = elimination position of v; use P * A * P^T.
-inline SymmetricPermutation nested_dissection_ordering(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
-                                                       int leaf = 16) {
+inline SymmetricPermutation nested_dissection_ordering(const Eigen::SparseMatrix<double>& A,
+                                                       const VertexMatrix& X, int leaf = 16) {
   const int n = static_cast<int>(A.rows());
   if (A.cols() != n || X.rows() != n) throw InvalidArgument("nested_dissection_ordering: size mismatch");
   std::vector<int> verts(static_cast<std::size_t>(n)), order, scratch;
@@ -155,7 +154,8 @@ inline SymmetricPermutation nested_dissection_ordering(const Eigen::SparseMatrix
 
 /// Predicted cost of factoring P A P^T: {nnz(L), sum over columns of nnz(L_col)^2 (~ flops)}, by
 /// the elimination-tree row-subtree count (Liu), in O(nnz(L)) time and O(#V) memory.
-inline std::pair<double, double> ldlt_fill(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P) {
+inline std::pair<double, double> ldlt_fill(const Eigen::SparseMatrix<double>& A,
+                                           const SymmetricPermutation& P) {
   Eigen::SparseMatrix<double> Ap;
   Ap = A.selfadjointView<Eigen::Lower>().twistedBy(P);
   const auto n = static_cast<int>(Ap.rows());
@@ -189,7 +189,8 @@ namespace detail {
 /// factorisation of a column-major matrix takes it without a copy, while a `Lower` one
 /// transposes its input in both the analysis and the factorisation). One counting and one
 /// filling pass, then a short insertion sort per column (about the valence).
-inline Eigen::SparseMatrix<double> permuted_upper(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P) {
+inline Eigen::SparseMatrix<double> permuted_upper(const Eigen::SparseMatrix<double>& A,
+                                                  const SymmetricPermutation& P) {
   const auto n = static_cast<int>(A.rows());
   const int* pos = P.indices().data();
   std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
@@ -273,14 +274,15 @@ namespace detail {
 /// In place: y <- (L D L^T)^{-1} y, with L unit lower triangular by columns without its diagonal
 /// (colptr, rowidx, val; n columns) and inv_d = D^{-1}: Eigen's SimplicialLDLT::solve without its
 /// temporaries and with the backward dot products of sub_sparse_dot (same result up to rounding).
-inline void ldl_solve_in_place(int n, const int* colptr, const int* rowidx, const double* val, const double* inv_d,
-                               double* y) {
+inline void ldl_solve_in_place(int n, const int* colptr, const int* rowidx, const double* val,
+                               const double* inv_d, double* y) {
   for (int j = 0; j < n; ++j) {
     const double yj = y[j];
     if (yj == 0.0) continue;
     for (int k = colptr[j]; k < colptr[j + 1]; ++k) y[rowidx[k]] -= val[k] * yj;
   }
-  for (int j = n - 1; j >= 0; --j) y[j] = sub_sparse_dot(y[j] * inv_d[j], rowidx, val, colptr[j], colptr[j + 1], y);
+  for (int j = n - 1; j >= 0; --j)
+    y[j] = sub_sparse_dot(y[j] * inv_d[j], rowidx, val, colptr[j], colptr[j + 1], y);
 }
 
 #if DESCRY_HAS_CHOLMOD
@@ -333,7 +335,8 @@ struct CholmodSession {
 /// A CHOLMOD view of the lower triangle of a column-major symmetric matrix (CHOLMOD reads only
 /// that triangle of a stype < 0 matrix): no copy when A is compressed, else a compressed copy
 /// kept in `scratch`, which must outlive the view.
-inline cholmod_sparse cholmod_lower_view(const Eigen::SparseMatrix<double>& A, Eigen::SparseMatrix<double>& scratch) {
+inline cholmod_sparse cholmod_lower_view(const Eigen::SparseMatrix<double>& A,
+                                         Eigen::SparseMatrix<double>& scratch) {
   const Eigen::SparseMatrix<double>& M = compressed_view(A, scratch);
   cholmod_sparse S{};
   S.nrow = S.ncol = static_cast<std::size_t>(M.rows());
@@ -370,7 +373,8 @@ inline CholmodOrdering cholmod_ordering(const Eigen::SparseMatrix<double>& A, co
     if (!cholmod_amd(&S, nullptr, 0, order.data(), &cm.c) || cm.c.status < CHOLMOD_OK) {
       if (cm.c.status == CHOLMOD_OUT_OF_MEMORY || cm.c.status == CHOLMOD_TOO_LARGE)
         throw ResourceError("fill_reducing_ordering: CHOLMOD ran out of memory");
-      throw NumericalError("fill_reducing_ordering: CHOLMOD AMD failed (status " + std::to_string(cm.c.status) + ")");
+      throw NumericalError("fill_reducing_ordering: CHOLMOD AMD failed (status " +
+                           std::to_string(cm.c.status) + ")");
     }
     return {std::move(order), cm.c.lnz, cm.c.fl};
   }
@@ -381,7 +385,8 @@ inline CholmodOrdering cholmod_ordering(const Eigen::SparseMatrix<double>& A, co
   if (!cm.L || cm.c.status < CHOLMOD_OK) {
     if (cm.c.status == CHOLMOD_OUT_OF_MEMORY || cm.c.status == CHOLMOD_TOO_LARGE)
       throw ResourceError("fill_reducing_ordering: CHOLMOD ran out of memory");
-    throw NumericalError("fill_reducing_ordering: CHOLMOD analysis failed (status " + std::to_string(cm.c.status) + ")");
+    throw NumericalError("fill_reducing_ordering: CHOLMOD analysis failed (status " +
+                         std::to_string(cm.c.status) + ")");
   }
   const int* perm = static_cast<const int*>(cm.L->Perm);
   return {std::vector<int>(perm, perm + cm.L->n), cm.c.lnz, cm.c.fl};
@@ -415,7 +420,8 @@ inline ColumnFactor cholmod_supernodal(const Eigen::SparseMatrix<double>& A, std
   if (cm.c.status == CHOLMOD_NOT_POSDEF || (ok && cm.L->minor < cm.L->n))
     throw NumericalError(who + ": sparse Cholesky factorisation failed (matrix not positive definite)");
   if (!ok || cm.c.status < CHOLMOD_OK) fail("factorisation");
-  if (!cm.L->is_super || !cm.L->is_ll || cm.L->xtype != CHOLMOD_REAL) fail("factorisation (not a real supernodal factor)");
+  if (!cm.L->is_super || !cm.L->is_ll || cm.L->xtype != CHOLMOD_REAL)
+    fail("factorisation (not a real supernodal factor)");
   if (lock.owns_lock()) lock.unlock();
   const cholmod_factor& L = *cm.L;
   ColumnFactor F;
@@ -494,7 +500,8 @@ inline constexpr double kNestedDissectionMinFlopsPerEntry = 120.0;
 inline LdltOrdering analyse_ordering(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
                                      FillOrdering how = FillOrdering::automatic,
                                      LdltBackend backend = LdltBackend::automatic) {
-  if (A.rows() != A.cols() || X.rows() != A.rows()) throw InvalidArgument("fill_reducing_ordering: size mismatch");
+  if (A.rows() != A.cols() || X.rows() != A.rows())
+    throw InvalidArgument("fill_reducing_ordering: size mismatch");
 #if DESCRY_HAS_CHOLMOD
   if (orders_with_cholmod(backend)) {
     auto to_result = [&](const detail::CholmodOrdering& o) {
@@ -505,7 +512,8 @@ inline LdltOrdering analyse_ordering(const Eigen::SparseMatrix<double>& A, const
     auto nd_order = [&] {
       const SymmetricPermutation nd = nested_dissection_ordering(A, X);
       std::vector<int> order(static_cast<std::size_t>(nd.size()));
-      for (Eigen::Index v = 0; v < nd.size(); ++v) order[static_cast<std::size_t>(nd.indices()[v])] = static_cast<int>(v);
+      for (Eigen::Index v = 0; v < nd.size(); ++v)
+        order[static_cast<std::size_t>(nd.indices()[v])] = static_cast<int>(v);
       return order;
     };
     if (how == FillOrdering::nested_dissection) {
@@ -533,7 +541,8 @@ inline LdltOrdering analyse_ordering(const Eigen::SparseMatrix<double>& A, const
 }
 
 /// The permutation of analyse_ordering(A, X, how, backend).
-inline SymmetricPermutation fill_reducing_ordering(const Eigen::SparseMatrix<double>& A, const VertexMatrix& X,
+inline SymmetricPermutation fill_reducing_ordering(const Eigen::SparseMatrix<double>& A,
+                                                   const VertexMatrix& X,
                                                    FillOrdering how = FillOrdering::automatic,
                                                    LdltBackend backend = LdltBackend::automatic) {
   return analyse_ordering(A, X, how, backend).P;
@@ -558,15 +567,17 @@ class SparseLdlt {
   /// \throws NumericalError (message prefixed by `who`) if the factorisation fails;
   ///         InvalidArgument for LdltBackend::cholmod in a build without CHOLMOD or a size
   ///         mismatch; ResourceError for a factor beyond int indices (2^31 - 1 entries).
-  SparseLdlt(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P, const char* who = "sparse_ldlt",
-             LdltBackend backend = LdltBackend::automatic, int factor_threads = 1)
+  SparseLdlt(const Eigen::SparseMatrix<double>& A, const SymmetricPermutation& P,
+             const char* who = "sparse_ldlt", LdltBackend backend = LdltBackend::automatic,
+             int factor_threads = 1)
       : P_(P), backend_(resolve_backend(backend)) {
     init(A, who, factor_threads);
   }
   /// The same with an analysed ordering (analyse_ordering() for this A or a matrix with the same
   /// pattern).
-  SparseLdlt(const Eigen::SparseMatrix<double>& A, const LdltOrdering& ordering, const char* who = "sparse_ldlt",
-             LdltBackend backend = LdltBackend::automatic, int factor_threads = 1)
+  SparseLdlt(const Eigen::SparseMatrix<double>& A, const LdltOrdering& ordering,
+             const char* who = "sparse_ldlt", LdltBackend backend = LdltBackend::automatic,
+             int factor_threads = 1)
       : P_(ordering.P), backend_(resolve_backend(backend)) {
     init(A, who, factor_threads);
   }
@@ -599,7 +610,8 @@ class SparseLdlt {
     if (backend_ == LdltBackend::cholmod) {
 #if DESCRY_HAS_CHOLMOD
       std::vector<int> order(static_cast<std::size_t>(P_.size()));
-      for (Eigen::Index v = 0; v < P_.size(); ++v) order[static_cast<std::size_t>(P_.indices()[v])] = static_cast<int>(v);
+      for (Eigen::Index v = 0; v < P_.size(); ++v)
+        order[static_cast<std::size_t>(P_.indices()[v])] = static_cast<int>(v);
       super_ = detail::cholmod_supernodal(A, std::move(order), who);
       return;
 #else
@@ -611,14 +623,14 @@ class SparseLdlt {
     // Eigen only fails on an exactly zero pivot; a negative one means A is indefinite, which
     // CHOLMOD reports, so report it here too (same contract for both backends).
     if (ldlt_.info() != Eigen::Success || !(ldlt_.vectorD().array() > 0.0).all())
-      throw NumericalError(std::string(who) + ": sparse LDL^T factorisation failed (matrix not positive definite)");
+      throw NumericalError(std::string(who) +
+                           ": sparse LDL^T factorisation failed (matrix not positive definite)");
     if (!ldlt_.matrixL().nestedExpression().isCompressed())
       throw NumericalError(std::string(who) + ": unexpected uncompressed factor");
     inv_d_ = ldlt_.vectorD().cwiseInverse();
   }
 
  public:
-
   Eigen::Index rows() const { return P_.size(); }
   /// The backend in use (never `automatic`).
   LdltBackend backend() const { return backend_; }
@@ -646,8 +658,8 @@ class SparseLdlt {
     Eigen::VectorXd y(n), x(n);
     for (Eigen::Index v = 0; v < n; ++v) y[pos[v]] = b[v];
     const auto& L = ldlt_.matrixL().nestedExpression();
-    detail::ldl_solve_in_place(static_cast<int>(n), L.outerIndexPtr(), L.innerIndexPtr(), L.valuePtr(), inv_d_.data(),
-                               y.data());
+    detail::ldl_solve_in_place(static_cast<int>(n), L.outerIndexPtr(), L.innerIndexPtr(), L.valuePtr(),
+                               inv_d_.data(), y.data());
     for (Eigen::Index v = 0; v < n; ++v) x[v] = y[pos[v]];
     return x;
   }
@@ -668,7 +680,7 @@ class SparseLdlt {
   SymmetricPermutation P_;
   LdltBackend backend_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
-  Eigen::VectorXd inv_d_;  // D^{-1} of the Eigen factor
+  Eigen::VectorXd inv_d_;       // D^{-1} of the Eigen factor
   detail::ColumnFactor super_;  // the CHOLMOD and supernodal backends' factor
   std::shared_ptr<const SupernodalSymbolic> symbolic_;
 };

@@ -95,8 +95,8 @@ inline std::array<Eigen::Matrix3d, 8> sign_flips() {
 
 /// Result of aligned_distance().
 struct AlignedDistance {
-  double distance = 0;     ///< the policy's distance after alignment (metres)
-  int flip = 0;            ///< the sign flip (see sign_flips) of the chosen start, 0 for `none`
+  double distance = 0;  ///< the policy's distance after alignment (metres)
+  int flip = 0;         ///< the sign flip (see sign_flips) of the chosen start, 0 for `none`
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< X' = X_pa R + t (X_pa: X in principal axes)
   Vector3 t = Vector3::Zero();
   int icp_iterations = 0;  ///< ICP iterations run
@@ -107,8 +107,8 @@ struct AlignedDistance {
 ///         ChamferDistance): the distance of QX to tree Y and of QY to tree X.
 /// \throws InvalidArgument for empty or non-finite point sets.
 template <class Dist = HausdorffDistance>
-AlignedDistance aligned_distance(const PointMatrix& X, const PointMatrix& Y, const AlignmentOptions& opts = {},
-                                 const Dist& dist = {}) {
+AlignedDistance aligned_distance(const PointMatrix& X, const PointMatrix& Y,
+                                 const AlignmentOptions& opts = {}, const Dist& dist = {}) {
   detail::check_point_sets(X, Y, "aligned_distance");
   AlignedDistance out;
   if (opts.method == AlignmentMethod::none) {
@@ -139,7 +139,8 @@ AlignedDistance aligned_distance(const PointMatrix& X, const PointMatrix& Y, con
   for (int axis : spin_axes)
     for (int k = 1; k < opts.coarse_steps; ++k) {
       const Eigen::Matrix3d Rot =
-          Eigen::AngleAxisd(2.0 * 3.14159265358979323846 * k / opts.coarse_steps, Vector3::Unit(axis)).toRotationMatrix();
+          Eigen::AngleAxisd(2.0 * 3.14159265358979323846 * k / opts.coarse_steps, Vector3::Unit(axis))
+              .toRotationMatrix();
       for (const auto& F : flips) cands.push_back(F * Rot);
     }
   // d(Xa R, Ya) = d(Xa, Ya R^T) for orthogonal R, so the two trees serve every candidate.

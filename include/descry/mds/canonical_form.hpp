@@ -86,8 +86,8 @@ void check_canonical_form_input(const M& mesh, const CanonicalFormOptions& opts)
   const Index nv = num_vertices(mesh);
   if (nv < 4) throw InvalidMeshError("canonical_form: need at least 4 vertices");
   if (opts.keep_points < 0 || opts.keep_points > nv)
-    throw InvalidArgument("canonical_form: keep_points " + std::to_string(opts.keep_points) + " outside [0, " +
-                          std::to_string(nv) + "]");
+    throw InvalidArgument("canonical_form: keep_points " + std::to_string(opts.keep_points) +
+                          " outside [0, " + std::to_string(nv) + "]");
 }
 
 /// canonical_form from a backend prepared on a checked mesh of nv vertices.
@@ -190,7 +190,8 @@ CanonicalForm canonical_form(const M& mesh, const CanonicalFormOptions& opts = {
   GeodesicBackendOptions bo = opts.backend_options;
   bo.method = opts.backend;
   return visit_backend(
-      opts.backend, mesh, [&](const auto& backend) { return detail::canonical_form_of(backend, nv, opts); }, bo);
+      opts.backend, mesh, [&](const auto& backend) { return detail::canonical_form_of(backend, nv, opts); },
+      bo);
 }
 
 }  // namespace descry

@@ -21,10 +21,11 @@
 /// and the most negative eigenpairs by Spectra's Lanczos solver on the dense B. Eigenvector
 /// signs are fixed deterministically (largest-magnitude entry positive).
 
-#include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <Spectra/MatOp/DenseSymMatProd.h>
 #include <Spectra/SymEigsSolver.h>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -99,8 +100,8 @@ inline void fix_sign(Eigen::Ref<Eigen::VectorXd> v) {
 }
 
 // Top-3 eigenpairs (descending) and negative eigenvalues of a symmetric B into `res`; returns V.
-inline Eigen::Matrix<double, Eigen::Dynamic, 3> top_eigenpairs(const Eigen::MatrixXd& B, const ClassicalMdsOptions& o,
-                                                               MdsResult& res) {
+inline Eigen::Matrix<double, Eigen::Dynamic, 3> top_eigenpairs(const Eigen::MatrixXd& B,
+                                                               const ClassicalMdsOptions& o, MdsResult& res) {
   const Eigen::Index n = B.rows();
   Eigen::Matrix<double, Eigen::Dynamic, 3> V = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(n, 3);
   res.eigenvalues.setZero();
@@ -134,7 +135,8 @@ inline Eigen::Matrix<double, Eigen::Dynamic, 3> top_eigenpairs(const Eigen::Matr
     V = eig.eigenvectors();
     if (o.negative_count > 0) {
       const Eigen::Index k = std::min<Eigen::Index>(o.negative_count, n - 2);
-      Spectra::SymEigsSolver<Spectra::DenseSymMatProd<double>> neg(op, k, std::min<Eigen::Index>(n, 2 * k + 20));
+      Spectra::SymEigsSolver<Spectra::DenseSymMatProd<double>> neg(op, k,
+                                                                   std::min<Eigen::Index>(n, 2 * k + 20));
       neg.init();
       neg.compute(Spectra::SortRule::SmallestAlge, 1000, 1e-10);
       if (neg.info() != Spectra::CompInfo::Successful)
@@ -188,13 +190,13 @@ MdsResult classical_mds_impl(const Eigen::MatrixBase<Derived>& D, const Classica
                              Eigen::Matrix<double, Eigen::Dynamic, 3>& V) {
   const Eigen::Index n = D.rows();
   if (n == 0 || D.cols() != n)
-    throw InvalidArgument("classical_mds: distance matrix must be square and non-empty (got " + std::to_string(n) +
-                          " x " + std::to_string(D.cols()) + ")");
+    throw InvalidArgument("classical_mds: distance matrix must be square and non-empty (got " +
+                          std::to_string(n) + " x " + std::to_string(D.cols()) + ")");
   for (Eigen::Index j = 0; j < n; ++j)
     for (Eigen::Index i = 0; i < n; ++i)
       if (!std::isfinite(D(i, j)) || D(i, j) < 0)
-        throw InvalidArgument("classical_mds: distance D(" + std::to_string(i) + ", " + std::to_string(j) + ") = " +
-                              std::to_string(D(i, j)) +
+        throw InvalidArgument("classical_mds: distance D(" + std::to_string(i) + ", " + std::to_string(j) +
+                              ") = " + std::to_string(D(i, j)) +
                               " is not a finite non-negative number (an infinite geodesic distance means the "
                               "points lie on different connected components)");
   if (classical_mds_bytes(static_cast<std::size_t>(n)) > opts.max_bytes)

@@ -45,7 +45,8 @@ struct FarthestPointResult {
 /// another connected component are at +inf and therefore picked first (one per component).
 /// \throws InvalidArgument if n < 1, n > #V or `seed` is out of range; whatever the backend throws.
 template <GeodesicBackend B>
-FarthestPointResult farthest_point_sampling(const B& backend, Index n, const FarthestPointOptions& opts = {}) {
+FarthestPointResult farthest_point_sampling(const B& backend, Index n,
+                                            const FarthestPointOptions& opts = {}) {
   const Index nv = backend_num_vertices(backend);
   if (n < 1 || n > nv)
     throw InvalidArgument("farthest_point_sampling: sample count " + std::to_string(n) + " outside [1, " +

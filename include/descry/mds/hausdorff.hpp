@@ -30,7 +30,8 @@ namespace descry {
 namespace detail {
 inline void check_point_sets(const PointMatrix& X, const PointMatrix& Y, const char* who) {
   if (X.rows() == 0 || Y.rows() == 0) throw InvalidArgument(std::string(who) + ": empty point set");
-  if (!detail::all_finite(X) || !detail::all_finite(Y)) throw InvalidArgument(std::string(who) + ": non-finite coordinate");
+  if (!detail::all_finite(X) || !detail::all_finite(Y))
+    throw InvalidArgument(std::string(who) + ": non-finite coordinate");
 }
 }  // namespace detail
 

@@ -71,8 +71,8 @@ class KdTree3 {
  private:
   static constexpr Index kLeaf = 8;
   struct Node {
-    Index begin, end;     // range in perm_
-    Index left = -1;      // children (right = left + 1 is not guaranteed: stored explicitly)
+    Index begin, end;  // range in perm_
+    Index left = -1;   // children (right = left + 1 is not guaranteed: stored explicitly)
     Index right = -1;
     int axis = 0;
     double split = 0;

@@ -38,7 +38,8 @@ struct LandmarkMdsOptions {
 };
 
 /// Bytes landmark_mds() needs at most for n landmarks, #V vertices and `threads` workers.
-inline std::size_t landmark_mds_bytes(std::size_t n, std::size_t nv, unsigned threads, std::size_t row_cache_bytes) {
+inline std::size_t landmark_mds_bytes(std::size_t n, std::size_t nv, unsigned threads,
+                                      std::size_t row_cache_bytes) {
   const std::size_t rows = distance_matrix_bytes(n, nv);
   const std::size_t base = 2 * distance_matrix_bytes(n, n) + distance_matrix_bytes(nv, 3);
   return base + (rows <= row_cache_bytes ? rows : distance_matrix_bytes(threads + 1, 4 * nv));
@@ -46,8 +47,8 @@ inline std::size_t landmark_mds_bytes(std::size_t n, std::size_t nv, unsigned th
 
 namespace detail {
 [[noreturn]] inline void unreachable_vertex(Index v, Index landmark) {
-  throw InvalidMeshError("landmark_mds: vertex " + std::to_string(v) + " is unreachable from landmark vertex " +
-                             std::to_string(landmark) +
+  throw InvalidMeshError("landmark_mds: vertex " + std::to_string(v) +
+                             " is unreachable from landmark vertex " + std::to_string(landmark) +
                              " (infinite geodesic distance): the mesh has more than one connected component",
                          {v});
 }
@@ -61,14 +62,18 @@ namespace detail {
 ///         vertex is unreachable (disconnected mesh); ResourceError, ConvergenceError as
 ///         classical_mds; whatever the backend throws.
 template <GeodesicBackend B>
-MdsResult landmark_mds(const B& backend, std::span<const Index> landmarks, const LandmarkMdsOptions& opts = {}) {
+MdsResult landmark_mds(const B& backend, std::span<const Index> landmarks,
+                       const LandmarkMdsOptions& opts = {}) {
   const Index nv = backend_num_vertices(backend);
   const auto n = static_cast<Index>(landmarks.size());
-  if (n < 4) throw InvalidArgument("landmark_mds: need at least 4 landmarks for a 3D embedding (got " + std::to_string(n) + ")");
+  if (n < 4)
+    throw InvalidArgument("landmark_mds: need at least 4 landmarks for a 3D embedding (got " +
+                          std::to_string(n) + ")");
   check_sources(landmarks, nv, "landmark_mds");
   DistanceMatrixOptions dm;
   dm.threads = opts.threads;
-  const bool cache = distance_matrix_bytes(static_cast<std::size_t>(n), static_cast<std::size_t>(nv)) <= opts.row_cache_bytes;
+  const bool cache = distance_matrix_bytes(static_cast<std::size_t>(n), static_cast<std::size_t>(nv)) <=
+                     opts.row_cache_bytes;
   DistanceMatrix rows;
   DistanceMatrix L;
   if (cache) {
@@ -127,7 +132,9 @@ MdsResult landmark_mds(const B& backend, std::span<const Index> landmarks, const
     };
     detail::parallel_rows(
         static_cast<std::size_t>(n), threads,
-        [&] { return Scratch{q.make(), std::vector<double>(static_cast<std::size_t>(nv)), slot.fetch_add(1)}; },
+        [&] {
+          return Scratch{q.make(), std::vector<double>(static_cast<std::size_t>(nv)), slot.fetch_add(1)};
+        },
         [&](std::size_t r, Scratch& s) {
           q(landmarks[r], s.query, std::span<double>(s.row));
           accumulate(static_cast<Index>(r), s.row, partial[s.id]);

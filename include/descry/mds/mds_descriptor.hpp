@@ -7,8 +7,8 @@
 /// backend (any GeodesicBackend) and a point-set distance (any PointSetDistance);
 /// `MdsDescriptor` is its run-time choice (GeodesicMethod, MdsDistance) that the CLI uses. The
 /// value is the canonical point set (centred, principal axes); the dissimilarity is the
-/// Hausdorff (or Chamfer) distance after alignment (8 sign flips, optional ICP). No scale normalisation: within a sequence of one
-/// subject the scale is information.
+/// Hausdorff (or Chamfer) distance after alignment (8 sign flips, optional ICP). No scale normalisation:
+/// within a sequence of one subject the scale is information.
 
 #include <algorithm>
 #include <bit>
@@ -174,7 +174,8 @@ class BasicMds {
       if (!std::isfinite(x)) rd.fail("MDS descriptor point is not finite");
     Value v(static_cast<Eigen::Index>(rows), 3);
     for (Eigen::Index i = 0; i < v.rows(); ++i)
-      for (int k = 0; k < 3; ++k) v(i, k) = xyz[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)];
+      for (int k = 0; k < 3; ++k)
+        v(i, k) = xyz[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)];
     return v;
   }
 
@@ -183,15 +184,18 @@ class BasicMds {
     std::ostringstream s;
     const auto& f = opts_.form;
     s << "mds:backend=" << detail::mds_backend_name<Backend>(f) << ",method="
-      << (f.method == MdsMethod::automatic ? "auto" : f.method == MdsMethod::full ? "full" : "landmark")
+      << (f.method == MdsMethod::automatic ? "auto"
+          : f.method == MdsMethod::full    ? "full"
+                                           : "landmark")
       << ",landmarks=" << f.landmarks << ",full_limit=" << f.full_limit << ",points=" << f.keep_points
       << ",alignment="
-      << (opts_.alignment.method == AlignmentMethod::none
-              ? "none"
-              : opts_.alignment.method == AlignmentMethod::principal_axes ? "pca8" : "pca8+icp")
+      << (opts_.alignment.method == AlignmentMethod::none             ? "none"
+          : opts_.alignment.method == AlignmentMethod::principal_axes ? "pca8"
+                                                                      : "pca8+icp")
       << ",icp_iterations=" << opts_.alignment.icp_iterations
-      << ",distance="
-      << detail::visit_point_set_distance(opts_.distance, [](const auto& d) { return std::string(d.name()); });
+      << ",distance=" << detail::visit_point_set_distance(opts_.distance, [](const auto& d) {
+           return std::string(d.name());
+         });
     return s.str();
   }
 

@@ -23,9 +23,8 @@ void check_mesh(const M& mesh, const char* what = "mesh") {
   for (Index v = 0; v < nv; ++v) {
     const Vector3 p = position(mesh, v);
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
-      throw InvalidMeshError(std::string(what) + ": vertex " + std::to_string(v) +
-                                 " has a non-finite coordinate",
-                             {v});
+      throw InvalidMeshError(
+          std::string(what) + ": vertex " + std::to_string(v) + " has a non-finite coordinate", {v});
   }
   for (Index f = 0; f < nf; ++f) {
     const auto t = face(mesh, f);

@@ -12,6 +12,7 @@
 ///   require(validate(c.mesh), {.manifold = true}, "my_algorithm");
 /// \endcode
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -21,8 +22,6 @@
 #include <string>
 #include <unordered_map>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "descry/core/concepts.hpp"
 #include "descry/core/error.hpp"
@@ -56,7 +55,8 @@ EigenMesh checked_copy(const M& mesh, const char* who) {
   for (Index v = 0; v < nv; ++v) {
     const Vector3 p = position(mesh, v);
     if (!p.allFinite())
-      throw InvalidMeshError(std::string(who) + ": vertex " + std::to_string(v) + " has a non-finite coordinate", {v});
+      throw InvalidMeshError(
+          std::string(who) + ": vertex " + std::to_string(v) + " has a non-finite coordinate", {v});
     m.V.row(v) = p.transpose();
   }
   for (Index f = 0; f < nf; ++f) {
@@ -91,7 +91,8 @@ inline CleanupResult filter_faces(const EigenMesh& m, const std::vector<char>& k
     if (keep[f]) r.face_map.push_back(f);
   r.mesh.V = m.V;
   r.mesh.F.resize(static_cast<Index>(r.face_map.size()), 3);
-  for (std::size_t i = 0; i < r.face_map.size(); ++i) r.mesh.F.row(static_cast<Index>(i)) = m.F.row(r.face_map[i]);
+  for (std::size_t i = 0; i < r.face_map.size(); ++i)
+    r.mesh.F.row(static_cast<Index>(i)) = m.F.row(r.face_map[i]);
   r.removed_faces = static_cast<Index>(m.F.rows()) - static_cast<Index>(r.face_map.size());
   return r;
 }
@@ -172,7 +173,8 @@ CleanupResult weld_vertices(const M& mesh, const WeldOptions& opts = {}) {
   const double cell = 2 * tol;
   if (tol > 0) {
     const double max_abs = m.V.rows() ? m.V.cwiseAbs().maxCoeff() : 0.0;
-    if (max_abs / cell > 1e15) throw InvalidArgument("weld_vertices: tolerance too small for the coordinate range");
+    if (max_abs / cell > 1e15)
+      throw InvalidArgument("weld_vertices: tolerance too small for the coordinate range");
   }
   for (Index v = 0; v < nv; ++v) {
     const Vector3 p = m.V.row(v).transpose();

@@ -49,9 +49,13 @@ class MeshView {
 };
 
 template <class DV, class DF>
-Index num_vertices(const MeshView<DV, DF>& m) { return static_cast<Index>(m.V().rows()); }
+Index num_vertices(const MeshView<DV, DF>& m) {
+  return static_cast<Index>(m.V().rows());
+}
 template <class DV, class DF>
-Index num_faces(const MeshView<DV, DF>& m) { return static_cast<Index>(m.F().rows()); }
+Index num_faces(const MeshView<DV, DF>& m) {
+  return static_cast<Index>(m.F().rows());
+}
 template <class DV, class DF>
 Vector3 position(const MeshView<DV, DF>& m, Index v) {
   return Vector3(static_cast<double>(m.V()(v, 0)), static_cast<double>(m.V()(v, 1)),
@@ -59,8 +63,7 @@ Vector3 position(const MeshView<DV, DF>& m, Index v) {
 }
 template <class DV, class DF>
 std::array<Index, 3> face(const MeshView<DV, DF>& m, Index f) {
-  return {static_cast<Index>(m.F()(f, 0)), static_cast<Index>(m.F()(f, 1)),
-          static_cast<Index>(m.F()(f, 2))};
+  return {static_cast<Index>(m.F()(f, 0)), static_cast<Index>(m.F()(f, 1)), static_cast<Index>(m.F()(f, 2))};
 }
 
 static_assert(TriangleMesh<EigenMesh>);

@@ -6,7 +6,6 @@
 /// theorem) and the axis-aligned bounding box.
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 
@@ -105,7 +104,9 @@ template <TriangleMesh M>
 Scalar scaled_triple_products(const M& mesh, const Vector3& o, int e) {
   Scalar sum = 0;
   const Index nf = num_faces(mesh);
-  auto scaled = [e](const Vector3& p) { return Vector3(p.unaryExpr([e](Scalar x) { return std::ldexp(x, -e); })); };
+  auto scaled = [e](const Vector3& p) {
+    return Vector3(p.unaryExpr([e](Scalar x) { return std::ldexp(x, -e); }));
+  };
   const Vector3 os = scaled(o);
   auto rel = [&](Index v) { return Vector3(scaled(position(mesh, v)) - os); };
   for (Index f = 0; f < nf; ++f) {

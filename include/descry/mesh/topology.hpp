@@ -50,8 +50,8 @@ struct ComponentTopology {
   Index num_boundary_loops = 0;
   /// chi = V - E + F of this component.
   Index euler_characteristic = 0;
-  bool closed = false;                 ///< no boundary edge
-  bool manifold = false;               ///< no non-manifold edge or vertex
+  bool closed = false;    ///< no boundary edge
+  bool manifold = false;  ///< no non-manifold edge or vertex
   /// Every edge with two faces is traversed once in each direction (edges with more faces are
   /// not judged).
   bool consistently_oriented = false;
@@ -97,8 +97,8 @@ int edge_direction(const M& mesh, const MeshAdjacency& A, Index f, Index e) {
 
 /// How `vertex_components` labels vertices that no face references.
 enum class IsolatedVertices {
-  unlabelled,     ///< label -1, not counted (as connected_components)
-  own_component   ///< each is a component of its own (linear algebra needs a label per matrix row)
+  unlabelled,    ///< label -1, not counted (as connected_components)
+  own_component  ///< each is a component of its own (linear algebra needs a label per matrix row)
 };
 
 /// Connected components of the vertices through shared faces, in one union-find pass over the
@@ -108,7 +108,8 @@ enum class IsolatedVertices {
 /// \returns count and per-vertex labels in [0, count) (or -1, see `isolated`), numbered in order
 ///   of each component's lowest vertex; `face_label` is left empty.
 template <TriangleMesh M>
-ConnectedComponents vertex_components(const M& mesh, IsolatedVertices isolated = IsolatedVertices::unlabelled) {
+ConnectedComponents vertex_components(const M& mesh,
+                                      IsolatedVertices isolated = IsolatedVertices::unlabelled) {
   const Index nv = num_vertices(mesh), nf = num_faces(mesh);
   UnionFind uf(nv);
   std::vector<char> referenced(static_cast<std::size_t>(nv), 0);
@@ -288,8 +289,8 @@ MeshTopology analyze_topology(const M& mesh) {
   for (Index f = 0; f < A.num_faces; ++f) ++P[fl[f]].num_faces;
   for (Index e = 0; e < A.num_edges(); ++e) ++P[vl[A.edges(e, 0)]].num_edges;
   for (const auto& loop : T.boundary.loops) ++P[vl[loop.front()]].num_boundary_loops;
-  std::vector<char> bad_manifold(static_cast<std::size_t>(nc), 0), bad_orient(static_cast<std::size_t>(nc), 0),
-      has_boundary(static_cast<std::size_t>(nc), 0);
+  std::vector<char> bad_manifold(static_cast<std::size_t>(nc), 0),
+      bad_orient(static_cast<std::size_t>(nc), 0), has_boundary(static_cast<std::size_t>(nc), 0);
   for (const Index e : T.non_manifold_edges) bad_manifold[vl[A.edges(e, 0)]] = 1;
   for (const Index v : T.non_manifold_vertices) bad_manifold[vl[v]] = 1;
   for (const Index e : T.misoriented_edges) bad_orient[vl[A.edges(e, 0)]] = 1;

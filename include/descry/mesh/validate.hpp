@@ -11,6 +11,7 @@
 ///   require(r, {.manifold = true, .closed = true}, "reeb_graph");   // throws if not
 /// \endcode
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -20,8 +21,6 @@
 #include <tuple>
 #include <type_traits>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "descry/core/concepts.hpp"
 #include "descry/core/error.hpp"
@@ -50,15 +49,15 @@ struct MeshReport {
   /// Unique undirected edges among the topologically usable faces (valid, non-repeating).
   Index num_edges = 0;
 
-  std::vector<Index> nonfinite_vertices;     ///< NaN or Inf coordinate
-  std::vector<Index> out_of_range_faces;     ///< a vertex index outside [0, #V)
-  std::vector<Index> repeated_index_faces;   ///< a face naming one vertex twice
-  std::vector<Index> degenerate_faces;       ///< repeated index, zero area, needle or cap
-  std::vector<Index> duplicate_faces;        ///< same vertex set as an earlier face (any order)
-  std::vector<Index> duplicate_vertices;     ///< same position as an earlier vertex (exact)
-  std::vector<Index> unreferenced_vertices;  ///< no usable face uses them
+  std::vector<Index> nonfinite_vertices;                 ///< NaN or Inf coordinate
+  std::vector<Index> out_of_range_faces;                 ///< a vertex index outside [0, #V)
+  std::vector<Index> repeated_index_faces;               ///< a face naming one vertex twice
+  std::vector<Index> degenerate_faces;                   ///< repeated index, zero area, needle or cap
+  std::vector<Index> duplicate_faces;                    ///< same vertex set as an earlier face (any order)
+  std::vector<Index> duplicate_vertices;                 ///< same position as an earlier vertex (exact)
+  std::vector<Index> unreferenced_vertices;              ///< no usable face uses them
   std::vector<std::array<Index, 2>> non_manifold_edges;  ///< (a, b), a < b, more than 2 faces
-  std::vector<Index> non_manifold_vertices;               ///< faces form more than one fan
+  std::vector<Index> non_manifold_vertices;              ///< faces form more than one fan
   std::vector<std::array<Index, 2>> misoriented_edges;   ///< two faces traverse (a, b) alike
 
   /// Per component (see ComponentTopology); empty if options.topology was false.
@@ -80,13 +79,15 @@ struct MeshReport {
   }
   /// Nothing to complain about at all.
   bool clean() const {
-    return well_formed() && degenerate_faces.empty() && duplicate_faces.empty() && duplicate_vertices.empty() &&
-           unreferenced_vertices.empty() && manifold && consistently_oriented;
+    return well_formed() && degenerate_faces.empty() && duplicate_faces.empty() &&
+           duplicate_vertices.empty() && unreferenced_vertices.empty() && manifold && consistently_oriented;
   }
 };
 
 namespace detail {
-inline std::array<Index, 2> edge_pair(const MeshAdjacency& A, Index e) { return {A.edges(e, 0), A.edges(e, 1)}; }
+inline std::array<Index, 2> edge_pair(const MeshAdjacency& A, Index e) {
+  return {A.edges(e, 0), A.edges(e, 1)};
+}
 }  // namespace detail
 
 /// Inspects a mesh and reports every problem found; O(F log F + V log V).
@@ -202,15 +203,15 @@ MeshReport validate(const M& mesh, const ValidateOptions& opts = {}) {
 
 /// What an algorithm needs from its input; each true flag is checked by require().
 struct Requirements {
-  bool nonempty = true;                  ///< at least one face
-  bool well_formed = true;               ///< finite coordinates, valid non-repeating indices
-  bool non_degenerate = false;           ///< no zero-area / needle faces
+  bool nonempty = true;         ///< at least one face
+  bool well_formed = true;      ///< finite coordinates, valid non-repeating indices
+  bool non_degenerate = false;  ///< no zero-area / needle faces
   bool no_duplicate_faces = false;
   bool no_unreferenced_vertices = false;
-  bool manifold = false;                 ///< no non-manifold edge or vertex
-  bool oriented = false;                 ///< consistently oriented
-  bool closed = false;                   ///< no boundary
-  bool single_component = false;         ///< exactly one connected component
+  bool manifold = false;          ///< no non-manifold edge or vertex
+  bool oriented = false;          ///< consistently oriented
+  bool closed = false;            ///< no boundary
+  bool single_component = false;  ///< exactly one connected component
 };
 
 namespace detail {
@@ -220,15 +221,14 @@ std::string list_some(const std::vector<T>& items) {
   const std::size_t n = std::min<std::size_t>(items.size(), 5);
   for (std::size_t i = 0; i < n; ++i) {
     if (i) s += ", ";
-    if constexpr (std::is_same_v<T, std::array<Index, 2>>)
-    {  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on chained operator+
+    if constexpr (std::is_same_v<T, std::array<Index, 2>>) {  // appended piecewise: GCC 12 warns falsely
+                                                              // (-Wrestrict) on chained operator+
       s += '(';
       s += std::to_string(items[i][0]);
       s += ',';
       s += std::to_string(items[i][1]);
       s += ')';
-    }
-    else
+    } else
       s += std::to_string(items[i]);
   }
   if (items.size() > n) s += ", ...";
@@ -261,9 +261,9 @@ inline void require(const MeshReport& report, const Requirements& req, const std
   using detail::list_some;
   auto fail_list = [&](const auto& items, const std::string& what) {
     if (items.empty()) return;
-    throw InvalidMeshError(who + ": mesh has " + std::to_string(items.size()) + " " + what + " (" +
-                               list_some(items) + ")",
-                           elements(items));
+    throw InvalidMeshError(
+        who + ": mesh has " + std::to_string(items.size()) + " " + what + " (" + list_some(items) + ")",
+        elements(items));
   };
   if (req.well_formed) {
     fail_list(report.nonfinite_vertices, "vertices with NaN/Inf coordinates");

@@ -53,14 +53,16 @@ inline void write_csv_columns(const std::filesystem::path& path, const std::vect
     if (c.size() != n) throw InvalidArgument("write_csv_columns: columns differ in length");
   Eigen::MatrixXd M(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(columns.size()));
   for (std::size_t j = 0; j < columns.size(); ++j)
-    for (std::size_t i = 0; i < n; ++i) M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = columns[j][i];
+    for (std::size_t i = 0; i < n; ++i)
+      M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = columns[j][i];
   write_csv(path, M, names);
 }
 
 /// Reads a numeric CSV matrix. A first line that does not parse as numbers is taken as a header
 /// and returned in `header` (if given).
 /// \throws IoError if the file cannot be read, a cell is not a number, or rows differ in length.
-inline Eigen::MatrixXd read_csv(const std::filesystem::path& path, std::vector<std::string>* header = nullptr) {
+inline Eigen::MatrixXd read_csv(const std::filesystem::path& path,
+                                std::vector<std::string>* header = nullptr) {
   std::ifstream is(path);
   if (!is) throw IoError(path.string(), "", "cannot open for reading");
   std::vector<std::vector<double>> rows;

@@ -81,7 +81,8 @@ class DescriptorCache {
     const char* v = take(vlen);
     if (!v || !get_le(take(4), 4, crc)) return miss<typename D::Value>();
     const std::string value(v, vlen);
-    if (crc32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(value.data()), value.size())) != crc)
+    if (crc32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(value.data()),
+                                            value.size())) != crc)
       return miss<typename D::Value>();
     try {
       std::istringstream vs(value, std::ios::binary);
@@ -107,7 +108,9 @@ class DescriptorCache {
     out += key;
     put_le(out, v.size(), 8);
     out += v;
-    put_le(out, crc32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(v.data()), v.size())), 4);
+    put_le(out,
+           crc32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(v.data()), v.size())),
+           4);
     std::error_code ec;
     std::filesystem::create_directories(dir_, ec);
     if (ec) throw IoError(dir_.string(), "", "cannot create cache folder: " + ec.message());
@@ -129,7 +132,8 @@ class DescriptorCache {
   /// The cache file of an entry (whether it exists or not).
   template <RuntimeDescriptor D>
   std::filesystem::path entry_path(const D& d, const std::filesystem::path& mesh) const {
-    const std::string id = canonical(mesh) + '\n' + std::string(d.name()) + '\n' + std::string(d.parameters());
+    const std::string id =
+        canonical(mesh) + '\n' + std::string(d.name()) + '\n' + std::string(d.parameters());
     std::uint64_t h = 1469598103934665603ull;
     for (unsigned char c : id) h = (h ^ c) * 1099511628211ull;
     char buf[17];
@@ -151,8 +155,8 @@ class DescriptorCache {
     const auto mtime = std::filesystem::last_write_time(mesh, ec);
     if (ec) throw IoError(mesh.string(), "", "cannot stat mesh file: " + ec.message());
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(mtime.time_since_epoch()).count();
-    return canonical(mesh) + '\n' + std::to_string(size) + '\n' + std::to_string(ns) + '\n' + std::string(d.name()) +
-           '\n' + std::string(d.parameters()) + '\n' + version_string;
+    return canonical(mesh) + '\n' + std::to_string(size) + '\n' + std::to_string(ns) + '\n' +
+           std::string(d.name()) + '\n' + std::string(d.parameters()) + '\n' + version_string;
   }
   static void put_le(std::string& out, std::uint64_t v, int bytes) {
     for (int b = 0; b < bytes; ++b) out.push_back(static_cast<char>((v >> (8 * b)) & 0xffu));
@@ -160,7 +164,8 @@ class DescriptorCache {
   static bool get_le(const char* p, int bytes, std::uint64_t& v) {
     if (!p) return false;
     v = 0;
-    for (int b = 0; b < bytes; ++b) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(p[b])) << (8 * b);
+    for (int b = 0; b < bytes; ++b)
+      v |= static_cast<std::uint64_t>(static_cast<unsigned char>(p[b])) << (8 * b);
     return true;
   }
   template <class V>

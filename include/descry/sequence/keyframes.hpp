@@ -33,11 +33,11 @@ namespace descry {
 
 /// Options of `select_keyframes`.
 struct KeyframeOptions {
-  int count = 0;                ///< fixed number of key-frames (0: choose)
-  double max_distortion = 0;    ///< > 0: smallest K whose mean distortion is <= this
-  double lambda = -1;           ///< >= 0: minimise distortion + lambda K
-  int max_count = 64;           ///< the curve is computed for K up to this (clamped to n)
-  int max_segment_length = 0;   ///< L, longest allowed segment (0: n, i.e. unrestricted)
+  int count = 0;               ///< fixed number of key-frames (0: choose)
+  double max_distortion = 0;   ///< > 0: smallest K whose mean distortion is <= this
+  double lambda = -1;          ///< >= 0: minimise distortion + lambda K
+  int max_count = 64;          ///< the curve is computed for K up to this (clamped to n)
+  int max_segment_length = 0;  ///< L, longest allowed segment (0: n, i.e. unrestricted)
 };
 
 /// The selection and the rate-distortion curve.
@@ -57,7 +57,8 @@ struct KeyframeResult {
 inline KeyframeResult select_keyframes(const Eigen::MatrixXd& D, const KeyframeOptions& o = {}) {
   const Eigen::Index n = D.rows();
   if (n == 0 || D.cols() != n) throw InvalidArgument("select_keyframes: need a non-empty square matrix");
-  if (!D.allFinite() || D.minCoeff() < 0) throw InvalidArgument("select_keyframes: entries must be finite and >= 0");
+  if (!D.allFinite() || D.minCoeff() < 0)
+    throw InvalidArgument("select_keyframes: entries must be finite and >= 0");
   if (o.count < 0 || o.max_count < 0 || o.max_segment_length < 0)
     throw InvalidArgument("select_keyframes: counts and lengths must be >= 0");
   const Eigen::Index L = o.max_segment_length > 0 ? std::min<Eigen::Index>(o.max_segment_length, n) : n;
@@ -68,7 +69,8 @@ inline KeyframeResult select_keyframes(const Eigen::MatrixXd& D, const KeyframeO
   Eigen::Index kmax = std::min<Eigen::Index>(n, std::max<Eigen::Index>(o.max_count, 1));
   if (o.count > 0) {
     if (o.count > n) throw InvalidArgument("select_keyframes: count exceeds the number of frames");
-    if (o.count < kmin) throw InvalidArgument("select_keyframes: count * max_segment_length < number of frames");
+    if (o.count < kmin)
+      throw InvalidArgument("select_keyframes: count * max_segment_length < number of frames");
     kmax = std::max<Eigen::Index>(kmax, o.count);
   }
   kmax = std::max(kmax, kmin);

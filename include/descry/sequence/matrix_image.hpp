@@ -106,9 +106,12 @@ inline std::array<std::uint8_t, 3> colormap_rgb(Colormap cm, double t) {
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
   auto u8 = [](double v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 255.0))); };
   switch (cm) {
-    case Colormap::gray: return {u8(255 * t), u8(255 * t), u8(255 * t)};
-    case Colormap::gray_inverted: return {u8(255 * (1 - t)), u8(255 * (1 - t)), u8(255 * (1 - t))};
-    case Colormap::hot: return {u8(255 * 3 * t), u8(255 * (3 * t - 1)), u8(255 * (3 * t - 2))};
+    case Colormap::gray:
+      return {u8(255 * t), u8(255 * t), u8(255 * t)};
+    case Colormap::gray_inverted:
+      return {u8(255 * (1 - t)), u8(255 * (1 - t)), u8(255 * (1 - t))};
+    case Colormap::hot:
+      return {u8(255 * 3 * t), u8(255 * (3 * t - 1)), u8(255 * (3 * t - 2))};
     case Colormap::viridis: {
       // Nine samples of matplotlib's viridis, linearly interpolated.
       static constexpr double c[9][3] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},
@@ -153,7 +156,8 @@ inline std::vector<std::uint8_t> matrix_image(const Eigen::MatrixXd& M, const Ma
     for (long long x = 0; x < w; ++x) {
       const double v = M(y / opts.scale, x / opts.scale);
       const auto rgb = colormap_rgb(opts.colormap, std::isfinite(v) ? (v - lo) / span : 0.0);
-      for (int c = 0; c < ch; ++c) px[static_cast<std::size_t>((y * w + x) * ch + c)] = rgb[static_cast<std::size_t>(c)];
+      for (int c = 0; c < ch; ++c)
+        px[static_cast<std::size_t>((y * w + x) * ch + c)] = rgb[static_cast<std::size_t>(c)];
     }
   return encode_png(static_cast<int>(w), static_cast<int>(h), ch, px);
 }

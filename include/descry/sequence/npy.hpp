@@ -11,13 +11,13 @@
 /// start at a multiple of 64 bytes, then the raw little-endian doubles.
 
 #include <Eigen/Core>
-#include <vector>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "descry/core/atomic_file.hpp"
 #include "descry/core/error.hpp"
@@ -141,11 +141,14 @@ inline Eigen::MatrixXd decode_npy(const std::string& bytes, const std::string& n
       }
     }
   }
-  if (dims.empty() || dims.size() > 2) throw IoError(name, "header", "need a 1-D or 2-D array, shape " + shape);
+  if (dims.empty() || dims.size() > 2)
+    throw IoError(name, "header", "need a 1-D or 2-D array, shape " + shape);
   const long long rows = dims[0], cols = dims.size() == 2 ? dims[1] : 1;
   const std::size_t data_at = pre + hlen;
-  const unsigned long long need = static_cast<unsigned long long>(rows) * static_cast<unsigned long long>(cols) * item;
-  if (cols != 0 && static_cast<unsigned long long>(rows) > (~0ull) / 8 / static_cast<unsigned long long>(cols))
+  const unsigned long long need =
+      static_cast<unsigned long long>(rows) * static_cast<unsigned long long>(cols) * item;
+  if (cols != 0 &&
+      static_cast<unsigned long long>(rows) > (~0ull) / 8 / static_cast<unsigned long long>(cols))
     throw IoError(name, "header", "shape too large " + shape);
   if (bytes.size() - data_at < need)
     throw IoError(name, "byte " + std::to_string(data_at), "data shorter than shape " + shape);

@@ -32,7 +32,7 @@ struct QueryOptions {
 
 /// The curve and its thresholded local minima.
 struct QueryResult {
-  Eigen::VectorXd curve;             ///< (normalised) dissimilarity to each frame
+  Eigen::VectorXd curve;              ///< (normalised) dissimilarity to each frame
   std::vector<Eigen::Index> matches;  ///< frames, best first
 };
 

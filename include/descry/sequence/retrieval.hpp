@@ -53,8 +53,8 @@ struct QueryRetrieval {
 /// Averages over the queries, plus every query's own scores.
 struct RetrievalResult {
   double nn = 0, first_tier = 0, second_tier = 0, e_measure = 0, dcg = 0;
-  std::vector<double> recall;     ///< the recall levels
-  std::vector<double> precision;  ///< mean interpolated precision at each level
+  std::vector<double> recall;             ///< the recall levels
+  std::vector<double> precision;          ///< mean interpolated precision at each level
   std::vector<QueryRetrieval> per_query;  ///< one per object (zeros for skipped ones)
   std::vector<bool> evaluated;            ///< false for skipped queries
   int skipped_queries = 0;
@@ -73,7 +73,8 @@ inline std::vector<double> default_recall_levels() {
 inline QueryRetrieval score_ranking(std::span<const std::uint8_t> relevant, int relevant_total,
                                     const RetrievalOptions& opts = {}) {
   if (relevant_total <= 0) throw InvalidArgument("score_ranking: need at least one relevant object");
-  const std::vector<double> levels = opts.recall_levels.empty() ? detail::default_recall_levels() : opts.recall_levels;
+  const std::vector<double> levels =
+      opts.recall_levels.empty() ? detail::default_recall_levels() : opts.recall_levels;
   const int C = relevant_total, n = static_cast<int>(relevant.size());
   QueryRetrieval q;
   q.nn = n > 0 && relevant[0] ? 1.0 : 0.0;
@@ -108,7 +109,8 @@ inline QueryRetrieval score_ranking(std::span<const std::uint8_t> relevant, int 
         std::max(pr_precision[static_cast<std::size_t>(k)], pr_precision[static_cast<std::size_t>(k) + 1]);
   for (double level : levels) {
     const auto it = std::lower_bound(pr_recall.begin(), pr_recall.end(), level - 1e-12);
-    q.precision.push_back(it == pr_recall.end() ? 0.0 : pr_precision[static_cast<std::size_t>(it - pr_recall.begin())]);
+    q.precision.push_back(
+        it == pr_recall.end() ? 0.0 : pr_precision[static_cast<std::size_t>(it - pr_recall.begin())]);
   }
   return q;
 }
@@ -144,7 +146,8 @@ inline RetrievalResult evaluate_retrieval(const Eigen::MatrixXd& D, std::span<co
     order.clear();
     for (Eigen::Index j = 0; j < n; ++j)
       if (j != i) order.push_back(j);
-    std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return D(i, a) < D(i, b); });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](Eigen::Index a, Eigen::Index b) { return D(i, a) < D(i, b); });
     rel.clear();
     for (Eigen::Index j : order)
       rel.push_back(labels[static_cast<std::size_t>(j)] == labels[static_cast<std::size_t>(i)] ? 1 : 0);

@@ -69,7 +69,8 @@ inline double database_max_dissimilarity(std::span<const Eigen::MatrixXd> matric
 /// eq. 13: S / s_max (s_min = 0). If s_max == 0 (all shapes identical) the result is all zeros.
 /// \throws InvalidArgument for s_max < 0 or non-finite.
 inline Eigen::MatrixXd normalise_dissimilarity(const Eigen::MatrixXd& S, double s_max) {
-  if (!(s_max >= 0) || !std::isfinite(s_max)) throw InvalidArgument("normalise_dissimilarity: s_max must be >= 0");
+  if (!(s_max >= 0) || !std::isfinite(s_max))
+    throw InvalidArgument("normalise_dissimilarity: s_max must be >= 0");
   if (s_max == 0) return Eigen::MatrixXd::Zero(S.rows(), S.cols());
   return S / s_max;
 }
@@ -93,8 +94,8 @@ struct ConfusionCounts {
 
 /// Counts eq. 14 at threshold tau against the ground truth over the selected pairs.
 /// \throws InvalidArgument if the sizes differ.
-inline ConfusionCounts count_confusion(const Eigen::MatrixXd& S_normalised, const GroundTruthMatrix& gt, double tau,
-                                       const PairSelection& sel = {}) {
+inline ConfusionCounts count_confusion(const Eigen::MatrixXd& S_normalised, const GroundTruthMatrix& gt,
+                                       double tau, const PairSelection& sel = {}) {
   if (S_normalised.rows() != gt.rows() || S_normalised.cols() != gt.cols())
     throw InvalidArgument("count_confusion: matrix and ground truth differ in size");
   ConfusionCounts c;
@@ -102,10 +103,14 @@ inline ConfusionCounts count_confusion(const Eigen::MatrixXd& S_normalised, cons
     for (Eigen::Index i = 0; i < gt.rows(); ++i) {
       if (!sel.selects(i, j)) continue;
       const bool pred = S_normalised(i, j) < tau, truth = gt(i, j) != 0;
-      if (pred && truth) ++c.ts;
-      else if (pred) ++c.fs;
-      else if (truth) ++c.fd;
-      else ++c.td;
+      if (pred && truth)
+        ++c.ts;
+      else if (pred)
+        ++c.fs;
+      else if (truth)
+        ++c.fd;
+      else
+        ++c.td;
     }
   return c;
 }
@@ -116,9 +121,9 @@ struct RocCurve {
   /// threshold[k]: the largest normalised score classified "similar" at point k; point k holds
   /// for every tau in (threshold[k], next distinct score]. Point 0 (nothing similar) has 0.
   std::vector<double> threshold;
-  double auc = 0;               ///< trapezoid area under (fpr, tpr)
-  std::int64_t positives = 0;   ///< ground-truth similar pairs
-  std::int64_t negatives = 0;   ///< ground-truth dissimilar pairs
+  double auc = 0;              ///< trapezoid area under (fpr, tpr)
+  std::int64_t positives = 0;  ///< ground-truth similar pairs
+  std::int64_t negatives = 0;  ///< ground-truth dissimilar pairs
 
   /// TPR at a given FPR, linear between points; at a vertical step the higher TPR.
   double tpr_at_fpr(double f) const {
@@ -155,7 +160,8 @@ struct RocCurve {
       r.tpr.push_back(tpr_at_fpr(f));
       // threshold of the last original point not beyond f
       const auto it = std::upper_bound(fpr.begin(), fpr.end(), f);
-      r.threshold.push_back(it == fpr.begin() ? 0.0 : threshold[static_cast<std::size_t>(it - fpr.begin()) - 1]);
+      r.threshold.push_back(it == fpr.begin() ? 0.0
+                                              : threshold[static_cast<std::size_t>(it - fpr.begin()) - 1]);
     }
     return r;
   }
@@ -206,8 +212,8 @@ class RocAccumulator {
   void add(const Eigen::MatrixXd& S, const GroundTruthMatrix& gt, const PairSelection& sel = {}) {
     if (S.rows() != gt.rows() || S.cols() != gt.cols())
       throw InvalidArgument("RocAccumulator::add: matrix " + std::to_string(S.rows()) + "x" +
-                            std::to_string(S.cols()) + " and ground truth " + std::to_string(gt.rows()) + "x" +
-                            std::to_string(gt.cols()) + " differ in size");
+                            std::to_string(S.cols()) + " and ground truth " + std::to_string(gt.rows()) +
+                            "x" + std::to_string(gt.cols()) + " differ in size");
     s_max_ = std::max(s_max_, database_max_dissimilarity(std::span<const Eigen::MatrixXd>(&S, 1)));
     for (Eigen::Index j = 0; j < S.cols(); ++j)
       for (Eigen::Index i = 0; i < S.rows(); ++i)

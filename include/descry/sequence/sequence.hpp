@@ -22,10 +22,10 @@
 #include <vector>
 
 #include "descry/core/error.hpp"
+#include "descry/core/parallel_for.hpp"
 #include "descry/descriptor/any_descriptor.hpp"
 #include "descry/io/read_mesh.hpp"
 #include "descry/sequence/descriptor_cache.hpp"
-#include "descry/core/parallel_for.hpp"
 
 namespace descry {
 
@@ -63,7 +63,8 @@ inline bool natural_less(const std::string& a, const std::string& b) {
 /// \throws IoError if dir is not a readable folder or holds no mesh file.
 inline std::vector<std::filesystem::path> list_frames(const std::filesystem::path& dir,
                                                       const std::vector<std::string>& extensions = {}) {
-  const std::vector<std::string> exts = extensions.empty() ? std::vector<std::string>{".off", ".obj", ".ply"} : extensions;
+  const std::vector<std::string> exts =
+      extensions.empty() ? std::vector<std::string>{".off", ".obj", ".ply"} : extensions;
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw IoError(dir.string(), "", "not a folder");
   std::vector<std::filesystem::path> out;
@@ -86,10 +87,10 @@ using MeshLoader = std::function<EigenMesh(const std::filesystem::path&)>;
 
 /// Options of `compute_descriptors`.
 struct SequenceOptions {
-  unsigned threads = 0;                  ///< worker threads (0: hardware concurrency)
-  ProgressCallback progress{};           ///< (frames done, frames) from worker threads
+  unsigned threads = 0;                    ///< worker threads (0: hardware concurrency)
+  ProgressCallback progress{};             ///< (frames done, frames) from worker threads
   const DescriptorCache* cache = nullptr;  ///< read and fill this cache when set
-  MeshLoader loader{};                   ///< empty: descry::read_mesh
+  MeshLoader loader{};                     ///< empty: descry::read_mesh
 };
 
 /// The descriptor of every frame file, in order, computed once each (or taken from the cache).
@@ -132,8 +133,8 @@ class Sequence {
  public:
   /// The frames of `dir` (see list_frames). \throws IoError as list_frames.
   static Sequence from_folder(const std::filesystem::path& dir) {
-    return Sequence(list_frames(dir), dir.filename().empty() ? dir.parent_path().filename().string()
-                                                             : dir.filename().string());
+    return Sequence(list_frames(dir),
+                    dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string());
   }
   /// Explicit frame files (in playing order) and a name for reports.
   Sequence(std::vector<std::filesystem::path> frames, std::string name)

@@ -15,15 +15,15 @@
 #include <string>
 
 #include "descry/core/error.hpp"
-#include "descry/descriptor/any_descriptor.hpp"
 #include "descry/core/parallel_for.hpp"
+#include "descry/descriptor/any_descriptor.hpp"
 
 namespace descry {
 
 /// Options of the matrix computations.
 struct SimilarityOptions {
-  unsigned threads = 0;        ///< worker threads (0: hardware concurrency)
-  ProgressCallback progress{}; ///< called with (rows done, rows) from worker threads
+  unsigned threads = 0;         ///< worker threads (0: hardware concurrency)
+  ProgressCallback progress{};  ///< called with (rows done, rows) from worker threads
 };
 
 /// N_p by N_q matrix of `fn(i, j)` (any callable returning a double), in parallel by rows.

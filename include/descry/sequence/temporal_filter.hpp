@@ -97,7 +97,8 @@ struct WeightedFilter {
     if (weights.empty() || weights.size() % 2 == 0)
       throw InvalidArgument("WeightedFilter: need an odd number 2K+1 of weights");
     for (double w : weights)
-      if (!std::isfinite(w) || w < 0) throw InvalidArgument("WeightedFilter: weights must be finite and >= 0");
+      if (!std::isfinite(w) || w < 0)
+        throw InvalidArgument("WeightedFilter: weights must be finite and >= 0");
     const Eigen::Index K = static_cast<Eigen::Index>(weights.size() / 2);
     if (!(weights[static_cast<std::size_t>(K)] > 0))
       throw InvalidArgument("WeightedFilter: the centre weight must be > 0");
@@ -148,10 +149,12 @@ struct GaussianFilter {
     const double k_wanted = half_width >= 0 ? static_cast<double>(half_width) : std::ceil(3.0 * sigma);
     if (cap >= max_half_width && k_wanted > max_half_width)
       throw ResourceError("GaussianFilter: sigma " + format_number(sigma) + " needs a half-width of " +
-                          format_number(k_wanted) + " frames (at most " + format_number(max_half_width) + ")");
+                          format_number(k_wanted) + " frames (at most " + format_number(max_half_width) +
+                          ")");
     const int K = static_cast<int>(std::min(k_wanted, cap));
     std::vector<double> w(static_cast<std::size_t>(2 * K + 1));
-    for (int k = -K; k <= K; ++k) w[static_cast<std::size_t>(k + K)] = std::exp(-0.5 * k * k / (sigma * sigma));
+    for (int k = -K; k <= K; ++k)
+      w[static_cast<std::size_t>(k + K)] = std::exp(-0.5 * k * k / (sigma * sigma));
     return w;
   }
 };

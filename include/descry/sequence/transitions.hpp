@@ -24,12 +24,12 @@ namespace descry {
 
 /// Options of `find_transitions`. Frame ranges are half-open [begin, end); end < 0 means "to the end".
 struct TransitionOptions {
-  int count = 1;             ///< how many transitions (best first)
-  int margin = 0;            ///< exclude the first and last `margin` frames of both sequences
+  int count = 1;                ///< how many transitions (best first)
+  int margin = 0;               ///< exclude the first and last `margin` frames of both sequences
   int a_begin = 0, a_end = -1;  ///< allowed frames of A (rows)
   int b_begin = 0, b_end = -1;  ///< allowed frames of B (columns)
-  int exclude_band = -1;     ///< exclude |i - j| <= exclude_band (for A == B); -1: none
-  int min_separation = 1;    ///< a further transition differs by >= this in i or in j
+  int exclude_band = -1;        ///< exclude |i - j| <= exclude_band (for A == B); -1: none
+  int min_separation = 1;       ///< a further transition differs by >= this in i or in j
 };
 
 /// One transition: leave A after frame `i`, enter B at frame `j`, at dissimilarity `cost`.
@@ -43,7 +43,8 @@ struct Transition {
 /// \throws InvalidArgument for count < 1, negative margin or separation, or non-finite entries.
 inline std::vector<Transition> find_transitions(const Eigen::MatrixXd& S, const TransitionOptions& o = {}) {
   if (o.count < 1) throw InvalidArgument("find_transitions: count must be >= 1");
-  if (o.margin < 0 || o.min_separation < 0) throw InvalidArgument("find_transitions: margin and separation must be >= 0");
+  if (o.margin < 0 || o.min_separation < 0)
+    throw InvalidArgument("find_transitions: margin and separation must be >= 0");
   if (!S.allFinite()) throw InvalidArgument("find_transitions: non-finite dissimilarity");
   const Eigen::Index na = S.rows(), nb = S.cols();
   const Eigen::Index i0 = std::max<Eigen::Index>(o.a_begin, o.margin);

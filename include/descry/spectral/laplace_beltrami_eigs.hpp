@@ -32,11 +32,11 @@
 ///   deterministic for a given mesh, but an eigenvector of a repeated eigenvalue is only defined
 ///   up to a rotation inside its eigenspace (on the sphere, the three l = 1 functions).
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
-#include <Eigen/Dense>
 #include <Spectra/SymGEigsShiftSolver.h>
 
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -221,7 +221,8 @@ class DiagonalProdOp {
   Eigen::Index rows() const { return d_.size(); }
   Eigen::Index cols() const { return d_.size(); }
   void perform_op(const double* x_in, double* y_out) const {
-    Eigen::Map<Eigen::VectorXd>(y_out, d_.size()) = d_.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x_in, d_.size()));
+    Eigen::Map<Eigen::VectorXd>(y_out, d_.size()) =
+        d_.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x_in, d_.size()));
   }
 
  private:
@@ -232,7 +233,8 @@ inline void check_lb_options(const LaplaceBeltramiOptions& o) {
   if (o.k < 1) throw InvalidArgument("laplace_beltrami_eigs: k must be >= 1, got " + std::to_string(o.k));
   if (!(o.shift < 0.0) || !std::isfinite(o.shift))
     throw InvalidArgument("laplace_beltrami_eigs: shift must be negative and finite");
-  if (!(o.tolerance > 0.0 && o.tolerance < 1.0)) throw InvalidArgument("laplace_beltrami_eigs: tolerance must be in (0, 1)");
+  if (!(o.tolerance > 0.0 && o.tolerance < 1.0))
+    throw InvalidArgument("laplace_beltrami_eigs: tolerance must be in (0, 1)");
   if (o.max_iterations < 1) throw InvalidArgument("laplace_beltrami_eigs: max_iterations must be >= 1");
   if (o.ncv < 0) throw InvalidArgument("laplace_beltrami_eigs: ncv must be >= 0");
   if (!(o.zero_tolerance >= 0.0)) throw InvalidArgument("laplace_beltrami_eigs: zero_tolerance must be >= 0");
@@ -267,7 +269,8 @@ class LaplaceBeltramiSolver {
     proj_.label = &label_;
     proj_.area = &area_;
     proj_.comp_area.assign(static_cast<std::size_t>(num_components_), 0.0);
-    for (std::size_t i = 0; i < label_.size(); ++i) proj_.comp_area[label_[i]] += area_[static_cast<Eigen::Index>(i)];
+    for (std::size_t i = 0; i < label_.size(); ++i)
+      proj_.comp_area[label_[i]] += area_[static_cast<Eigen::Index>(i)];
     sigma_ = opts_.shift / total_area_;
     if (num_vertices() > opts_.dense_max) {
       VertexMatrix X(num_vertices(), 3);
@@ -288,8 +291,8 @@ class LaplaceBeltramiSolver {
   LaplaceBeltramiResult solve(int k) const {
     const Index n = num_vertices();
     if (k < 1 || k > n)
-      throw InvalidArgument("laplace_beltrami_eigs: k = " + std::to_string(k) + " outside [1, #V = " +
-                            std::to_string(n) + "]");
+      throw InvalidArgument("laplace_beltrami_eigs: k = " + std::to_string(k) +
+                            " outside [1, #V = " + std::to_string(n) + "]");
     LaplaceBeltramiResult res;
     res.num_components = num_components_;
     std::vector<double> vals;
@@ -326,7 +329,8 @@ class LaplaceBeltramiSolver {
     if (opts_.strict && res.converged < wanted)
       throw ConvergenceError("laplace_beltrami_eigs: only " + std::to_string(res.converged) + " of " +
                              std::to_string(wanted) + " eigenpairs converged in " +
-                             std::to_string(opts_.max_iterations) + " iterations (raise ncv or max_iterations)");
+                             std::to_string(opts_.max_iterations) +
+                             " iterations (raise ncv or max_iterations)");
     return res;
   }
 
@@ -371,7 +375,8 @@ class LaplaceBeltramiSolver {
       for (Eigen::Index a = 0; a < m; ++a)
         for (Eigen::Index b = 0; b < m; ++b) S(a, b) = Cd(idx[a], idx[b]) * isq[a] * isq[b];
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
-      if (es.info() != Eigen::Success) throw NumericalError("laplace_beltrami_eigs: dense eigensolver failed");
+      if (es.info() != Eigen::Success)
+        throw NumericalError("laplace_beltrami_eigs: dense eigensolver failed");
       for (Eigen::Index j = 1; j < std::min<Eigen::Index>(m, nev + 1); ++j) {
         Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
         for (Eigen::Index a = 0; a < m; ++a) v[idx[a]] = es.eigenvectors()(a, j) * isq[a];
@@ -404,7 +409,8 @@ class LaplaceBeltramiSolver {
     const Index room = n - num_components_ - (W ? static_cast<Index>(W->cols()) : 0);
     int ncv = ncv_hint > 0 ? ncv_hint : opts_.ncv > 0 ? opts_.ncv : std::max(2 * nev + 1, 20);
     ncv = static_cast<int>(std::min<Index>(ncv, room));
-    if (ncv <= nev) throw InvalidArgument("laplace_beltrami_eigs: ncv must exceed the number of non-zero eigenpairs");
+    if (ncv <= nev)
+      throw InvalidArgument("laplace_beltrami_eigs: ncv must exceed the number of non-zero eigenpairs");
     detail::KernelProjector P = proj_;
     P.W = W;
     const int threads = resolve_ldlt_threads(opts_.solve_threads);
@@ -435,17 +441,18 @@ class LaplaceBeltramiSolver {
     // needed; past k = 3 it needs ~6 steps per pair (25-31 for k = 6, 35-55 for k = 10 on the
     // benchmark meshes), and failing at 20 discarded those steps and restarted Spectra from
     // scratch (k = 6 on a 10K mesh: 57 solves instead of 31).
-    const int steps = ncv_hint > 0 || opts_.ncv > 0
-                          ? ncv
-                          : static_cast<int>(std::min<Index>(std::max(ncv, 6 * nev), room));
+    const int steps =
+        ncv_hint > 0 || opts_.ncv > 0 ? ncv : static_cast<int>(std::min<Index>(std::max(ncv, 6 * nev), room));
     LanczosPass out;
     if (krylov_pass(op, v0, nev, steps, tolerance, candidate_below, out)) return out;
     const int wasted = out.operations;
     detail::DiagonalProdOp Bop(area_);
-    Spectra::SymGEigsShiftSolver<detail::DeflatedShiftInvertOp, detail::DiagonalProdOp, Spectra::GEigsMode::ShiftInvert>
+    Spectra::SymGEigsShiftSolver<detail::DeflatedShiftInvertOp, detail::DiagonalProdOp,
+                                 Spectra::GEigsMode::ShiftInvert>
         eigs(op, Bop, nev, ncv, sigma_);
     eigs.init(v0.data());
-    eigs.compute(Spectra::SortRule::LargestMagn, opts_.max_iterations, tolerance, Spectra::SortRule::SmallestAlge);
+    eigs.compute(Spectra::SortRule::LargestMagn, opts_.max_iterations, tolerance,
+                 Spectra::SortRule::SmallestAlge);
     out = LanczosPass{};
     out.info = eigs.info();
     out.iterations = 1 + static_cast<int>(eigs.num_iterations());
@@ -527,7 +534,8 @@ class LaplaceBeltramiSolver {
       bool converged = true;
       for (int i = m - nev; i < m; ++i) {
         const double theta = tri.eigenvalues()[i];
-        if (!(std::abs(b * tri.eigenvectors()(m - 1, i)) < tol * std::max(eps23, std::abs(theta)))) converged = false;
+        if (!(std::abs(b * tri.eigenvectors()(m - 1, i)) < tol * std::max(eps23, std::abs(theta))))
+          converged = false;
       }
       const bool invariant = !(b > tiny);
       bool early = false;
@@ -617,7 +625,8 @@ class LaplaceBeltramiSolver {
     }
     std::vector<std::size_t> order(fval.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return fval[x] < fval[y]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return fval[x] < fval[y]; });
     for (std::size_t j = 0; j < order.size() && static_cast<int>(j) < nev; ++j) {
       vals.push_back(fval[order[j]]);
       vecs.push_back(W.col(static_cast<Eigen::Index>(order[j])));

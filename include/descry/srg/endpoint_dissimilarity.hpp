@@ -26,13 +26,12 @@
 ///                                      const descry::EndpointFeatures& b) const; };
 /// \endcode
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <concepts>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "descry/reeb/reeb_matcher.hpp"
 #include "descry/srg/endpoint_features.hpp"
@@ -64,7 +63,9 @@ struct AllPairsSum {
   static std::string name() { return "all-pairs"; }
   std::string tag() const { return mean ? "all-pairs-mean" : "all-pairs"; }
   /// D (the ReebMatcher interface).
-  double dissimilarity(const EndpointFeatures& a, const EndpointFeatures& b) const { return (*this)(a, b).distance; }
+  double dissimilarity(const EndpointFeatures& a, const EndpointFeatures& b) const {
+    return (*this)(a, b).distance;
+  }
   EndpointMatch operator()(const EndpointFeatures& a, const EndpointFeatures& b) const {
     EndpointMatch m;
     for (Index i = 0; i < a.size(); ++i)
@@ -81,7 +82,9 @@ struct AssignmentMatching {
   static std::string name() { return "assignment"; }
   std::string tag() const { return dummy_cost ? "assignment" : "assignment-nodummy"; }
   /// D (the ReebMatcher interface).
-  double dissimilarity(const EndpointFeatures& a, const EndpointFeatures& b) const { return (*this)(a, b).distance; }
+  double dissimilarity(const EndpointFeatures& a, const EndpointFeatures& b) const {
+    return (*this)(a, b).distance;
+  }
   EndpointMatch operator()(const EndpointFeatures& a, const EndpointFeatures& b) const {
     const Index n = std::max(a.size(), b.size());
     Eigen::MatrixXd cost = Eigen::MatrixXd::Zero(n, n);

@@ -18,11 +18,10 @@
 /// Degenerate cases: no endpoint gives an empty feature set; if sum_k delta(c, v_k) = 0 (the
 /// only endpoint is the root) dv and dc are 0.
 
+#include <Eigen/Core>
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "descry/core/error.hpp"
 #include "descry/srg/skeleton_graph.hpp"
@@ -68,7 +67,8 @@ inline EndpointFeatures compute_endpoint_features(const SkeletonGraph& g) {
     if (root_sum > 0) {
       const auto from_v = skeleton_distances(g, v);
       Scalar s = 0;
-      for (Index k = 0; k < n; ++k) s += from_v[static_cast<std::size_t>(f.endpoints[static_cast<std::size_t>(k)])];
+      for (Index k = 0; k < n; ++k)
+        s += from_v[static_cast<std::size_t>(f.endpoints[static_cast<std::size_t>(k)])];
       f.w(i, 1) = s / root_sum;
       f.w(i, 2) = from_root[static_cast<std::size_t>(v)] / root_sum;
     }

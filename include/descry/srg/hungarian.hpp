@@ -14,12 +14,11 @@
 ///   auto a = descry::solve_assignment(C);   // a.row_to_col = {1, 0}, a.cost = 3
 /// \endcode
 
+#include <Eigen/Core>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "descry/core/assert.hpp"
 #include "descry/core/error.hpp"

@@ -80,8 +80,8 @@ inline SkeletonGraph prune_skeleton(const SkeletonGraph& g, const PruneOptions& 
   auto incident = [&](Index v) {
     std::vector<Index> out;
     for (Index i = 0; i < static_cast<Index>(w.edges.size()); ++i)
-      if (edge_alive[static_cast<std::size_t>(i)] && (w.edges[static_cast<std::size_t>(i)].a == v ||
-                                                      w.edges[static_cast<std::size_t>(i)].b == v))
+      if (edge_alive[static_cast<std::size_t>(i)] &&
+          (w.edges[static_cast<std::size_t>(i)].a == v || w.edges[static_cast<std::size_t>(i)].b == v))
         out.push_back(i);
     return out;
   };

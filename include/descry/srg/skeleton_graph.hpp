@@ -100,7 +100,8 @@ inline Scalar node_area(const SkeletonGraph& g, Index n) {
   for (const auto& e : g.edges) {
     if (e.a != n && e.b != n) continue;
     const Index other = e.a == n ? e.b : e.a;
-    const bool me_end = d[static_cast<std::size_t>(n)] == 1, other_end = d[static_cast<std::size_t>(other)] == 1;
+    const bool me_end = d[static_cast<std::size_t>(n)] == 1,
+               other_end = d[static_cast<std::size_t>(other)] == 1;
     if (me_end && !other_end)
       a += e.area;
     else if (me_end == other_end)
@@ -116,17 +117,21 @@ inline void check_skeleton(const SkeletonGraph& g, const char* who) {
   for (Index i = 0; i < g.num_edges(); ++i) {
     const auto& e = g.edges[static_cast<std::size_t>(i)];
     if (e.a < 0 || e.a >= n || e.b < 0 || e.b >= n)
-      throw InvalidArgument(std::string(who) + ": skeleton edge " + std::to_string(i) + " names a node outside [0, " +
-                            std::to_string(n) + ")");
-    if (e.a == e.b) throw InvalidArgument(std::string(who) + ": skeleton edge " + std::to_string(i) + " is a self-loop");
+      throw InvalidArgument(std::string(who) + ": skeleton edge " + std::to_string(i) +
+                            " names a node outside [0, " + std::to_string(n) + ")");
+    if (e.a == e.b)
+      throw InvalidArgument(std::string(who) + ": skeleton edge " + std::to_string(i) + " is a self-loop");
     if (!(e.length >= 0) || !std::isfinite(e.length) || !(e.area >= 0) || !std::isfinite(e.area))
       throw InvalidArgument(std::string(who) + ": skeleton edge " + std::to_string(i) +
                             " has a negative or non-finite length or area");
   }
   for (Index i = 0; i < n; ++i)
-    if (!(g.nodes[static_cast<std::size_t>(i)].area >= 0) || !std::isfinite(g.nodes[static_cast<std::size_t>(i)].area))
-      throw InvalidArgument(std::string(who) + ": skeleton node " + std::to_string(i) + " has a negative or non-finite area");
-  if (g.root < -1 || g.root >= n) throw InvalidArgument(std::string(who) + ": skeleton root outside the graph");
+    if (!(g.nodes[static_cast<std::size_t>(i)].area >= 0) ||
+        !std::isfinite(g.nodes[static_cast<std::size_t>(i)].area))
+      throw InvalidArgument(std::string(who) + ": skeleton node " + std::to_string(i) +
+                            " has a negative or non-finite area");
+  if (g.root < -1 || g.root >= n)
+    throw InvalidArgument(std::string(who) + ": skeleton root outside the graph");
 }
 
 /// Adjacency lists: for node i, (neighbour, edge index) pairs in edge order.

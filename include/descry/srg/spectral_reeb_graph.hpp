@@ -34,9 +34,9 @@
 
 #include "descry/core/concepts.hpp"
 #include "descry/core/error.hpp"
-#include "descry/mesh/measures.hpp"
 #include "descry/mesh/adjacency.hpp"
 #include "descry/mesh/check.hpp"
+#include "descry/mesh/measures.hpp"
 #include "descry/morse/morse_function.hpp"
 #include "descry/morse/vertex_order.hpp"
 #include "descry/reeb/build_reeb_graph.hpp"
@@ -162,7 +162,8 @@ SkeletonGraph skeleton_from_reeb_graph(const M& mesh, const VertexField& values,
   const Index nv = num_vertices(mesh), nr = static_cast<Index>(fin.nodes.size());
   std::vector<Index> region_of(static_cast<std::size_t>(nv), -1);
   for (Index r = 0; r < nr; ++r)
-    for (Index v : fin.nodes[static_cast<std::size_t>(r)].vertices) region_of[static_cast<std::size_t>(v)] = r;
+    for (Index v : fin.nodes[static_cast<std::size_t>(r)].vertices)
+      region_of[static_cast<std::size_t>(v)] = r;
   if (nr > 0 && fin.nodes[0].vertices.empty() && fin.nodes[0].faces.empty())
     throw InvalidArgument("skeleton_from_reeb_graph: the Reeb graph was built without its regions");
   // Skeleton nodes standing for each region, and the builder's leaf vertices.
@@ -171,8 +172,9 @@ SkeletonGraph skeleton_from_reeb_graph(const M& mesh, const VertexField& values,
   for (Index i = 0; i < static_cast<Index>(cg.nodes.size()); ++i) {
     const ContourNode& c = cg.nodes[static_cast<std::size_t>(i)];
     for (Index r : {c.region_below, c.region_above})
-      if (r >= 0 && r < nr && (region_nodes[static_cast<std::size_t>(r)].empty() ||
-                               region_nodes[static_cast<std::size_t>(r)].back() != i))
+      if (r >= 0 && r < nr &&
+          (region_nodes[static_cast<std::size_t>(r)].empty() ||
+           region_nodes[static_cast<std::size_t>(r)].back() != i))
         region_nodes[static_cast<std::size_t>(r)].push_back(i);
     if (c.vertex >= 0 && c.vertex < nv) is_leaf_vertex[static_cast<std::size_t>(c.vertex)] = 1;
   }
@@ -184,8 +186,10 @@ SkeletonGraph skeleton_from_reeb_graph(const M& mesh, const VertexField& values,
     if (nb.empty() || is_leaf_vertex[static_cast<std::size_t>(v)] || r < 0) continue;
     bool all_below = true, all_above = true;
     for (Index u : nb) {
-      if (vertex_below(values, v, u)) all_below = false;
-      else all_above = false;
+      if (vertex_below(values, v, u))
+        all_below = false;
+      else
+        all_above = false;
     }
     if (!all_below && !all_above) continue;
     const auto& cand = region_nodes[static_cast<std::size_t>(r)];
@@ -249,9 +253,11 @@ SkeletonGraph skeleton_from_reeb_graph(const M& mesh, const VertexField& values,
     const Scalar rest = std::max(Scalar{0}, region_area - to_leaves);
     if (band_edges.empty()) {
       for (Index c : region_nodes[static_cast<std::size_t>(r)])
-        if (cg.nodes[static_cast<std::size_t>(c)].kind == ContourNodeKind::isolated) g.nodes[static_cast<std::size_t>(c)].area = rest;
+        if (cg.nodes[static_cast<std::size_t>(c)].kind == ContourNodeKind::isolated)
+          g.nodes[static_cast<std::size_t>(c)].area = rest;
     } else {
-      for (Index i : band_edges) g.edges[static_cast<std::size_t>(i)].area = rest / static_cast<Scalar>(band_edges.size());
+      for (Index i : band_edges)
+        g.edges[static_cast<std::size_t>(i)].area = rest / static_cast<Scalar>(band_edges.size());
     }
   }
   return g;
@@ -294,7 +300,8 @@ void apply_triangle_endpoint_areas(const M& mesh, const SkeletonGraph& g, Endpoi
 ///        midpoints (k + 1/2) / K of `opts.levels` (a cut policy's cuts, reeb/cut_policy.hpp).
 template <TriangleMesh M>
 SpectralReebGraph spectral_reeb_graph(const M& mesh, const VertexField& values,
-                                      const SpectralReebGraphOptions& opts = {}, std::vector<Scalar> cuts = {}) {
+                                      const SpectralReebGraphOptions& opts = {},
+                                      std::vector<Scalar> cuts = {}) {
   if (opts.levels < 1) throw InvalidArgument("spectral_reeb_graph: levels must be >= 1");
   check_mesh(mesh, "spectral_reeb_graph");
   check_nonempty(mesh, "spectral_reeb_graph");
@@ -329,8 +336,8 @@ SpectralReebGraph spectral_reeb_graph(const M& mesh, const VertexField& values,
 /// mu): `spectral_reeb_graph(mesh, f.values(mesh), opts)`. \throws as the overload above, and
 /// whatever `f.values` throws.
 template <TriangleMesh M, class F>
-  requires MorseFunction<F, M>
-SpectralReebGraph spectral_reeb_graph(const M& mesh, const F& function, const SpectralReebGraphOptions& opts = {}) {
+requires MorseFunction<F, M> SpectralReebGraph
+spectral_reeb_graph(const M& mesh, const F& function, const SpectralReebGraphOptions& opts = {}) {
   return spectral_reeb_graph(mesh, VertexField(function.values(mesh)), opts);
 }
 

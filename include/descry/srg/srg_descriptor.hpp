@@ -25,8 +25,8 @@
 #include <type_traits>
 #include <utility>
 
-#include "descry/mesh/eigen_mesh.hpp"
 #include "descry/core/binary_io.hpp"
+#include "descry/mesh/eigen_mesh.hpp"
 #include "descry/reeb/cut_policy.hpp"
 #include "descry/srg/endpoint_dissimilarity.hpp"
 #include "descry/srg/spectral_reeb_graph.hpp"
@@ -42,14 +42,18 @@ struct FiedlerMorse {};
 /// `MorseFunction`, e.g. `IntegralGeodesic<DijkstraGeodesics>` or a user's field; `Cuts` any
 /// `CutPolicy`, asked for K + 1 intervals of the function rescaled to [0, 1] (default
 /// `UniformCuts`: the K midpoint levels).
-template <EndpointMatcher Matcher = AssignmentMatching, class Morse = FiedlerMorse, CutPolicy Cuts = UniformCuts>
+template <EndpointMatcher Matcher = AssignmentMatching, class Morse = FiedlerMorse,
+          CutPolicy Cuts = UniformCuts>
 class BasicSrgDescriptor {
  public:
   using Value = SpectralReebGraph;
 
   explicit BasicSrgDescriptor(SpectralReebGraphOptions opts = {}, Matcher matcher = {}, Morse morse = {},
                               Cuts cuts = {})
-      : opts_(std::move(opts)), matcher_(std::move(matcher)), morse_(std::move(morse)), cuts_(std::move(cuts)) {}
+      : opts_(std::move(opts)),
+        matcher_(std::move(matcher)),
+        morse_(std::move(morse)),
+        cuts_(std::move(cuts)) {}
 
   static std::string name() { return "srg"; }
   const SpectralReebGraphOptions& options() const { return opts_; }

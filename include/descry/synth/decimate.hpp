@@ -69,8 +69,8 @@ inline double triangle_quality(const Vector3& a, const Vector3& b, const Vector3
 // turned by less than acos(min_normal_cos)) and not worse than min_quality (unless it already was).
 inline bool collapse_keeps_shape(const std::vector<Vector3>& P, const std::vector<std::array<Index, 3>>& F,
                                  const std::vector<std::vector<Index>>& vf, Index u, Index v,
-                                 const std::array<Index, 2>& shared, const Vector3& target, double min_quality,
-                                 double min_normal_cos) {
+                                 const std::array<Index, 2>& shared, const Vector3& target,
+                                 double min_quality, double min_normal_cos) {
   for (Index x : {u, v})
     for (Index f : vf[x]) {
       if (f == shared[0] || f == shared[1]) continue;
@@ -90,8 +90,8 @@ inline bool collapse_keeps_shape(const std::vector<Vector3>& P, const std::vecto
 }
 
 // The vertices sharing a face with x, sorted, into `out`.
-inline void vertex_neighbours(const std::vector<std::array<Index, 3>>& F, const std::vector<std::vector<Index>>& vf,
-                              Index x, std::vector<Index>& out) {
+inline void vertex_neighbours(const std::vector<std::array<Index, 3>>& F,
+                              const std::vector<std::vector<Index>>& vf, Index x, std::vector<Index>& out) {
   out.clear();
   for (Index f : vf[x])
     for (Index w : F[f])
@@ -210,68 +210,70 @@ inline EigenMesh decimate(const EigenMesh& in, const DecimateOptions& opt = {}) 
   // Refused collapses leave the queue; when it runs dry the checks are relaxed and every edge is
   // queued again (a few rounds), so slivers of the marching output cannot stall the reduction.
   for (int round = 0; round < 4 && alive > opt.target_vertices; ++round) {
-  if (round > 0) {
-    min_quality *= 0.3;
-    min_normal_cos = round == 3 ? 0.0 : min_normal_cos * 0.5;
-    for (Index f = 0; f < nf; ++f)
-      if (face_alive[f])
-        for (int k = 0; k < 3; ++k) {
-          const Index a = F[f][k], b = F[f][(k + 1) % 3];
-          if (a < b) heap.push(evaluate(a, b));
+    if (round > 0) {
+      min_quality *= 0.3;
+      min_normal_cos = round == 3 ? 0.0 : min_normal_cos * 0.5;
+      for (Index f = 0; f < nf; ++f)
+        if (face_alive[f])
+          for (int k = 0; k < 3; ++k) {
+            const Index a = F[f][k], b = F[f][(k + 1) % 3];
+            if (a < b) heap.push(evaluate(a, b));
+          }
+    }
+    while (alive > opt.target_vertices && !heap.empty()) {
+      const Cand c = heap.top();
+      heap.pop();
+      const Index u = c.u, v = c.v;
+      if (!vert_alive[u] || !vert_alive[v] || stamp[u] != c.su || stamp[v] != c.sv) continue;
+      Vector3 target;
+      optimum(u, v, target);
+      // Faces on the edge and the link condition.
+      std::array<Index, 2> shared{-1, -1};
+      int ns = 0;
+      for (Index f : vf[u])
+        if (F[f][0] == v || F[f][1] == v || F[f][2] == v) {
+          if (ns < 2) shared[ns] = f;
+          ++ns;
         }
-  }
-  while (alive > opt.target_vertices && !heap.empty()) {
-    const Cand c = heap.top();
-    heap.pop();
-    const Index u = c.u, v = c.v;
-    if (!vert_alive[u] || !vert_alive[v] || stamp[u] != c.su || stamp[v] != c.sv) continue;
-    Vector3 target;
-    optimum(u, v, target);
-    // Faces on the edge and the link condition.
-    std::array<Index, 2> shared{-1, -1};
-    int ns = 0;
-    for (Index f : vf[u])
-      if (F[f][0] == v || F[f][1] == v || F[f][2] == v) {
-        if (ns < 2) shared[ns] = f;
-        ++ns;
+      if (ns != 2) continue;
+      neighbours(u, nu);
+      neighbours(v, nvv);
+      common.clear();
+      std::set_intersection(nu.begin(), nu.end(), nvv.begin(), nvv.end(), std::back_inserter(common));
+      auto opposite = [&](Index f) {
+        for (Index w : F[f])
+          if (w != u && w != v) return w;
+        return Index{-1};
+      };
+      const Index o0 = opposite(shared[0]), o1 = opposite(shared[1]);
+      if (common.size() != 2 ||
+          !((common[0] == o0 && common[1] == o1) || (common[0] == o1 && common[1] == o0)))
+        continue;
+      // Geometric checks on the triangles that survive.
+      if (!detail::collapse_keeps_shape(P, F, vf, u, v, shared, target, min_quality, min_normal_cos))
+        continue;
+      // Collapse v into u.
+      for (Index f : shared) {
+        face_alive[f] = 0;
+        for (Index w : F[f]) {
+          auto& L = vf[w];
+          L.erase(std::remove(L.begin(), L.end(), f), L.end());
+        }
       }
-    if (ns != 2) continue;
-    neighbours(u, nu);
-    neighbours(v, nvv);
-    common.clear();
-    std::set_intersection(nu.begin(), nu.end(), nvv.begin(), nvv.end(), std::back_inserter(common));
-    auto opposite = [&](Index f) {
-      for (Index w : F[f])
-        if (w != u && w != v) return w;
-      return Index{-1};
-    };
-    const Index o0 = opposite(shared[0]), o1 = opposite(shared[1]);
-    if (common.size() != 2 || !((common[0] == o0 && common[1] == o1) || (common[0] == o1 && common[1] == o0)))
-      continue;
-    // Geometric checks on the triangles that survive.
-    if (!detail::collapse_keeps_shape(P, F, vf, u, v, shared, target, min_quality, min_normal_cos)) continue;
-    // Collapse v into u.
-    for (Index f : shared) {
-      face_alive[f] = 0;
-      for (Index w : F[f]) {
-        auto& L = vf[w];
-        L.erase(std::remove(L.begin(), L.end(), f), L.end());
+      for (Index f : vf[v]) {
+        for (Index& w : F[f])
+          if (w == v) w = u;
+        vf[u].push_back(f);
       }
+      vf[v].clear();
+      vert_alive[v] = 0;
+      --alive;
+      P[u] = target;
+      Q[u] += Q[v];
+      ++stamp[u];
+      neighbours(u, nu);
+      for (Index w : nu) heap.push(evaluate(u, w));
     }
-    for (Index f : vf[v]) {
-      for (Index& w : F[f])
-        if (w == v) w = u;
-      vf[u].push_back(f);
-    }
-    vf[v].clear();
-    vert_alive[v] = 0;
-    --alive;
-    P[u] = target;
-    Q[u] += Q[v];
-    ++stamp[u];
-    neighbours(u, nu);
-    for (Index w : nu) heap.push(evaluate(u, w));
-  }
   }
   return detail::compact_mesh(P, F, vert_alive, face_alive, vf);
 }

@@ -68,7 +68,9 @@ inline std::string json_quote(const std::string& s) {
 
 /// Writes `text` to the file `p` atomically (core/atomic_file.hpp; bytes as given).
 /// \throws IoError naming the file if it cannot be opened or the write fails (disk full).
-inline void write_text(const std::filesystem::path& p, const std::string& text) { write_file_atomically(p, text); }
+inline void write_text(const std::filesystem::path& p, const std::string& text) {
+  write_file_atomically(p, text);
+}
 
 /// What goes into a sequence folder besides the frames.
 struct SequenceExport {
@@ -80,7 +82,8 @@ struct SequenceExport {
 
 /// Frame file name: frame_NNNN.off (zero padded to 4 digits, more for longer sequences).
 inline std::string frame_file_name(std::size_t f, std::size_t frames, const std::string& ext) {
-  const int digits = frames > 10000 ? static_cast<int>(std::ceil(std::log10(static_cast<double>(frames)))) : 4;
+  const int digits =
+      frames > 10000 ? static_cast<int>(std::ceil(std::log10(static_cast<double>(frames)))) : 4;
   char buf[64];
   std::snprintf(buf, sizeof buf, "frame_%0*zu%s", digits, f, ext.c_str());
   return buf;
@@ -88,7 +91,8 @@ inline std::string frame_file_name(std::size_t f, std::size_t frames, const std:
 
 /// Writes the frames and sequence.json into `dir` (created); returns the ground-truth matrix.
 /// \throws IoError when a file cannot be written; InvalidArgument for an unknown extension.
-inline Eigen::MatrixXd write_sequence(const Sequence& s, const SequenceExport& info, const std::filesystem::path& dir) {
+inline Eigen::MatrixXd write_sequence(const Sequence& s, const SequenceExport& info,
+                                      const std::filesystem::path& dir) {
   if (info.extension != ".off" && info.extension != ".obj")
     throw InvalidArgument("write_sequence: extension must be .off or .obj");
   std::error_code ec;
@@ -100,28 +104,32 @@ inline Eigen::MatrixXd write_sequence(const Sequence& s, const SequenceExport& i
     write_mesh(dir / files.back(), rounded(s.frames[f]));
   }
   const Eigen::MatrixXd D = ground_truth_matrix(s.corresponded);
-  using detail::put_fixed;
   using detail::json_quote;
+  using detail::put_fixed;
   std::string j;
   j.reserve(64 * 1024 + static_cast<std::size_t>(D.size()) * 10);
   const Person& P = info.person;
   j += "{\n  \"format\": \"descry-synth-sequence/1\",\n";
-  j += "  \"person\": {\"index\": " + std::to_string(info.person_index) + ", \"name\": " + json_quote(P.name) +
-       ", \"gender\": " + json_quote(to_string(P.gender)) + ", \"height\": ";
+  j += "  \"person\": {\"index\": " + std::to_string(info.person_index) +
+       ", \"name\": " + json_quote(P.name) + ", \"gender\": " + json_quote(to_string(P.gender)) +
+       ", \"height\": ";
   put_fixed(j, P.height, "%.4f");
   j += ", \"build\": ";
   put_fixed(j, P.build, "%.4f");
-  j += ", \"lower\": " + json_quote(to_string(P.lower)) + ", \"long_hair\": " + (P.long_hair ? "true" : "false") + "},\n";
+  j += ", \"lower\": " + json_quote(to_string(P.lower)) +
+       ", \"long_hair\": " + (P.long_hair ? "true" : "false") + "},\n";
   j += "  \"motion\": " + json_quote(s.motion) + ",\n";
   j += "  \"frames\": " + std::to_string(s.frames.size()) + ",\n  \"fps\": ";
   put_fixed(j, s.fps, "%.3f");
   j += ",\n  \"vertices\": " + std::to_string(s.corresponded.empty() ? 0 : s.corresponded[0].rows()) + ",\n";
   j += "  \"faces\": " + std::to_string(s.faces.rows()) + ",\n";
   j += std::string("  \"unstructured\": ") + (s.unstructured ? "true" : "false") + ",\n";
-  j += "  \"seed\": " + std::to_string(info.seed) + ",\n  \"up\": [0, 0, 1],\n  \"units\": \"m\",\n  \"files\": [";
+  j += "  \"seed\": " + std::to_string(info.seed) +
+       ",\n  \"up\": [0, 0, 1],\n  \"units\": \"m\",\n  \"files\": [";
   for (std::size_t f = 0; f < files.size(); ++f) j += (f ? ", " : "") + json_quote(files[f]);
   j += "],\n  \"frame_vertices\": [";
-  for (std::size_t f = 0; f < s.frames.size(); ++f) j += (f ? ", " : "") + std::to_string(s.frames[f].V.rows());
+  for (std::size_t f = 0; f < s.frames.size(); ++f)
+    j += (f ? ", " : "") + std::to_string(s.frames[f].V.rows());
   j += "],\n  \"joint_names\": [";
   for (int k = 0; k < joint_count; ++k) j += (k ? ", " : "") + json_quote(std::string(joint_names[k]));
   j += "],\n  \"joints\": [\n";

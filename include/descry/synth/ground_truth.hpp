@@ -27,7 +27,8 @@ namespace descry::synth {
 
 /// Ground-truth distance between two frames with the same vertices (#V by 3 each), metres.
 /// \throws InvalidArgument if the sizes differ or are empty.
-inline double ground_truth_distance(const VertexMatrix& A, const VertexMatrix& B, const Vector3& up = default_up()) {
+inline double ground_truth_distance(const VertexMatrix& A, const VertexMatrix& B,
+                                    const Vector3& up = default_up()) {
   if (A.rows() != B.rows() || A.rows() == 0)
     throw InvalidArgument("ground_truth_distance: frames must have the same, non-zero number of vertices");
   const VerticalFrame fr = make_vertical_frame(up);
@@ -51,7 +52,8 @@ inline double ground_truth_distance(const VertexMatrix& A, const VertexMatrix& B
 }
 
 /// Ground-truth matrix between two lists of frames of the same person (same vertices), metres.
-inline Eigen::MatrixXd ground_truth_matrix(const std::vector<VertexMatrix>& a, const std::vector<VertexMatrix>& b,
+inline Eigen::MatrixXd ground_truth_matrix(const std::vector<VertexMatrix>& a,
+                                           const std::vector<VertexMatrix>& b,
                                            const Vector3& up = default_up()) {
   Eigen::MatrixXd D(static_cast<Eigen::Index>(a.size()), static_cast<Eigen::Index>(b.size()));
   for (std::size_t i = 0; i < a.size(); ++i)
@@ -61,11 +63,13 @@ inline Eigen::MatrixXd ground_truth_matrix(const std::vector<VertexMatrix>& a, c
 }
 
 /// Static self-similarity ground truth of one sequence: symmetric, zero diagonal, metres.
-inline Eigen::MatrixXd ground_truth_matrix(const std::vector<VertexMatrix>& frames, const Vector3& up = default_up()) {
+inline Eigen::MatrixXd ground_truth_matrix(const std::vector<VertexMatrix>& frames,
+                                           const Vector3& up = default_up()) {
   const auto n = static_cast<Eigen::Index>(frames.size());
   Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
   for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = i + 1; j < n; ++j) D(i, j) = D(j, i) = ground_truth_distance(frames[i], frames[j], up);
+    for (Eigen::Index j = i + 1; j < n; ++j)
+      D(i, j) = D(j, i) = ground_truth_distance(frames[i], frames[j], up);
   return D;
 }
 

@@ -48,15 +48,15 @@ enum class PrimitiveKind { round_cone, ellipsoid, capped_cone };
 /// One limb primitive.
 struct Primitive {
   PrimitiveKind kind = PrimitiveKind::round_cone;
-  Vector3 a = Vector3::Zero();  ///< round cone: first end centre; ellipsoid: centre (metres)
-  Vector3 b = Vector3::Zero();  ///< round cone: second end centre
-  double ra = 0.0, rb = 0.0;    ///< round/capped cone: end radii (metres)
-  double rounding = 0.0;        ///< capped cone: edge rounding radius (metres)
-  Vector3 radii = Vector3::Ones();                        ///< ellipsoid semi-axes (metres)
-  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();     ///< ellipsoid axes as columns
-  Attachment at_a, at_b;        ///< joints carrying end a (ellipsoids: rigid, at_a only) and end b
-  double blend = 0.02;          ///< smooth-union radius when merged into the solid (metres)
-  int part = 0;                 ///< free label (body part, for colouring and skinning rules)
+  Vector3 a = Vector3::Zero();      ///< round cone: first end centre; ellipsoid: centre (metres)
+  Vector3 b = Vector3::Zero();      ///< round cone: second end centre
+  double ra = 0.0, rb = 0.0;        ///< round/capped cone: end radii (metres)
+  double rounding = 0.0;            ///< capped cone: edge rounding radius (metres)
+  Vector3 radii = Vector3::Ones();  ///< ellipsoid semi-axes (metres)
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< ellipsoid axes as columns
+  Attachment at_a, at_b;  ///< joints carrying end a (ellipsoids: rigid, at_a only) and end b
+  double blend = 0.02;    ///< smooth-union radius when merged into the solid (metres)
+  int part = 0;           ///< free label (body part, for colouring and skinning rules)
 };
 
 /// Round cone from a (radius ra) to b (radius rb).
@@ -99,7 +99,8 @@ inline Primitive ellipsoid(const Vector3& c, const Vector3& radii, Attachment at
 }
 
 /// Signed distance to a round cone: exact (the solid is the convex hull of two spheres).
-inline double round_cone_distance(const Vector3& p, const Vector3& a, const Vector3& b, double ra, double rb) {
+inline double round_cone_distance(const Vector3& p, const Vector3& a, const Vector3& b, double ra,
+                                  double rb) {
   const Vector3 ba = b - a;
   const double L = ba.norm();
   if (L <= std::abs(ra - rb)) {  // one sphere contains the other
@@ -140,7 +141,8 @@ inline double capped_cone_distance(const Vector3& p, const Vector3& a, const Vec
 
 /// Approximate signed distance to an ellipsoid (the first-order k0*(k0-1)/k1 bound of
 /// I. Quilez): exact on the surface, smooth, and never more than the true distance far away.
-inline double ellipsoid_distance(const Vector3& p, const Vector3& c, const Vector3& radii, const Eigen::Matrix3d& axes) {
+inline double ellipsoid_distance(const Vector3& p, const Vector3& c, const Vector3& radii,
+                                 const Eigen::Matrix3d& axes) {
   const Vector3 q = axes.transpose() * (p - c);
   const Vector3 q1 = q.cwiseQuotient(radii);
   const Vector3 q2 = q1.cwiseQuotient(radii);
@@ -151,9 +153,12 @@ inline double ellipsoid_distance(const Vector3& p, const Vector3& c, const Vecto
 
 inline double primitive_distance(const Primitive& pr, const Vector3& p) {
   switch (pr.kind) {
-    case PrimitiveKind::round_cone: return round_cone_distance(p, pr.a, pr.b, pr.ra, pr.rb);
-    case PrimitiveKind::capped_cone: return capped_cone_distance(p, pr.a, pr.b, pr.ra, pr.rb, pr.rounding);
-    case PrimitiveKind::ellipsoid: break;
+    case PrimitiveKind::round_cone:
+      return round_cone_distance(p, pr.a, pr.b, pr.ra, pr.rb);
+    case PrimitiveKind::capped_cone:
+      return capped_cone_distance(p, pr.a, pr.b, pr.ra, pr.rb, pr.rounding);
+    case PrimitiveKind::ellipsoid:
+      break;
   }
   return ellipsoid_distance(p, pr.a, pr.radii, pr.axes);
 }

@@ -31,13 +31,35 @@
 namespace descry::synth {
 
 /// All motion names accepted on the command line.
-inline constexpr std::array<std::string_view, 29> motion_names = {
-    "walk",        "walk-slow",        "walk-fast",         "walk-turn-left", "walk-turn-right",
-    "walk-circle-left", "walk-circle-right", "walk-cool",   "walk-cowboy",    "walk-elderly",
-    "walk-tired",  "walk-macho",       "walk-march",        "walk-mickey",    "walk-sexy",
-    "walk-dainty", "run",              "run-slow",          "run-fast",       "run-turn-left",
-    "run-turn-right", "run-circle-left", "run-circle-right", "sneak",         "sprint",
-    "vogue",       "faint",            "rock-n-roll",       "shoot"};
+inline constexpr std::array<std::string_view, 29> motion_names = {"walk",
+                                                                  "walk-slow",
+                                                                  "walk-fast",
+                                                                  "walk-turn-left",
+                                                                  "walk-turn-right",
+                                                                  "walk-circle-left",
+                                                                  "walk-circle-right",
+                                                                  "walk-cool",
+                                                                  "walk-cowboy",
+                                                                  "walk-elderly",
+                                                                  "walk-tired",
+                                                                  "walk-macho",
+                                                                  "walk-march",
+                                                                  "walk-mickey",
+                                                                  "walk-sexy",
+                                                                  "walk-dainty",
+                                                                  "run",
+                                                                  "run-slow",
+                                                                  "run-fast",
+                                                                  "run-turn-left",
+                                                                  "run-turn-right",
+                                                                  "run-circle-left",
+                                                                  "run-circle-right",
+                                                                  "sneak",
+                                                                  "sprint",
+                                                                  "vogue",
+                                                                  "faint",
+                                                                  "rock-n-roll",
+                                                                  "shoot"};
 
 /// The 28 motions of the paper's database (Table 1 lists run only through its variants): every
 /// name except plain "run".
@@ -80,9 +102,13 @@ inline void knee_bow(Pose& p, int side, double a) { p.angles[jt(l_knee, side)].x
 inline void ankle_dorsi(Pose& p, int side, double a) { p.angles[jt(l_ankle, side)].y() = -a; }
 inline void ankle_roll(Pose& p, int side, double a) { p.angles[jt(l_ankle, side)].x() = side == 0 ? a : -a; }
 inline void shoulder_flex(Pose& p, int side, double a) { p.angles[jt(l_shoulder, side)].y() = -a; }
-inline void shoulder_abduct(Pose& p, int side, double a) { p.angles[jt(l_shoulder, side)].x() = side == 0 ? a : -a; }
+inline void shoulder_abduct(Pose& p, int side, double a) {
+  p.angles[jt(l_shoulder, side)].x() = side == 0 ? a : -a;
+}
 /// Rotation about the vertical of the shoulder frame (positive turns the arm's front outwards).
-inline void shoulder_twist(Pose& p, int side, double a) { p.angles[jt(l_shoulder, side)].z() = side == 0 ? a : -a; }
+inline void shoulder_twist(Pose& p, int side, double a) {
+  p.angles[jt(l_shoulder, side)].z() = side == 0 ? a : -a;
+}
 inline void elbow_flex(Pose& p, int side, double a) { p.angles[jt(l_elbow, side)].y() = -a; }
 inline void wrist_flex(Pose& p, int side, double a) { p.angles[jt(l_wrist, side)].y() = -a; }
 /// Forward bend of a trunk joint (spine, chest, neck, head), positive forward.
@@ -100,9 +126,9 @@ inline double smoothstep(double x) {
 /// Parameters of the shared gait generator (angles in radians, lengths in metres relative to a
 /// 1.75 m person and scaled by height).
 struct GaitStyle {
-  double cadence = 0.95;     ///< gait cycles per second (two steps each)
-  double stride = 1.40;      ///< root advance per cycle
-  double duty = 0.62;        ///< stance fraction of each leg (> 0.5 walk, < 0.5 run)
+  double cadence = 0.95;  ///< gait cycles per second (two steps each)
+  double stride = 1.40;   ///< root advance per cycle
+  double duty = 0.62;     ///< stance fraction of each leg (> 0.5 walk, < 0.5 run)
   double hip_amp = 0.32, hip_offset = 0.10;
   double knee_stance = 0.20, knee_swing = 1.05, knee_offset = 0.0;
   double knee_lift = 0.0;    ///< extra thigh flexion in mid/late swing (high knees)
@@ -111,19 +137,21 @@ struct GaitStyle {
   double elbow = 0.25, elbow_swing = 0.15;
   double trunk_lean = 0.03, head_pitch = 0.0;
   double pelvis_yaw = 0.08, pelvis_roll = 0.05, chest_yaw = 0.10;
-  double sway = 0.0;         ///< lateral shift of the body over the stance foot
-  double step_width = 0.0;   ///< extra hip abduction (negative: feet cross)
+  double sway = 0.0;        ///< lateral shift of the body over the stance foot
+  double step_width = 0.0;  ///< extra hip abduction (negative: feet cross)
   double knee_bow = 0.0;
-  double flight = 0.0;       ///< peak lift during flight phases (runs)
-  double turn = 0.0;         ///< total heading change, applied between 30% and 70% of the clip
-  double circle = 0.0;       ///< constant turning rate, rad/s (positive: left)
-  double bank = 0.0;         ///< lean into a turn per rad/s of turning rate
-  double shrug = 0.0;        ///< shoulders raised (tired: negative slump)
-  double toe_walk = 0.0;     ///< constant plantar flexion (dainty)
+  double flight = 0.0;    ///< peak lift during flight phases (runs)
+  double turn = 0.0;      ///< total heading change, applied between 30% and 70% of the clip
+  double circle = 0.0;    ///< constant turning rate, rad/s (positive: left)
+  double bank = 0.0;      ///< lean into a turn per rad/s of turning rate
+  double shrug = 0.0;     ///< shoulders raised (tired: negative slump)
+  double toe_walk = 0.0;  ///< constant plantar flexion (dainty)
 };
 
 namespace detail {
 
+// One style per line: the table reads as a table.
+// clang-format off
 inline GaitStyle gait_style(std::string_view n) {
   GaitStyle s;
   const GaitStyle walk = s;
@@ -188,6 +216,7 @@ inline GaitStyle gait_style(std::string_view n) {
     s.flight = 0.09; s.arm_swing = 0.95; s.elbow = 1.5; s.trunk_lean = 0.28; s.head_pitch = -0.2; return s; }
   throw InvalidArgument("motion: unknown gait '" + std::string(n) + "'");
 }
+// clang-format on
 
 /// Sagittal profile of one leg at gait phase u in [0,1) (0 = heel strike).
 struct LegState {
@@ -265,7 +294,8 @@ inline Pose gait_pose(const GaitStyle& g, double t, double& lift) {
   for (int side = 0; side < 2; ++side) p.angles[side == 0 ? l_hip : r_hip].x() -= g.pelvis_roll * support;
   // Shoulders (clavicles are part of the chest): shrug by tilting the arms' base up.
   if (g.shrug != 0)
-    for (int side = 0; side < 2; ++side) p.angles[side == 0 ? l_shoulder : r_shoulder].x() += (side == 0 ? 1 : -1) * 0.3 * g.shrug;
+    for (int side = 0; side < 2; ++side)
+      p.angles[side == 0 ? l_shoulder : r_shoulder].x() += (side == 0 ? 1 : -1) * 0.3 * g.shrug;
   p.root.y() = g.sway * support;  // body over the stance foot (+Y = left)
   return p;
 }
@@ -302,6 +332,8 @@ inline Pose stand() {
 }
 
 /// Choreographed motions; t in seconds of a 4 s clip.
+// One pose per line: the table reads as a table.
+// clang-format off
 inline Pose dance_pose(std::string_view n, double t, double& lift) {
   lift = 0;
   if (n == "vogue") {
@@ -422,14 +454,15 @@ inline Pose dance_pose(std::string_view n, double t, double& lift) {
   }
   throw InvalidArgument("motion: unknown motion '" + std::string(n) + "'");
 }
+// clang-format on
 
 /// Lowest point of the posed body, approximated by sole points and joints padded by radii.
 inline double lowest_point(const Skeleton& s, const Pose& p) {
   const JointFrames G = forward_kinematics(s, p);
   const double H = s.height;
-  static constexpr double pad[joint_count] = {0.070, 0.062, 0.066, 0.030, 0.045, 0.040, 0.025, 0.018, 0.012,
-                                              0.040, 0.025, 0.018, 0.012, 0.058, 0.034, 0.020, 0.010,
-                                              0.058, 0.034, 0.020, 0.010};
+  static constexpr double pad[joint_count] = {0.070, 0.062, 0.066, 0.030, 0.045, 0.040, 0.025,
+                                              0.018, 0.012, 0.040, 0.025, 0.018, 0.012, 0.058,
+                                              0.034, 0.020, 0.010, 0.058, 0.034, 0.020, 0.010};
   double low = infinity;
   for (int j = 0; j < joint_count; ++j) low = std::min(low, G[j].translation().z() - pad[j] * H);
   // Head top (the skull sits above the head joint).
@@ -484,8 +517,10 @@ inline MotionClip make_motion(const Skeleton& s, std::string_view name, const Mo
         xy += v / opt.fps * Vector3(std::cos(hm), std::sin(hm), 0);
       }
       heading = h;
-      const double rate = g.circle != 0 ? g.circle
-                                        : g.turn * 6 * std::max(0.0, (t / T - 0.3) / 0.4 * (1 - (t / T - 0.3) / 0.4)) / (0.4 * T);
+      const double rate =
+          g.circle != 0
+              ? g.circle
+              : g.turn * 6 * std::max(0.0, (t / T - 0.3) / 0.4 * (1 - (t / T - 0.3) / 0.4)) / (0.4 * T);
       p.angles[pelvis].x() += -g.bank * rate;  // lean into the turn (negative roll leans left)
       const Vector3 sway = Eigen::AngleAxisd(h, Vector3::UnitZ()) * Vector3(0, p.root.y() * scale, 0);
       p.root = s.rest[pelvis] + xy + sway;

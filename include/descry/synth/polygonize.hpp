@@ -40,7 +40,8 @@ struct GridSamples {
   int nx = 0, ny = 0, nz = 0;
   std::vector<float> values;  ///< x fastest
   float at(int i, int j, int k) const {
-    return values[static_cast<std::size_t>(i) + static_cast<std::size_t>(nx) * (j + static_cast<std::size_t>(ny) * k)];
+    return values[static_cast<std::size_t>(i) +
+                  static_cast<std::size_t>(nx) * (j + static_cast<std::size_t>(ny) * k)];
   }
 };
 
@@ -48,7 +49,8 @@ struct GridSamples {
 /// \throws InvalidArgument for a non-positive cell or an empty solid; ResourceError for a grid
 ///         larger than `max_grid_points`.
 inline GridSamples sample_grid(const ImplicitSurface& s, const PolygonizeOptions& opt) {
-  if (!(opt.cell > 0) || !std::isfinite(opt.cell)) throw InvalidArgument("polygonize: cell size must be positive");
+  if (!(opt.cell > 0) || !std::isfinite(opt.cell))
+    throw InvalidArgument("polygonize: cell size must be positive");
   if (s.primitives.empty()) throw InvalidArgument("polygonize: the implicit solid has no primitives");
   const Box3 b = s.bounds();
   double max_blend = 0;
@@ -100,7 +102,8 @@ inline GridSamples sample_grid(const ImplicitSurface& s, const PolygonizeOptions
                 }
                 v = static_cast<float>(std::min(d, margin));
               }
-              g.values[static_cast<std::size_t>(i) + static_cast<std::size_t>(g.nx) * (j + static_cast<std::size_t>(g.ny) * k)] = v;
+              g.values[static_cast<std::size_t>(i) +
+                       static_cast<std::size_t>(g.nx) * (j + static_cast<std::size_t>(g.ny) * k)] = v;
             }
       }
   return g;

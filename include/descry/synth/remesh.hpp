@@ -25,8 +25,8 @@ struct SurfaceMeshOptions {
   double max_cell = 0.012;
   /// Marching output is aimed at this many times the target before decimation.
   double oversampling = 4.0;
-  int relax_iterations = 4;      ///< tangential smoothing + projection passes
-  double relax_step = 0.5;       ///< fraction of the move to the neighbour centroid
+  int relax_iterations = 4;               ///< tangential smoothing + projection passes
+  double relax_step = 0.5;                ///< fraction of the move to the neighbour centroid
   Vector3 grid_offset = Vector3::Zero();  ///< grid jitter in cells (different connectivity per call)
   long long max_grid_points = 200'000'000;
   DecimateOptions decimation{};  ///< target_vertices is overwritten
@@ -106,7 +106,8 @@ inline EigenMesh surface_mesh(const ImplicitSurface& s, const SurfaceMeshOptions
   }
   relax_on_surface(m, s, opt.relax_iterations, opt.relax_step);
   // Decimation places vertices at quadric optima, slightly off the true surface: pull them on.
-  for (Index v = 0; v < num_vertices(m); ++v) m.V.row(v) = project_to_surface(s, m.V.row(v).transpose()).transpose();
+  for (Index v = 0; v < num_vertices(m); ++v)
+    m.V.row(v) = project_to_surface(s, m.V.row(v).transpose()).transpose();
   return m;
 }
 

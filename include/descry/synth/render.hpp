@@ -25,8 +25,10 @@ struct Image {
   std::vector<std::uint8_t> rgb;
   std::vector<float> depth;
   Image(int w, int h, Rgb background = {255, 255, 255})
-      : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3), depth(static_cast<std::size_t>(w) * h,
-                                                                          std::numeric_limits<float>::infinity()) {
+      : width(w),
+        height(h),
+        rgb(static_cast<std::size_t>(w) * h * 3),
+        depth(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity()) {
     for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i)
       for (int c = 0; c < 3; ++c) rgb[3 * i + c] = background[c];
   }
@@ -42,10 +44,10 @@ struct Image {
 /// Orthographic view: a world point p lands at pixel (cx + scale * p.right, cy - scale * p.up);
 /// depth grows along `forward` (from the viewer into the scene).
 struct OrthoView {
-  Vector3 forward = -Vector3::UnitY();  ///< viewing direction 
+  Vector3 forward = -Vector3::UnitY();  ///< viewing direction
   Vector3 up = Vector3::UnitZ();
-  double scale = 100.0;                 ///< pixels per metre
-  double cx = 0, cy = 0;                ///< pixel of the world origin
+  double scale = 100.0;   ///< pixels per metre
+  double cx = 0, cy = 0;  ///< pixel of the world origin
   /// Direction towards the light in view coordinates (right, up, towards the viewer).
   Vector3 light = Vector3(-0.35, 0.45, 0.82);
   Vector3 right() const { return forward.cross(up).normalized(); }

@@ -37,8 +37,8 @@ struct PersonModel {
 };
 
 struct PersonModelOptions {
-  Index vertices = 1000;     ///< vertices of the rest mesh (>= 100)
-  SurfaceMeshOptions mesh{}; ///< target_vertices is overwritten
+  Index vertices = 1000;      ///< vertices of the rest mesh (>= 100)
+  SurfaceMeshOptions mesh{};  ///< target_vertices is overwritten
   SkinningOptions skinning{};
 };
 
@@ -65,7 +65,7 @@ struct SequenceOptions {
   double vertex_jitter = 0.1;
   /// Unstructured mode: standard deviation of displacement along the normal, metres.
   double noise = 0.0;
-  std::uint64_t seed = 1;  ///< seeds grid jitter, vertex counts and noise of unstructured frames
+  std::uint64_t seed = 1;     ///< seeds grid jitter, vertex counts and noise of unstructured frames
   SurfaceMeshOptions mesh{};  ///< unstructured polygonisation settings (target_vertices overwritten)
 };
 
@@ -74,16 +74,17 @@ struct Sequence {
   std::string person, motion;
   double fps = 25.0;
   bool unstructured = false;
-  std::vector<Pose> poses;                                  ///< per frame, after ground contact
-  std::vector<std::array<Vector3, joint_count>> joints;     ///< joint positions per frame, metres
-  std::vector<VertexMatrix> corresponded;                   ///< skinned rest-mesh vertices per frame
-  FaceMatrix faces;                                         ///< faces of the corresponded frames
-  std::vector<EigenMesh> frames;                            ///< the output meshes
+  std::vector<Pose> poses;                               ///< per frame, after ground contact
+  std::vector<std::array<Vector3, joint_count>> joints;  ///< joint positions per frame, metres
+  std::vector<VertexMatrix> corresponded;                ///< skinned rest-mesh vertices per frame
+  FaceMatrix faces;                                      ///< faces of the corresponded frames
+  std::vector<EigenMesh> frames;                         ///< the output meshes
 };
 
 /// Generates a sequence of `motion` for a person model.
 /// \throws InvalidArgument for an unknown motion or bad options.
-inline Sequence make_sequence(const PersonModel& model, std::string_view motion, const SequenceOptions& opt = {}) {
+inline Sequence make_sequence(const PersonModel& model, std::string_view motion,
+                              const SequenceOptions& opt = {}) {
   if (opt.frames < 1) throw InvalidArgument("make_sequence: frames must be at least 1");
   if (!(opt.noise >= 0)) throw InvalidArgument("make_sequence: noise must be non-negative");
   const Skeleton& S = model.body.skeleton;
@@ -114,11 +115,13 @@ inline Sequence make_sequence(const PersonModel& model, std::string_view motion,
   }
   for (int f = 0; f < opt.frames; ++f) {
     Rng rng(derive_seed(opt.seed, static_cast<std::uint64_t>(f)));
-    const ImplicitSurface solid = posed(model.body.solid, bone_transforms(S, seq.poses[static_cast<std::size_t>(f)]));
+    const ImplicitSurface solid =
+        posed(model.body.solid, bone_transforms(S, seq.poses[static_cast<std::size_t>(f)]));
     SurfaceMeshOptions so = opt.mesh;
     so.grid_offset = Vector3(rng.uniform(), rng.uniform(), rng.uniform());
     const double nv = static_cast<double>(num_vertices(model.rest_mesh));
-    so.target_vertices = std::max<Index>(100, static_cast<Index>(std::lround(nv * (1.0 + opt.vertex_jitter * rng.uniform(-1.0, 1.0)))));
+    so.target_vertices = std::max<Index>(
+        100, static_cast<Index>(std::lround(nv * (1.0 + opt.vertex_jitter * rng.uniform(-1.0, 1.0)))));
     EigenMesh m = surface_mesh(solid, so);
     if (opt.noise > 0)
       for (Index v = 0; v < num_vertices(m); ++v) {

@@ -32,15 +32,15 @@ enum class ShapeClass : int { human = 0, hand, octopus, spider, ant, crab, plier
 inline constexpr int shape_class_count = 10;
 
 inline const char* to_string(ShapeClass c) {
-  static const char* names[shape_class_count] = {"human", "hand",  "octopus", "spider", "ant",
-                                                 "crab",  "pliers", "spectacles", "snake", "teddy"};
+  static const char* names[shape_class_count] = {"human", "hand",   "octopus",    "spider", "ant",
+                                                 "crab",  "pliers", "spectacles", "snake",  "teddy"};
   return names[static_cast<int>(c)];
 }
 
 struct ShapeOptions {
-  Index vertices = 1500;          ///< vertices per instance (>= 100)
-  std::uint64_t seed = 2024;      ///< benchmark seed
-  int max_attempts = 24;          ///< redraws when a pose creates a handle
+  Index vertices = 1500;      ///< vertices per instance (>= 100)
+  std::uint64_t seed = 2024;  ///< benchmark seed
+  int max_attempts = 24;      ///< redraws when a pose creates a handle
   /// Grid cell relative to the class default (0.6 x its thinnest part); > 1 is faster and
   /// coarser (tests), too coarse breaks thin parts and exhausts the redraws.
   double cell_scale = 1.0;
@@ -66,8 +66,8 @@ namespace detail {
 inline Attachment none() { return Attachment::rigid(0); }
 
 /// A tapered tube through points (round cones between consecutive points).
-inline void add_tube(ImplicitSurface& s, const std::vector<Vector3>& pts, const std::vector<double>& r, double blend,
-                     int part = 0) {
+inline void add_tube(ImplicitSurface& s, const std::vector<Vector3>& pts, const std::vector<double>& r,
+                     double blend, int part = 0) {
   for (std::size_t i = 0; i + 1 < pts.size(); ++i)
     s.primitives.push_back(round_cone(pts[i], pts[i + 1], r[i], r[i + 1], none(), none(), blend, part));
 }
@@ -93,8 +93,8 @@ inline Eigen::Matrix3d rotation_from_x(const Vector3& d) {
 }
 
 /// A jointed limb: starts at p0 heading `dir`, each segment turns by `bends[i]` about `axis`.
-inline std::vector<Vector3> limb(const Vector3& p0, Vector3 dir, const Vector3& axis, const std::vector<double>& lengths,
-                                 const std::vector<double>& bends) {
+inline std::vector<Vector3> limb(const Vector3& p0, Vector3 dir, const Vector3& axis,
+                                 const std::vector<double>& lengths, const std::vector<double>& bends) {
   std::vector<Vector3> pts{p0};
   dir.normalize();
   for (std::size_t i = 0; i < lengths.size(); ++i) {
@@ -129,10 +129,10 @@ inline ImplicitSurface human_solid(Rng& rng) {
 inline ImplicitSurface hand_solid(Rng& rng) {
   ImplicitSurface s;
   const double w = rng.uniform(0.34, 0.44), len = rng.uniform(0.38, 0.46), th = rng.uniform(0.10, 0.13);
-  add_ball(s, Vector3(0, 0, 0), Vector3(len / 2, w / 2, th / 2), 0.04);            // palm
-  s.primitives.push_back(round_cone(Vector3(-len / 2, 0, 0), Vector3(-len * 0.85, 0, 0), w * 0.33, w * 0.28, none(),
-                                    none(), 0.04));                                 // wrist
-  const double curl = rng.uniform(0.0, 1.0);  // closes all fingers together
+  add_ball(s, Vector3(0, 0, 0), Vector3(len / 2, w / 2, th / 2), 0.04);  // palm
+  s.primitives.push_back(round_cone(Vector3(-len / 2, 0, 0), Vector3(-len * 0.85, 0, 0), w * 0.33, w * 0.28,
+                                    none(), none(), 0.04));  // wrist
+  const double curl = rng.uniform(0.0, 1.0);                 // closes all fingers together
   for (int f = 0; f < 4; ++f) {
     const double y = (f - 1.5) * w * 0.26;
     const double fl = len * (f == 0 || f == 3 ? 0.62 : 0.72) * rng.uniform(0.9, 1.1);
@@ -140,13 +140,14 @@ inline ImplicitSurface hand_solid(Rng& rng) {
     const double c = std::clamp(curl + rng.uniform(-0.25, 0.25), 0.0, 1.0);
     const std::vector<double> bends = {0.5 * c, 0.55 * c, 0.45 * c};
     const Vector3 dir = rot_z(spread) * Vector3::UnitX();
-    const auto pts = limb(Vector3(len * 0.42, y, 0), dir, Vector3(0, 1, 0), {fl * 0.45, fl * 0.32, fl * 0.23}, bends);
+    const auto pts =
+        limb(Vector3(len * 0.42, y, 0), dir, Vector3(0, 1, 0), {fl * 0.45, fl * 0.32, fl * 0.23}, bends);
     add_tube(s, pts, {0.034, 0.031, 0.028, 0.024}, 0.015);
   }
   // Thumb from the side, bending across the palm.
   const double tc = rng.uniform(0.0, 0.8);
-  const auto tp = limb(Vector3(-len * 0.15, w * 0.45, 0), Vector3(0.7, 0.7, 0), Vector3(0, 0, -1), {0.14, 0.11, 0.09},
-                       {rng.uniform(-0.1, 0.3), 0.4 * tc, 0.4 * tc});
+  const auto tp = limb(Vector3(-len * 0.15, w * 0.45, 0), Vector3(0.7, 0.7, 0), Vector3(0, 0, -1),
+                       {0.14, 0.11, 0.09}, {rng.uniform(-0.1, 0.3), 0.4 * tc, 0.4 * tc});
   add_tube(s, tp, {0.045, 0.038, 0.033, 0.028}, 0.02);
   return s;
 }
@@ -187,8 +188,9 @@ inline void add_arthropod_legs(ImplicitSurface& s, Rng& rng, int per_side, doubl
   for (int side = 0; side < 2; ++side)
     for (int i = 0; i < per_side; ++i) {
       const double sg = side == 0 ? 1 : -1;
-      const double yaw = (spread_deg * M_PI / 180) * ((per_side > 1 ? double(i) / (per_side - 1) : 0.5) - 0.5) +
-                         yaw_center_deg * M_PI / 180 + rng.uniform(-0.08, 0.08);
+      const double yaw =
+          (spread_deg * M_PI / 180) * ((per_side > 1 ? double(i) / (per_side - 1) : 0.5) - 0.5) +
+          yaw_center_deg * M_PI / 180 + rng.uniform(-0.08, 0.08);
       const Vector3 out = rot_z(sg * (M_PI / 2 - yaw)) * Vector3::UnitX();
       // Legs leave the body at its rim (ellipse ax, ay): a leg starting deep inside could come
       // out of the top and re-enter the side, enclosing a tunnel.
@@ -197,8 +199,8 @@ inline void add_arthropod_legs(ImplicitSurface& s, Rng& rng, int per_side, doubl
       const Vector3 axis = Vector3::UnitZ().cross(out);  // bends in the vertical plane of the leg
       const double lift = lift0 + rng.uniform(-0.12, 0.12), knee = knee0 + rng.uniform(-0.15, 0.15),
                    foot = rng.uniform(-0.2, 0.3);
-      const auto pts = limb(base, out, axis, {leg_len * 0.38, leg_len * 0.4, leg_len * 0.3},
-                            {-lift, knee, foot});
+      const auto pts =
+          limb(base, out, axis, {leg_len * 0.38, leg_len * 0.4, leg_len * 0.3}, {-lift, knee, foot});
       add_tube(s, pts, {r0, r0 * 0.88, r0 * 0.78, r0 * 0.62}, 0.01);
     }
 }
@@ -206,10 +208,10 @@ inline void add_arthropod_legs(ImplicitSurface& s, Rng& rng, int per_side, doubl
 inline ImplicitSurface spider_solid(Rng& rng) {
   ImplicitSurface s;
   const double c = rng.uniform(0.11, 0.14), a = rng.uniform(0.15, 0.22);
-  add_ball(s, Vector3(0.05, 0, 0.12), Vector3(c * 1.1, c, c * 0.6), 0.03);          // cephalothorax
+  add_ball(s, Vector3(0.05, 0, 0.12), Vector3(c * 1.1, c, c * 0.6), 0.03);                  // cephalothorax
   add_ball(s, Vector3(-0.02 - c - a * 0.8, 0, 0.16), Vector3(a * 1.2, a, a * 0.85), 0.03);  // abdomen
-  s.primitives.push_back(round_cone(Vector3(0.05 - 0.8 * c, 0, 0.12), Vector3(-0.02 - c - 0.2 * a, 0, 0.15), 0.03, 0.03,
-                                    none(), none(), 0.02));  // pedicel
+  s.primitives.push_back(round_cone(Vector3(0.05 - 0.8 * c, 0, 0.12), Vector3(-0.02 - c - 0.2 * a, 0, 0.15),
+                                    0.03, 0.03, none(), none(), 0.02));  // pedicel
   add_arthropod_legs(s, rng, 4, rng.uniform(0.55, 0.75), 0.026, 0.12, 110, c * 1.1, c, 0.05, 20);
   return s;
 }
@@ -217,16 +219,19 @@ inline ImplicitSurface spider_solid(Rng& rng) {
 inline ImplicitSurface ant_solid(Rng& rng) {
   ImplicitSurface s;
   const double hr = rng.uniform(0.08, 0.1), tr = rng.uniform(0.07, 0.09), ar = rng.uniform(0.13, 0.17);
-  add_ball(s, Vector3(0.33, 0, 0.15), Vector3(hr * 1.1, hr, hr * 0.9), 0.02);      // head
-  add_ball(s, Vector3(0.08, 0, 0.14), Vector3(tr * 2.0, tr, tr * 0.9), 0.02);      // thorax
-  s.primitives.push_back(round_cone(Vector3(-0.08, 0, 0.14), Vector3(-0.16, 0, 0.15), 0.03, 0.03, none(), none(), 0.015));
+  add_ball(s, Vector3(0.33, 0, 0.15), Vector3(hr * 1.1, hr, hr * 0.9), 0.02);  // head
+  add_ball(s, Vector3(0.08, 0, 0.14), Vector3(tr * 2.0, tr, tr * 0.9), 0.02);  // thorax
+  s.primitives.push_back(
+      round_cone(Vector3(-0.08, 0, 0.14), Vector3(-0.16, 0, 0.15), 0.03, 0.03, none(), none(), 0.015));
   const double tilt = rng.uniform(-0.3, 0.3);
-  add_ball(s, Vector3(-0.16 - ar * 1.2, 0, 0.17), Vector3(ar * 1.4, ar, ar * 0.9), 0.02, rot_y(tilt));  // gaster
+  add_ball(s, Vector3(-0.16 - ar * 1.2, 0, 0.17), Vector3(ar * 1.4, ar, ar * 0.9), 0.02,
+           rot_y(tilt));  // gaster
   add_arthropod_legs(s, rng, 3, rng.uniform(0.4, 0.5), 0.024, 0.12, 90, tr * 2.0, tr, 0.08, 10);
   for (int side = 0; side < 2; ++side) {  // antennae
     const double sg = side == 0 ? 1 : -1;
     const Vector3 a0(0.38, sg * 0.04, 0.2), a1 = a0 + 0.14 * Vector3(0.5, sg * 0.5, 0.7).normalized();
-    const Vector3 a2 = a1 + 0.14 * Vector3(0.9, sg * rng.uniform(0.2, 0.6), rng.uniform(-0.3, 0.3)).normalized();
+    const Vector3 a2 =
+        a1 + 0.14 * Vector3(0.9, sg * rng.uniform(0.2, 0.6), rng.uniform(-0.3, 0.3)).normalized();
     add_tube(s, {a0, a1, a2}, {0.018, 0.017, 0.016}, 0.008);
   }
   return s;
@@ -240,11 +245,12 @@ inline ImplicitSurface crab_solid(Rng& rng) {
   for (int side = 0; side < 2; ++side) {  // claws
     const double sg = side == 0 ? 1 : -1;
     const Vector3 base(0.16, sg * cw * 0.5, 0.17);
-    const auto arm = limb(base, Vector3(0.85, sg * 0.5, 0.15), Vector3(0, 0, -sg), {0.14, 0.12}, {0.0, rng.uniform(0.3, 0.7)});
+    const auto arm = limb(base, Vector3(0.85, sg * 0.5, 0.15), Vector3(0, 0, -sg), {0.14, 0.12},
+                          {0.0, rng.uniform(0.3, 0.7)});
     add_tube(s, arm, {0.03, 0.035, 0.045}, 0.015);
     const Vector3 tip = arm.back(), dir = (arm[2] - arm[1]).normalized();
     add_ball(s, tip + 0.04 * dir, Vector3(0.07, 0.05, 0.045), 0.015,
-             rotation_from_x(dir));  // hand
+             rotation_from_x(dir));              // hand
     const double open = rng.uniform(0.25, 0.7);  // never closed: the fingers would enclose a hole
     const Vector3 n = Vector3::UnitZ();
     for (int fi = 0; fi < 2; ++fi) {
@@ -266,9 +272,11 @@ inline ImplicitSurface pliers_solid(Rng& rng) {
     const double z = sg * 0.012;
     // Each half: a jaw forward on one side and a handle backwards on the other (they cross).
     const Vector3 jd = rot_z(sg * open / 2) * Vector3::UnitX();
-    s.primitives.push_back(round_cone(Vector3(0, 0, z), Vector3(0, 0, z) + jl * jd, 0.035, 0.018, none(), none(), 0.01));
+    s.primitives.push_back(
+        round_cone(Vector3(0, 0, z), Vector3(0, 0, z) + jl * jd, 0.035, 0.018, none(), none(), 0.01));
     const Vector3 hd = rot_z(sg * open / 2) * -Vector3::UnitX();
-    const auto pts = limb(Vector3(0, 0, z), hd, Vector3(0, 0, sg), {hl * 0.35, hl * 0.35, hl * 0.3}, {0.0, -sg * bow, sg * bow * 0.5});
+    const auto pts = limb(Vector3(0, 0, z), hd, Vector3(0, 0, sg), {hl * 0.35, hl * 0.35, hl * 0.3},
+                          {0.0, -sg * bow, sg * bow * 0.5});
     add_tube(s, pts, {0.03, 0.026, 0.028, 0.03}, 0.01);
   }
   return s;
@@ -288,13 +296,16 @@ inline ImplicitSurface spectacles_solid(Rng& rng) {
     const double L = rng.uniform(0.5, 0.6);
     const Vector3 bend_pt = hinge + L * 0.75 * back;
     const Vector3 tip = bend_pt + L * 0.25 * (back + Vector3(0, 0, -1.2)).normalized();
-    s.primitives.push_back(round_cone(Vector3(0, sg * (2 * cy - 0.03), lh * 0.3), hinge, 0.02, 0.018, none(), none(), 0.008));
+    s.primitives.push_back(
+        round_cone(Vector3(0, sg * (2 * cy - 0.03), lh * 0.3), hinge, 0.02, 0.018, none(), none(), 0.008));
     s.primitives.push_back(round_cone(hinge, bend_pt, 0.018, 0.017, none(), none(), 0.008));
     s.primitives.push_back(round_cone(bend_pt, tip, 0.017, 0.016, none(), none(), 0.008));
   }
   // Bridge, arched.
   const double arch = rng.uniform(0.02, 0.06);
-  add_tube(s, {Vector3(0, cy - lr * 0.8, lh * 0.3), Vector3(0.01, 0, lh * 0.3 + arch), Vector3(0, -(cy - lr * 0.8), lh * 0.3)},
+  add_tube(s,
+           {Vector3(0, cy - lr * 0.8, lh * 0.3), Vector3(0.01, 0, lh * 0.3 + arch),
+            Vector3(0, -(cy - lr * 0.8), lh * 0.3)},
            {0.02, 0.018, 0.02}, 0.008);
   return s;
 }
@@ -311,17 +322,19 @@ inline ImplicitSurface snake_solid(Rng& rng) {
     // A sine wave along a path that curls (coil) into a spiral towards the tail.
     const double ang = coil * 3.0 * u * u;
     const double rad = L * (1 - 0.5 * coil * u) / (1 + coil * 2.5);
-    const Vector3 base = coil > 0.05 ? Vector3(rad * std::sin(ang) / std::max(ang, 1e-9) * ang, rad * (1 - std::cos(ang)), 0)
-                                     : Vector3(L * u, 0, 0);
-    const Vector3 p = (coil > 0.05 ? Vector3(L * u * (1 - 0.3 * coil), 0, 0) + (base - Vector3(L * u * (1 - 0.3 * coil), 0, 0)) : base) +
-                      Vector3(0, amp * std::sin(2 * M_PI * waves * u), lift * std::exp(-20 * u) );
+    const Vector3 base =
+        coil > 0.05 ? Vector3(rad * std::sin(ang) / std::max(ang, 1e-9) * ang, rad * (1 - std::cos(ang)), 0)
+                    : Vector3(L * u, 0, 0);
+    const Vector3 p = (coil > 0.05 ? Vector3(L * u * (1 - 0.3 * coil), 0, 0) +
+                                         (base - Vector3(L * u * (1 - 0.3 * coil), 0, 0))
+                                   : base) +
+                      Vector3(0, amp * std::sin(2 * M_PI * waves * u), lift * std::exp(-20 * u));
     pts.push_back(p);
     r.push_back(r0 * (u < 0.1 ? 0.8 + 2 * u : 1.0) * (1 - 0.6 * std::pow(u, 1.6)));
   }
   add_tube(s, pts, r, 0.01);
   const Vector3 hd = (pts[0] - pts[1]).normalized();
-  add_ball(s, pts[0] + 0.03 * hd, Vector3(0.07, 0.045, 0.03), 0.02,
-           rotation_from_x(hd));
+  add_ball(s, pts[0] + 0.03 * hd, Vector3(0.07, 0.045, 0.03), 0.02, rotation_from_x(hd));
   return s;
 }
 
@@ -336,7 +349,8 @@ inline ImplicitSurface teddy_solid(Rng& rng) {
   add_ball(s, hc + hr * Vector3(h * 0.9, 0, -h * 0.25), Vector3(h * 0.45, h * 0.4, h * 0.33), 0.03);  // snout
   for (int side = 0; side < 2; ++side) {
     const double sg = side == 0 ? 1 : -1;
-    add_ball(s, hc + hr * Vector3(0, sg * h * 0.7, h * 0.75), Vector3(h * 0.2, h * 0.32, h * 0.32), 0.03);  // ears
+    add_ball(s, hc + hr * Vector3(0, sg * h * 0.7, h * 0.75), Vector3(h * 0.2, h * 0.32, h * 0.32),
+             0.03);  // ears
     const double up = rng.uniform(0.15, 1.3), fwd = rng.uniform(-0.2, 0.6);
     const Vector3 sh(0, sg * b * 0.85, 0.35 + b * 0.8);
     const Vector3 ad = (rot_x(-sg * (0.6 + up)) * rot_y(-fwd) * -Vector3::UnitZ()).normalized();
@@ -345,23 +359,33 @@ inline ImplicitSurface teddy_solid(Rng& rng) {
     const Vector3 hp(0.02, sg * b * 0.55, 0.35 - b * 0.8);
     const Vector3 ld = (rot_x(-sg * la) * rot_y(-lf) * -Vector3::UnitZ()).normalized();
     s.primitives.push_back(round_cone(hp, hp + 0.2 * ld, 0.085, 0.075, none(), none(), 0.03));  // leg
-    add_ball(s, hp + 0.24 * ld + Vector3(0.03, 0, 0), Vector3(0.08, 0.07, 0.06), 0.02);  // foot
+    add_ball(s, hp + 0.24 * ld + Vector3(0.03, 0, 0), Vector3(0.08, 0.07, 0.06), 0.02);         // foot
   }
   return s;
 }
 
 inline ImplicitSurface shape_solid(ShapeClass c, Rng& rng) {
   switch (c) {
-    case ShapeClass::human: return human_solid(rng);
-    case ShapeClass::hand: return hand_solid(rng);
-    case ShapeClass::octopus: return octopus_solid(rng);
-    case ShapeClass::spider: return spider_solid(rng);
-    case ShapeClass::ant: return ant_solid(rng);
-    case ShapeClass::crab: return crab_solid(rng);
-    case ShapeClass::pliers: return pliers_solid(rng);
-    case ShapeClass::spectacles: return spectacles_solid(rng);
-    case ShapeClass::snake: return snake_solid(rng);
-    case ShapeClass::teddy: break;
+    case ShapeClass::human:
+      return human_solid(rng);
+    case ShapeClass::hand:
+      return hand_solid(rng);
+    case ShapeClass::octopus:
+      return octopus_solid(rng);
+    case ShapeClass::spider:
+      return spider_solid(rng);
+    case ShapeClass::ant:
+      return ant_solid(rng);
+    case ShapeClass::crab:
+      return crab_solid(rng);
+    case ShapeClass::pliers:
+      return pliers_solid(rng);
+    case ShapeClass::spectacles:
+      return spectacles_solid(rng);
+    case ShapeClass::snake:
+      return snake_solid(rng);
+    case ShapeClass::teddy:
+      break;
   }
   return teddy_solid(rng);
 }
@@ -369,10 +393,14 @@ inline ImplicitSurface shape_solid(ShapeClass c, Rng& rng) {
 /// Thinnest feature of each class (grid cells are a fraction of it).
 inline double thinnest(ShapeClass c) {
   switch (c) {
-    case ShapeClass::human: return 0.022;
-    case ShapeClass::hand: return 0.024;
-    case ShapeClass::teddy: return 0.05;
-    default: break;
+    case ShapeClass::human:
+      return 0.022;
+    case ShapeClass::hand:
+      return 0.024;
+    case ShapeClass::teddy:
+      return 0.05;
+    default:
+      break;
   }
   return 0.016;
 }
@@ -392,7 +420,8 @@ inline ShapeInstance make_shape(ShapeClass c, int k, const ShapeOptions& opt = {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%s_%02d", to_string(c), k);
   out.name = buf;
-  const std::uint64_t base = derive_seed(opt.seed, static_cast<std::uint64_t>(static_cast<int>(c)) * 100003u + static_cast<std::uint64_t>(k));
+  const std::uint64_t base = derive_seed(
+      opt.seed, static_cast<std::uint64_t>(static_cast<int>(c)) * 100003u + static_cast<std::uint64_t>(k));
   for (int attempt = 0; attempt < std::max(1, opt.max_attempts); ++attempt) {
     Rng rng(derive_seed(base, static_cast<std::uint64_t>(attempt)));
     const ImplicitSurface solid = detail::shape_solid(c, rng);
@@ -406,7 +435,8 @@ inline ShapeInstance make_shape(ShapeClass c, int k, const ShapeOptions& opt = {
     d.target_vertices = opt.vertices;
     EigenMesh m = decimate(raw, d);
     relax_on_surface(m, solid, 4, 0.5);
-    for (Index v = 0; v < num_vertices(m); ++v) m.V.row(v) = project_to_surface(solid, m.V.row(v).transpose()).transpose();
+    for (Index v = 0; v < num_vertices(m); ++v)
+      m.V.row(v) = project_to_surface(solid, m.V.row(v).transpose()).transpose();
     if (!surface_topology(m).is_sphere()) continue;  // decimation keeps topology; belt and braces
     // Centre horizontally, rest on z = 0 for humans; others centred at the origin.
     const Box3 b = bounds_of(m);

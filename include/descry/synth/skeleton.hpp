@@ -26,35 +26,50 @@ namespace descry::synth {
 
 /// Joint ids. `hand` and `foot` joints are end sites (fingertips, toe tip); rotating them moves nothing.
 enum Joint : int {
-  pelvis = 0, spine, chest, neck, head,
-  l_shoulder, l_elbow, l_wrist, l_hand,
-  r_shoulder, r_elbow, r_wrist, r_hand,
-  l_hip, l_knee, l_ankle, l_foot,
-  r_hip, r_knee, r_ankle, r_foot,
+  pelvis = 0,
+  spine,
+  chest,
+  neck,
+  head,
+  l_shoulder,
+  l_elbow,
+  l_wrist,
+  l_hand,
+  r_shoulder,
+  r_elbow,
+  r_wrist,
+  r_hand,
+  l_hip,
+  l_knee,
+  l_ankle,
+  l_foot,
+  r_hip,
+  r_knee,
+  r_ankle,
+  r_foot,
   joint_count
 };
 
 /// Lower-case names, in Joint order (used in the JSON manifests).
 inline constexpr std::array<std::string_view, joint_count> joint_names = {
-    "pelvis",  "spine",   "chest",   "neck",    "head",    "l_shoulder", "l_elbow",
-    "l_wrist", "l_hand",  "r_shoulder", "r_elbow", "r_wrist", "r_hand",  "l_hip",
-    "l_knee",  "l_ankle", "l_foot",  "r_hip",   "r_knee",  "r_ankle", "r_foot"};
+    "pelvis",  "spine",   "chest",      "neck",    "head",    "l_shoulder", "l_elbow",
+    "l_wrist", "l_hand",  "r_shoulder", "r_elbow", "r_wrist", "r_hand",     "l_hip",
+    "l_knee",  "l_ankle", "l_foot",     "r_hip",   "r_knee",  "r_ankle",    "r_foot"};
 
 /// Parent of every joint (-1 for the root).
-inline constexpr std::array<int, joint_count> joint_parents = {
-    -1, pelvis, spine, chest, neck,              //
-    chest, l_shoulder, l_elbow, l_wrist,          //
-    chest, r_shoulder, r_elbow, r_wrist,          //
-    pelvis, l_hip, l_knee, l_ankle,               //
-    pelvis, r_hip, r_knee, r_ankle};
+inline constexpr std::array<int, joint_count> joint_parents = {-1,     pelvis,     spine,   chest,   neck,  //
+                                                               chest,  l_shoulder, l_elbow, l_wrist,        //
+                                                               chest,  r_shoulder, r_elbow, r_wrist,        //
+                                                               pelvis, l_hip,      l_knee,  l_ankle,        //
+                                                               pelvis, r_hip,      r_knee,  r_ankle};
 
 /// Body proportions that place the joints, as fractions of the standing height unless noted.
 struct SkeletonDimensions {
-  double height = 1.75;             ///< standing height, metres (head top to sole)
-  double shoulder_half_width = 0.12;///< shoulder joint distance from the mid-plane / height
-  double hip_half_width = 0.05;     ///< hip joint distance from the mid-plane / height
-  double leg_scale = 1.0;           ///< relative leg length (1 = average)
-  double arm_scale = 1.0;           ///< relative arm length (1 = average)
+  double height = 1.75;               ///< standing height, metres (head top to sole)
+  double shoulder_half_width = 0.12;  ///< shoulder joint distance from the mid-plane / height
+  double hip_half_width = 0.05;       ///< hip joint distance from the mid-plane / height
+  double leg_scale = 1.0;             ///< relative leg length (1 = average)
+  double arm_scale = 1.0;             ///< relative arm length (1 = average)
 };
 
 /// Joint positions of the zero pose and the kinematic tree.
@@ -62,7 +77,9 @@ struct Skeleton {
   std::array<Vector3, joint_count> rest;  ///< zero-pose joint positions, metres
   double height = 0;                      ///< standing height, metres
   /// Offset of joint j from its parent in the zero pose (the root's is its position).
-  Vector3 offset(int j) const { return joint_parents[j] < 0 ? rest[j] : Vector3(rest[j] - rest[joint_parents[j]]); }
+  Vector3 offset(int j) const {
+    return joint_parents[j] < 0 ? rest[j] : Vector3(rest[j] - rest[joint_parents[j]]);
+  }
 };
 
 /// Builds a skeleton from proportions (anthropometric ratios of the height, scaled for leg and
@@ -138,7 +155,8 @@ inline JointFrames forward_kinematics(const Skeleton& s, const Pose& p) {
     Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
     if (joint_parents[j] < 0) {
       local.translation() = p.root;
-      local.linear() = Eigen::AngleAxisd(p.heading, Vector3::UnitZ()).toRotationMatrix() * joint_rotation(p.angles[j]);
+      local.linear() =
+          Eigen::AngleAxisd(p.heading, Vector3::UnitZ()).toRotationMatrix() * joint_rotation(p.angles[j]);
       G[j] = local;
     } else {
       local.translation() = s.offset(j);

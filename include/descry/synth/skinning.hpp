@@ -27,8 +27,8 @@
 namespace descry::synth {
 
 struct SkinningOptions {
-  double sigma = 0.012;     ///< falloff of the primitive weights, metres
-  int smoothing_passes = 3; ///< neighbour-averaging passes over the mesh
+  double sigma = 0.012;      ///< falloff of the primitive weights, metres
+  int smoothing_passes = 3;  ///< neighbour-averaging passes over the mesh
 };
 
 /// Up to 4 (joint, weight) pairs per vertex; unused slots have joint -1, weight 0.

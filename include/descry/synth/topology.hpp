@@ -89,7 +89,8 @@ SurfaceTopology surface_topology(const M& mesh) {
       for (std::size_t k = 1; k < fs.size(); ++k) {
         const auto ia = std::lower_bound(vf.begin(), vf.end(), fs[0]) - vf.begin();
         const auto ib = std::lower_bound(vf.begin(), vf.end(), fs[k]) - vf.begin();
-        const Index a = detail::uf_find(local, static_cast<Index>(ia)), b = detail::uf_find(local, static_cast<Index>(ib));
+        const Index a = detail::uf_find(local, static_cast<Index>(ia)),
+                    b = detail::uf_find(local, static_cast<Index>(ib));
         if (a != b) local[std::max(a, b)] = std::min(a, b);
       }
     }

@@ -23,7 +23,8 @@ class IndexedQuaternaryHeap {
 
   /// Makes the heap empty and able to hold vertices [0, n).
   void reset(Index n) {
-    if (pos_.size() != static_cast<std::size_t>(n)) pos_.assign(static_cast<std::size_t>(n), -1);
+    if (pos_.size() != static_cast<std::size_t>(n))
+      pos_.assign(static_cast<std::size_t>(n), -1);
     else
       for (Index i = 0; i < size_; ++i) pos_[heap_[i].v] = -1;
     if (heap_.size() < static_cast<std::size_t>(n)) heap_.resize(static_cast<std::size_t>(n));

@@ -77,7 +77,9 @@ inline std::string to_lower(std::string_view s) {
   return out;
 }
 
-inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+inline bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+}
 
 inline std::string_view trim(std::string_view s) {
   while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
@@ -230,15 +232,17 @@ class LineCursor {
 /// what a reader allocates is bounded by a small multiple of the file size.
 inline void check_count(const std::string& file, const std::string& where, const char* what,
                         std::int64_t count, std::uint64_t min_bytes, std::uint64_t available) {
-  if (count < 0) throw IoError(file, where, std::string("negative ") + what + " count " + std::to_string(count));
+  if (count < 0)
+    throw IoError(file, where, std::string("negative ") + what + " count " + std::to_string(count));
   if (count > std::numeric_limits<Index>::max())
-    throw IoError(file, where, std::string("header announces ") + std::to_string(count) + " " + what +
-                                   ", more than descry's index type supports");
+    throw IoError(file, where,
+                  std::string("header announces ") + std::to_string(count) + " " + what +
+                      ", more than descry's index type supports");
   // +1: the last element of a text file may lack its trailing newline.
   if (static_cast<std::uint64_t>(count) > (available + 1) / std::max<std::uint64_t>(min_bytes, 1))
-    throw IoError(file, where, std::string("header announces ") + std::to_string(count) + " " + what +
-                                   " but only " + std::to_string(available) +
-                                   " bytes follow (file truncated or count wrong)");
+    throw IoError(file, where,
+                  std::string("header announces ") + std::to_string(count) + " " + what + " but only " +
+                      std::to_string(available) + " bytes follow (file truncated or count wrong)");
 }
 
 /// The triangles a polygon reader collected (corner indices, three per triangle) as a #F x 3

@@ -91,7 +91,8 @@ inline double point_segment_distance2(const Vector3& p, const Vector3& u, const 
 
 /// Squared distance from p to triangle (a, b, c): the nearest point of the plane when it lies
 /// inside (barycentric test), else the nearest point of the three edges.
-inline double point_triangle_distance2(const Vector3& p, const Vector3& a, const Vector3& b, const Vector3& c) {
+inline double point_triangle_distance2(const Vector3& p, const Vector3& a, const Vector3& b,
+                                       const Vector3& c) {
   const Vector3 ab = b - a, ac = c - a, n = ab.cross(ac);
   const double nn = n.squaredNorm();
   if (nn > 0.0) {
@@ -102,7 +103,8 @@ inline double point_triangle_distance2(const Vector3& p, const Vector3& a, const
       return h * h / nn;
     }
   }
-  return std::min({point_segment_distance2(p, a, b), point_segment_distance2(p, b, c), point_segment_distance2(p, c, a)});
+  return std::min(
+      {point_segment_distance2(p, a, b), point_segment_distance2(p, b, c), point_segment_distance2(p, c, a)});
 }
 
 namespace winding_kernels {
@@ -154,7 +156,9 @@ struct Lanes2 {
   friend Lanes2 operator/(Lanes2 a, Lanes2 b) { return {_mm_div_pd(a.v, b.v)}; }
   friend Lanes2 sqrt(Lanes2 a) { return {_mm_sqrt_pd(a.v)}; }
   friend Lanes2 min(Lanes2 a, Lanes2 b) { return {_mm_min_pd(a.v, b.v)}; }
-  friend Lanes2 abs(Lanes2 a) { return {_mm_and_pd(a.v, _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL)))}; }
+  friend Lanes2 abs(Lanes2 a) {
+    return {_mm_and_pd(a.v, _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL)))};
+  }
 };
 #endif
 
@@ -186,7 +190,8 @@ struct CapAngle {
   Vec3<T> k;
 };
 template <class T>
-[[gnu::always_inline]] inline CapAngle<T> cap_angle(const Vec3<T>& A, T la, const Vec3<T>& B, const Vec3<T>& C) {
+[[gnu::always_inline]] inline CapAngle<T> cap_angle(const Vec3<T>& A, T la, const Vec3<T>& B,
+                                                    const Vec3<T>& C) {
   CapAngle<T> t;
   t.lb = sqrt(dot(B, B));
   t.lc = sqrt(dot(C, C));
@@ -260,7 +265,8 @@ class CapWinding {
     // vectorised evaluation, which takes the apex from apex_ (checked here: every cap triangle of
     // component q starts at apex_[q], as voxelize builds them; else the plain sum is used).
     for (std::size_t q = 0; q < apex_.size(); ++q)
-      for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t) apex_shared_ = apex_shared_ && caps_[t].a == apex_[q];
+      for (std::size_t t = offset_[q]; t < offset_[q + 1]; ++t)
+        apex_shared_ = apex_shared_ && caps_[t].a == apex_[q];
     for (const WindingCap& c : caps_) {
       soa_bx_.push_back(c.b.x());
       soa_by_.push_back(c.b.y());
@@ -278,7 +284,8 @@ class CapWinding {
     // Triangle t closes boundary edge t (c -> b, same multiplicity): the fused evaluation relies on it.
     edges_match_ = edges.size() == caps_.size();
     for (std::size_t t = 0; edges_match_ && t < caps_.size(); ++t)
-      edges_match_ = caps_[t].c == edges[t].first && caps_[t].b == edges[t].second && caps_[t].weight == multiplicity[t];
+      edges_match_ =
+          caps_[t].c == edges[t].first && caps_[t].b == edges[t].second && caps_[t].weight == multiplicity[t];
     build_edge_tree(edges, multiplicity);
   }
 
@@ -351,7 +358,8 @@ class CapWinding {
       const double dist = d.norm(), gap = dist - radius_[q];
       // The gradient's test first, without a division: 6 A R / (4 pi g^4) (1 + 1e-9) <= gtol A / A_total.
       const double g2 = gap * gap;
-      if (gap > 0.0 && 6.0 * radius_[q] * total_area_ * (1.0 + 1e-9) <= gtol * 4.0 * std::numbers::pi * g2 * g2) {
+      if (gap > 0.0 &&
+          6.0 * radius_[q] * total_area_ * (1.0 + 1e-9) <= gtol * 4.0 * std::numbers::pi * g2 * g2) {
         const double b = area_[q] / (4.0 * std::numbers::pi * g2);
         const double dipole_error = area_[q] * radius_[q] / (2.0 * std::numbers::pi * g2 * gap);
         const double ge = 6.0 * area_[q] * radius_[q] / (4.0 * std::numbers::pi * g2 * g2) * (1.0 + 1e-9);
@@ -363,7 +371,8 @@ class CapWinding {
           } else {
             e.error += b;
           }
-          g += (-vector_area_[q] / r3 + (3.0 * vector_area_[q].dot(d) / (r3 * r2)) * d) / (4.0 * std::numbers::pi);
+          g += (-vector_area_[q] / r3 + (3.0 * vector_area_[q].dot(d) / (r3 * r2)) * d) /
+               (4.0 * std::numbers::pi);
           gerr += ge;
           continue;
         }
@@ -388,7 +397,8 @@ class CapWinding {
   /// Bound |w_D of component q| <= A_q / (4 pi (|p - apex| - R)^2) (solid angle <= area / d^2).
   double component_bound(std::size_t q, const Vector3& p) const {
     const double gap = (p - apex_[q]).norm() - radius_[q];
-    return gap > 0.0 ? area_[q] / (4.0 * std::numbers::pi * gap * gap) : std::numeric_limits<double>::infinity();
+    return gap > 0.0 ? area_[q] / (4.0 * std::numbers::pi * gap * gap)
+                     : std::numeric_limits<double>::infinity();
   }
 
   /// The reference classification of voxel centre p with crossing count J: |J - w_D| > 1/2, the
@@ -503,7 +513,8 @@ class CapWinding {
         const double e = 6.0 * area_[q] * radius_[q] / (4.0 * std::numbers::pi * g2 * g2) * (1.0 + 1e-9);
         if (e <= tolerance * area_[q] / total_area_) {
           const double r2 = dist * dist, r3 = r2 * dist;
-          g += (-vector_area_[q] / r3 + (3.0 * vector_area_[q].dot(d) / (r3 * r2)) * d) / (4.0 * std::numbers::pi);
+          g += (-vector_area_[q] / r3 + (3.0 * vector_area_[q].dot(d) / (r3 * r2)) * d) /
+               (4.0 * std::numbers::pi);
           err += e;
           continue;
         }
@@ -535,7 +546,8 @@ class CapWinding {
         const double g3 = gap * gap * gap;
         if (n.closed) {
           const double gc = dc - n.cover;
-          h += gc > 0.0 ? std::min(2.0 * n.length / g3, 6.0 * n.lr / (gc * gc * gc * gc)) : 2.0 * n.length / g3;
+          h += gc > 0.0 ? std::min(2.0 * n.length / g3, 6.0 * n.lr / (gc * gc * gc * gc))
+                        : 2.0 * n.length / g3;
         } else {
           h += 2.0 * n.length / g3;
         }
@@ -562,7 +574,9 @@ class CapWinding {
   /// (radius r) L / (4 pi g^2), and L min(1 / g^2, 2 r / g^3) / (4 pi) for a cluster of whole
   /// boundary loops (a closed cycle: the integral of dl times the kernel at the centre vanishes).
   /// Infinite when the segment passes within 1e-5 cells of the boundary.
-  double gradient_bound(double x, double y, double za, double zb) const { return derivative_bounds(x, y, za, zb).first; }
+  double gradient_bound(double x, double y, double za, double zb) const {
+    return derivative_bounds(x, y, za, zb).first;
+  }
 
   /// (G, H): the gradient bound above and an upper bound of |d^2 w_S / dz^2| on the segment, by the
   /// same tree: the kernel's derivative has norm <= 2 / r^3 (the second derivative of 1 / r), so
@@ -599,7 +613,8 @@ class CapWinding {
       if (n.right == 0) {
         for (std::size_t e = n.begin; e < n.end; ++e) {
           const Edge& ed = edges_[e];
-          const double d = std::sqrt(segment_column_distance2(ed.u, ed.v, x, y, za, zb)) * (1.0 - 1e-6) - 1e-9;
+          const double d =
+              std::sqrt(segment_column_distance2(ed.u, ed.v, x, y, za, zb)) * (1.0 - 1e-6) - 1e-9;
           if (!(d > 1e-5)) return {inf, inf};
           g += ed.weight * std::min(ed.length / (d * d), std::numbers::pi / d);
           h += 2.0 * ed.weight * std::min(ed.length / (d * d * d), 2.0 / (d * d));
@@ -630,7 +645,8 @@ class CapWinding {
 
   // Edges of each component contiguous (as the caps); the tree is over components first (every
   // such node is a closed cycle), then over the edges of one component.
-  void build_edge_tree(const std::vector<std::pair<Vector3, Vector3>>& edges, const std::vector<Index>& mult) {
+  void build_edge_tree(const std::vector<std::pair<Vector3, Vector3>>& edges,
+                       const std::vector<Index>& mult) {
     edges_.clear();
     for (std::size_t e = 0; e < edges.size(); ++e) {
       const auto& [u, v] = edges[e];
@@ -662,7 +678,8 @@ class CapWinding {
     const Vector3 c = 0.5 * (lo + hi);
     double r = 0.0;
     for (const auto& [b, e] : ranges)
-      for (std::size_t i = b; i < e; ++i) r = std::max({r, (edges_[i].u - c).norm(), (edges_[i].v - c).norm()});
+      for (std::size_t i = b; i < e; ++i)
+        r = std::max({r, (edges_[i].u - c).norm(), (edges_[i].v - c).norm()});
     EdgeNode n{};
     n.centre = c;
     n.radius = r * (1.0 + 1e-12) + 1e-12;
@@ -686,14 +703,16 @@ class CapWinding {
     int axis = 0;
     (hi - lo).maxCoeff(&axis);
     const std::size_t mid = b + (e - b) / 2;
-    std::nth_element(comps.begin() + static_cast<std::ptrdiff_t>(b), comps.begin() + static_cast<std::ptrdiff_t>(mid),
+    std::nth_element(comps.begin() + static_cast<std::ptrdiff_t>(b),
+                     comps.begin() + static_cast<std::ptrdiff_t>(mid),
                      comps.begin() + static_cast<std::ptrdiff_t>(e),
                      [&](std::size_t x, std::size_t y) { return apex_[x][axis] < apex_[y][axis]; });
     node.left = build_components(comps, b, mid, depth + 1);
     node.right = build_components(comps, mid, e, depth + 1);
     const EdgeNode &l = nodes_[node.left], &r = nodes_[node.right];
     node.lr = l.lr + r.lr;
-    node.cover = std::max({node.radius, (l.centre - node.centre).norm() + l.cover, (r.centre - node.centre).norm() + r.cover}) *
+    node.cover = std::max({node.radius, (l.centre - node.centre).norm() + l.cover,
+                           (r.centre - node.centre).norm() + r.cover}) *
                  (1.0 + 1e-12);
     nodes_[id] = node;
     return id;
@@ -717,10 +736,10 @@ class CapWinding {
       int axis = 0;
       (hi - lo).maxCoeff(&axis);
       const std::size_t mid = b + (e - b) / 2;
-      std::nth_element(edges_.begin() + static_cast<std::ptrdiff_t>(b), edges_.begin() + static_cast<std::ptrdiff_t>(mid),
-                       edges_.begin() + static_cast<std::ptrdiff_t>(e), [axis](const Edge& x, const Edge& y) {
-                         return x.u[axis] + x.v[axis] < y.u[axis] + y.v[axis];
-                       });
+      std::nth_element(
+          edges_.begin() + static_cast<std::ptrdiff_t>(b), edges_.begin() + static_cast<std::ptrdiff_t>(mid),
+          edges_.begin() + static_cast<std::ptrdiff_t>(e),
+          [axis](const Edge& x, const Edge& y) { return x.u[axis] + x.v[axis] < y.u[axis] + y.v[axis]; });
       node.left = build_edges(b, mid, depth + 1, false);
       node.right = build_edges(mid, e, depth + 1, false);
     }
@@ -736,12 +755,12 @@ class CapWinding {
   std::vector<double> vector_norm_;
   double total_area_ = 0.0;
   bool edges_match_ = false;  // triangle t of caps_ closes edge t (fused value and gradient)
-  bool apex_shared_ = true;  // every cap triangle (a, b, c) of component q has a == apex_[q]
+  bool apex_shared_ = true;   // every cap triangle (a, b, c) of component q has a == apex_[q]
   std::vector<double> soa_bx_, soa_by_, soa_bz_, soa_cx_, soa_cy_, soa_cz_;  // cap triangles' b, c
   std::vector<Index> soa_weight_;
   std::vector<std::array<double, 4>> plane_;  // per cap triangle: unit normal, offset
-  mutable std::vector<double> num_, den_;            // scratch of the grouped sums
-  mutable std::vector<Index> wt_;                    // (and the weights)
+  mutable std::vector<double> num_, den_;     // scratch of the grouped sums
+  mutable std::vector<Index> wt_;             // (and the weights)
   void reserve_scratch(std::size_t n) const {
     if (num_.size() < n) {
       num_.resize(n);
@@ -815,7 +834,8 @@ class CapWinding {
   std::size_t copy_cap_weights(std::size_t q, std::size_t off) const {
     const std::size_t t0 = offset_[q], t1 = offset_[q + 1];
     reserve_scratch(off + t1 - t0);
-    std::copy(soa_weight_.begin() + static_cast<std::ptrdiff_t>(t0), soa_weight_.begin() + static_cast<std::ptrdiff_t>(t1),
+    std::copy(soa_weight_.begin() + static_cast<std::ptrdiff_t>(t0),
+              soa_weight_.begin() + static_cast<std::ptrdiff_t>(t1),
               wt_.begin() + static_cast<std::ptrdiff_t>(off));
     return t1 - t0;
   }
@@ -841,7 +861,8 @@ class CapWinding {
       c.nm.store(num_.data() + off + i);
       c.dn.store(den_.data() + off + i);
       // Edge c -> b: a = C, b = B, so b x a = k.
-      if constexpr (WithField) field->add(c.k, c.lbc, c.bc, T::load(e_w_.data() + t) * (c.lb + c.lc), min(c.lb, c.lc));
+      if constexpr (WithField)
+        field->add(c.k, c.lbc, c.bc, T::load(e_w_.data() + t) * (c.lb + c.lc), min(c.lb, c.lc));
     }
     return i;
   }
@@ -863,7 +884,8 @@ class CapWinding {
   // Biot-Savart terms of the boundary edges from the e-th to e1 at p into `field`, T::width at a
   // time while they last; returns the first edge left.
   template <class T>
-  std::size_t edge_terms(std::size_t e, std::size_t e1, const Vector3& p, winding_kernels::EdgeFieldSum<T>& field) const {
+  std::size_t edge_terms(std::size_t e, std::size_t e1, const Vector3& p,
+                         winding_kernels::EdgeFieldSum<T>& field) const {
     using V = winding_kernels::Vec3<T>;
     const V P = V::splat(p);
     for (; e + T::width <= e1; e += T::width) {
@@ -894,7 +916,8 @@ class CapWinding {
   // A finished edge-field sum added to g (over 4 pi), and its rounding bound to `rounding`: |t|_1
   // >= |t|, times the conditioning of the denominator, a generous 1e-13. False when a term was
   // degenerate (a NaN lane, 0 / 0, fails the finiteness test).
-  static bool add_field(const winding_kernels::EdgeFieldSum<winding_kernels::Lane1>& f, Vector3& g, double& rounding) {
+  static bool add_field(const winding_kernels::EdgeFieldSum<winding_kernels::Lane1>& f, Vector3& g,
+                        double& rounding) {
     const Vector3 s(f.g.x.v, f.g.y.v, f.g.z.v);
     if (!(f.worst.v > 0.0) || !std::isfinite(s.x() + s.y() + s.z())) return false;
     g += s / (4.0 * std::numbers::pi);
@@ -924,13 +947,13 @@ class ColumnWinding {
  public:
   explicit ColumnWinding(const CapWinding& caps) : caps_(caps) {}
 
-  std::int64_t evaluations = 0;       ///< voxel centres whose w_S was evaluated (anchors, special)
-  std::int64_t reference_calls = 0;   ///< of which by the reference per-voxel procedure
-  std::int64_t gradient_bounds = 0;   ///< gradient_bound calls
+  std::int64_t evaluations = 0;      ///< voxel centres whose w_S was evaluated (anchors, special)
+  std::int64_t reference_calls = 0;  ///< of which by the reference per-voxel procedure
+  std::int64_t gradient_bounds = 0;  ///< gradient_bound calls
 
   /// `decided` (optional): centres already labelled by the caller (nonzero entries), skipped.
-  void solve(Index i, Index j, Index k0, Index k1, const Index* J, const Index* js, const std::uint8_t* special,
-             std::uint8_t* label, const std::uint8_t* decided = nullptr) {
+  void solve(Index i, Index j, Index k0, Index k1, const Index* J, const Index* js,
+             const std::uint8_t* special, std::uint8_t* label, const std::uint8_t* decided = nullptr) {
     const Index n = k1 - k0;
     if (n <= 0) return;
     value_.assign(static_cast<std::size_t>(n), 0.0);
@@ -1050,7 +1073,8 @@ class ColumnWinding {
     if (b - a <= 1) return;
     ++gradient_bounds;
     const auto [G, H] = caps_.derivative_bounds(x_, y_, a + 0.5, b + 0.5);
-    const double va = value_[at(a)], vb = value_[at(b)], ea = error_[at(a)] + slack, eb = error_[at(b)] + slack;
+    const double va = value_[at(a)], vb = value_[at(b)], ea = error_[at(a)] + slack,
+                 eb = error_[at(b)] + slack;
     const Index ja = js_[a], jb = js_[b];
     // Second order: psi = w - js lies within H (k - a)(b - k) / 2 of its chord between a and b.
     const double pa = va - double(ja), pb = vb - double(jb), slope = (pb - pa) / double(b - a);
@@ -1154,8 +1178,8 @@ class BoxWinding {
   /// Voxel (i, j0 + jj, k) of the slab is entry (jj * nx + i) * nz + k of J (crossings of S and
   /// the caps at or below the centre), special (excluded: cap crossing within tolerance), state
   /// (1: to decide; set to 2 with label[] written when decided; other values untouched).
-  void solve(Index nx, Index nz, Index j0, Index rows, Index side, const Index* J, const std::uint8_t* special,
-             std::uint8_t* state, std::uint8_t* label) {
+  void solve(Index nx, Index nz, Index j0, Index rows, Index side, const Index* J,
+             const std::uint8_t* special, std::uint8_t* state, std::uint8_t* label) {
     nx_ = nx;
     nz_ = nz;
     j0_ = j0;
@@ -1216,7 +1240,8 @@ class BoxWinding {
     if (lo[0] > hi[0]) return true;
     const double cx = 0.5 * double(lo[0] + hi[0]) + 0.5, cy = 0.5 * double(lo[1] + hi[1]) + 0.5 + double(j0_),
                  cz = 0.5 * double(lo[2] + hi[2]) + 0.5;
-    const double ex = 0.5 * double(hi[0] - lo[0]), ey = 0.5 * double(hi[1] - lo[1]), ez = 0.5 * double(hi[2] - lo[2]);
+    const double ex = 0.5 * double(hi[0] - lo[0]), ey = 0.5 * double(hi[1] - lo[1]),
+                 ez = 0.5 * double(hi[2] - lo[2]);
     const double rho = std::sqrt(ex * ex + ey * ey + ez * ez);
     if (rho == 0.0) return false;  // one centre: the column solver's anchors do better
     const Vector3 c(cx, cy, cz);
@@ -1235,7 +1260,8 @@ class BoxWinding {
     CapWinding::Estimate est{0.0, 0.0};
     Vector3 grad;
     double eg = 0.0;
-    if (!caps_.estimate_with_gradient(c, value_tolerance, gradient_tolerance, est, grad, eg) || !std::isfinite(eg))
+    if (!caps_.estimate_with_gradient(c, value_tolerance, gradient_tolerance, est, grad, eg) ||
+        !std::isfinite(eg))
       return false;
     bool all = true;
     for_open(lo, hi, [&](std::size_t v, const Vector3& p) {
