@@ -10,6 +10,7 @@
 #include "descry/amrg/attributed_mrg.hpp"
 #include "descry/amrg/hilaga_attributes.hpp"
 #include "descry/amrg/node_attribute.hpp"
+#include "descry/amrg/orientation_attribute.hpp"
 #include "descry/amrg/shape_index.hpp"
 #include "descry/amrg/tung_attributes.hpp"
 #include "descry/core/assert.hpp"

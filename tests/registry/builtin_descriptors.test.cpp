@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "support/meshes.hpp"
+#include "support/shapes.hpp"
 
 using namespace descry;
 
@@ -25,6 +26,52 @@ struct BareAmrg {
   double dissimilarity(const Value& a, const Value& b) const { return d.dissimilarity(a, b); }
 };
 static_assert(SerializableValue<AttributedMrg>);
+
+// The serialised bytes of a descriptor's value.
+std::string bytes(const AnyDescriptor& d, const AnyDescriptorValue& v) {
+  std::ostringstream os;
+  d.write(os, v);
+  return os.str();
+}
+// Every `--set` key of a Reeb-graph descriptor, one per line: the key, its default as typed, a
+// value other than the default, what the parameters show for it, and a value out of range.
+struct KeyCase {
+  std::string key, at_default, other, shown, bad;
+};
+std::vector<KeyCase> key_cases(const std::string& table) {
+  std::vector<KeyCase> out;
+  std::istringstream in(table);
+  KeyCase k;
+  while (in >> k.key >> k.at_default >> k.other >> k.shown >> k.bad) out.push_back(k);
+  return out;
+}
+const std::string amrg_keys = R"(
+hilaga 0.4 0.8 area:0.4 -0.1
+w 0.5 0.75 area:0.3 1.5
+volume 0.1 0.3 volume:0.3 1001
+cord_length 0.15 0 cord-length:0.000 x
+cord_angle_1 0.1 0.2 cord-angle-1:0.2 -1
+cord_angle_2 0.1 0.2 cord-angle-2:0.2 nan
+curvature 0.15 0.05 curvature:0.05 inf
+orientation 0 0.2 orientation:0.2 -0.2
+scored 0,1,2 2 S=2; 3
+same_end_status 1 0 topo=000 2
+same_neighbour_counts 0 1 topo=110 0.5
+same_end_node_counts 0 1 topo=101 -1
+max_group 5 1 groups=1 65
+diffusion 10 3 diffusion=3 1001
+)";
+const std::string srg_keys = R"(
+levels 32 20 K=20 0
+prune 1 0 prune=0 2
+min_branch_length 0.04 0.1 len=0.1 1
+min_branch_area 0.01 0 area=0; -0.01
+contract_chains 1 0 contract=0 3
+interior_extrema 1 0 extrema=0 0.5
+weight_area 1 2 w=2,1,1 -1
+weight_node_path 1 0.5 w=1,0.5,1 1e9
+weight_centroid_path 1 0 w=1,1,0 x
+)";
 }  // namespace builtin_test
 
 TEST_SUITE("registry") {
@@ -82,5 +129,95 @@ TEST_SUITE("registry") {
     const AnyDescriptor other = builtin_descriptors().create("amrg");
     other.write(shvr, other.extract(test::icosphere(2)));
     CHECK_THROWS_AS(d.read(shvr), IoError);
+  }
+
+  TEST_CASE(
+      "every aMRG and SRG --set key: a default value is the default, another shows, a bad one is refused") {
+    const DescriptorRegistry r = builtin_descriptors();
+    const EigenMesh a = test::humanoid(0.05), b = test::spider(0.05);
+    for (const auto& [name, keys] :
+         {std::pair{"amrg", &builtin_test::amrg_keys}, std::pair{"srg", &builtin_test::srg_keys}}) {
+      const AnyDescriptor base = r.create(name);
+      const auto va = base.extract(a), vb = base.extract(b);
+      const std::string base_bytes = builtin_test::bytes(base, va);
+      const double base_d = base.dissimilarity(va, vb);
+      for (const auto& k : builtin_test::key_cases(*keys)) {
+        INFO(name << " " << k.key);
+        // The default as typed: the same parameters (cache key), bytes and dissimilarity.
+        const AnyDescriptor same = r.create(name, {{k.key, k.at_default}});
+        CHECK(same.parameters() == base.parameters());
+        const auto sa = same.extract(a);
+        CHECK(builtin_test::bytes(same, sa) == base_bytes);
+        CHECK(same.dissimilarity(sa, same.extract(b)) == base_d);
+        // Another value reaches the descriptor (its parameters show it).
+        const AnyDescriptor other = r.create(name, {{k.key, k.other}});
+        INFO(other.parameters());
+        CHECK(other.parameters() != base.parameters());
+        CHECK(other.parameters().find(k.shown) != std::string::npos);
+        // A bad value names the descriptor and the key.
+        const std::string want = k.key + "='";
+        CHECK_THROWS_WITH_AS(r.create(name, {{k.key, k.bad}}), doctest::Contains(want.c_str()),
+                             InvalidArgument);
+        CHECK_THROWS_WITH_AS(r.create(name, {{k.key, k.bad}}), doctest::Contains(name), InvalidArgument);
+      }
+    }
+  }
+
+  TEST_CASE("aMRG settings: ranges in the messages, orientation changes values, all-zero weights refused") {
+    const DescriptorRegistry r = builtin_descriptors();
+    CHECK_THROWS_WITH_AS(r.create("amrg", {{"scored", "0,3"}}), doctest::Contains("resolutions in [0, 2]"),
+                         InvalidArgument);
+    CHECK_THROWS_WITH_AS(r.create("amrg", {{"resolution", "3"}, {"scored", "4"}}),
+                         doctest::Contains("resolutions in [0, 3]"), InvalidArgument);
+    CHECK_THROWS_WITH_AS(r.create("amrg", {{"scored", "1,1"}}), doctest::Contains("twice"), InvalidArgument);
+    CHECK_THROWS_AS(r.create("amrg", {{"scored", ""}}), InvalidArgument);
+    CHECK_THROWS_AS(r.create("amrg", {{"scored", "0,"}}), InvalidArgument);
+    CHECK(r.create("amrg", {{"scored", "all"}}).parameters() == r.create("amrg").parameters());
+    CHECK(r.create("amrg", {{"scored", "2,0"}}).parameters().find("S=0,2;") != std::string::npos);
+    CHECK_THROWS_WITH_AS(r.create("amrg", {{"orientation", "-1"}}), doctest::Contains("must be in [0, 1000]"),
+                         InvalidArgument);
+    CHECK_THROWS_WITH_AS(r.create("amrg", {{"w", "2"}}), doctest::Contains("must be in [0, 1]"),
+                         InvalidArgument);
+    CHECK_THROWS_WITH_AS(r.create("amrg", {{"hilaga", "0"},
+                                           {"volume", "0"},
+                                           {"cord_length", "0"},
+                                           {"cord_angle_1", "0"},
+                                           {"cord_angle_2", "0"},
+                                           {"curvature", "0"}}),
+                         doctest::Contains("must not all be 0"), InvalidArgument);
+    // The orientation histogram is stored only when weighted, and then counts.
+    const AnyDescriptor base = r.create("amrg"), with = r.create("amrg", {{"orientation", "0.2"}});
+    const EigenMesh a = test::humanoid(0.05), b = test::spider(0.05);
+    const auto wa = with.extract(a), wb = with.extract(b);
+    CHECK(builtin_test::bytes(with, wa).size() > builtin_test::bytes(base, base.extract(a)).size());
+    CHECK(with.dissimilarity(wa, wb) != base.dissimilarity(base.extract(a), base.extract(b)));
+    std::stringstream ss;
+    with.write(ss, wa);
+    CHECK(with.dissimilarity(with.read(ss), wb) == with.dissimilarity(wa, wb));
+  }
+
+  TEST_CASE("SRG settings: thresholds in [0, 1), feature weights scale the endpoint distance") {
+    const DescriptorRegistry r = builtin_descriptors();
+    CHECK_THROWS_WITH_AS(r.create("srg", {{"min_branch_area", "1"}}), doctest::Contains("must be in [0, 1)"),
+                         InvalidArgument);
+    CHECK_THROWS_WITH_AS(
+        r.create("srg", {{"weight_area", "0"}, {"weight_node_path", "0"}, {"weight_centroid_path", "0"}}),
+        doctest::Contains("must not all be 0"), InvalidArgument);
+    const EigenMesh a = test::humanoid(0.05), b = test::spider(0.05);
+    for (const char* matching : {"assignment", "all-pairs"}) {
+      INFO(matching);
+      const AnyDescriptor base = r.create("srg", {{"matching", matching}});
+      const AnyDescriptor twice = r.create("srg", {{"matching", matching},
+                                                   {"weight_area", "2"},
+                                                   {"weight_node_path", "2"},
+                                                   {"weight_centroid_path", "2"}});
+      const AnyDescriptor area = r.create("srg", {{"matching", matching}, {"weight_area", "3"}});
+      const auto va = base.extract(a), vb = base.extract(b);
+      const double d = base.dissimilarity(va, vb);
+      CHECK(d > 0);
+      CHECK(twice.dissimilarity(va, vb) == 2 * d);  // ||2 x|| = 2 ||x||, exactly
+      CHECK(area.dissimilarity(va, vb) != d);
+      CHECK(builtin_test::bytes(area, va) == builtin_test::bytes(base, va));  // weights act in the matcher
+    }
   }
 }

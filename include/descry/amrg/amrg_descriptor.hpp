@@ -136,7 +136,8 @@ class BasicAmrgDescriptor {
     return v;
   }
 
-  /// Every parameter value, e.g. "R=2;c=0.005;norm=0;w=area:0.2,...;S=all;topo=100".
+  /// Every parameter value, e.g. "R=2;c=0.005;norm=0;w=area:0.2,...;S=all;topo=100" (";groups=N"
+  /// follows for a max_group other than the default).
   std::string parameters() const {
     std::ostringstream s;
     s << "R=" << opts_.resolution << ";c=" << opts_.mu.c
@@ -148,6 +149,7 @@ class BasicAmrgDescriptor {
       s << (i ? "," : "") << opts_.matching.resolutions[i];
     const auto& t = opts_.matching.topology;
     s << ";topo=" << t.same_end_status << t.same_neighbour_counts << t.same_end_node_counts;
+    if (opts_.matching.max_group != AmrgMatchOptions{}.max_group) s << ";groups=" << opts_.matching.max_group;
     if constexpr (!std::same_as<Morse, IntegralGeodesic<DijkstraGeodesics>>) s << ";f=" << morse_tag(morse_);
     if constexpr (!std::same_as<Matcher, TungMatcher>) s << ";matcher=" << matcher_.tag();
     if constexpr (!std::same_as<Cuts, UniformCuts>) s << ";cuts=" << cuts_.tag();

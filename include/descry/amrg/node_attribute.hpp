@@ -25,8 +25,8 @@
 /// **The context** (`MrgContext`) holds what most attributes need, computed once per mesh: the
 /// clipped pieces of every finest-resolution node (a coarse node's region is the union of its
 /// finest descendants' pieces, which tile it exactly), per-vertex curvature, the surface
-/// centroid and principal axes, and a length scale. A user attribute needing more keeps it in
-/// its own members.
+/// centroid, principal axes with their variances and third moments, and a length scale. A user attribute
+/// needing more keeps it in its own members.
 ///
 /// **Erasure.** `AttributeSet` stores any mix of NodeAttribute models with their weights behind
 /// std::function, so an aMRG value, its serialisation and the matcher need no template
@@ -133,6 +133,16 @@ class MrgContext {
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
     axes_ = es.eigenvectors().rowwise().reverse();  // columns: largest variance first
+    variances_ = es.eigenvalues().reverse().cwiseMax(0.0) / A;
+    // Third moments along the axes (same corner lumping), for sign conventions of the frame.
+    for (Index f = 0; f < num_faces(mesh); ++f) {
+      const auto t = face(mesh, f);
+      const Scalar a = 0.5 * (P_[t[1]] - P_[t[0]]).cross(P_[t[2]] - P_[t[0]]).norm();
+      for (int k = 0; k < 3; ++k) {
+        const Vector3 x = axes_.transpose() * (P_[t[k]] - centroid_);
+        third_moments_ += (a / (3.0 * A)) * x.cwiseProduct(x).cwiseProduct(x);
+      }
+    }
     radius_ = 0;
     for (const auto& p : P_) radius_ = std::max(radius_, (p - centroid_).norm());
     curv_ = vertex_curvatures(mesh, opts.curvature);
@@ -161,6 +171,12 @@ class MrgContext {
   const Vector3& centroid() const { return centroid_; }
   /// Principal axes of the surface (columns, decreasing variance), a global PCA frame.
   const Eigen::Matrix3d& principal_axes() const { return axes_; }
+  /// Area-weighted variances of the surface along the principal axes, m^2 (decreasing; the
+  /// covariance's eigenvalues divided by the area).
+  const Vector3& principal_variances() const { return variances_; }
+  /// Area-weighted mean of the cubed coordinate along each principal axis (as returned by
+  /// principal_axes(), before any sign convention), m^3; its sign tells which way an axis is skewed.
+  const Vector3& principal_third_moments() const { return third_moments_; }
   /// Largest distance of a vertex from the centroid, m (the length scale of cord histograms).
   Scalar radius() const { return radius_; }
   /// Total surface area, m^2.
@@ -184,6 +200,7 @@ class MrgContext {
   std::vector<std::vector<std::vector<Index>>> descendants_;
   Vector3 centroid_ = Vector3::Zero();
   Eigen::Matrix3d axes_ = Eigen::Matrix3d::Identity();
+  Vector3 variances_ = Vector3::Zero(), third_moments_ = Vector3::Zero();
   Scalar radius_ = 0, area_ = 0;
   VertexCurvatures curv_;
 };

@@ -21,9 +21,17 @@
 ///   10 diffusion passes by default), one sample per piece (the mean of its face's three vertex
 ///   indices) weighted by the piece area.
 ///
+/// - `OrientationHistogram` (128 bins, amrg/orientation_attribute.hpp): the Hough histogram of
+///   the triangle planes in the global principal-axes frame; in the set only when its weight is
+///   positive (default 0).
+///
 /// Histograms hold area-weighted counts (mass = region area) and compare with
 /// histogram_similarity(): min(mass) * (1 - EMD of the normalised histograms), the 1D earth
 /// mover's distance on ordered bins, normalised to [0, 1].
+///
+/// Of Tung and Schmitt's node attributes descry thus implements Hilaga's area and mu-length
+/// (hilaga_attributes.hpp), volume, cord length, the two cord angles, curvature and orientation;
+/// it does not implement their texture (colour) histograms, which need per-vertex colour.
 
 #include <algorithm>
 #include <cmath>
@@ -34,6 +42,7 @@
 
 #include "descry/amrg/hilaga_attributes.hpp"
 #include "descry/amrg/node_attribute.hpp"
+#include "descry/amrg/orientation_attribute.hpp"
 
 namespace descry {
 
@@ -160,11 +169,15 @@ struct AmrgWeights {
   double cord_angle_1 = 0.1;
   double cord_angle_2 = 0.1;
   double curvature = 0.15;
+  /// Tung and Schmitt's orientation histogram; 0 (the default) leaves it out of the set, so it is
+  /// neither computed nor stored and the seven attributes above keep their indices.
+  double orientation = 0;
 };
 
 /// Tung and Schmitt's attribute set: a, l, volume, cord length, cord angles to the first two
-/// principal axes, shape-index histogram, 16 bins each. \throws InvalidArgument for a weight < 0
-/// or w outside [0, 1].
+/// principal axes, shape-index histogram, 16 bins each, then the 128-bin orientation histogram
+/// when its weight is positive. \throws InvalidArgument for a weight < 0 or not finite, w outside
+/// [0, 1], or all weights 0 (every node similarity would be 0).
 inline AttributeSet tung_attributes(const AmrgWeights& wt = {}) {
   if (!(wt.w >= 0 && wt.w <= 1)) throw InvalidArgument("tung_attributes: w must lie in [0, 1]");
   AttributeSet s;
@@ -175,6 +188,10 @@ inline AttributeSet tung_attributes(const AmrgWeights& wt = {}) {
   s.add(CordAngleHistogram{.axis = 0}, wt.cord_angle_1);
   s.add(CordAngleHistogram{.axis = 1}, wt.cord_angle_2);
   s.add(CurvatureHistogram{}, wt.curvature);
+  if (wt.orientation != 0) s.add(OrientationHistogram{}, wt.orientation);  // a negative one is refused
+  double total = 0;  // add() refused negative and non-finite weights
+  for (const auto& e : s.entries()) total += e.weight;
+  if (!(total > 0)) throw InvalidArgument("tung_attributes: at least one attribute weight must be positive");
   return s;
 }
 

@@ -44,11 +44,11 @@ inline void check_settings(const std::string& descriptor, const DescriptorSettin
     }
 }
 
-/// The allowed values of a numeric setting: [lo, hi] (lo excluded when `lo_open`), integers only
-/// when `integer`. The default allows any finite number.
+/// The allowed values of a numeric setting: [lo, hi] (lo excluded when `lo_open`, hi when
+/// `hi_open`), integers only when `integer`. The default allows any finite number.
 struct SettingRange {
   double lo = -std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::max();
-  bool lo_open = false, integer = false;
+  bool lo_open = false, integer = false, hi_open = false;
 };
 
 /// The setting `key` of `s` as a finite number in `range` (`fallback` if absent).
@@ -69,13 +69,19 @@ inline double setting_number(const std::string& descriptor, const DescriptorSett
   }
   if (!std::isfinite(v)) throw InvalidArgument(what + " is not a finite number");
   if (range.integer && v != std::floor(v)) throw InvalidArgument(what + " is not an integer");
-  if ((range.lo_open ? !(v > range.lo) : !(v >= range.lo)) || !(v <= range.hi)) {
+  if ((range.lo_open ? !(v > range.lo) : !(v >= range.lo)) ||
+      (range.hi_open ? !(v < range.hi) : !(v <= range.hi))) {
     const bool lo = range.lo > -std::numeric_limits<double>::max(),
                hi = range.hi < std::numeric_limits<double>::max();
-    const std::string want = lo && hi
-                                 ? "in [" + format_number(range.lo) + ", " + format_number(range.hi) + "]"
-                             : lo ? std::string(range.lo_open ? "> " : ">= ") + format_number(range.lo)
-                                  : "<= " + format_number(range.hi);
+    std::string want;
+    if (lo && hi) {
+      want = range.lo_open ? "in (" : "in [";
+      want += format_number(range.lo) + ", " + format_number(range.hi) + (range.hi_open ? ")" : "]");
+    } else if (lo) {
+      want = std::string(range.lo_open ? "> " : ">= ") + format_number(range.lo);
+    } else {
+      want = std::string(range.hi_open ? "< " : "<= ") + format_number(range.hi);
+    }
     throw InvalidArgument(what + " is out of range (must be " + want + ")");
   }
   return v;

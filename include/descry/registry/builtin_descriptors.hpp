@@ -6,8 +6,11 @@
 /// descriptor descry ships, each with its `--set` keys: "extent", "amrg", "shvr", "sph", "mds",
 /// "srg". This header is the top layer: it includes every descriptor.
 
+#include <algorithm>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "descry/amrg/amrg_descriptor.hpp"
 #include "descry/descriptor/any_descriptor.hpp"
@@ -27,6 +30,86 @@ static_assert(Descriptor<ExtentDescriptor> && Descriptor<AmrgDescriptor> &&
               Descriptor<BasicSrgDescriptor<AllPairsSum>>);
 
 namespace detail {
+
+/// The aMRG's `--set` keys beyond resolution, c and threads (see apply_amrg_settings).
+inline std::set<std::string> amrg_setting_names() {
+  return {"hilaga",
+          "w",
+          "volume",
+          "cord_length",
+          "cord_angle_1",
+          "cord_angle_2",
+          "curvature",
+          "orientation",
+          "scored",
+          "same_end_status",
+          "same_neighbour_counts",
+          "same_end_node_counts",
+          "max_group",
+          "diffusion"};
+}
+
+/// `scored=0,1,2` (or `all`): the resolutions summed into SIM, each an integer in [0, R], no
+/// repeats; the full list 0..R is stored as "all" (empty), so it keys caches like the default.
+inline std::vector<Index> parse_amrg_scored(const std::string& text, Index R) {
+  const std::string what = "descriptor 'amrg': setting scored='" + text + "'";
+  std::string range = "[0, ";
+  range += std::to_string(R) + "]";
+  if (text == "all") return {};
+  std::vector<Index> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    const bool digits = !item.empty() && item.size() < 4 &&
+                        std::all_of(item.begin(), item.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!digits || std::stoi(item) > R)
+      throw InvalidArgument(what + " must be all or a comma-separated list of resolutions in " + range);
+    const Index r = std::stoi(item);
+    if (std::find(out.begin(), out.end(), r) != out.end())
+      throw InvalidArgument(what + " lists resolution " + item + " twice");
+    out.push_back(r);
+    start = end + 1;
+  }
+  std::sort(out.begin(), out.end());
+  if (static_cast<Index>(out.size()) == R + 1) out.clear();  // 0..R: the default, "all"
+  return out;
+}
+
+/// The aMRG's attribute weights (each in [0, 1000], w in [0, 1]; not all 0), scored resolutions,
+/// topology checks (0|1), Hilaga's max_group ([0, 64], < 2 disables groups) and the curvature
+/// diffusion passes ([0, 1000]) from `s` into `o`; o.resolution must be set. Absent keys keep
+/// o's values. \throws InvalidArgument naming the descriptor, the key and the allowed values.
+inline void apply_amrg_settings(const DescriptorSettings& s, AmrgOptions& o) {
+  AmrgWeights& w = o.weights;
+  const SettingRange weight{.lo = 0, .hi = 1000};
+  for (auto [key, field] :
+       {std::pair{"hilaga", &w.hilaga}, std::pair{"volume", &w.volume},
+        std::pair{"cord_length", &w.cord_length}, std::pair{"cord_angle_1", &w.cord_angle_1},
+        std::pair{"cord_angle_2", &w.cord_angle_2}, std::pair{"curvature", &w.curvature},
+        std::pair{"orientation", &w.orientation}})
+    *field = setting_number("amrg", s, key, *field, weight);
+  w.w = setting_number("amrg", s, "w", w.w, {.lo = 0, .hi = 1});
+  if (!(w.hilaga + w.volume + w.cord_length + w.cord_angle_1 + w.cord_angle_2 + w.curvature + w.orientation >
+        0))
+    throw InvalidArgument(
+        "descriptor 'amrg': the attribute weights hilaga, volume, cord_length, cord_angle_1, cord_angle_2, "
+        "curvature and orientation must not all be 0");
+  TopologyConsistency& t = o.matching.topology;
+  const SettingRange flag{.lo = 0, .hi = 1, .integer = true};
+  for (auto [key, field] : {std::pair{"same_end_status", &t.same_end_status},
+                            std::pair{"same_neighbour_counts", &t.same_neighbour_counts},
+                            std::pair{"same_end_node_counts", &t.same_end_node_counts}})
+    *field = setting_number("amrg", s, key, *field ? 1 : 0, flag) != 0;
+  o.matching.max_group =
+      static_cast<Index>(setting_number("amrg", s, "max_group", static_cast<double>(o.matching.max_group),
+                                        {.lo = 0, .hi = 64, .integer = true}));
+  o.context.curvature.diffusion_passes = static_cast<Index>(
+      setting_number("amrg", s, "diffusion", static_cast<double>(o.context.curvature.diffusion_passes),
+                     {.lo = 0, .hi = 1000, .integer = true}));
+  if (auto it = s.find("scored"); it != s.end())
+    o.matching.resolutions = parse_amrg_scored(it->second, o.resolution);
+}
 
 /// The registry's "mds" factory. \throws InvalidArgument for a bad or unknown setting.
 inline AnyDescriptor make_mds_descriptor(const DescriptorSettings& s) {
@@ -72,11 +155,31 @@ inline AnyDescriptor make_mds_descriptor(const DescriptorSettings& s) {
 
 /// The registry's "srg" factory. \throws InvalidArgument for a bad or unknown setting.
 inline AnyDescriptor make_srg_descriptor(const DescriptorSettings& s) {
-  check_settings("srg", s, {"levels", "prune", "matching", "dummy", "mean", "endpoint_area"});
+  check_settings("srg", s,
+                 {"levels", "prune", "matching", "dummy", "mean", "endpoint_area", "min_branch_length",
+                  "min_branch_area", "contract_chains", "interior_extrema", "weight_area", "weight_node_path",
+                  "weight_centroid_path"});
   SpectralReebGraphOptions o;
   o.levels = static_cast<Index>(
       setting_number("srg", s, "levels", o.levels, {.lo = 1, .hi = 100000, .integer = true}));
   o.prune = setting_number("srg", s, "prune", 1, {.lo = 0, .hi = 1, .integer = true}) != 0;
+  const SettingRange fraction{.lo = 0, .hi = 1, .hi_open = true}, flag{.lo = 0, .hi = 1, .integer = true};
+  o.pruning.min_branch_length =
+      setting_number("srg", s, "min_branch_length", o.pruning.min_branch_length, fraction);
+  o.pruning.min_branch_area =
+      setting_number("srg", s, "min_branch_area", o.pruning.min_branch_area, fraction);
+  o.pruning.contract_chains =
+      setting_number("srg", s, "contract_chains", o.pruning.contract_chains ? 1 : 0, flag) != 0;
+  o.interior_extrema = setting_number("srg", s, "interior_extrema", o.interior_extrema ? 1 : 0, flag) != 0;
+  detail::EndpointWeights weights = {1, 1, 1};
+  const SettingRange weight{.lo = 0, .hi = 1000};
+  weights[0] = setting_number("srg", s, "weight_area", 1, weight);
+  weights[1] = setting_number("srg", s, "weight_node_path", 1, weight);
+  weights[2] = setting_number("srg", s, "weight_centroid_path", 1, weight);
+  if (!(weights[0] + weights[1] + weights[2] > 0))
+    throw InvalidArgument(
+        "descriptor 'srg': the feature weights weight_area, weight_node_path and weight_centroid_path must "
+        "not all be 0");
   if (auto it = s.find("endpoint_area"); it != s.end()) {
     if (it->second == "branch")
       o.endpoint_area = EndpointAreaReading::branch;
@@ -91,11 +194,11 @@ inline AnyDescriptor make_srg_descriptor(const DescriptorSettings& s) {
   const bool mean = setting_number("srg", s, "mean", 0, {.lo = 0, .hi = 1, .integer = true}) != 0;
   if (matching == "assignment") {
     if (s.count("mean")) throw InvalidArgument("srg: setting mean applies to matching=all-pairs only");
-    return AnyDescriptor(SrgDescriptor(o, AssignmentMatching{dummy}));
+    return AnyDescriptor(SrgDescriptor(o, AssignmentMatching{dummy, weights}));
   }
   if (matching == "all-pairs") {
     if (s.count("dummy")) throw InvalidArgument("srg: setting dummy applies to matching=assignment only");
-    return AnyDescriptor(BasicSrgDescriptor<AllPairsSum>(o, AllPairsSum{mean}));
+    return AnyDescriptor(BasicSrgDescriptor<AllPairsSum>(o, AllPairsSum{mean, weights}));
   }
   throw InvalidArgument("srg: matching='" + matching + "' (choose assignment or all-pairs)");
 }
@@ -117,18 +220,23 @@ inline DescriptorRegistry builtin_descriptors() {
   r.add(
       "amrg",
       [](const DescriptorSettings& s) {
-        check_settings("amrg", s, {"resolution", "c", "threads"});
+        std::set<std::string> keys = detail::amrg_setting_names();
+        keys.insert({"resolution", "c", "threads"});
+        check_settings("amrg", s, keys);
         AmrgOptions o;
         o.resolution = static_cast<Index>(
             setting_number("amrg", s, "resolution", 2, {.lo = 0, .hi = 12, .integer = true}));
         o.mu.c = setting_number("amrg", s, "c", o.mu.c, {.lo = 0, .hi = 1, .lo_open = true});
         o.mu.threads = static_cast<unsigned>(
             setting_number("amrg", s, "threads", 1, {.lo = 0, .hi = 1024, .integer = true}));
+        detail::apply_amrg_settings(s, o);
         return AnyDescriptor(AmrgDescriptor(o));
       },
       "augmented multi-resolution Reeb graph (Tung & Schmitt), 1 - SIM; settings resolution (R, default 2), "
-      "c, "
-      "threads");
+      "c, threads, attribute weights hilaga (0.4), w (a vs l, 0.5), volume (0.1), cord_length (0.15), "
+      "cord_angle_1 (0.1), cord_angle_2 (0.1), curvature (0.15), orientation (0: off), scored (all|0,1,..), "
+      "same_end_status (0|1, 1), same_neighbour_counts (0|1, 0), same_end_node_counts (0|1, 0), max_group "
+      "(5), diffusion (10)");
   r.add(
       "shvr",
       [](const DescriptorSettings& s) {
@@ -161,7 +269,9 @@ inline DescriptorRegistry builtin_descriptors() {
       "srg", detail::make_srg_descriptor,
       "spectral Reeb graph endpoint features (Mohamed & Ben Hamza); settings levels (K), prune (0|1), "
       "matching (assignment|all-pairs: eq. 6 as printed), dummy (0|1, unmatched endpoints cost ||w||), mean "
-      "(0|1), endpoint_area (branch|triangles)");
+      "(0|1), endpoint_area (branch|triangles), min_branch_length (0.04), min_branch_area (0.01), "
+      "contract_chains (0|1), interior_extrema (0|1), weight_area, weight_node_path, weight_centroid_path "
+      "(feature weights, 1 each)");
   return r;
 }
 

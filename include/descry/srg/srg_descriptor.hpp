@@ -159,7 +159,8 @@ class BasicSrgDescriptor {
   }
 
   /// Every parameter value, e.g. "K=32;prune=1;len=0.04;area=0.01;contract=1;matcher=assignment"
-  /// (";a_i=triangles" is appended only for the non-default endpoint area reading).
+  /// (";a_i=triangles" is appended only for the non-default endpoint area reading, ";extrema=0"
+  /// only without the interior extrema).
   std::string parameters() const {
     std::ostringstream s;
     s << "K=" << opts_.levels << ";prune=" << opts_.prune << ";len=" << opts_.pruning.min_branch_length
@@ -171,6 +172,7 @@ class BasicSrgDescriptor {
     else
       s << Matcher::name();
     if (opts_.endpoint_area != EndpointAreaReading::branch) s << ";a_i=" << to_string(opts_.endpoint_area);
+    if (!opts_.interior_extrema) s << ";extrema=0";
     if constexpr (!std::is_same_v<Morse, FiedlerMorse>) s << ";f=" << morse_tag(morse_);
     if constexpr (!std::is_same_v<Cuts, UniformCuts>) s << ";cuts=" << cuts_.tag();
     return s.str();
