@@ -137,4 +137,11 @@ if(DESCRY_BUILD_EXAMPLES AND Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile.py --cli $<TARGET_FILE:descry_cli>
                    ${descry_hostile_args})
   set_tests_properties(cli_hostile PROPERTIES COST 900 TIMEOUT 900)
+  # scripts/tune.py's protocol end to end on a tiny generated database (tests/cli/tune_protocol.py):
+  # search runs see only the training people, the chosen setting is the best training score.
+  if(NOT DESCRY_SANITIZE)
+    add_test(NAME tune_protocol COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_protocol.py
+                                        --cli $<TARGET_FILE:descry_cli>)
+    set_tests_properties(tune_protocol PROPERTIES TIMEOUT 600)
+  endif()
 endif()

@@ -552,6 +552,21 @@ def argument_cases(d):
        "--motions", "walk", "--csv", os.path.join(OUT, "roc.csv"), "--json")
     ok("roc", DB, "--descriptor", "shvr", "--dry-run")
     ok("roc", DB, "--descriptor", "shvr", "--windows", "0,2", "--dry-run", "--json")
+    # --people as indices and ranges (the database has 2 people), ground-truth sweeps, pair sets
+    for v in ["1-0", "0,,1", "0,0", "0-1,1", "2-3", "0-99999999999", "a-b", "0-", "-0", "1e-1", ",0", "0,"]:
+        refuse("roc", DB, "--descriptor", "extent", "--people", v)
+    for v in ["", "0", "1.5", "nan", "0.1,", "0.1,,0.2", "-0.1", "inf"]:
+        refuse("roc", DB, "--descriptor", "extent", "--gt-thresholds", v)
+    for v in ["", "0", "-1", "inf", "0.01,nan"]:
+        refuse("roc", DB, "--descriptor", "extent", "--gt-distances", v)
+    refuse("roc", DB, "--descriptor", "extent", "--pairs", "sideways")
+    refuse("roc", DB, "--descriptor", "extent", "--pairs", "cross", "--motions", "walk")
+    ok("roc", DB, "--descriptor", "extent", "--people", "1-1", "--gt-thresholds", "0.02,0.2,1",
+       "--gt-distances", "0.0001,0.05", "--windows", "0,1", "--json")
+    ok("roc", DB, "--descriptor", "extent", "--people", "0,1", "--pairs", "cross", "--gt-threshold", "0.9", "--json")
+    ok("roc", DB, "--descriptor", "extent", "--pairs", "all", "--gt-distances", "0.05", "--gt-threshold", "0.9",
+       "--exclude-window", "--window", "1")
+    ok("roc", DB, "--descriptor", "shvr", "--pairs", "all", "--gt-thresholds", "0.1,0.2", "--dry-run", "--json")
     # --- retrieve
     ok("retrieve", SH, "--descriptor", "extent", "--json")
     refuse("retrieve", SH, "--descriptor", "extent", "--matrix", os.path.join(d, "missing_dir", "d.npy"))

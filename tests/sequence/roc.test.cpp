@@ -112,6 +112,8 @@ TEST_SUITE("sequence") {
     acc.add(A, g, sel);
     acc.add(B, g, sel);
     CHECK(acc.pairs() == 6);
+    CHECK(acc.positives() == 4);  // 1, 2, 3, 5 similar; 9, 4 not
+    CHECK(RocAccumulator{}.positives() == 0);
     CHECK(acc.s_max() == 9);
     const RocCurve c = acc.curve();
     // Positives (1,2,3,5) and negatives (9,4): pos < neg pairs: 1,2,3 beat both; 5 beats 9 only -> 7/8.
@@ -123,5 +125,6 @@ TEST_SUITE("sequence") {
     RocAccumulator band;
     band.add(A, g, {.exclude_band = 1});
     CHECK(band.pairs() == 2);
+    CHECK(band.positives() == 0);  // (0, 2) and (2, 0): dissimilar
   }
 }

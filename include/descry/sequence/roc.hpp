@@ -232,6 +232,10 @@ class RocAccumulator {
   }
   double s_max() const { return s_max_; }
   std::size_t pairs() const { return scores_.size(); }
+  /// Ground-truth similar pairs added so far (pairs() - positives() are dissimilar); O(pairs).
+  std::int64_t positives() const {
+    return static_cast<std::int64_t>(std::count(labels_.begin(), labels_.end(), std::uint8_t{1}));
+  }
 
  private:
   std::vector<double> scores_;
