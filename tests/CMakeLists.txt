@@ -143,5 +143,9 @@ if(DESCRY_BUILD_EXAMPLES AND Python3_Interpreter_FOUND)
     add_test(NAME tune_protocol COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_protocol.py
                                         --cli $<TARGET_FILE:descry_cli>)
     set_tests_properties(tune_protocol PROPERTIES TIMEOUT 600)
+    # descry roc's --people lists, ground-truth sweeps and pair sets (tests/cli/roc_flags.py).
+    add_test(NAME cli_roc_flags COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/roc_flags.py
+                                        --cli $<TARGET_FILE:descry_cli>)
+    set_tests_properties(cli_roc_flags PROPERTIES TIMEOUT 300)
   endif()
 endif()
