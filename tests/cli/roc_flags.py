@@ -11,59 +11,48 @@ generated database (3 people x 2 motions x 6 frames):
 
     tests/cli/roc_flags.py --cli build/bin/descry
 """
-import argparse
 import json
 import subprocess
-import sys
-import tempfile
-import os
+
+from tiny_database import check as check_named, with_tiny_database
 
 
 def check(cond, msg):
-    if not cond:
-        sys.exit(f"roc_flags: FAILED: {msg}")
+    check_named("roc_flags", cond, msg)
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--cli", required=True)
-    a = ap.parse_args()
-    with tempfile.TemporaryDirectory() as tmp:
-        db = os.path.join(tmp, "db")
-        subprocess.run([a.cli, "synth", "database", "--people", "3", "--motions", "walk,sneak", "--frames", "6",
-                        "--vertices", "200", "--output", db, "--quiet"], check=True, stdout=subprocess.DEVNULL)
+def checks(cli, db, tmp):
+    def roc(*args):
+        p = subprocess.run([cli, "roc", db, "--descriptor", "extent", "--json", "--quiet", *args],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        check(p.returncode == 0, f"roc {' '.join(args)} failed: {p.stderr}")
+        return json.loads(p.stdout)
 
-        def roc(*args):
-            p = subprocess.run([a.cli, "roc", db, "--descriptor", "extent", "--json", "--quiet", *args],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-            check(p.returncode == 0, f"roc {' '.join(args)} failed: {p.stderr}")
-            return json.loads(p.stdout)
+    first2 = roc("--people", "2")
+    for spec in ("0-1", "0,1", "1,0"):
+        j = roc("--people", spec)
+        check(j["auc"] == first2["auc"] and j["pairs"] == first2["pairs"], f"--people {spec} differs from 2")
+        check(j["people"] == 2 and "people_chosen" in j, f"--people {spec}: people keys")
+    check("people_chosen" not in first2, "--people N printed people_chosen")
+    check(roc("--people", "1-2")["people_chosen"] == ["person_01", "person_02"], "--people 1-2 names")
 
-        first2 = roc("--people", "2")
-        for spec in ("0-1", "0,1", "1,0"):
-            j = roc("--people", spec)
-            check(j["auc"] == first2["auc"] and j["pairs"] == first2["pairs"], f"--people {spec} differs from 2")
-            check(j["people"] == 2 and "people_chosen" in j, f"--people {spec}: people keys")
-        check("people_chosen" not in first2, "--people N printed people_chosen")
-        check(roc("--people", "1-2")["people_chosen"] == ["person_01", "person_02"], "--people 1-2 names")
+    main_nu = roc("--windows", "0,1", "--gt-thresholds", "0.05,0.1")
+    main_m = roc("--windows", "0,1", "--gt-distance", "0.02", "--gt-distances", "0.02")
+    for j, k in ((main_nu, 1), (main_m, 0)):
+        for r in j["runs"]:
+            t = r["thresholds"][k]
+            check(t["auc"] == r["auc"] and t["positives"] == r["positives"] and t["negatives"] == r["negatives"],
+                  f"sweep level differs from the main ground truth at N_t = {r['window']}")
 
-        main_nu = roc("--windows", "0,1", "--gt-thresholds", "0.05,0.1")
-        main_m = roc("--windows", "0,1", "--gt-distance", "0.02", "--gt-distances", "0.02")
-        for j, k in ((main_nu, 1), (main_m, 0)):
-            for r in j["runs"]:
-                t = r["thresholds"][k]
-                check(t["auc"] == r["auc"] and t["positives"] == r["positives"] and t["negatives"] == r["negatives"],
-                      f"sweep level differs from the main ground truth at N_t = {r['window']}")
-
-        within = roc()
-        check(roc("--pairs", "within")["auc"] == within["auc"], "--pairs within differs from the default")
-        cross = roc("--pairs", "cross", "--gt-threshold", "0.9")
-        both = roc("--pairs", "all", "--gt-threshold", "0.9")
-        check(cross["pairs"] == 3 * 6 * 6, f"cross pairs {cross['pairs']}, expected 108")
-        check(both["pairs"] == within["pairs"] + cross["pairs"], "all != within + cross pairs")
-        check(cross["pair_set"] == "cross" and "pair_set" not in within, "pair_set key")
+    within = roc()
+    check(roc("--pairs", "within")["auc"] == within["auc"], "--pairs within differs from the default")
+    cross = roc("--pairs", "cross", "--gt-threshold", "0.9")
+    both = roc("--pairs", "all", "--gt-threshold", "0.9")
+    check(cross["pairs"] == 3 * 6 * 6, f"cross pairs {cross['pairs']}, expected 108")
+    check(both["pairs"] == within["pairs"] + cross["pairs"], "all != within + cross pairs")
+    check(cross["pair_set"] == "cross" and "pair_set" not in within, "pair_set key")
     print("roc_flags: OK")
 
 
 if __name__ == "__main__":
-    main()
+    with_tiny_database(3, "walk,sneak", 6, 200, checks)
