@@ -219,6 +219,7 @@ def write_md(path, r):
     d, c = h["default"]["score"], h["chosen"]["score"]
     p(f"| **mean** | {fmt(d)} | {fmt(c)} | {'n/a' if d is None or c is None else f'{c - d:+.4f}'} |")
     p("")
+    p(f"Parameters of the default: `{h['default']['parameters']}`; of the chosen: `{h['chosen']['parameters']}`.\n")
     with open(path, "w") as f:
         f.write("\n".join(lines))
 
@@ -256,6 +257,9 @@ def main():
     if set(train) & set(test):
         fail(f"--train and --test share people {sorted(set(train) & set(test))}")
     space = parse_space(a)
+    fixed = {kv.partition("=")[0] for kv in a.set or []}
+    if fixed & set(space):
+        fail(f"--set fixes {sorted(fixed & set(space))}, which the search space varies")
     if a.no_cache:
         a.cache = None
     elif not a.cache:
