@@ -25,6 +25,12 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/cli/commands.inc
 # The subcommands as a library: descry::cli::run(argc, argv, registry) (cli/run.hpp), so a user's
 # program can offer every subcommand over its own registered descriptors (examples/extend_*).
 add_library(descry_cli_lib STATIC cli/run.cpp cli/descriptors.cpp ${descry_cli_commands})
+# Compiled in batches of six sources (a unity build): every source parses Eigen, CLI11 and
+# nlohmann-json and instantiates the same templates, which on a 2-core machine costs more than
+# the parallelism of one source each gains. The sources stay apart (one subcommand each);
+# -DDESCRY_UNITY_CLI=OFF compiles each alone.
+option(DESCRY_UNITY_CLI "Compile the CLI's sources in batches (unity build)" ON)
+set_target_properties(descry_cli_lib PROPERTIES UNITY_BUILD ${DESCRY_UNITY_CLI} UNITY_BUILD_BATCH_SIZE 6)
 target_include_directories(descry_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/cli)
 target_link_libraries(descry_cli_lib PUBLIC descry::descry CLI11::CLI11 nlohmann_json::nlohmann_json
                       PRIVATE descry_dev_flags)

@@ -47,18 +47,10 @@ KNOWN = {
     ("tests/io/read_obj.test.cpp", "tests/io/read_off.test.cpp"): "the same properties checked per format",
     ("tests/io/read_off.test.cpp", "tests/io/read_ply.test.cpp"): "the same properties checked per format",
     ("tests/reeb/reeb_graph.test.cpp", "tests/reeb/reeb_graph.test.cpp"): "one hand-built graph per case",
-    ("tests/linalg/cotan_laplacian.test.cpp", "tests/linalg/sparse_ldlt.test.cpp"): "small hand-written matrices",
     ("tests/linalg/cotan_laplacian.test.cpp", "tests/mesh/cleanup.test.cpp"): "small hand-written meshes",
-    ("tests/linalg/sparse_ldlt.test.cpp", "tests/mesh/cleanup.test.cpp"): "small hand-written inputs",
     ("tests/voxel/voxel_grid.test.cpp", "tests/voxel/voxelize.test.cpp"): "grid set-up per test",
     # Not deliberate: copies to merge into tests/support or tests/fuzz/harness.hpp (next session).
-    ("tests/geodesic/heat_method.test.cpp", "tests/voxel/voxelize.test.cpp"): "copy: mesh helpers, to tests/support",
-    ("tests/geodesic/heat_method.test.cpp", "tests/histogram/support.hpp"): "copy: mesh helpers, to tests/support",
-    ("tests/histogram/support.hpp", "tests/voxel/voxelize.test.cpp"): "copy: mesh helpers, to tests/support",
-    ("tests/cli/cli_info.test.cpp", "tests/cli/cli_reeb.test.cpp"): "copy: CLI fixture, to tests/support/cli.hpp",
-    ("tests/linalg/sparse_ldlt.test.cpp", "tests/linalg/supernodal_cholesky.test.cpp"):
-        "copy: matrix fixture, to tests/support",
-    ("tests/fuzz/descriptors.cpp", "tests/fuzz/readers.cpp"): "copy: input-to-stream preamble, to harness.hpp",
+    ("tests/cli/cli_info.test.cpp", "tests/cli/cli_reeb.test.cpp"): "each test file declares the support helpers it uses (using-declarations only)",
     ("examples/extend_histogram/main.cpp", "examples/extend_mds/main.cpp"):
         "each example is one self-contained file a reader copies from, so each carries its own self-check",
     ("examples/cli/cmd_histogram.cpp", "examples/cli/cmd_roc.cpp"): "each subcommand's own option declarations",

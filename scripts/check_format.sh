@@ -2,9 +2,8 @@
 # ctest `format`: every C++ source descry keeps (include/, examples/, tests/, bench/) is formatted
 # as .clang-format says, checked with Debian's clang-format 14. Prints the files that are not and
 # fails; `scripts/check_format.sh --fix` rewrites them. Exit 77 (ctest: skipped) if clang-format-14
-# is missing. scripts/format_pending.txt lists the files not yet formatted (they were being edited
-# by several people at once when the check came in); a listed file must still be unformatted (so
-# the list only shrinks: format it, run the check, and drop its line).
+# is missing. A block that reads better unformatted (a table) is wrapped in
+# `// clang-format off` / `// clang-format on`, with a line saying why.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cf="${DESCRY_CLANG_FORMAT:-clang-format-14}"
@@ -15,30 +14,13 @@ if [ "${1:-}" = "--fix" ]; then
   "$cf" -i "${files[@]}"
   exit 0
 fi
-declare -A pending=()
-if [ -f scripts/format_pending.txt ]; then
-  while read -r f; do [ -n "$f" ] && [ "${f:0:1}" != "#" ] && pending["$f"]=1; done < scripts/format_pending.txt
-fi
-bad=() stale=() checked=0
-for f in "${files[@]}"; do
-  [ -f "$f" ] || continue
-  if "$cf" --dry-run --Werror "$f" >/dev/null 2>&1; then
-    [ -n "${pending[$f]:-}" ] && stale+=("$f")
-  else
-    [ -z "${pending[$f]:-}" ] && bad+=("$f")
-  fi
-  checked=$((checked + 1))
-done
-status=0
+# One clang-format run over every file (a process per file took ~30 s): it names each file that
+# differs in its "FILE:LINE:COL: error: code should be clang-formatted" lines.
+mapfile -t bad < <("$cf" --dry-run --Werror "${files[@]}" 2>&1 | sed -n 's/^\([^:]*\):[0-9]*:[0-9]*: error: code should be clang-formatted.*/\1/p' | sort -u)
+checked=${#files[@]}
 if [ ${#bad[@]} -gt 0 ]; then
   printf 'check_format: not formatted (run %s -i FILE):\n' "$cf"
   printf '  %s\n' "${bad[@]}"
-  status=1
+  exit 1
 fi
-if [ ${#stale[@]} -gt 0 ]; then
-  printf 'check_format: formatted now, remove from scripts/format_pending.txt:\n'
-  printf '  %s\n' "${stale[@]}"
-  status=1
-fi
-[ $status -eq 0 ] && echo "check_format: $checked files checked, ${#pending[@]} still pending"
-exit $status
+echo "check_format: $checked files checked, all formatted"

@@ -17,8 +17,6 @@ import sys
 LIMIT = 120
 # "header:function" -> why it is still one function. Each is to be split into named stages.
 KNOWN = {
-    "io/read_ply.hpp:parse_ply": "header and the three encodings in one parser",
-    "synth/decimate.hpp:decimate": "edge-collapse queue and its checks in one body",
 }
 
 CONTROL = re.compile(r"\b(if|for|while|switch|catch|do|else|try)\b\s*(\(|\{|$)")

@@ -25,12 +25,6 @@
 
 namespace descry::fuzz {
 
-void violation(const char* harness, const char* what) {
-  std::fprintf(stderr, "descry fuzz %s: contract violated: %s\n", harness, what);
-  std::fflush(stderr);
-  std::abort();
-}
-
 namespace {
 
 const DescriptorRegistry& registry() {

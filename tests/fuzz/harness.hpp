@@ -8,6 +8,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 
 namespace descry::fuzz {
 
@@ -26,6 +28,10 @@ int settings(const std::uint8_t* data, std::size_t size);
 int npy(const std::uint8_t* data, std::size_t size);
 
 /// Aborts with a message on stderr (a finding).
-[[noreturn]] void violation(const char* harness, const char* what);
+[[noreturn]] inline void violation(const char* harness, const char* what) {
+  std::fprintf(stderr, "descry fuzz %s: contract violated: %s\n", harness, what);
+  std::fflush(stderr);
+  std::abort();
+}
 
 }  // namespace descry::fuzz

@@ -15,12 +15,6 @@
 
 namespace descry::fuzz {
 
-void violation(const char* harness, const char* what) {
-  std::fprintf(stderr, "descry fuzz %s: contract violated: %s\n", harness, what);
-  std::fflush(stderr);
-  std::abort();
-}
-
 namespace {
 template <class Parse>
 int run_reader(const char* harness, Parse parse, const std::uint8_t* data, std::size_t size) {

@@ -45,15 +45,6 @@ double plane_error(int n, HeatBoundary b) {
   return sum / num_vertices(m);
 }
 
-EigenMesh disjoint_union(const EigenMesh& a, const EigenMesh& b) {
-  EigenMesh m;
-  m.V.resize(a.V.rows() + b.V.rows(), 3);
-  m.V << a.V, b.V;
-  m.F.resize(a.F.rows() + b.F.rows(), 3);
-  m.F << a.F, (b.F.array() + static_cast<Index>(a.V.rows())).matrix();
-  return m;
-}
-
 }  // namespace
 
 TEST_SUITE("geodesic") {
@@ -171,7 +162,7 @@ TEST_SUITE("geodesic") {
   TEST_CASE("disconnected mesh: the component without a source is +infinity") {
     auto b = test::icosphere(2);
     b.V.col(0).array() += 5.0;
-    const auto m = disjoint_union(test::icosphere(2), b);
+    const auto m = test::disjoint_union(test::icosphere(2), b);
     HeatMethod hm(m);
     CHECK(hm.num_components() == 2);
     const std::vector<Index> s{3};

@@ -118,8 +118,8 @@ TEST_SUITE("histogram") {
   }
 
   TEST_CASE("sph: a shape without central symmetry has odd-l energy") {
-    const auto m =
-        test::merged(test::icosphere(3, 0.4), test::translated(test::icosphere(3, 0.2), {0.55, 0.0, 0.0}));
+    const auto m = test::disjoint_union(test::icosphere(3, 0.4),
+                                        test::translated(test::icosphere(3, 0.2), {0.55, 0.0, 0.0}));
     const auto v = SphericalHarmonicDescriptor().extract(m);
     const SphBandEnergy e = sph_band_energy(v);
     CHECK(e.odd > 0.01 * e.zero);

@@ -8,22 +8,10 @@
 #include <thread>
 #include <vector>
 
+#include "linalg/support.hpp"
 #include "support/meshes.hpp"
 
 using namespace descry;
-
-namespace {
-
-Eigen::SparseMatrix<double> shifted_laplacian(const EigenMesh& m, double shift) {
-  const auto C = cotan_laplacian(m);
-  const auto a = vertex_areas(m);
-  Eigen::SparseMatrix<double> A = C;
-  for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += shift * a[i];
-  A.makeCompressed();
-  return A;
-}
-
-}  // namespace
 
 TEST_SUITE("linalg") {
   TEST_CASE("nested dissection ordering is a permutation; SparseLdlt solves like a plain LDLT") {
@@ -74,7 +62,7 @@ TEST_SUITE("linalg") {
     CHECK(orders_with_cholmod(LdltBackend::automatic) == cholmod_available);
     CHECK_FALSE(orders_with_cholmod(LdltBackend::eigen));
     const auto m = test::icosphere(2);
-    const auto A = shifted_laplacian(m, 0.1);
+    const auto A = test::shifted_laplacian(m, 0.1);
     // Small or large, automatic factors with the supernodal backend.
     const SparseLdlt s(A, amd_ordering(A));
     CHECK(s.backend() == LdltBackend::supernodal);
@@ -87,7 +75,7 @@ TEST_SUITE("linalg") {
   TEST_CASE("SparseLdlt: CHOLMOD and Eigen give the same solution and the same fill for one ordering") {
     if (!cholmod_available) return;
     const auto m = test::torus(48, 20);  // 960 vertices, several supernodes of width > 1
-    const auto A = shifted_laplacian(m, 1e-3);
+    const auto A = test::shifted_laplacian(m, 1e-3);
     const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 2.0).array().sin();
     for (FillOrdering how : {FillOrdering::amd, FillOrdering::nested_dissection}) {
       const auto P = fill_reducing_ordering(A, m.V, how);
@@ -115,7 +103,7 @@ TEST_SUITE("linalg") {
   TEST_CASE("fill_reducing_ordering for CHOLMOD: a permutation, never more fill than nested dissection") {
     if (!cholmod_available) return;
     for (const EigenMesh& m : {test::icosphere(3), test::torus(48, 20)}) {
-      const auto A = shifted_laplacian(m, 1e-3);
+      const auto A = test::shifted_laplacian(m, 1e-3);
       const auto nd = nested_dissection_ordering(A, m.V);
       for (FillOrdering how : {FillOrdering::automatic, FillOrdering::amd}) {
         const auto P = fill_reducing_ordering(A, m.V, how, LdltBackend::cholmod);
@@ -132,7 +120,7 @@ TEST_SUITE("linalg") {
   TEST_CASE("SparseLdlt (CHOLMOD): solve() from several threads at once equals the serial solve") {
     if (!cholmod_available) return;
     const auto m = test::icosphere(3);
-    const auto A = shifted_laplacian(m, 1e-2);
+    const auto A = test::shifted_laplacian(m, 1e-2);
     const SparseLdlt c(A, amd_ordering(A), "t", LdltBackend::cholmod);
     constexpr int kThreads = 4, kRounds = 25;
     std::vector<Eigen::VectorXd> rhs, serial;
@@ -155,7 +143,7 @@ TEST_SUITE("linalg") {
   TEST_CASE("SparseLdlt (CHOLMOD): the two-thread solve equals the one-thread solve, for any timing") {
     if (!cholmod_available) return;
     const auto m = test::icosphere(6);  // 40962 vertices: a factor large enough to split
-    const auto A = shifted_laplacian(m, 1e-3);
+    const auto A = test::shifted_laplacian(m, 1e-3);
     const SparseLdlt c(A, fill_reducing_ordering(A, m.V), "t", LdltBackend::cholmod);
     REQUIRE(c.parallel_solve_available());
     const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), 0.0, 30.0).array().sin();

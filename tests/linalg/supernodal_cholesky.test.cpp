@@ -15,20 +15,12 @@
 #include <string>
 #include <vector>
 
+#include "linalg/support.hpp"
 #include "support/meshes.hpp"
 
 using namespace descry;
 
 namespace supernodal_test {
-
-Eigen::SparseMatrix<double> shifted_laplacian(const EigenMesh& m, double shift) {
-  const auto C = cotan_laplacian(m);
-  const auto a = vertex_areas(m);
-  Eigen::SparseMatrix<double> A = C;
-  for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += shift * a[i];
-  A.makeCompressed();
-  return A;
-}
 
 Eigen::VectorXd rhs(Eigen::Index n) { return Eigen::VectorXd::LinSpaced(n, -1.0, 2.0).array().sin() + 0.25; }
 
@@ -71,7 +63,7 @@ TEST_SUITE("linalg") {
     cases.push_back({"CGAL elephant", read_mesh(test::cgal_mesh("meshes/elephant.off"))});
     for (const auto& c : cases) {
       CAPTURE(c.name);
-      const auto A = supernodal_test::shifted_laplacian(c.mesh, 0.1);
+      const auto A = test::shifted_laplacian(c.mesh, 0.1);
       const Eigen::VectorXd b = rhs(A.rows());
       for (FillOrdering how : {FillOrdering::amd, FillOrdering::nested_dissection}) {
         const SymmetricPermutation P = fill_reducing_ordering(A, c.mesh.V, how, LdltBackend::eigen);
@@ -93,7 +85,7 @@ TEST_SUITE("linalg") {
   TEST_CASE(
       "supernodal analysis: supernodes tile the columns, post-ordered, rows sorted, parents above children") {
     const auto m = test::torus(40, 16);
-    const auto A = supernodal_test::shifted_laplacian(m, 0.1);
+    const auto A = test::shifted_laplacian(m, 0.1);
     const SupernodalSymbolic S = supernodal_analysis(A, amd_ordering(A));
     const int ns = S.num_supernodes();
     REQUIRE(ns > 1);
@@ -149,14 +141,14 @@ TEST_SUITE("linalg") {
     CHECK(message.rfind("who: ", 0) == 0);
     CHECK(message.find("not positive definite") != std::string::npos);
     // Singular: an explicit zero row and column.
-    Eigen::SparseMatrix<double> Z = supernodal_test::shifted_laplacian(m, 0.1);
+    Eigen::SparseMatrix<double> Z = test::shifted_laplacian(m, 0.1);
     for (Eigen::SparseMatrix<double>::InnerIterator it(Z, 7); it; ++it) {
       it.valueRef() = 0.0;
       Z.coeffRef(7, it.row()) = 0.0;
     }
     CHECK_THROWS_AS(SparseLdlt(Z, P, "t", LdltBackend::supernodal), NumericalError);
     // A NaN on the diagonal.
-    Eigen::SparseMatrix<double> N = supernodal_test::shifted_laplacian(m, 0.1);
+    Eigen::SparseMatrix<double> N = test::shifted_laplacian(m, 0.1);
     N.coeffRef(3, 3) = std::numeric_limits<double>::quiet_NaN();
     CHECK_THROWS_AS(SparseLdlt(N, P, "t", LdltBackend::supernodal), NumericalError);
     // The tiny diagonal examples of sparse_ldlt.test.cpp.
@@ -171,7 +163,7 @@ TEST_SUITE("linalg") {
     // The root front of icosphere(4) under AMD is past kSupernodalSmallFront, so it goes to the
     // Eigen kernels, which compare their entries (FE_INVALID is trapped in the tests).
     const auto m = test::icosphere(4);
-    Eigen::SparseMatrix<double> A = supernodal_test::shifted_laplacian(m, 0.1);
+    Eigen::SparseMatrix<double> A = test::shifted_laplacian(m, 0.1);
     const SupernodalSymbolic S = supernodal_analysis(A, amd_ordering(A));
     const auto last = static_cast<std::size_t>(S.num_supernodes() - 1);
     const std::int64_t front =
@@ -186,12 +178,12 @@ TEST_SUITE("linalg") {
 
   TEST_CASE("supernodal_analysis: P must be a permutation; supernodal_factor names a size mismatch") {
     const auto m = test::icosphere(1);
-    const Eigen::SparseMatrix<double> A = supernodal_test::shifted_laplacian(m, 0.1);
+    const Eigen::SparseMatrix<double> A = test::shifted_laplacian(m, 0.1);
     auto P = amd_ordering(A);
     P.indices()[0] = P.indices()[1];
     CHECK_THROWS_AS(supernodal_analysis(A, P), InvalidArgument);
     const SupernodalSymbolic S = supernodal_analysis(A, amd_ordering(A));
-    const Eigen::SparseMatrix<double> B = supernodal_test::shifted_laplacian(test::icosphere(2), 0.1);
+    const Eigen::SparseMatrix<double> B = test::shifted_laplacian(test::icosphere(2), 0.1);
     std::string message;
     try {
       (void)supernodal_factor(S, B, "who");
@@ -203,7 +195,7 @@ TEST_SUITE("linalg") {
 
   TEST_CASE("supernodal LDL^T on two threads: bit-identical factor and solutions") {
     const auto m = test::icosphere(4);  // 2562 vertices: enough work for the two-thread schedule
-    const auto A = supernodal_test::shifted_laplacian(m, 1e-3);
+    const auto A = test::shifted_laplacian(m, 1e-3);
     const auto S = std::make_shared<const SupernodalSymbolic>(supernodal_analysis(A, amd_ordering(A)));
     REQUIRE_FALSE(S->bins[0].empty());
     REQUIRE_FALSE(S->bins[1].empty());
@@ -257,7 +249,7 @@ TEST_SUITE("linalg") {
     // A1 = C + 1e-3 R is ~100x worse conditioned than A2 (its smallest eigenvalue 1e-3).
     CHECK((first.solve(b) - eigen_solve(A1, b)).norm() <= 1e-10 * eigen_solve(A1, b).norm());
     // A matrix of another pattern is refused, as is a missing analysis.
-    const auto other = supernodal_test::shifted_laplacian(test::torus(30, 11), 0.1);
+    const auto other = test::shifted_laplacian(test::torus(30, 11), 0.1);
     CHECK_THROWS_AS(SparseLdlt(other, first.symbolic(), "t"), InvalidArgument);
     CHECK_THROWS_AS(SparseLdlt(A2, std::shared_ptr<const SupernodalSymbolic>(), "t"), InvalidArgument);
     // An uncompressed matrix with the same entries is the same pattern.
@@ -268,8 +260,8 @@ TEST_SUITE("linalg") {
 
   TEST_CASE("supernodal LDL^T: disconnected (block-diagonal) patterns, 1x1, diagonal and empty matrices") {
     // Two meshes side by side: two elimination trees.
-    const auto A1 = supernodal_test::shifted_laplacian(test::torus(20, 10), 0.1);
-    const auto A2 = supernodal_test::shifted_laplacian(test::icosphere(2), 0.1);
+    const auto A1 = test::shifted_laplacian(test::torus(20, 10), 0.1);
+    const auto A2 = test::shifted_laplacian(test::icosphere(2), 0.1);
     const Eigen::Index n1 = A1.rows(), n = n1 + A2.rows();
     std::vector<Eigen::Triplet<double>> t;
     for (int k = 0; k < A1.outerSize(); ++k)

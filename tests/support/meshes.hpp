@@ -163,6 +163,12 @@ inline EigenMesh disjoint_union(const EigenMesh& a, const EigenMesh& b,
   return m;
 }
 
+/// `m` translated by `t`.
+inline EigenMesh translated(EigenMesh m, const Vector3& t) {
+  m.V.rowwise() += t.transpose();
+  return m;
+}
+
 /// `m` scaled by `scale`, rotated by `R` and translated by `t` (p -> scale R p + t): a similarity
 /// transform for invariance tests.
 inline EigenMesh rigidly_moved(const EigenMesh& m, double scale, const Eigen::Matrix3d& R, const Vector3& t) {

@@ -38,20 +38,6 @@ EigenMesh cut_top(const EigenMesh& m, double zcut) {
   return out;
 }
 
-EigenMesh translated(EigenMesh m, const Vector3& t) {
-  m.V.rowwise() += t.transpose();
-  return m;
-}
-
-EigenMesh merged(const EigenMesh& a, const EigenMesh& b) {
-  EigenMesh m;
-  m.V.resize(a.V.rows() + b.V.rows(), 3);
-  m.V << a.V, b.V;
-  m.F.resize(a.F.rows() + b.F.rows(), 3);
-  m.F << a.F, (b.F.array() + static_cast<Index>(a.V.rows())).matrix();
-  return m;
-}
-
 }  // namespace
 
 TEST_SUITE("voxel") {
@@ -96,8 +82,9 @@ TEST_SUITE("voxel") {
     // A finer triangulation with many vertices on column centres: the 1x1 grid patch of test::grid
     // closed by 5 more faces is hard to build, so use translated copies of the box instead: each
     // unit cube of a 2x2x1 block shares faces with its neighbours (internal faces cancel).
-    auto block = merged(merged(m, translated(m, {1, 0, 0})),
-                        merged(translated(m, {0, 1, 0}), translated(m, {1, 1, 0})));
+    auto block = test::disjoint_union(
+        test::disjoint_union(m, test::translated(m, {1, 0, 0})),
+        test::disjoint_union(test::translated(m, {0, 1, 0}), test::translated(m, {1, 1, 0})));
     g.dims = {10, 10, 6};
     const auto v = voxelize(block, g);
     CHECK(v.occupied == 8 * 8 * 4);
@@ -168,7 +155,7 @@ TEST_SUITE("voxel") {
 
   TEST_CASE("overlapping components: nonzero unites, even-odd takes the symmetric difference") {
     const auto a = test::box(1.0, 1.0, 1.0);
-    const auto both = merged(a, translated(a, {0.5, 0.5, 0.5}));
+    const auto both = test::disjoint_union(a, test::translated(a, {0.5, 0.5, 0.5}));
     VoxelGrid g;
     g.cell = 0.125;
     g.origin = Vector3::Constant(-0.0625 * 0.99);
@@ -226,7 +213,7 @@ TEST_SUITE("voxel") {
     }
     // Closed: two components, and a component listed twice with opposite orientations (its
     // edges cancel; nonzero fill then sees winding 0 inside it).
-    const auto two = merged(base, translated(test::icosphere(1, 0.3), {3, 0, 0}));
+    const auto two = test::disjoint_union(base, test::translated(test::icosphere(1, 0.3), {3, 0, 0}));
     CHECK(faces_form_cycle(two));
     CHECK_NOTHROW(voxelize(two, o));
     auto both = base;

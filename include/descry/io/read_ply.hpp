@@ -371,23 +371,93 @@ inline void read_ply_face(Body& body, Body::Mark before, Type type, std::int64_t
 
 }  // namespace detail
 
-/// Parses PLY bytes held in memory.
-/// \param bytes the file's bytes
-/// \param name  file name used in error messages
-/// \returns the triangulated mesh; V in the file's units (metres by descry's convention)
-/// \throws IoError naming `name`, the header line, body line (ASCII) or byte offset (binary)
-///   and the reason for: missing magic or format, unknown property types, malformed header
-///   lines, negative counts or counts that cannot fit in the remaining bytes, truncation,
-///   non-numeric or NaN/Inf coordinates, faces with fewer than 3 corners or indices outside
-///   [0, #V), a missing vertex element or x/y/z property, and bytes after the last element.
-inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<memory>") {
-  using detail::Body, detail::Element, detail::Format, detail::Property, detail::Type, detail::What,
-      detail::is_integer, detail::parse_type, detail::size_of;
-  using detail::quote;
-  // --- header (always ASCII lines, \n or \r\n) ---
+namespace detail {
+
+/// A PLY header as read: the format, the elements in file order, where the body starts.
+struct PlyHeader {
+  Format fmt = Format::ascii;
+  std::vector<Element> elements;
+  std::size_t body_pos = 0;   ///< offset of the first body byte (may equal the file size)
+  std::int64_t end_line = 0;  ///< line number of `end_header`
+};
+
+/// Throws the header's IoError: `name`, "line N", `reason`.
+[[noreturn]] inline void ply_header_fail(const std::string& name, std::int64_t line,
+                                         const std::string& reason) {
+  throw IoError(name, "line " + std::to_string(line), reason);
+}
+
+/// One `format` line (tokens `tok`) into `fmt`. \throws IoError for a second format line, a
+/// wrong token count, an unknown format or a version other than 1.0.
+inline void ply_header_format(const std::vector<std::string_view>& tok, std::int64_t line_no,
+                              std::int64_t& format_line, std::optional<Format>& fmt,
+                              const std::string& name) {
+  auto fail = [&](const std::string& reason) { ply_header_fail(name, line_no, reason); };
+  if (fmt) fail("second 'format' line (the first is line " + std::to_string(format_line) + ")");
+  if (tok.size() != 3) fail("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+  if (tok[1] == "ascii")
+    fmt = Format::ascii;
+  else if (tok[1] == "binary_little_endian")
+    fmt = Format::binary_le;
+  else if (tok[1] == "binary_big_endian")
+    fmt = Format::binary_be;
+  else
+    fail("unknown PLY format " + quote(tok[1]));
+  if (tok[2] != "1.0" && tok[2] != "1") fail("PLY version " + quote(tok[2]) + " is not supported (only 1.0)");
+  format_line = line_no;
+}
+
+/// One `element NAME COUNT` line appended to `elements`. \throws IoError for a malformed or
+/// negative count or a name declared twice (which one would hold the vertices is ambiguous, so
+/// it is refused rather than one of them being ignored or half read).
+inline void ply_header_element(const std::vector<std::string_view>& tok, std::int64_t line_no,
+                               std::vector<Element>& elements, const std::string& name) {
+  auto fail = [&](const std::string& reason) { ply_header_fail(name, line_no, reason); };
+  if (tok.size() != 3) fail("expected 'element NAME COUNT'");
+  const auto c = parse_int(tok[2]);
+  if (!c) fail("element count " + quote(tok[2]) + " is not an integer");
+  if (*c < 0) fail("negative element count " + std::to_string(*c) + " for '" + std::string(tok[1]) + "'");
+  for (const Element& e : elements)
+    if (e.name == tok[1])
+      fail("element " + quote(tok[1]) + " declared twice (first on line " + std::to_string(e.line) + ")");
+  elements.push_back({std::string(tok[1]), *c, {}, line_no});
+}
+
+/// One `property TYPE NAME` or `property list COUNT_TYPE ITEM_TYPE NAME` line, added to the last
+/// element. \throws IoError for a property before any element, a malformed line, an unknown type,
+/// a non-integer list count type or a name declared twice in the element.
+inline void ply_header_property(const std::vector<std::string_view>& tok, std::int64_t line_no,
+                                std::vector<Element>& elements, const std::string& name) {
+  auto fail = [&](const std::string& reason) { ply_header_fail(name, line_no, reason); };
+  if (elements.empty()) fail("property before any element");
+  Property p;
+  if (tok.size() >= 2 && tok[1] == "list") {
+    if (tok.size() != 5) fail("expected 'property list COUNT_TYPE ITEM_TYPE NAME'");
+    const auto ct = parse_type(tok[2]), it = parse_type(tok[3]);
+    if (!ct) fail("unknown PLY property type " + quote(tok[2]));
+    if (!it) fail("unknown PLY property type " + quote(tok[3]));
+    if (!is_integer(*ct)) fail("list count type " + quote(tok[2]) + " is not an integer type");
+    p = {std::string(tok[4]), *it, true, *ct, line_no};
+  } else {
+    if (tok.size() != 3) fail("expected 'property TYPE NAME'");
+    const auto t = parse_type(tok[1]);
+    if (!t) fail("unknown PLY property type " + quote(tok[1]));
+    p = {std::string(tok[2]), *t, false, Type::u8, line_no};
+  }
+  Element& el = elements.back();
+  for (const Property& q : el.props)
+    if (q.name == p.name)
+      fail("property " + quote(p.name) + " of element '" + el.name + "' declared twice (first on line " +
+           std::to_string(q.line) + ")");
+  el.props.push_back(std::move(p));
+}
+
+/// The header (always ASCII lines, \n or \r\n), from the magic line to `end_header`.
+/// \throws IoError naming the line for anything the line parsers refuse, an unknown keyword, a
+/// missing magic, `end_header` or `format` line.
+inline PlyHeader parse_ply_header(std::string_view bytes, const std::string& name) {
   std::size_t pos = 0;
   std::int64_t line_no = 0;
-  std::vector<std::string_view> tok;
   auto next_line = [&](std::string_view& line) {
     if (pos >= bytes.size()) return false;
     std::size_t e = bytes.find('\n', pos);
@@ -398,18 +468,16 @@ inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<m
     ++line_no;
     return true;
   };
-  auto fail = [&](const std::string& reason) -> void {
-    throw IoError(name, "line " + std::to_string(line_no), reason);
-  };
   std::string_view line;
-  if (bytes.size() < 3 || bytes.substr(0, 3) != "ply" || !next_line(line) || detail::trim(line) != "ply")
+  if (bytes.size() < 3 || bytes.substr(0, 3) != "ply" || !next_line(line) || trim(line) != "ply")
     throw IoError(name, "line 1", "not a PLY file (first line is not 'ply')");
   std::optional<Format> fmt;
   std::int64_t format_line = 0;
-  std::vector<Element> elements;
+  PlyHeader h;
+  std::vector<std::string_view> tok;
   bool ended = false;
   while (next_line(line)) {
-    detail::split(line, tok);
+    split(line, tok);
     if (tok.empty()) continue;
     const std::string_view kw = tok[0];
     if (kw == "comment" || kw == "obj_info") continue;
@@ -417,81 +485,48 @@ inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<m
       ended = true;
       break;
     }
-    if (kw == "format") {
-      if (fmt) fail("second 'format' line (the first is line " + std::to_string(format_line) + ")");
-      if (tok.size() != 3) fail("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
-      if (tok[1] == "ascii")
-        fmt = Format::ascii;
-      else if (tok[1] == "binary_little_endian")
-        fmt = Format::binary_le;
-      else if (tok[1] == "binary_big_endian")
-        fmt = Format::binary_be;
-      else
-        fail("unknown PLY format " + quote(tok[1]));
-      if (tok[2] != "1.0" && tok[2] != "1")
-        fail("PLY version " + quote(tok[2]) + " is not supported (only 1.0)");
-      format_line = line_no;
-    } else if (kw == "element") {
-      if (tok.size() != 3) fail("expected 'element NAME COUNT'");
-      const auto c = detail::parse_int(tok[2]);
-      if (!c) fail("element count " + quote(tok[2]) + " is not an integer");
-      if (*c < 0) fail("negative element count " + std::to_string(*c) + " for '" + std::string(tok[1]) + "'");
-      // A second element of one name is ambiguous (which one holds the vertices or faces?), so
-      // it is refused here rather than one of them being ignored or half read.
-      for (const Element& e : elements)
-        if (e.name == tok[1])
-          fail("element " + quote(tok[1]) + " declared twice (first on line " + std::to_string(e.line) + ")");
-      elements.push_back({std::string(tok[1]), *c, {}, line_no});
-    } else if (kw == "property") {
-      if (elements.empty()) fail("property before any element");
-      Property p;
-      if (tok.size() >= 2 && tok[1] == "list") {
-        if (tok.size() != 5) fail("expected 'property list COUNT_TYPE ITEM_TYPE NAME'");
-        const auto ct = parse_type(tok[2]), it = parse_type(tok[3]);
-        if (!ct) fail("unknown PLY property type " + quote(tok[2]));
-        if (!it) fail("unknown PLY property type " + quote(tok[3]));
-        if (!is_integer(*ct)) fail("list count type " + quote(tok[2]) + " is not an integer type");
-        p = {std::string(tok[4]), *it, true, *ct, line_no};
-      } else {
-        if (tok.size() != 3) fail("expected 'property TYPE NAME'");
-        const auto t = parse_type(tok[1]);
-        if (!t) fail("unknown PLY property type " + quote(tok[1]));
-        p = {std::string(tok[2]), *t, false, Type::u8, line_no};
-      }
-      Element& el = elements.back();
-      for (const Property& q : el.props)
-        if (q.name == p.name)
-          fail("property " + quote(p.name) + " of element '" + el.name + "' declared twice (first on line " +
-               std::to_string(q.line) + ")");
-      el.props.push_back(std::move(p));
-    } else {
-      fail("unknown PLY header line starting with " + quote(kw));
-    }
+    if (kw == "format")
+      ply_header_format(tok, line_no, format_line, fmt, name);
+    else if (kw == "element")
+      ply_header_element(tok, line_no, h.elements, name);
+    else if (kw == "property")
+      ply_header_property(tok, line_no, h.elements, name);
+    else
+      ply_header_fail(name, line_no, "unknown PLY header line starting with " + quote(kw));
   }
-  if (!ended)
-    throw IoError(name, "line " + std::to_string(line_no),
-                  "header has no 'end_header' (truncated or not PLY)");
-  if (!fmt) throw IoError(name, "line " + std::to_string(line_no), "header has no 'format' line");
-  const std::int64_t end_header_line = line_no;
+  if (!ended) ply_header_fail(name, line_no, "header has no 'end_header' (truncated or not PLY)");
+  if (!fmt) ply_header_fail(name, line_no, "header has no 'format' line");
+  h.fmt = *fmt;
+  h.body_pos = std::min(pos, bytes.size());
+  h.end_line = line_no;
+  return h;
+}
 
-  // --- which element/property is what (names are unique per level, checked above) ---
-  const detail::PlyLayout L = detail::ply_layout(elements, end_header_line, name);
-  const Element* vertex_el = L.vertex_el;
-  const Element* face_el = L.face_el;
-  const int* xyz = L.xyz;
-  const int face_list = L.face_list;
+/// One scalar property value of element row `i`: stored into `mesh.V` when it is a vertex's
+/// x, y or z. \throws IoError (from `body`) for a malformed value, or for a non-finite coordinate.
+inline void read_ply_scalar(Body& body, const Property& p, const Element& el, std::int64_t i, int pi,
+                            const int* xyz, bool is_v, EigenMesh& mesh, const std::string& name) {
+  const double d = body.value(p.type, What("property", p.name, el.name, i));
+  if (!is_v) return;
+  for (int k = 0; k < 3; ++k)
+    if (pi == xyz[k]) {
+      if (!std::isfinite(d))
+        throw IoError(name, body.where(),
+                      "vertex " + std::to_string(i) + " has a non-finite coordinate '" + p.name +
+                          "' (NaN, infinite or beyond +-1.8e308)");
+      mesh.V(static_cast<Index>(i), k) = d;
+    }
+}
 
-  // --- body ---
-  Body body(bytes, std::min(pos, bytes.size()), *fmt, line_no + 1, name);
-  const bool binary = *fmt != Format::ascii;
-  detail::check_ply_counts(elements, body, binary, name);  // before anything is allocated
-
-  EigenMesh mesh;
+/// The body: every element in file order; vertex coordinates into `mesh.V`, the face element's
+/// corner lists into `corners`/`offsets` (CSR), everything else skipped. Returns #V.
+/// \throws IoError (from `body`) naming the line or byte offset for malformed or truncated data.
+inline Index read_ply_body(Body& body, const std::vector<Element>& elements, const PlyLayout& L, bool binary,
+                           EigenMesh& mesh, std::vector<Index>& corners, std::vector<Index>& offsets,
+                           const std::string& name) {
   Index nv = -1;  // known once the vertex element is read
-  std::vector<Index> corners, offsets{0};
-  std::vector<double> row;
   for (const Element& el : elements) {
-    const bool is_v = &el == vertex_el, is_f = &el == face_el;
+    const bool is_v = &el == L.vertex_el, is_f = &el == L.face_el;
     if (is_v) mesh.V.resize(static_cast<Index>(el.count), 3);
     if (is_f) offsets.reserve(static_cast<std::size_t>(el.count) + 1);
     // An element without properties occupies no bytes: nothing to read however large its count.
@@ -499,34 +534,48 @@ inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<m
     for (std::int64_t i = 0; i < count; ++i) {
       for (std::size_t pi = 0; pi < el.props.size(); ++pi) {
         const Property& p = el.props[pi];
-        if (p.is_list) {
-          const Body::Mark before = body.mark();
-          const std::int64_t n = body.integer(p.count_type, "list length");
-          if (is_f && static_cast<int>(pi) == face_list) {
-            detail::read_ply_face(body, before, p.type, n, i, nv, binary, name, corners);
-            offsets.push_back(static_cast<Index>(corners.size()));
-          } else {
-            body.skip(p.type, n, What("list", p.name, el.name, i));
-          }
+        if (!p.is_list) {
+          read_ply_scalar(body, p, el, i, static_cast<int>(pi), L.xyz, is_v, mesh, name);
+          continue;
+        }
+        const Body::Mark before = body.mark();
+        const std::int64_t n = body.integer(p.count_type, "list length");
+        if (is_f && static_cast<int>(pi) == L.face_list) {
+          read_ply_face(body, before, p.type, n, i, nv, binary, name, corners);
+          offsets.push_back(static_cast<Index>(corners.size()));
         } else {
-          const double d = body.value(p.type, What("property", p.name, el.name, i));
-          if (is_v)
-            for (int k = 0; k < 3; ++k)
-              if (static_cast<int>(pi) == xyz[k]) {
-                if (!std::isfinite(d))
-                  throw IoError(name, body.where(),
-                                "vertex " + std::to_string(i) + " has a non-finite coordinate '" + p.name +
-                                    "' (NaN, infinite or beyond +-1.8e308)");
-                mesh.V(static_cast<Index>(i), k) = d;
-              }
+          body.skip(p.type, n, What("list", p.name, el.name, i));
         }
       }
     }
     if (is_v) nv = static_cast<Index>(el.count);
   }
+  return nv;
+}
+
+}  // namespace detail
+
+/// Parses PLY bytes held in memory.
+/// \param bytes the file's bytes
+/// \param name  file name used in error messages
+/// \returns the triangulated mesh; V in the file's units (metres by descry's convention)
+/// \throws IoError naming `name`, the header line, body line (ASCII) or byte offset (binary)
+///   and the reason for: missing magic or format, unknown property types, malformed header
+///   lines, negative counts or counts that cannot fit in the remaining bytes, truncation,
+///   non-numeric or NaN/Inf coordinates, faces with fewer than 3 corners or indices outside
+///   [0, #V), a missing vertex element or x/y/z property, and bytes after the last element.
+inline EigenMesh parse_ply(std::string_view bytes, const std::string& name = "<memory>") {
+  const detail::PlyHeader h = detail::parse_ply_header(bytes, name);
+  // Which element/property is what (names are unique per level, checked by the header parser).
+  const detail::PlyLayout L = detail::ply_layout(h.elements, h.end_line, name);
+  detail::Body body(bytes, h.body_pos, h.fmt, h.end_line + 1, name);
+  const bool binary = h.fmt != detail::Format::ascii;
+  detail::check_ply_counts(h.elements, body, binary, name);  // before anything is allocated
+  EigenMesh mesh;
+  std::vector<Index> corners, offsets{0};
+  const Index nv = detail::read_ply_body(body, h.elements, L, binary, mesh, corners, offsets, name);
   if (!body.at_end())
     throw IoError(name, body.where(), "unexpected data after the last element (counts wrong?)");
-
   detail::ply_triangulate(mesh, corners, offsets, nv, name);
   return mesh;
 }

@@ -125,6 +125,89 @@ inline EigenMesh compact_mesh(const std::vector<Vector3>& P, const std::vector<s
   return out;
 }
 
+/// Best position `best` and cost of collapsing edge (pu, pv) with summed quadric `q`: the
+/// quadric's optimum when it is well conditioned and stays within an edge length of the edge's
+/// midpoint, else the cheapest of the midpoint and the two ends; plus `length_weight` times the
+/// squared edge length (which favours short edges on flat regions).
+inline double collapse_optimum(const Eigen::Matrix4d& q, const Vector3& pu, const Vector3& pv,
+                               double length_weight, Vector3& best) {
+  const Eigen::Matrix3d A = q.topLeftCorner<3, 3>();
+  const Vector3 b = q.topRightCorner<3, 1>();
+  best = 0.5 * (pu + pv);
+  double best_cost = quadric_error(q, best);
+  Eigen::Matrix3d inv;
+  double det = 0;
+  bool invertible = false;
+  const double tr = A.trace();
+  A.computeInverseAndDetWithCheck(inv, det, invertible, 1e-9 * tr * tr * tr + 1e-300);
+  if (invertible) {
+    const Vector3 x = -inv * b;
+    const double elen = (pu - pv).norm();
+    if (std::isfinite(x.x()) && (x - 0.5 * (pu + pv)).norm() < elen) {
+      const double c = quadric_error(q, x);
+      if (c < best_cost) {
+        best_cost = c;
+        best = x;
+      }
+    }
+  }
+  for (const Vector3& x : {pu, pv}) {
+    const double c = quadric_error(q, x);
+    if (c < best_cost) {
+      best_cost = c;
+      best = x;
+    }
+  }
+  return best_cost + length_weight * (pu - pv).squaredNorm();
+}
+
+/// The link condition of edge (u, v): exactly two faces share it (returned in `shared`) and the
+/// two ends' common neighbours are exactly those faces' opposite vertices, so the collapse keeps
+/// the surface a manifold. `nu`, `nv`, `common` are scratch buffers.
+inline bool collapse_keeps_topology(const std::vector<std::array<Index, 3>>& F,
+                                    const std::vector<std::vector<Index>>& vf, Index u, Index v,
+                                    std::array<Index, 2>& shared, std::vector<Index>& nu,
+                                    std::vector<Index>& nv, std::vector<Index>& common) {
+  int ns = 0;
+  for (Index f : vf[u])
+    if (F[f][0] == v || F[f][1] == v || F[f][2] == v) {
+      if (ns < 2) shared[ns] = f;
+      ++ns;
+    }
+  if (ns != 2) return false;
+  vertex_neighbours(F, vf, u, nu);
+  vertex_neighbours(F, vf, v, nv);
+  common.clear();
+  std::set_intersection(nu.begin(), nu.end(), nv.begin(), nv.end(), std::back_inserter(common));
+  auto opposite = [&](Index f) {
+    for (Index w : F[f])
+      if (w != u && w != v) return w;
+    return Index{-1};
+  };
+  const Index o0 = opposite(shared[0]), o1 = opposite(shared[1]);
+  return common.size() == 2 && ((common[0] == o0 && common[1] == o1) || (common[0] == o1 && common[1] == o0));
+}
+
+/// Collapses v into u: the two `shared` faces die and leave their vertices' face lists, v's faces
+/// are renamed to u and move to u's list.
+inline void collapse_edge(std::vector<std::array<Index, 3>>& F, std::vector<std::vector<Index>>& vf,
+                          std::vector<char>& face_alive, Index u, Index v,
+                          const std::array<Index, 2>& shared) {
+  for (Index f : shared) {
+    face_alive[f] = 0;
+    for (Index w : F[f]) {
+      auto& L = vf[w];
+      L.erase(std::remove(L.begin(), L.end(), f), L.end());
+    }
+  }
+  for (Index f : vf[v]) {
+    for (Index& w : F[f])
+      if (w == v) w = u;
+    vf[u].push_back(f);
+  }
+  vf[v].clear();
+}
+
 }  // namespace detail
 
 /// Collapses edges of a closed manifold mesh until `target_vertices` remain (or no legal
@@ -158,39 +241,8 @@ inline EigenMesh decimate(const EigenMesh& in, const DecimateOptions& opt = {}) 
     }
   };
   std::priority_queue<Cand, std::vector<Cand>, Worse> heap;
-  const auto qerr = detail::quadric_error;
-  // Best position and cost of collapsing edge (u, v).
   auto optimum = [&](Index u, Index v, Vector3& best) {
-    const Eigen::Matrix4d q = Q[u] + Q[v];
-    const Eigen::Matrix3d A = q.topLeftCorner<3, 3>();
-    const Vector3 b = q.topRightCorner<3, 1>();
-    best = 0.5 * (P[u] + P[v]);
-    double best_cost = qerr(q, best);
-    // The optimum when the quadric is well conditioned and the point stays near the edge.
-    Eigen::Matrix3d inv;
-    double det = 0;
-    bool invertible = false;
-    const double tr = A.trace();
-    A.computeInverseAndDetWithCheck(inv, det, invertible, 1e-9 * tr * tr * tr + 1e-300);
-    if (invertible) {
-      const Vector3 x = -inv * b;
-      const double elen = (P[u] - P[v]).norm();
-      if (std::isfinite(x.x()) && (x - 0.5 * (P[u] + P[v])).norm() < elen) {
-        const double c = qerr(q, x);
-        if (c < best_cost) {
-          best_cost = c;
-          best = x;
-        }
-      }
-    }
-    for (const Vector3& x : {P[u], P[v]}) {
-      const double c = qerr(q, x);
-      if (c < best_cost) {
-        best_cost = c;
-        best = x;
-      }
-    }
-    return best_cost + opt.length_weight * (P[u] - P[v]).squaredNorm();
+    return detail::collapse_optimum(Q[u] + Q[v], P[u], P[v], opt.length_weight, best);
   };
   auto evaluate = [&](Index u, Index v) {
     Vector3 x;
@@ -203,7 +255,6 @@ inline EigenMesh decimate(const EigenMesh& in, const DecimateOptions& opt = {}) 
       if (a < b) heap.push(evaluate(a, b));  // each interior edge once (the a<b half-edge)
     }
   std::vector<Index> nu, nvv;
-  auto neighbours = [&](Index x, std::vector<Index>& out) { detail::vertex_neighbours(F, vf, x, out); };
   Index alive = nv;
   std::vector<Index> common;
   double min_quality = opt.min_quality, min_normal_cos = opt.min_normal_cos;
@@ -229,49 +280,18 @@ inline EigenMesh decimate(const EigenMesh& in, const DecimateOptions& opt = {}) 
       optimum(u, v, target);
       // Faces on the edge and the link condition.
       std::array<Index, 2> shared{-1, -1};
-      int ns = 0;
-      for (Index f : vf[u])
-        if (F[f][0] == v || F[f][1] == v || F[f][2] == v) {
-          if (ns < 2) shared[ns] = f;
-          ++ns;
-        }
-      if (ns != 2) continue;
-      neighbours(u, nu);
-      neighbours(v, nvv);
-      common.clear();
-      std::set_intersection(nu.begin(), nu.end(), nvv.begin(), nvv.end(), std::back_inserter(common));
-      auto opposite = [&](Index f) {
-        for (Index w : F[f])
-          if (w != u && w != v) return w;
-        return Index{-1};
-      };
-      const Index o0 = opposite(shared[0]), o1 = opposite(shared[1]);
-      if (common.size() != 2 ||
-          !((common[0] == o0 && common[1] == o1) || (common[0] == o1 && common[1] == o0)))
-        continue;
+      if (!detail::collapse_keeps_topology(F, vf, u, v, shared, nu, nvv, common)) continue;
       // Geometric checks on the triangles that survive.
       if (!detail::collapse_keeps_shape(P, F, vf, u, v, shared, target, min_quality, min_normal_cos))
         continue;
       // Collapse v into u.
-      for (Index f : shared) {
-        face_alive[f] = 0;
-        for (Index w : F[f]) {
-          auto& L = vf[w];
-          L.erase(std::remove(L.begin(), L.end(), f), L.end());
-        }
-      }
-      for (Index f : vf[v]) {
-        for (Index& w : F[f])
-          if (w == v) w = u;
-        vf[u].push_back(f);
-      }
-      vf[v].clear();
+      detail::collapse_edge(F, vf, face_alive, u, v, shared);
       vert_alive[v] = 0;
       --alive;
       P[u] = target;
       Q[u] += Q[v];
       ++stamp[u];
-      neighbours(u, nu);
+      detail::vertex_neighbours(F, vf, u, nu);
       for (Index w : nu) heap.push(evaluate(u, w));
     }
   }
