@@ -75,4 +75,37 @@ TEST_SUITE("mds") {
     CHECK(r.distance < 1e-6);
     CHECK(r.distance < 0.01 * pca);
   }
+
+  TEST_CASE("aligned surface distance: two samplings of one surface are 0 apart, a moved copy too") {
+    EigenMesh m = test::icosphere(3);
+    m.V.col(0) *= 3.0;  // distinct principal variances: an ellipsoid 3 x 2 x 1
+    m.V.col(1) *= 2.0;
+    std::vector<Index> even, odd;
+    for (Index v = 0; v < m.V.rows(); ++v) (v % 2 ? odd : even).push_back(v);
+    const CanonicalSurface a(m.V, m.F, even), b(m.V, m.F, odd);
+    CHECK(aligned_distance(a.sample_points(), b.sample_points()).distance > 0.05);  // the sampling floor
+    CHECK(aligned_surface_distance(a, b).distance < 1e-12);
+    CHECK(aligned_surface_distance(a, b, {}, ChamferDistance{}).distance < 1e-12);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.9, Vector3(1, 2, 3).normalized()).toRotationMatrix();
+    PointMatrix W = (m.V * R.transpose()).rowwise() + Eigen::RowVector3d(5, -3, 2);
+    W.col(1) = -W.col(1);  // and a reflection
+    const CanonicalSurface c(W, m.F, odd);
+    const AlignedDistance ac = aligned_surface_distance(a, c);
+    CHECK(ac.distance < 1e-9);
+    // R, t map a's coordinates onto c's surface (the ellipsoid's symmetries allow several maps).
+    AlignmentOptions none;
+    none.method = AlignmentMethod::none;
+    const CanonicalSurface mapped((m.V * ac.R).rowwise() + ac.t.transpose(), m.F, even);
+    CHECK(aligned_surface_distance(mapped, c, none).distance < 1e-9);
+    AlignmentOptions icp;
+    icp.method = AlignmentMethod::principal_axes_icp;
+    CHECK(aligned_surface_distance(a, c, icp).distance < 1e-9);
+    // Another shape (a sphere of radius 2) is clearly apart; samples are the same set as points.
+    const EigenMesh s = test::icosphere(3, 2.0);
+    const CanonicalSurface d(s.V, s.F, even);
+    CHECK(aligned_surface_distance(a, d).distance > 0.5);
+    CHECK(aligned_surface_distance(a, a, none).distance == 0.0);
+    CHECK_THROWS_AS(aligned_surface_distance(a, CanonicalSurface{}), InvalidArgument);
+    CHECK_THROWS_AS(CanonicalSurface(m.V, m.F, {static_cast<Index>(m.V.rows())}), InvalidArgument);
+  }
 }

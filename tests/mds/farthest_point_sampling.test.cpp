@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <descry/geodesic/dijkstra.hpp>
+#include <descry/geodesic/fast_marching.hpp>
 #include <descry/mds/farthest_point_sampling.hpp>
 #include <numbers>
 #include <numeric>
@@ -49,5 +50,25 @@ TEST_SUITE("mds") {
     CHECK(t.samples[1] >= 4);  // the other component comes first
     CHECK(std::isinf(t.covering_radius[0]));
     CHECK(std::isfinite(t.covering_radius[1]));
+  }
+
+  TEST_CASE(
+      "farthest-point sampling: ties go to the smaller index, so a rigidly moved copy is sampled alike") {
+    const auto g = test::grid(10, 10);
+    const DijkstraGeodesics dj(g);
+    // From corner 0, then 120: corners 10 and 110 are both 10 cells from each, a tie.
+    CHECK(farthest_point_sampling(dj, 3).samples == std::vector<Index>{0, 120, 10});
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vector3(1, 2, 3).normalized()).toRotationMatrix();
+    // A grid has exact ties, which the motion turns into rounding-level differences (Dijkstra:
+    // fast marching's distances on a rotated grid of right triangles differ by more than rounding,
+    // its acute-corner test being itself a tie there); an icosphere by fast marching.
+    const auto gm = test::grid(12, 9, 1.2, 0.9);
+    const DijkstraGeodesics ga(gm), gb(test::rigidly_moved(gm, 1.0, R, Vector3(0.37, -1.21, 2.53)));
+    CHECK(farthest_point_sampling(ga, 80).samples == farthest_point_sampling(gb, 80).samples);
+    const auto ico = test::icosphere(3);
+    const FastMarchingGeodesics fa(ico), fb(test::rigidly_moved(ico, 1.0, R, Vector3(0.37, -1.21, 2.53)));
+    CHECK(farthest_point_sampling(fa, 80).samples == farthest_point_sampling(fb, 80).samples);
+    CHECK(kFarthestPointTieTolerance > 0);
+    CHECK(kFarthestPointTieTolerance < 1e-6);
   }
 }

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <descry/descriptor/descriptor.hpp>
+#include <descry/io/read_mesh.hpp>
 #include <descry/mds/mds_descriptor.hpp>
 #include <numbers>
 #include <numeric>
@@ -28,11 +29,13 @@ TEST_SUITE("mds") {
     const EigenMesh strip = test::grid(16, 6, 3.0, 1.0);
     const auto a = d.extract(strip), b = d.extract(rolled(strip, 3.0)),
                c = d.extract(test::icosphere(2, 0.6));
-    CHECK(a.rows() == 100);
+    CHECK(a.samples().size() == 100);
+    CHECK(a.vertices().rows() == strip.V.rows());
+    CHECK(a.triangles() == strip.F);
     CHECK(d.dissimilarity(a, a) == 0.0);
     CHECK(d.dissimilarity(a, b) == doctest::Approx(d.dissimilarity(b, a)).epsilon(1e-12));
     CHECK(d.dissimilarity(a, b) < 0.3 * d.dissimilarity(a, c));
-    CHECK(MdsDescriptor().extract(test::tetrahedron()).rows() == 4);  // keep_points clamped to #V
+    CHECK(MdsDescriptor().extract(test::tetrahedron()).samples().size() == 4);  // keep_points clamped to #V
 
     std::stringstream ss;
     d.write(ss, a);
@@ -51,6 +54,53 @@ TEST_SUITE("mds") {
     MdsDescriptorOptions ch;
     ch.distance = MdsDistance::chamfer;
     CHECK(MdsDescriptor(ch).dissimilarity(a, b) <= d.dissimilarity(a, b));
+  }
+}
+
+TEST_SUITE("mds") {
+  TEST_CASE("default MdsDescriptor: a rigidly moved CGAL mesh is at rounding distance, other shapes apart") {
+    // dino.off (3916 vertices: landmark MDS) is the mesh whose translated copy was 0.067 apart
+    // when the kept samples followed rounding-level ties and were compared point to point.
+    const EigenMesh dino = read_mesh(test::cgal_mesh("meshes/dino.off").string());
+    const EigenMesh cow = read_mesh(test::cgal_mesh("meshes/cow.off").string());
+    const double size = (dino.V.colwise().maxCoeff() - dino.V.colwise().minCoeff()).norm();
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vector3(1, 2, 3).normalized()).toRotationMatrix();
+    const MdsDescriptor d;
+    const auto a = d.extract(dino);
+    for (const Vector3& t : {Vector3(1, -0.5, 0.3), Vector3(0.37, -1.21, 2.53)}) {
+      const auto b = d.extract(test::rigidly_moved(dino, 1.0, R, t));
+      CHECK(b.samples() == a.samples());  // ties broken by index: the same farthest-point sample
+      CHECK(d.dissimilarity(a, b) <= 1e-6 * size);
+      CHECK(d.dissimilarity(b, a) <= 1e-6 * size);
+    }
+    const auto c = d.extract(cow);
+    CHECK(d.dissimilarity(a, c) > 0.05 * size);
+  }
+
+  TEST_CASE("MdsDescriptor refuses a version-1 value (a bare point set) instead of misreading it") {
+    std::ostringstream os;
+    BinaryWriter w(os, "test");
+    w.bytes("DSCYMDS", 8);
+    w.put<std::uint32_t>(1);
+    w.put<std::uint64_t>(4);
+    for (int i = 0; i < 12; ++i) w.put<double>(i);
+    std::istringstream is(os.str());
+    try {
+      (void)MdsDescriptor().read(is);
+      FAIL("version 1 was read");
+    } catch (const IoError& e) {
+      CHECK(std::string(e.what()).find("version 1") != std::string::npos);
+    }
+    // A corner out of range is refused too.
+    const EigenMesh t = test::tetrahedron();
+    const MdsDescriptor d;
+    std::ostringstream good;
+    d.write(good, d.extract(t));
+    std::string bytes = good.str();
+    const std::size_t corners = 8 + 4 + 8 + 4 * 3 * 8 + 8;  // magic, version, #V, V, #F
+    bytes[corners] = 9;
+    std::istringstream forged(bytes);
+    CHECK_THROWS_AS(d.read(forged), IoError);
   }
 }
 
@@ -105,10 +155,10 @@ TEST_SUITE("mds") {
     const MdsDescriptor rt(o);
     const BasicMds<WrappedDijkstra, HausdorffDistance> user;
     const BasicMds<DijkstraGeodesics, HausdorffDistance> builtin;
-    const PointMatrix ra = rt.extract(a), ua = user.extract(a), ba = builtin.extract(a);
+    const CanonicalSurface ra = rt.extract(a), ua = user.extract(a), ba = builtin.extract(a);
     CHECK(ra == ua);
     CHECK(ra == ba);
-    const PointMatrix rb = rt.extract(b), ub = user.extract(b);
+    const CanonicalSurface rb = rt.extract(b), ub = user.extract(b);
     CHECK(rt.dissimilarity(ra, rb) == user.dissimilarity(ua, ub));
     CHECK(user.parameters().find("backend=wrapped-dijkstra") != std::string::npos);
     CHECK(user.parameters().find("distance=hausdorff") != std::string::npos);
@@ -124,7 +174,7 @@ TEST_SUITE("mds") {
     BasicMds<WrappedDijkstra, CentroidDistance>::Options o;
     o.alignment.method = AlignmentMethod::none;
     const BasicMds<WrappedDijkstra, CentroidDistance> d(o);
-    const PointMatrix v = d.extract(a);
+    const CanonicalSurface v = d.extract(a);
     CHECK(d.dissimilarity(v, v) == 0.0);
     CHECK(d.parameters().find("distance=centroid") != std::string::npos);
 

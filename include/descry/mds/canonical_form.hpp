@@ -90,11 +90,20 @@ void check_canonical_form_input(const M& mesh, const CanonicalFormOptions& opts)
                           " outside [0, " + std::to_string(nv) + "]");
 }
 
-/// canonical_form from a backend prepared on a checked mesh of nv vertices.
+/// The embedding of every vertex (principal axes if asked), its farthest-point samples (the
+/// landmarks first) and the MDS quality numbers (points moved out).
+struct Embedding {
+  PointMatrix P;
+  std::vector<Index> samples;
+  std::vector<Index> landmarks;
+  MdsMethod method_used = MdsMethod::full;
+  MdsResult mds;
+};
+
+/// The embedding from a backend prepared on a checked mesh of nv vertices.
 template <GeodesicBackend B>
-CanonicalForm canonical_form_of(const B& backend, Index nv, const CanonicalFormOptions& opts) {
-  CanonicalForm cf;
-  cf.backend = opts.backend;
+Embedding embedding_of(const B& backend, Index nv, const CanonicalFormOptions& opts) {
+  Embedding cf;
   const bool fits = full_mds_bytes(static_cast<std::size_t>(nv)) <= opts.max_bytes;
   MdsMethod m = opts.method;
   if (m == MdsMethod::automatic) m = (nv <= opts.full_limit && fits) ? MdsMethod::full : MdsMethod::landmark;
@@ -146,23 +155,71 @@ CanonicalForm canonical_form_of(const B& backend, Index nv, const CanonicalFormO
     lo.threads = opts.threads;
     res = landmark_mds(backend, cf.landmarks, lo);
   }
-  PointMatrix P = std::move(res.points);
-  if (opts.principal_axes) P = to_principal_axes(P);
-  if (opts.keep_points > 0) {
-    cf.vertices.assign(fps.samples.begin(), fps.samples.begin() + opts.keep_points);
-    cf.points.resize(opts.keep_points, 3);
-    for (Index i = 0; i < opts.keep_points; ++i) cf.points.row(i) = P.row(cf.vertices[i]);
-  } else {
-    cf.vertices.resize(static_cast<std::size_t>(nv));
-    for (Index v = 0; v < nv; ++v) cf.vertices[v] = v;
-    cf.points = std::move(P);
-  }
+  cf.P = std::move(res.points);
+  if (opts.principal_axes) cf.P = to_principal_axes(cf.P);
+  cf.samples = std::move(fps.samples);
   res.points.resize(0, 3);
   cf.mds = std::move(res);
   return cf;
 }
 
+/// canonical_form from a backend prepared on a checked mesh of nv vertices.
+template <GeodesicBackend B>
+CanonicalForm canonical_form_of(const B& backend, Index nv, const CanonicalFormOptions& opts) {
+  Embedding e = embedding_of(backend, nv, opts);
+  CanonicalForm cf;
+  cf.backend = opts.backend;
+  cf.method_used = e.method_used;
+  cf.landmarks = std::move(e.landmarks);
+  if (opts.keep_points > 0) {
+    cf.vertices.assign(e.samples.begin(), e.samples.begin() + opts.keep_points);
+    cf.points.resize(opts.keep_points, 3);
+    for (Index i = 0; i < opts.keep_points; ++i) cf.points.row(i) = e.P.row(cf.vertices[i]);
+  } else {
+    cf.vertices.resize(static_cast<std::size_t>(nv));
+    for (Index v = 0; v < nv; ++v) cf.vertices[v] = v;
+    cf.points = std::move(e.P);
+  }
+  cf.mds = std::move(e.mds);
+  return cf;
+}
+
+/// canonical_surface from a backend prepared on the checked mesh.
+template <GeodesicBackend B, TriangleMesh M>
+CanonicalSurface canonical_surface_of(const B& backend, const M& mesh, const CanonicalFormOptions& opts) {
+  const Index nv = num_vertices(mesh);
+  Embedding e = embedding_of(backend, nv, opts);
+  std::vector<Index> samples;
+  if (opts.keep_points > 0) {
+    samples.assign(e.samples.begin(), e.samples.begin() + opts.keep_points);
+  } else {
+    samples.resize(static_cast<std::size_t>(nv));
+    for (Index v = 0; v < nv; ++v) samples[static_cast<std::size_t>(v)] = v;
+  }
+  const Index nf = num_faces(mesh);
+  FaceMatrix F(nf, 3);
+  for (Index f = 0; f < nf; ++f) {
+    const std::array<Index, 3> c = face(mesh, f);
+    F.row(f) << c[0], c[1], c[2];
+  }
+  return CanonicalSurface(std::move(e.P), std::move(F), std::move(samples));
+}
+
 }  // namespace detail
+
+/// Canonical surface of a connected triangle mesh (the value of BasicMds): the embedding of every
+/// vertex in principal axes if `opts.principal_axes`, the mesh's triangles over it, and as
+/// samples the first `keep_points` farthest-point samples (every vertex when 0). Cost and errors
+/// as canonical_form; memory 24 #V + 12 #F bytes plus the BVH.
+template <TriangleMesh M>
+CanonicalSurface canonical_surface(const M& mesh, const CanonicalFormOptions& opts = {}) {
+  detail::check_canonical_form_input(mesh, opts);
+  GeodesicBackendOptions bo = opts.backend_options;
+  bo.method = opts.backend;
+  return visit_backend(
+      opts.backend, mesh,
+      [&](const auto& backend) { return detail::canonical_surface_of(backend, mesh, opts); }, bo);
+}
 
 /// Canonical form of a connected triangle mesh from a geodesic backend already prepared on it:
 /// any GeodesicBackend, a user's own included (the backend is queried, never copied).

@@ -22,6 +22,12 @@
 
 namespace descry {
 
+/// Distances within this fraction of the current maximum count as tied, and a tie goes to the
+/// smallest vertex index. Why: a rigid motion of the mesh changes geodesic distances only by
+/// rounding (~1e-15 relative), which must not change the sample; 1e-9 is far above rounding and
+/// far below any real difference in distance on a mesh.
+inline constexpr double kFarthestPointTieTolerance = 1e-9;
+
 /// Options of farthest_point_sampling().
 struct FarthestPointOptions {
   /// The first sample.
@@ -41,8 +47,10 @@ struct FarthestPointResult {
   std::vector<double> covering_radius;
 };
 
-/// Picks `n` samples by farthest-point sampling. Ties go to the lowest vertex index. Vertices of
-/// another connected component are at +inf and therefore picked first (one per component).
+/// Picks `n` samples by farthest-point sampling. Ties, distances within kFarthestPointTieTolerance
+/// of the maximum, go to the lowest vertex index, so a rigidly moved copy of a mesh gets the same
+/// samples. Vertices of another connected component are at +inf and therefore picked first (one
+/// per component).
 /// \throws InvalidArgument if n < 1, n > #V or `seed` is out of range; whatever the backend throws.
 template <GeodesicBackend B>
 FarthestPointResult farthest_point_sampling(const B& backend, Index n,
@@ -60,12 +68,16 @@ FarthestPointResult farthest_point_sampling(const B& backend, Index n,
   // Never pick a vertex twice, even when distances are 0 (coincident vertices).
   std::vector<char> picked(static_cast<std::size_t>(nv), 0);
   picked[opts.seed] = 1;
+  // Two passes: the maximum, then the first vertex within the tie tolerance of it.
   auto farthest = [&](Index& arg) {
     double m = -1;
     for (Index v = 0; v < nv; ++v)
-      if (!picked[v] && r.distance[v] > m) {
-        m = r.distance[v];
+      if (!picked[v] && r.distance[v] > m) m = r.distance[v];
+    const double floor = std::isfinite(m) ? m - kFarthestPointTieTolerance * m : m;
+    for (Index v = 0; v < nv; ++v)
+      if (!picked[v] && r.distance[v] >= floor) {
         arg = v;
+        break;
       }
     return m;
   };

@@ -8,7 +8,10 @@
 /// - `ChamferDistance`: the mean variant, (mean_x min_y |x - y| + mean_y min_x |x - y|) / 2, far
 ///   less sensitive to a single outlying point.
 ///
-/// Both use a k-d tree over each set (O(n log n) expected instead of O(n m) brute force). The
+/// Both also compare points with a surface (the point-to-triangle distance through a BVH,
+/// triangle_bvh.hpp), which is how BasicMds compares canonical surfaces.
+///
+/// Point sets use a k-d tree over each set (O(n log n) expected instead of O(n m) brute force). The
 /// directed Hausdorff pass also stops a query as soon as a neighbour closer than the running
 /// maximum is found (such a point cannot raise the maximum), and visits points in a shuffled
 /// deterministic order so that the running maximum grows early; the result is still exact.
@@ -24,6 +27,7 @@
 
 #include "descry/core/error.hpp"
 #include "descry/mds/kd_tree.hpp"
+#include "descry/mds/triangle_bvh.hpp"
 
 namespace descry {
 
@@ -35,24 +39,56 @@ inline void check_point_sets(const PointMatrix& X, const PointMatrix& Y, const c
 }
 }  // namespace detail
 
-/// max over x in X of the distance from x to its nearest point of `tree` (exact).
-/// \throws InvalidArgument for an empty X or tree, or non-finite coordinates.
-inline double directed_hausdorff(const PointMatrix& X, const KdTree3& tree) {
-  if (X.rows() == 0 || tree.size() == 0) throw InvalidArgument("directed_hausdorff: empty point set");
-  if (!detail::all_finite(X)) throw InvalidArgument("directed_hausdorff: non-finite coordinate");
+namespace detail {
+/// max over the rows x of X of sqrt(near(x, stop2)), where near returns the squared distance to
+/// the other set, or any value below stop2 once it knows the true one is below (early exit).
+/// Rows are visited in the order i * stride mod n (stride coprime to n): a fixed pseudo-random
+/// order, so that a large nearest distance is met early and later queries stop early.
+template <class Near>
+double directed_max(const PointMatrix& X, Near&& near) {
   const auto n = static_cast<std::uint64_t>(X.rows());
-  // Visit in the order i * stride mod n (stride coprime to n): a fixed pseudo-random order, so
-  // that a large nearest distance is met early and later queries stop early.
   std::uint64_t stride = 2654435761u % n;
   if (stride == 0) stride = 1;
   while (std::gcd(stride, n) != 1) ++stride;
   double cmax2 = 0;
   std::uint64_t i = 0;
   for (std::uint64_t k = 0; k < n; ++k, i = (i + stride) % n) {
-    const KdTree3::Hit h = tree.nearest_below(X.row(static_cast<Eigen::Index>(i)).transpose(), cmax2);
-    if (h.dist2 > cmax2) cmax2 = h.dist2;  // only when the search ran to the end: h is exact
+    const double d2 = near(X.row(static_cast<Eigen::Index>(i)).transpose(), cmax2);
+    if (d2 > cmax2) cmax2 = d2;  // only when the search ran to the end: d2 is exact
   }
   return std::sqrt(cmax2);
+}
+}  // namespace detail
+
+/// max over x in X of the distance from x to its nearest point of `tree` (exact).
+/// \throws InvalidArgument for an empty X or tree, or non-finite coordinates.
+inline double directed_hausdorff(const PointMatrix& X, const KdTree3& tree) {
+  if (X.rows() == 0 || tree.size() == 0) throw InvalidArgument("directed_hausdorff: empty point set");
+  if (!detail::all_finite(X)) throw InvalidArgument("directed_hausdorff: non-finite coordinate");
+  return detail::directed_max(
+      X, [&](const Vector3& q, double stop2) { return tree.nearest_below(q, stop2).dist2; });
+}
+
+/// max over x in X of the distance from x to the surface `surface` (point to triangle, exact):
+/// the directed Hausdorff distance from a point set to a surface. O(|X| log F) expected.
+/// \throws InvalidArgument for an empty X or surface, or non-finite coordinates.
+inline double directed_hausdorff(const PointMatrix& X, const TriangleBvh& surface) {
+  if (X.rows() == 0 || surface.size() == 0)
+    throw InvalidArgument("directed_hausdorff: empty point set or surface");
+  if (!detail::all_finite(X)) throw InvalidArgument("directed_hausdorff: non-finite coordinate");
+  return detail::directed_max(
+      X, [&](const Vector3& q, double stop2) { return surface.closest_below(q, stop2).dist2; });
+}
+
+/// mean over x in X of the distance from x to the surface (point to triangle, exact).
+/// \throws InvalidArgument for an empty X or surface, or non-finite coordinates.
+inline double mean_surface_distance(const PointMatrix& X, const TriangleBvh& surface) {
+  if (X.rows() == 0 || surface.size() == 0)
+    throw InvalidArgument("mean_surface_distance: empty point set or surface");
+  if (!detail::all_finite(X)) throw InvalidArgument("mean_surface_distance: non-finite coordinate");
+  double s = 0;
+  for (Eigen::Index i = 0; i < X.rows(); ++i) s += std::sqrt(surface.closest(X.row(i).transpose()).dist2);
+  return s / static_cast<double>(X.rows());
 }
 
 /// Symmetric Hausdorff distance (eq. 8). \throws InvalidArgument for empty or non-finite sets.
@@ -83,7 +119,17 @@ concept PointSetDistance = std::copyable<S> && requires(const S& s, const PointM
   { s(X, t, X, t) } -> std::convertible_to<double>;
 };
 
-/// Policy: symmetric Hausdorff distance.
+/// A point-to-surface distance policy (BasicMds' default comparison): `S::name()` and
+/// `s(QX, surface_of_Y, QY, surface_of_X)`, >= 0 and symmetric, from each form's query points
+/// placed in the other's frame and the other's surface.
+template <class S>
+concept SurfaceDistance = std::copyable<S> &&
+    requires(const S& s, const PointMatrix& X, const TriangleBvh& t) {
+  { S::name() } -> std::convertible_to<std::string>;
+  { s(X, t, X, t) } -> std::convertible_to<double>;
+};
+
+/// Policy: symmetric Hausdorff distance (between point sets, or from points to surfaces).
 struct HausdorffDistance {
   static constexpr const char* name() { return "hausdorff"; }
   double operator()(const PointMatrix& X, const PointMatrix& Y) const { return hausdorff_distance(X, Y); }
@@ -91,17 +137,28 @@ struct HausdorffDistance {
   double operator()(const PointMatrix& X, const KdTree3& tx, const PointMatrix& Y, const KdTree3& ty) const {
     return std::max(directed_hausdorff(X, ty), directed_hausdorff(Y, tx));
   }
+  /// Points of X to the surface of Y and points of Y to the surface of X, the larger.
+  double operator()(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y,
+                    const TriangleBvh& sx) const {
+    return std::max(directed_hausdorff(X, sy), directed_hausdorff(Y, sx));
+  }
 };
 
-/// Policy: symmetric mean (Chamfer) distance.
+/// Policy: symmetric mean (Chamfer) distance (between point sets, or from points to surfaces).
 struct ChamferDistance {
   static constexpr const char* name() { return "chamfer"; }
   double operator()(const PointMatrix& X, const PointMatrix& Y) const { return chamfer_distance(X, Y); }
   double operator()(const PointMatrix& X, const KdTree3& tx, const PointMatrix& Y, const KdTree3& ty) const {
     return 0.5 * (mean_nearest_distance(X, ty) + mean_nearest_distance(Y, tx));
   }
+  /// Mean distance of the points of X to the surface of Y and of Y to X, averaged.
+  double operator()(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y,
+                    const TriangleBvh& sx) const {
+    return 0.5 * (mean_surface_distance(X, sy) + mean_surface_distance(Y, sx));
+  }
 };
 
 static_assert(PointSetDistance<HausdorffDistance> && PointSetDistance<ChamferDistance>);
+static_assert(SurfaceDistance<HausdorffDistance> && SurfaceDistance<ChamferDistance>);
 
 }  // namespace descry

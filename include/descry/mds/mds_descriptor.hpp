@@ -6,9 +6,13 @@
 /// §2.2 and eq. 7-8 of Huang et al.) as a model of the `Descriptor` concept, over a geodesic
 /// backend (any GeodesicBackend) and a point-set distance (any PointSetDistance);
 /// `MdsDescriptor` is its run-time choice (GeodesicMethod, MdsDistance) that the CLI uses. The
-/// value is the canonical point set (centred, principal axes); the dissimilarity is the
-/// Hausdorff (or Chamfer) distance after alignment (8 sign flips, optional ICP). No scale normalisation:
-/// within a sequence of one subject the scale is information.
+/// value is the canonical surface (every vertex embedded, centred, principal axes, the mesh's
+/// triangles, and 1000 farthest-point samples as query points); the dissimilarity is the Hausdorff
+/// (or Chamfer) distance from each surface's samples to the other's triangles after alignment (8
+/// sign flips, optional ICP), so two samplings of one surface are 0 apart and a rigidly moved copy
+/// of a mesh is at rounding distance. A user policy that models only PointSetDistance compares the
+/// samples as point sets. No scale normalisation: within a sequence of one subject the scale is
+/// information.
 
 #include <algorithm>
 #include <bit>
@@ -20,6 +24,7 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <typeinfo>
 #include <utility>
 
@@ -44,10 +49,11 @@ enum class MdsDistance {
 template <class B>
 concept GeodesicBackendChoice = std::same_as<B, GeodesicMethod> || GeodesicBackend<B>;
 
-/// The point-set distance policy of BasicMds: `MdsDistance` (chosen at run time) or a
-/// PointSetDistance model (HausdorffDistance, ChamferDistance, a user's own).
+/// The distance policy of BasicMds: `MdsDistance` (chosen at run time), a SurfaceDistance model
+/// (HausdorffDistance, ChamferDistance: points to surfaces) or a PointSetDistance model (a user's
+/// own: the samples compared as point sets).
 template <class S>
-concept PointSetDistanceChoice = std::same_as<S, MdsDistance> || PointSetDistance<S>;
+concept PointSetDistanceChoice = std::same_as<S, MdsDistance> || SurfaceDistance<S> || PointSetDistance<S>;
 
 namespace detail {
 /// Options of a backend type; nothing for GeodesicMethod (its options are in `form`).
@@ -113,8 +119,8 @@ template <GeodesicBackendChoice Backend = GeodesicMethod, PointSetDistanceChoice
 class BasicMds {
  public:
   using Options = BasicMdsOptions<Backend, SetDistance>;
-  /// The canonical point set, n x 3, metres.
-  using Value = PointMatrix;
+  /// The canonical surface (vertices in metres, triangles, samples).
+  using Value = CanonicalSurface;
 
   BasicMds() = default;
   explicit BasicMds(Options opts) : opts_(std::move(opts)) {}
@@ -122,8 +128,8 @@ class BasicMds {
   static std::string name() { return "mds"; }
   const Options& options() const { return opts_; }
 
-  /// Canonical form of any TriangleMesh (keep_points is clamped to #V). Cost: the backend's
-  /// preparation, then as canonical_form.
+  /// Canonical surface of any TriangleMesh (keep_points, the sample count, is clamped to #V).
+  /// Cost: the backend's preparation, then as canonical_form, then the BVH (O(F log F)).
   /// \throws as canonical_form (InvalidMeshError for a disconnected mesh, ...).
   template <TriangleMesh M>
   Value extract(const M& mesh) const {
@@ -131,52 +137,83 @@ class BasicMds {
     f.keep_points = std::min<Index>(f.keep_points, num_vertices(mesh));
     f.principal_axes = true;
     if constexpr (std::same_as<Backend, GeodesicMethod>) {
-      return canonical_form(mesh, f).points;
+      return canonical_surface(mesh, f);
     } else {
       detail::check_canonical_form_input(mesh, f);  // before the backend sees the mesh
       const Backend backend(mesh, opts_.backend);
-      return detail::canonical_form_of(backend, num_vertices(mesh), f).points;
+      return detail::canonical_surface_of(backend, mesh, f);
     }
   }
 
-  /// Aligned point-set distance (metres), >= 0, symmetric up to the alignment's search (the
-  /// principal-axes alignment is symmetric; ICP moves the first argument).
-  /// \throws InvalidArgument for empty or non-finite values.
+  /// Aligned distance (metres), >= 0, symmetric up to the alignment's search (the principal-axes
+  /// alignment is symmetric; ICP moves the first argument): samples to surfaces
+  /// (aligned_surface_distance), or samples to samples for a PointSetDistance-only policy.
+  /// Cost: O((n_a + n_b) log F) per alignment candidate (8, or 192 with the coarse search).
+  /// \throws InvalidArgument for empty (default-constructed) values.
   double dissimilarity(const Value& a, const Value& b) const {
-    return detail::visit_point_set_distance(
-        opts_.distance, [&](const auto& s) { return aligned_distance(a, b, opts_.alignment, s).distance; });
+    if (a.empty() || b.empty()) throw InvalidArgument("mds: empty canonical surface");
+    return detail::visit_point_set_distance(opts_.distance, [&](const auto& s) {
+      if constexpr (SurfaceDistance<std::decay_t<decltype(s)>>)
+        return aligned_surface_distance(a, b, opts_.alignment, s).distance;
+      else
+        return aligned_distance(a.sample_points(), b.sample_points(), opts_.alignment, s).distance;
+    });
   }
 
-  /// Binary (core/binary_io.hpp, little-endian): magic "DSCYMDS\0", uint32 version (1), uint64
-  /// rows, rows x 3 doubles. \throws IoError if the stream fails.
+  /// Binary (core/binary_io.hpp, little-endian): magic "DSCYMDS\0", uint32 version (2), uint64
+  /// #V, #V x 3 doubles, uint64 #F, #F x 3 int32 corners, uint64 #S, #S int32 samples. Version 1
+  /// (a bare point set) is refused, never misread. \throws IoError if the stream fails.
   void write(std::ostream& os, const Value& v) const {
     BinaryWriter w(os, "mds");
     w.bytes(kMagic, 8);
-    w.put<std::uint32_t>(1);
-    w.put<std::uint64_t>(static_cast<std::uint64_t>(v.rows()));
-    for (Eigen::Index i = 0; i < v.rows(); ++i)
-      for (int k = 0; k < 3; ++k) w.put<double>(v(i, k));
+    w.put<std::uint32_t>(kVersion);
+    const PointMatrix& V = v.vertices();
+    w.put<std::uint64_t>(static_cast<std::uint64_t>(V.rows()));
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+      for (int k = 0; k < 3; ++k) w.put<double>(V(i, k));
+    const FaceMatrix& F = v.triangles();
+    w.put<std::uint64_t>(static_cast<std::uint64_t>(F.rows()));
+    for (Eigen::Index i = 0; i < F.rows(); ++i)
+      for (int k = 0; k < 3; ++k) w.put<std::int32_t>(F(i, k));
+    w.put_vector(v.samples());
     w.finish();
   }
 
-  /// \throws IoError on a foreign, truncated or newer stream, or a non-finite point.
+  /// \throws IoError on a foreign, truncated, older (version 1) or newer stream, a non-finite
+  /// point or an index out of range.
   Value read(std::istream& is) const {
     BinaryReader rd(is, "mds");
     if (!rd.tag(kMagic, 8)) rd.fail("not an MDS descriptor (bad magic)");
     const auto version = rd.get<std::uint32_t>();
-    if (version != 1) rd.fail("MDS descriptor version " + std::to_string(version) + " unsupported");
-    const auto rows = rd.get<std::uint64_t>();
-    if (rows > (std::uint64_t{1} << 31)) rd.fail("implausible row count");
-    // Grown as the points arrive, so a forged row count cannot drive the allocation.
+    if (version == 1)
+      rd.fail(
+          "MDS descriptor version 1 (a bare point set, from before the point-to-surface distance) is no "
+          "longer read: extract it again (a cache entry of it is recomputed)");
+    if (version != kVersion) rd.fail("MDS descriptor version " + std::to_string(version) + " unsupported");
+    constexpr std::uint64_t limit = std::uint64_t{1} << 31;
+    // Grown as the items arrive, so a forged count cannot drive the allocation.
     std::vector<double> xyz;
-    rd.get_items(xyz, 3 * static_cast<std::size_t>(rows));
+    rd.get_items(xyz, 3 * rd.count(limit));
     for (double x : xyz)
       if (!std::isfinite(x)) rd.fail("MDS descriptor point is not finite");
-    Value v(static_cast<Eigen::Index>(rows), 3);
-    for (Eigen::Index i = 0; i < v.rows(); ++i)
+    std::vector<std::int32_t> corners;
+    rd.get_items(corners, 3 * rd.count(limit));
+    const std::vector<std::int32_t> samples = rd.get_vector<std::int32_t>(limit);
+    const auto nv = static_cast<std::int64_t>(xyz.size() / 3);
+    for (auto c : corners)
+      if (c < 0 || c >= nv) rd.fail("MDS descriptor triangle corner " + std::to_string(c) + " out of range");
+    for (auto c : samples)
+      if (c < 0 || c >= nv) rd.fail("MDS descriptor sample " + std::to_string(c) + " out of range");
+    if (nv == 0 || samples.empty()) rd.fail("MDS descriptor without vertices or samples");
+    PointMatrix V(nv, 3);
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
       for (int k = 0; k < 3; ++k)
-        v(i, k) = xyz[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)];
-    return v;
+        V(i, k) = xyz[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)];
+    FaceMatrix F(static_cast<Eigen::Index>(corners.size() / 3), 3);
+    for (Eigen::Index i = 0; i < F.rows(); ++i)
+      for (int k = 0; k < 3; ++k)
+        F(i, k) = corners[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)];
+    return Value(std::move(V), std::move(F), std::vector<Index>(samples.begin(), samples.end()));
   }
 
   /// Every parameter value, for cache keys.
@@ -194,13 +231,16 @@ class BasicMds {
                                                                       : "pca8+icp")
       << ",icp_iterations=" << opts_.alignment.icp_iterations
       << ",distance=" << detail::visit_point_set_distance(opts_.distance, [](const auto& d) {
-           return std::string(d.name());
+           std::string n = d.name();
+           n += SurfaceDistance<std::decay_t<decltype(d)>> ? ",to=surface" : ",to=points";
+           return n;
          });
     return s.str();
   }
 
  private:
   static constexpr char kMagic[8] = {'D', 'S', 'C', 'Y', 'M', 'D', 'S', '\0'};
+  static constexpr std::uint32_t kVersion = 2;
 
   Options opts_;
 };
