@@ -2,13 +2,20 @@
 // MDS canonical forms against N: full classical MDS (all-pairs geodesics + eigensolver) and
 // landmark MDS (150 farthest-point landmarks), on subdivided icospheres and the CGAL armadillo;
 // and the Hausdorff distance against the point count, k-d tree against brute force (baseline in
-// the same run, small sizes only since it is O(n m)).
+// the same run, small sizes only since it is O(n m)); and the MdsDescriptor per frame with the
+// reproduction's settings (landmark MDS, 100 landmarks, 300 samples, principal-axes alignment,
+// point-to-surface Hausdorff) on a 1000-vertex generated walk frame and CGAL's dino: extraction
+// and one dissimilarity against a rigidly moved copy.
 
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Geometry>
 #include <descry/io/read_mesh.hpp>
 #include <descry/mds/canonical_form.hpp>
 #include <descry/mds/hausdorff.hpp>
+#include <descry/mds/mds_descriptor.hpp>
+#include <descry/synth/body.hpp>
+#include <descry/synth/sequence.hpp>
 #include <map>
 #include <memory>
 #include <random>
@@ -90,8 +97,46 @@ void BM_Chamfer(benchmark::State& state) {
   state.SetComplexityN(n);
 }
 
+// 0: person 0 walking, 1000 vertices; 1: CGAL's dino (3916 vertices).
+const EigenMesh& frame(int id) {
+  static const EigenMesh walk =
+      synth::make_sequence(synth::make_person_model(synth::person(0), {.vertices = 1000}), "walk",
+                           {.frames = 1})
+          .frames[0];
+  static const EigenMesh dino = read_mesh(test::cgal_mesh("meshes/dino.off"));
+  return id == 0 ? walk : dino;
+}
+MdsDescriptor reproduction_mds() {
+  MdsDescriptorOptions o;
+  o.form.method = MdsMethod::landmark;
+  o.form.landmarks = 100;
+  o.form.keep_points = 300;
+  o.form.threads = 1;
+  return MdsDescriptor(o);
+}
+void BM_MdsFrameExtract(benchmark::State& state) {
+  const EigenMesh& m = frame(static_cast<int>(state.range(0)));
+  const MdsDescriptor d = reproduction_mds();
+  for (auto _ : state) benchmark::DoNotOptimize(d.extract(m).vertices().data());
+  state.counters["V"] = static_cast<double>(m.V.rows());
+}
+void BM_MdsFrameDissimilarity(benchmark::State& state) {
+  const EigenMesh& m = frame(static_cast<int>(state.range(0)));
+  const MdsDescriptor d = reproduction_mds();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vector3(1, 2, 3).normalized()).toRotationMatrix();
+  EigenMesh moved = m;
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+    moved.V.row(v) = (R * m.V.row(v).transpose() + Vector3(0.37, -1.21, 2.53)).transpose();
+  const auto a = d.extract(m), b = d.extract(moved);
+  double x = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(x = d.dissimilarity(a, b));
+  state.counters["distance"] = x;
+}
+
 }  // namespace
 
+BENCHMARK(BM_MdsFrameExtract)->ArgName("mesh")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MdsFrameDissimilarity)->ArgName("mesh")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FullMds)
     ->ArgName("mesh")
     ->Arg(0)
