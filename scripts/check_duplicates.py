@@ -50,7 +50,6 @@ KNOWN = {
     ("tests/linalg/cotan_laplacian.test.cpp", "tests/mesh/cleanup.test.cpp"): "small hand-written meshes",
     ("tests/voxel/voxel_grid.test.cpp", "tests/voxel/voxelize.test.cpp"): "grid set-up per test",
     # Not deliberate: copies to merge into tests/support or tests/fuzz/harness.hpp (next session).
-    ("tests/cli/cli_info.test.cpp", "tests/cli/cli_reeb.test.cpp"): "each test file declares the support helpers it uses (using-declarations only)",
     ("examples/extend_histogram/main.cpp", "examples/extend_mds/main.cpp"):
         "each example is one self-contained file a reader copies from, so each carries its own self-check",
     ("examples/cli/cmd_histogram.cpp", "examples/cli/cmd_roc.cpp"): "each subcommand's own option declarations",

@@ -326,6 +326,13 @@ def main():
     for n in notes:
         p(f"- {n}")
     p("")
+    # Sections measured by other scripts, kept as files and copied verbatim (cut stability: written
+    # from scripts/cut_stability.py).
+    for name in ["cut_stability.md"]:
+        path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "results", name)
+        if os.path.exists(path):
+            with open(path) as f:
+                p(f.read().rstrip() + "\n")
     p("## Wall times\n")
     p("| step | seconds |")
     p("|---|---|")

@@ -468,6 +468,19 @@ def argument_cases(d):
     ok("reeb", F, "--levels", "8", "--json")
     ok("reeb", F, "--variant", "srg", "--levels", "8", "--json")
     ok("reeb", F, "-o", os.path.join(OUT, "r.json"), "--json")
+    for v in non_finite:
+        refuse("reeb", F, "--normalization", "fixed", "--mu-lo", v, "--mu-hi", "1")
+        refuse("reeb", S, "--normalization", "fixed", "--mu-lo", "0", "--mu-hi", v)
+    for v in ["-1", "1025", "1.5"]:
+        refuse("reeb", S, "--threads", v)
+    refuse("reeb", F, "--normalization", "fixed")  # one mesh: no reference to take
+    refuse("reeb", F, "--normalization", "fixed", "--mu-lo", "1", "--mu-hi", "0.5")
+    refuse("reeb", F, "--normalization", "xyz")
+    refuse("reeb", F, "--mu-lo", "0.4", "--mu-hi", "1")  # without fixed
+    refuse("reeb", S, "-o", os.path.join(OUT, "r.json"))
+    refuse("reeb", os.path.join(d, "missing_dir"))
+    ok("reeb", F, "--normalization", "fixed", "--mu-lo", "0.4", "--mu-hi", "1", "--json")
+    ok("reeb", S, "--resolution", "2", "--normalization", "fixed", "--json", stdout=r'"flip_rate"')
     # --- mds
     for v in non_finite + ["-1", "1.5", "2147483648", "99999999999999999999", "3", "1000000"]:
         refuse("mds", F, "--landmarks", v)

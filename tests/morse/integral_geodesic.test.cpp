@@ -8,6 +8,7 @@
 #include <descry/geodesic/heat_method.hpp>
 #include <descry/morse/height.hpp>
 #include <descry/morse/integral_geodesic.hpp>
+#include <limits>
 
 #include "support/meshes.hpp"
 
@@ -79,6 +80,87 @@ TEST_SUITE("morse") {
       x->maxCoeff(&v);
       CHECK(std::abs(m.V(v, 0)) > 1.9);
     }
+  }
+
+  TEST_CASE("fixed normalisation: a reference shared by frames, scale-free, clamped") {
+    using Mu = IntegralGeodesic<DijkstraGeodesics>;
+    EigenMesh m = test::icosphere(2);
+    m.V.col(0) *= 1.7;  // an ellipsoid, so mu is not constant
+    Mu range;
+    range.options.threads = 1;
+    const IntegralGeodesicResult r = range.compute(m);
+    CHECK(r.area == doctest::Approx(lumped_vertex_areas(m).sum()).epsilon(1e-14));
+    const VertexField s = Mu::scale_free(r.mu_raw, r.area);
+    CHECK((s - r.mu_raw / std::pow(r.area, 1.5)).cwiseAbs().maxCoeff() <= 1e-15 * s.maxCoeff());
+    // The frame's own range as the reference: the same field as range (eq. 9), up to rounding.
+    Mu fixed = range;
+    fixed.options.normalization = MuNormalization::fixed;
+    fixed.options.reference = {s.minCoeff(), s.maxCoeff()};
+    const VertexField f = fixed.values(m);
+    CHECK((f - r.mu).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK(f.minCoeff() >= 0.0);
+    CHECK(f.maxCoeff() <= 1.0);
+    // Scale-free: the same reference gives the same field on the mesh scaled by 3 (range and
+    // hilaga divide by the frame's own mu; fixed by A^{3/2}).
+    EigenMesh big = m;
+    big.V *= 3.0;
+    CHECK((fixed.values(big) - f).cwiseAbs().maxCoeff() < 1e-9);
+    // A narrower reference: linear inside it, clamped to 0 below and 1 above.
+    const Scalar lo = s.minCoeff() + 0.25 * (s.maxCoeff() - s.minCoeff());
+    const Scalar hi = s.minCoeff() + 0.5 * (s.maxCoeff() - s.minCoeff());
+    fixed.options.reference = {lo, hi};
+    const VertexField c = fixed.values(m);
+    Index below = 0, above = 0;
+    for (Index v = 0; v < c.size(); ++v) {
+      CAPTURE(v);
+      if (s[v] <= lo) {
+        CHECK(c[v] == 0.0);
+        ++below;
+      } else if (s[v] >= hi) {
+        CHECK(c[v] == 1.0);
+        ++above;
+      } else {
+        CHECK(c[v] == doctest::Approx((s[v] - lo) / (hi - lo)).epsilon(1e-12));
+      }
+    }
+    CHECK(below > 0);
+    CHECK(above > 0);
+    // A reference wider than the frame: the field uses part of [0, 1] only.
+    fixed.options.reference = {s.minCoeff() - 1.0, s.maxCoeff() + 1.0};
+    const VertexField w = fixed.values(m);
+    CHECK(w.minCoeff() > 0.0);
+    CHECK(w.maxCoeff() < 1.0);
+    // The static normalisation agrees with compute().
+    CHECK((Mu::normalize(r.mu_raw, fixed.options, r.area) - w).cwiseAbs().maxCoeff() == 0.0);
+  }
+
+  TEST_CASE("fixed normalisation refuses a bad reference") {
+    using Mu = IntegralGeodesic<DijkstraGeodesics>;
+    const auto m = test::icosphere(1);
+    Mu mu;
+    mu.options.normalization = MuNormalization::fixed;
+    const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+    for (const MuReference ref :
+         {MuReference{}, MuReference{0.5, 0.5}, MuReference{0.6, 0.5}, MuReference{nan, 1.0},
+          MuReference{0.0, nan}, MuReference{-inf, 1.0}, MuReference{0.0, inf}}) {
+      CAPTURE(ref.lo);
+      CAPTURE(ref.hi);
+      mu.options.reference = ref;
+      CHECK_THROWS_AS(mu.values(m), InvalidArgument);
+      CHECK_THROWS_AS(Mu::normalize(VertexField::Ones(3), mu.options, 1.0), InvalidArgument);
+    }
+    // The reference of another normalisation is not looked at.
+    mu.options.normalization = MuNormalization::range;
+    mu.options.reference = {1.0, 0.0};
+    CHECK_NOTHROW(mu.values(m));
+    // The two-argument normalize has no reference.
+    CHECK_THROWS_AS(Mu::normalize(VertexField::Ones(3), MuNormalization::fixed), InvalidArgument);
+    // A reference in the cache tag, with every digit.
+    mu.options.normalization = MuNormalization::fixed;
+    mu.options.reference = {0.1, 2.0 / 3.0};
+    CHECK(fixed_reference_tag(mu.options) == ";mu_ref=0.10000000000000001,0.66666666666666663");
+    mu.options.normalization = MuNormalization::hilaga;
+    CHECK(fixed_reference_tag(mu.options).empty());
   }
 
   TEST_CASE("bad meshes") {

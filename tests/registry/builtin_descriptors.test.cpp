@@ -4,6 +4,7 @@
 #include <descry/registry/builtin_descriptors.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "support/meshes.hpp"
@@ -60,6 +61,7 @@ same_neighbour_counts 0 1 topo=110 0.5
 same_end_node_counts 0 1 topo=101 -1
 max_group 5 1 groups=1 65
 diffusion 10 3 diffusion=3 1001
+normalization range hilaga norm=1 bogus
 )";
 const std::string srg_keys = R"(
 levels 32 20 K=20 0
@@ -218,6 +220,32 @@ TEST_SUITE("registry") {
       CHECK(twice.dissimilarity(va, vb) == 2 * d);  // ||2 x|| = 2 ||x||, exactly
       CHECK(area.dissimilarity(va, vb) != d);
       CHECK(builtin_test::bytes(area, va) == builtin_test::bytes(base, va));  // weights act in the matcher
+    }
+  }
+
+  TEST_CASE("aMRG normalization=fixed: a reference mu_lo < mu_hi, in the parameters; refused alone or bad") {
+    const DescriptorRegistry r = builtin_descriptors();
+    const AnyDescriptor fixed =
+        r.create("amrg", {{"normalization", "fixed"}, {"mu_lo", "0.4"}, {"mu_hi", "1"}});
+    CHECK(fixed.parameters().find("norm=3;mu_ref=0.40000000000000002,1;") != std::string::npos);
+    CHECK(fixed.parameters() !=
+          r.create("amrg", {{"normalization", "fixed"}, {"mu_lo", "0.4"}, {"mu_hi", "1.1"}}).parameters());
+    const EigenMesh a = test::humanoid(0.05), b = test::spider(0.05);
+    const auto fa = fixed.extract(a);
+    CHECK(fixed.dissimilarity(fa, fa) == 0.0);
+    CHECK(fixed.dissimilarity(fa, fixed.extract(b)) > 0.0);
+    for (const auto& [settings, needle] : std::vector<std::pair<DescriptorSettings, std::string>>{
+             {{{"normalization", "fixed"}}, "mu_lo"},
+             {{{"normalization", "fixed"}, {"mu_lo", "0.4"}}, "mu_hi"},
+             {{{"normalization", "fixed"}, {"mu_hi", "0.4"}}, "mu_lo"},
+             {{{"normalization", "fixed"}, {"mu_lo", "0.4"}, {"mu_hi", "0.4"}}, "mu_hi='0.4' must exceed"},
+             {{{"normalization", "fixed"}, {"mu_lo", "nan"}, {"mu_hi", "1"}}, "mu_lo='nan'"},
+             {{{"normalization", "fixed"}, {"mu_lo", "0"}, {"mu_hi", "inf"}}, "mu_hi='inf'"},
+             {{{"mu_lo", "0.4"}, {"mu_hi", "1"}}, "mu_lo applies to normalization=fixed only"},
+             {{{"normalization", "hilaga"}, {"mu_hi", "1"}}, "mu_hi applies to normalization=fixed only"},
+             {{{"normalization", "none"}}, "normalization='none'"}}) {
+      INFO(needle);
+      CHECK_THROWS_WITH_AS(r.create("amrg", settings), doctest::Contains(needle.c_str()), InvalidArgument);
     }
   }
 }

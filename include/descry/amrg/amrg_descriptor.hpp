@@ -141,7 +141,7 @@ class BasicAmrgDescriptor {
   std::string parameters() const {
     std::ostringstream s;
     s << "R=" << opts_.resolution << ";c=" << opts_.mu.c
-      << ";norm=" << static_cast<int>(opts_.mu.normalization)
+      << ";norm=" << static_cast<int>(opts_.mu.normalization) << fixed_reference_tag(opts_.mu)
       << ";diffusion=" << opts_.context.curvature.diffusion_passes << ";attributes=" << set_.describe()
       << ";S=";
     if (opts_.matching.resolutions.empty()) s << "all";

@@ -18,7 +18,8 @@
 /// Bespalov's Java MRG code (g treated as 0): each component's mu integrates over that component only.
 ///
 /// Invariance: the bases depend only on the connectivity and r/scale, so mu_N is invariant to
-/// rigid motions and uniform scale (mu scales by s^3, which the normalisation removes).
+/// rigid motions and uniform scale (mu scales by s^3, which every normalisation but `none`
+/// removes: range and hilaga by dividing by the frame's own mu, fixed by dividing by A^{3/2}).
 ///
 /// Cost: #bases full solves (Dijkstra: O(N log N) each) plus the cover; memory O(N * threads).
 /// c = 0.005 gives on the order of 100-200 bases.
@@ -26,6 +27,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <span>
 #include <string>
@@ -43,8 +45,19 @@ namespace descry {
 /// How mu is normalised.
 enum class MuNormalization {
   range,   ///< mu_N = (mu - min) / (max - min), in [0, 1] (Huang et al. eq. 9; default)
-  hilaga,  ///< mu_N = (mu - min) / max, in [0, 1 - min/max] (Bespalov's Java MRG code)
+  hilaga,  ///< mu_N = (mu - min) / max, in [0, 1 - min/max] (Hilaga et al. 2001; Bespalov's Java MRG code)
   none,    ///< raw mu, m^3 (distance times area)
+  /// mu_N = clamp((mu_s - lo) / (hi - lo), 0, 1) with the scale-free mu_s = mu / A^{3/2} (A the
+  /// total surface area) and [lo, hi] = `IntegralGeodesicOptions::reference`, one range shared by
+  /// every frame compared (a sequence's or a database's), so the cuts do not move with each
+  /// frame's own min and max. Scale-free so that one reference serves people of different size.
+  fixed,
+};
+
+/// The reference range of MuNormalization::fixed, in units of the scale-free mu / A^{3/2}
+/// (dimensionless; a sphere has mu / A^{3/2} = sqrt(pi) / 4 = 0.443 everywhere).
+struct MuReference {
+  Scalar lo = 0, hi = 0;
 };
 
 /// Options of `IntegralGeodesic`.
@@ -52,9 +65,20 @@ struct IntegralGeodesicOptions {
   /// Cover radius coefficient: r = sqrt(c * surface area). Must be > 0.
   Scalar c = 0.005;
   MuNormalization normalization = MuNormalization::range;
+  /// MuNormalization::fixed only: finite, lo < hi.
+  MuReference reference = {};
   /// Worker threads for the per-base solves; 0 = hardware concurrency.
   unsigned threads = 0;
 };
+
+/// ";mu_ref=LO,HI" (17 significant digits) for MuNormalization::fixed, else "": what a
+/// descriptor's parameters() appends so that caches keep frames of different references apart.
+inline std::string fixed_reference_tag(const IntegralGeodesicOptions& o) {
+  if (o.normalization != MuNormalization::fixed) return "";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, ";mu_ref=%.17g,%.17g", o.reference.lo, o.reference.hi);
+  return buf;
+}
 
 /// Details of one evaluation (for benchmarks, diagnostics and tests).
 struct IntegralGeodesicResult {
@@ -63,6 +87,7 @@ struct IntegralGeodesicResult {
   std::vector<Index> bases;        ///< base vertices, in the order chosen
   std::vector<Scalar> base_areas;  ///< area of each base's cell, m^2 (sums to the surface area)
   Scalar radius = 0;               ///< cover radius r, m
+  Scalar area = 0;                 ///< total surface area A, m^2 (mu_raw / A^{3/2} is scale-free)
 };
 
 /// Per-vertex lumped area: one third of the area of each incident triangle, m^2.
@@ -85,8 +110,9 @@ struct IntegralGeodesic {
   typename Backend::Options backend_options{};
 
   /// mu_N per vertex (see MuNormalization).
-  /// \throws InvalidArgument if c <= 0 or not finite; InvalidMeshError for an empty mesh, NaN
-  ///         coordinates, bad indices or zero total area; whatever the backend throws.
+  /// \throws InvalidArgument if c <= 0 or not finite, or (fixed) a reference that is not finite
+  ///         with lo < hi; InvalidMeshError for an empty mesh, NaN coordinates, bad indices or
+  ///         zero total area; whatever the backend throws.
   template <TriangleMesh M>
   VertexField values(const M& mesh) const {
     return compute(mesh).mu;
@@ -106,6 +132,7 @@ struct IntegralGeodesic {
   IntegralGeodesicResult compute(const M& mesh, const Backend& backend) const {
     if (!(options.c > 0.0) || !std::isfinite(options.c))
       throw InvalidArgument("IntegralGeodesic: c must be a finite positive number");
+    if (options.normalization == MuNormalization::fixed) check_reference(options.reference);
     check_mesh(mesh, "IntegralGeodesic");
     check_nonempty(mesh, "IntegralGeodesic");
     const Index nv = num_vertices(mesh);
@@ -116,6 +143,7 @@ struct IntegralGeodesic {
     if (!(total > 0.0)) throw InvalidMeshError("IntegralGeodesic: mesh has zero surface area");
 
     IntegralGeodesicResult out;
+    out.area = total;
     out.radius = std::sqrt(options.c * total);
     // Greedy cover, sequential by nature (each base depends on what is covered).
     std::vector<char> covered(static_cast<std::size_t>(nv), 0);
@@ -149,12 +177,37 @@ struct IntegralGeodesic {
     });
     out.mu_raw = VertexField::Zero(nv);
     for (const auto& p : partial) out.mu_raw += p;  // fixed order: deterministic sum
-    out.mu = normalize(out.mu_raw, options.normalization);
+    out.mu = normalize(out.mu_raw, options, total);
     return out;
   }
 
+  /// The scale-free integral geodesic mu / A^{3/2} (A: total surface area, m^2), invariant to
+  /// uniform scale; MuNormalization::fixed's reference is in its units.
+  static VertexField scale_free(const VertexField& mu_raw, Scalar area) {
+    return mu_raw / (area * std::sqrt(area));
+  }
+
+  /// \throws InvalidArgument unless lo and hi are finite and lo < hi.
+  static void check_reference(const MuReference& ref) {
+    if (!std::isfinite(ref.lo) || !std::isfinite(ref.hi) || !(ref.hi > ref.lo))
+      throw InvalidArgument("IntegralGeodesic: the fixed reference needs finite lo < hi (lo " +
+                            std::to_string(ref.lo) + ", hi " + std::to_string(ref.hi) + ")");
+  }
+
+  /// Applies `o.normalization` (with `o.reference` for fixed) to raw mu of a surface of total
+  /// area `area` (m^2; used by fixed only). \throws InvalidArgument for a bad fixed reference.
+  static VertexField normalize(const VertexField& mu_raw, const IntegralGeodesicOptions& o, Scalar area) {
+    if (o.normalization != MuNormalization::fixed) return normalize(mu_raw, o.normalization);
+    check_reference(o.reference);
+    const Scalar lo = o.reference.lo, hi = o.reference.hi;
+    return ((scale_free(mu_raw, area).array() - lo) / (hi - lo)).cwiseMax(0.0).cwiseMin(1.0).matrix();
+  }
+
   /// Applies a normalisation to raw mu. A constant mu becomes all zeros.
+  /// \throws InvalidArgument for MuNormalization::fixed (it needs the reference and the area).
   static VertexField normalize(const VertexField& mu, MuNormalization how) {
+    if (how == MuNormalization::fixed)
+      throw InvalidArgument("IntegralGeodesic::normalize: fixed needs the reference and the area");
     if (how == MuNormalization::none || mu.size() == 0) return mu;
     const Scalar lo = mu.minCoeff(), hi = mu.maxCoeff();
     if (how == MuNormalization::range) {

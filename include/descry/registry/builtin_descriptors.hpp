@@ -111,6 +111,38 @@ inline void apply_amrg_settings(const DescriptorSettings& s, AmrgOptions& o) {
     o.matching.resolutions = parse_amrg_scored(it->second, o.resolution);
 }
 
+/// The aMRG's mu normalisation from `s` into `mu`: normalization=range|hilaga|fixed (default
+/// range, eq. 9); fixed needs mu_lo and mu_hi (the reference range of the scale-free mu / A^{3/2},
+/// finite, mu_lo < mu_hi), which apply to fixed only. \throws InvalidArgument naming the key.
+inline void apply_amrg_normalization(const DescriptorSettings& s, IntegralGeodesicOptions& mu) {
+  if (auto it = s.find("normalization"); it != s.end()) {
+    if (it->second == "range")
+      mu.normalization = MuNormalization::range;
+    else if (it->second == "hilaga")
+      mu.normalization = MuNormalization::hilaga;
+    else if (it->second == "fixed")
+      mu.normalization = MuNormalization::fixed;
+    else
+      throw InvalidArgument("descriptor 'amrg': setting normalization='" + it->second +
+                            "' (choose range, hilaga or fixed)");
+  }
+  const bool lo = s.count("mu_lo") != 0, hi = s.count("mu_hi") != 0;
+  if (mu.normalization != MuNormalization::fixed) {
+    if (lo || hi)
+      throw InvalidArgument(std::string("descriptor 'amrg': setting ") + (lo ? "mu_lo" : "mu_hi") +
+                            " applies to normalization=fixed only");
+    return;
+  }
+  if (!lo || !hi)
+    throw InvalidArgument(std::string("descriptor 'amrg': normalization=fixed needs setting ") +
+                          (lo ? "mu_hi" : "mu_lo") + " (the reference range of mu / A^1.5)");
+  mu.reference.lo = setting_number("amrg", s, "mu_lo", 0);
+  mu.reference.hi = setting_number("amrg", s, "mu_hi", 0);
+  if (!(mu.reference.hi > mu.reference.lo))
+    throw InvalidArgument("descriptor 'amrg': setting mu_hi='" + s.at("mu_hi") + "' must exceed mu_lo='" +
+                          s.at("mu_lo") + "'");
+}
+
 /// The registry's "mds" factory. \throws InvalidArgument for a bad or unknown setting.
 inline AnyDescriptor make_mds_descriptor(const DescriptorSettings& s) {
   check_settings("mds", s, {"distance", "points", "landmarks", "backend", "alignment", "method", "threads"});
@@ -221,7 +253,7 @@ inline DescriptorRegistry builtin_descriptors() {
       "amrg",
       [](const DescriptorSettings& s) {
         std::set<std::string> keys = detail::amrg_setting_names();
-        keys.insert({"resolution", "c", "threads"});
+        keys.insert({"resolution", "c", "threads", "normalization", "mu_lo", "mu_hi"});
         check_settings("amrg", s, keys);
         AmrgOptions o;
         o.resolution = static_cast<Index>(
@@ -229,6 +261,7 @@ inline DescriptorRegistry builtin_descriptors() {
         o.mu.c = setting_number("amrg", s, "c", o.mu.c, {.lo = 0, .hi = 1, .lo_open = true});
         o.mu.threads = static_cast<unsigned>(
             setting_number("amrg", s, "threads", 1, {.lo = 0, .hi = 1024, .integer = true}));
+        detail::apply_amrg_normalization(s, o.mu);
         detail::apply_amrg_settings(s, o);
         return AnyDescriptor(AmrgDescriptor(o));
       },
@@ -236,7 +269,8 @@ inline DescriptorRegistry builtin_descriptors() {
       "c, threads, attribute weights hilaga (0.4), w (a vs l, 0.5), volume (0.1), cord_length (0.15), "
       "cord_angle_1 (0.1), cord_angle_2 (0.1), curvature (0.15), orientation (0: off), scored (all|0,1,..), "
       "same_end_status (0|1, 1), same_neighbour_counts (0|1, 0), same_end_node_counts (0|1, 0), max_group "
-      "(5), diffusion (10)");
+      "(5), diffusion (10), normalization (range|hilaga|fixed, range), mu_lo and mu_hi (fixed: reference "
+      "range of mu / A^1.5)");
   r.add(
       "shvr",
       [](const DescriptorSettings& s) {
