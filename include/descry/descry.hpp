@@ -63,6 +63,7 @@
 #include "descry/mds/kd_tree.hpp"
 #include "descry/mds/landmark_mds.hpp"
 #include "descry/mds/mds_descriptor.hpp"
+#include "descry/mds/triangle_bvh.hpp"
 #include "descry/mesh/adjacency.hpp"
 #include "descry/mesh/check.hpp"
 #include "descry/mesh/cleanup.hpp"
