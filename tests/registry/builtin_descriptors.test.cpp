@@ -172,6 +172,10 @@ TEST_SUITE("registry") {
     CHECK_THROWS_WITH_AS(r.create("amrg", {{"resolution", "3"}, {"scored", "4"}}),
                          doctest::Contains("resolutions in [0, 3]"), InvalidArgument);
     CHECK_THROWS_WITH_AS(r.create("amrg", {{"scored", "1,1"}}), doctest::Contains("twice"), InvalidArgument);
+    // The key's range is the builder's (AmrgOptions::resolution, [0, 10]), so the key names the error.
+    CHECK_NOTHROW(r.create("amrg", {{"resolution", "10"}}));
+    CHECK_THROWS_WITH_AS(r.create("amrg", {{"resolution", "11"}}), doctest::Contains("resolution"),
+                         InvalidArgument);
     CHECK_THROWS_AS(r.create("amrg", {{"scored", ""}}), InvalidArgument);
     CHECK_THROWS_AS(r.create("amrg", {{"scored", "0,"}}), InvalidArgument);
     CHECK(r.create("amrg", {{"scored", "all"}}).parameters() == r.create("amrg").parameters());

@@ -257,7 +257,7 @@ inline DescriptorRegistry builtin_descriptors() {
         check_settings("amrg", s, keys);
         AmrgOptions o;
         o.resolution = static_cast<Index>(
-            setting_number("amrg", s, "resolution", 2, {.lo = 0, .hi = 12, .integer = true}));
+            setting_number("amrg", s, "resolution", 2, {.lo = 0, .hi = 10, .integer = true}));
         o.mu.c = setting_number("amrg", s, "c", o.mu.c, {.lo = 0, .hi = 1, .lo_open = true});
         o.mu.threads = static_cast<unsigned>(
             setting_number("amrg", s, "threads", 1, {.lo = 0, .hi = 1024, .integer = true}));
