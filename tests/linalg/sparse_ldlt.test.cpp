@@ -16,10 +16,7 @@ using namespace descry;
 TEST_SUITE("linalg") {
   TEST_CASE("nested dissection ordering is a permutation; SparseLdlt solves like a plain LDLT") {
     const auto m = test::torus(40, 16);
-    const auto C = cotan_laplacian(m);
-    const auto a = vertex_areas(m);
-    Eigen::SparseMatrix<double> A = C;
-    for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += 0.01 * a[i];
+    const Eigen::SparseMatrix<double> A = test::shifted_laplacian(m, 0.01);
     const auto P = nested_dissection_ordering(A, m.V, 8);
     std::vector<int> seen(static_cast<std::size_t>(A.rows()), 0);
     for (Eigen::Index i = 0; i < P.size(); ++i) {
@@ -170,10 +167,7 @@ TEST_SUITE("linalg") {
   TEST_CASE(
       "analyse_ordering: the predicted factor size is exact; an analysed ordering factors like a plain one") {
     const auto m = test::torus(48, 20);
-    const auto C = cotan_laplacian(m);
-    const auto a = vertex_areas(m);
-    Eigen::SparseMatrix<double> A = C;
-    for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += 0.01 * a[i];
+    const Eigen::SparseMatrix<double> A = test::shifted_laplacian(m, 0.01);
     const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 2.0);
     for (const auto backend : {LdltBackend::eigen, LdltBackend::automatic}) {
       for (const auto how : {FillOrdering::automatic, FillOrdering::amd, FillOrdering::nested_dissection}) {
