@@ -11,15 +11,20 @@
 // 1-to-4 and projected, 1..4 times); 10..12 = CGAL armadillo (26K) split 0, 1, 2 times (26K, 104K,
 // 416K vertices; 104K / 208K faces is the reference mesh of issue 3).
 //
-// Ratios to read off (same run): BM_Dijkstra / BM_BoostDijkstra per source (goal <= 0.75) and
-// BM_Integral150/threads:2 / BM_BoostIntegral150 (goal <= 0.4).
+// Ratios to read off (same run): BM_Dijkstra / BM_BoostDijkstra per source (goal <= 0.75),
+// BM_Integral150/threads:2 / BM_BoostIntegral150 (goal <= 0.4) and the set-up
+// BM_DijkstraPrepare / BM_BoostCsrBuild (goal <= 1). BM_FastMarchingPrepare and
+// BM_HeatMethodPrepare put the other backends' set-up on record.
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <array>
+#include <cstdint>
 #include <descry/geodesic/dijkstra.hpp>
 #include <descry/geodesic/distance_matrix.hpp>
 #include <descry/geodesic/fast_marching.hpp>
+#include <descry/geodesic/heat_method.hpp>
 #include <descry/io/read_mesh.hpp>
 #include <descry/mesh/adjacency.hpp>
 #include <map>
@@ -121,25 +126,39 @@ const DijkstraGeodesics& dijkstra(int id, int variant = 0) {
 }
 
 #ifdef DESCRY_BENCH_BOOST
+// What a Boost user pays per mesh: the unique undirected edges from the face list (one packed
+// (min, max) key per face side, sorted and deduplicated), both directions with their lengths, and
+// the compressed_sparse_row_graph constructor (which sorts the edges by source itself).
+BoostGraph build_boost_graph(const EigenMesh& m) {
+  std::vector<std::uint64_t> keys;
+  keys.reserve(3 * static_cast<std::size_t>(m.F.rows()));
+  for (Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto a = static_cast<std::uint64_t>(m.F(f, k)),
+                 b = static_cast<std::uint64_t>(m.F(f, (k + 1) % 3));
+      keys.push_back(a < b ? (a << 32 | b) : (b << 32 | a));
+    }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  std::vector<EdgeWeight> w;
+  edges.reserve(2 * keys.size());
+  w.reserve(2 * keys.size());
+  for (const std::uint64_t key : keys) {
+    const auto a = static_cast<std::size_t>(key >> 32), b = static_cast<std::size_t>(key & 0xffffffffu);
+    const double len = (m.V.row(static_cast<Index>(a)) - m.V.row(static_cast<Index>(b))).norm();
+    edges.emplace_back(a, b);
+    w.push_back({len});
+    edges.emplace_back(b, a);
+    w.push_back({len});
+  }
+  return BoostGraph(boost::edges_are_unsorted_multi_pass, edges.begin(), edges.end(), w.begin(),
+                    static_cast<std::size_t>(m.V.rows()));
+}
+
 const BoostGraph& boost_graph(int id) {
   Prepared& p = prepared(id);
-  if (!p.boost) {
-    const MeshAdjacency A = build_adjacency(p.mesh);
-    std::vector<std::pair<std::size_t, std::size_t>> edges;
-    std::vector<EdgeWeight> w;
-    edges.reserve(2 * A.num_edges());
-    w.reserve(2 * A.num_edges());
-    for (Index e = 0; e < A.num_edges(); ++e) {
-      const Index a = A.edges(e, 0), b = A.edges(e, 1);
-      const double len = (p.mesh.V.row(a) - p.mesh.V.row(b)).norm();
-      edges.emplace_back(a, b);
-      w.push_back({len});
-      edges.emplace_back(b, a);
-      w.push_back({len});
-    }
-    p.boost = std::make_unique<BoostGraph>(boost::edges_are_unsorted_multi_pass, edges.begin(), edges.end(),
-                                           w.begin(), static_cast<std::size_t>(A.num_vertices));
-  }
+  if (!p.boost) p.boost = std::make_unique<BoostGraph>(build_boost_graph(p.mesh));
   return *p.boost;
 }
 #endif
@@ -284,13 +303,51 @@ void BM_DistanceRows150(benchmark::State& state) {
   set_counters(state, dj.num_vertices(), 150.0 * dj.num_vertices());
 }
 
-// Preparation (adjacency, reordering, CSR with weights), left out of the query timings.
+// ---- set-up (what a per-frame descriptor pays on every frame) ---------------------------------
+
+// Preparation (validation, reordering, CSR with weights), left out of the query timings.
 void BM_DijkstraPrepare(benchmark::State& state) {
   const int id = static_cast<int>(state.range(0));
   const EigenMesh& m = prepared(id).mesh;
   for (auto _ : state) {
     DijkstraGeodesics dj(m);
     benchmark::DoNotOptimize(&dj);
+  }
+  set_counters(state, static_cast<Index>(m.V.rows()), static_cast<double>(m.V.rows()));
+}
+
+#ifdef DESCRY_BENCH_BOOST
+// Boost's side of the same: edge list from the faces plus the CSR constructor (build_boost_graph).
+void BM_BoostCsrBuild(benchmark::State& state) {
+  const int id = static_cast<int>(state.range(0));
+  const EigenMesh& m = prepared(id).mesh;
+  for (auto _ : state) {
+    BoostGraph g = build_boost_graph(m);
+    benchmark::DoNotOptimize(&g);
+  }
+  set_counters(state, static_cast<Index>(m.V.rows()), static_cast<double>(m.V.rows()));
+}
+#endif
+
+// Fast marching: adjacency, corner lengths and angles, unfoldings of the obtuse corners.
+void BM_FastMarchingPrepare(benchmark::State& state) {
+  const int id = static_cast<int>(state.range(0));
+  const EigenMesh& m = prepared(id).mesh;
+  for (auto _ : state) {
+    FastMarchingGeodesics fm(m);
+    benchmark::DoNotOptimize(&fm);
+  }
+  set_counters(state, static_cast<Index>(m.V.rows()), static_cast<double>(m.V.rows()));
+}
+
+// Heat method with its defaults: cotan assembly, one fill-reducing ordering and two or three
+// sparse LDLT factorisations, on two threads (parallel_setup), hence wall time.
+void BM_HeatMethodPrepare(benchmark::State& state) {
+  const int id = static_cast<int>(state.range(0));
+  const EigenMesh& m = prepared(id).mesh;
+  for (auto _ : state) {
+    HeatMethod heat(m);
+    benchmark::DoNotOptimize(&heat);
   }
   set_counters(state, static_cast<Index>(m.V.rows()), static_cast<double>(m.V.rows()));
 }
@@ -333,6 +390,23 @@ BENCHMARK(BM_DistanceRows150)
     ->Args({11, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_DijkstraPrepare)->ArgName("mesh")->Arg(11)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DijkstraPrepare)->Apply(spheres)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DijkstraPrepare)->Apply(armadillo)->Unit(benchmark::kMillisecond);
+#ifdef DESCRY_BENCH_BOOST
+BENCHMARK(BM_BoostCsrBuild)->Apply(spheres)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BoostCsrBuild)->Apply(armadillo)->Unit(benchmark::kMillisecond);
+#endif
+BENCHMARK(BM_FastMarchingPrepare)->Apply(spheres)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastMarchingPrepare)->Apply(armadillo)->Unit(benchmark::kMillisecond);
+// The 655K sphere and the 416K armadillo take seconds per factorisation: left out.
+BENCHMARK(BM_HeatMethodPrepare)
+    ->ArgName("mesh")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(10)
+    ->Arg(11)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

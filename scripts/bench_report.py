@@ -463,6 +463,8 @@ def module_tables(runs, fits, out):
 BASELINES = [
     ("bench_geodesic", "Dijkstra per source: descry / Boost CSR", r"^BM_Dijkstra/(?P<key>mesh:\d+)$",
      r"^BM_BoostDijkstra/(?P<key>mesh:\d+)$"),
+    ("bench_geodesic", "set-up: DijkstraGeodesics / Boost CSR build", r"^BM_DijkstraPrepare/(?P<key>mesh:\d+)$",
+     r"^BM_BoostCsrBuild/(?P<key>mesh:\d+)$"),
     ("bench_geodesic", "150-source integral: descry (2 threads) / Boost", r"^BM_Integral150/(?P<key>mesh:\d+)/threads:2$",
      r"^BM_BoostIntegral150/(?P<key>mesh:\d+)$"),
     ("bench_geodesic", "Dijkstra per source: default heap / decrease-key heap", r"^BM_Dijkstra/(?P<key>mesh:\d+)$",

@@ -389,6 +389,40 @@ TEST_SUITE("geodesic") {
     }
   }
 
+  TEST_CASE("dijkstra: the graph is the mesh's edge set on irregular connectivity") {
+    // A 40-face fan (the centre's neighbour list is longer than the short-row sort handles),
+    // half of its faces repeated with flipped orientation, an isolated vertex and a separate
+    // triangle listed against the others' orientation: the set-up builds the graph from the face
+    // list without the edge table, so it must find the same unique edges.
+    const Index ring = 40;
+    EigenMesh m;
+    m.V.resize(ring + 5, 3);
+    m.V.row(0) << 0.0, 0.0, 0.0;
+    for (Index i = 0; i < ring; ++i) {
+      const double a = 6.283185307179586 * static_cast<double>(i) / ring;
+      m.V.row(1 + i) << std::cos(a), std::sin(a), 0.1 * static_cast<double>(i % 3);
+    }
+    m.V.row(ring + 1) << 3.0, 3.0, 3.0;  // isolated
+    m.V.row(ring + 2) << 5.0, 0.0, 0.0;
+    m.V.row(ring + 3) << 5.0, 1.0, 0.0;
+    m.V.row(ring + 4) << 5.0, 0.0, 1.0;
+    m.F.resize(ring + ring / 2 + 1, 3);
+    for (Index i = 0; i < ring; ++i) m.F.row(i) << 0, 1 + i, 1 + (i + 1) % ring;
+    for (Index i = 0; i < ring / 2; ++i) m.F.row(ring + i) << 1 + (2 * i + 1) % ring, 1 + 2 * i, 0;
+    m.F.row(ring + ring / 2) << ring + 4, ring + 3, ring + 2;
+    CHECK(DijkstraGeodesics(m).num_edges() == build_adjacency(m).num_edges());
+    const std::vector<std::vector<Index>> source_sets{{0}, {7}, {ring + 1, 20}, {ring + 3}};
+    for (const DijkstraOptions& o : all_options()) {
+      CAPTURE(static_cast<int>(o.heap));
+      CAPTURE(o.reorder_vertices);
+      const DijkstraGeodesics dj(m, o);
+      for (const auto& src : source_sets) {
+        CHECK(dj.distance(src) == reference(m, src));
+        check_tree(m, dj.shortest_path_tree(src), src);
+      }
+    }
+  }
+
   TEST_CASE("dijkstra: all vertices at one point (zero bounding box: the internal order degenerates)") {
     EigenMesh m = test::icosphere(1);
     m.V.rowwise() = Eigen::RowVector3d(2.0, -1.0, 0.5);

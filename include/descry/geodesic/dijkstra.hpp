@@ -12,7 +12,11 @@
 ///
 /// Performance notes (why the data structures are as they are):
 /// - the graph is stored once, in CSR form, with the edge lengths precomputed next to the target
-///   indices (one sequential stream per settled vertex);
+///   indices (one sequential stream per settled vertex). It is built straight from the face list
+///   with counting sorts (edges bucketed by their smaller vertex, vertices radix-sorted by Morton
+///   code) and no comparison sort over all edges: per-frame descriptors pay this set-up on every
+///   frame, and on large meshes its cost is mostly first touches of fresh memory, so the scratch
+///   is kept to one index per face side;
 /// - vertices are renumbered internally along a Morton (Z-order) curve of their positions so that
 ///   the vertices a wavefront touches are close in memory (subdivided and scanned meshes are often
 ///   stored in an order with poor locality); results are mapped back to the caller's numbering;
@@ -47,6 +51,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string>
 #include <utility>
@@ -56,7 +61,7 @@
 #include "descry/core/error.hpp"
 #include "descry/core/types.hpp"
 #include "descry/geodesic/geodesic_backend.hpp"
-#include "descry/mesh/adjacency.hpp"
+#include "descry/mesh/check.hpp"
 
 namespace descry {
 
@@ -105,9 +110,138 @@ inline std::vector<Index> tree_path(const DijkstraTree& tree, Index target) {
   return path;
 }
 
+namespace detail {
+
+/// The vertex positions of `mesh` as a contiguous array (caller's numbering).
+template <TriangleMesh M>
+std::vector<Vector3> vertex_positions(const M& mesh) {
+  std::vector<Vector3> p(static_cast<std::size_t>(num_vertices(mesh)));
+  for (std::size_t v = 0; v < p.size(); ++v) p[v] = Vector3(position(mesh, static_cast<Index>(v)));
+  return p;
+}
+
+/// The unique undirected edges of a mesh in CSR form, each in the row of its smaller endpoint:
+/// row a, upper[offsets[a] .. offsets[a + 1]), holds the vertices b > a joined to a, ascending.
+/// The entries are left uninitialised until filled (a vector would first zero them).
+struct UpperEdgeRows {
+  std::vector<Index> offsets;
+  std::unique_ptr<Index[]> upper;
+};
+
+/// Sorts the short range [first, last) ascending: insertion sort for the usual vertex degrees,
+/// std::sort when a row is long (a fan of many faces) so that no row costs quadratic time.
+inline void sort_short_range(Index* first, Index* last) {
+  if (last - first > 32) {
+    std::sort(first, last);
+    return;
+  }
+  for (Index* i = first + 1; i < last; ++i) {
+    const Index x = *i;
+    Index* j = i;
+    for (; j > first && *(j - 1) > x; --j) *j = *(j - 1);
+    *j = x;
+  }
+}
+
+/// The upper edge rows of a checked mesh with `nv` vertices, without sorting the edges: every
+/// face side goes into the row of its smaller vertex (a counting sort by vertex id), then each
+/// row is sorted and its repeats (an interior edge is a side of two faces) dropped in place.
+/// O(V + F) plus the per-row sorts; one Index per face side of scratch.
+template <TriangleMesh M>
+UpperEdgeRows upper_edge_rows(const M& mesh, Index nv) {
+  const Index nf = num_faces(mesh);
+  UpperEdgeRows r;
+  r.offsets.assign(static_cast<std::size_t>(nv) + 1, 0);
+  for (Index f = 0; f < nf; ++f) {
+    const std::array<Index, 3> t = face(mesh, f);
+    for (int k = 0; k < 3; ++k) ++r.offsets[std::min(t[k], t[(k + 1) % 3]) + 1];
+  }
+  for (Index v = 0; v < nv; ++v) r.offsets[v + 1] += r.offsets[v];
+  r.upper.reset(new Index[static_cast<std::size_t>(r.offsets[nv])]);
+  // Filling advances offsets[a] to the end of a's bucket (the start of a + 1's).
+  for (Index f = 0; f < nf; ++f) {
+    const std::array<Index, 3> t = face(mesh, f);
+    for (int k = 0; k < 3; ++k) {
+      const Index a = t[k], b = t[(k + 1) % 3];
+      r.upper[r.offsets[std::min(a, b)]++] = std::max(a, b);
+    }
+  }
+  Index begin = 0, out = 0;
+  for (Index v = 0; v < nv; ++v) {
+    const Index end = r.offsets[v];
+    sort_short_range(r.upper.get() + begin, r.upper.get() + end);
+    r.offsets[v] = out;
+    for (Index j = begin; j < end; ++j)
+      if (out == r.offsets[v] || r.upper[out - 1] != r.upper[j]) r.upper[out++] = r.upper[j];
+    begin = end;
+  }
+  r.offsets[nv] = out;
+  return r;
+}
+
+/// Morton (Z-order) code of each position: its cell in 2^21 - 1 cells per axis of the bounding
+/// cube, the three cell coordinates' bits interleaved (x in bit 0, y in 1, z in 2) in 63 bits.
+/// An extent that overflowed (finite coordinates near +-1e308) or is subnormal (scale = inf)
+/// would make a cell NaN, whose conversion is undefined: then every code is 0.
+inline std::vector<std::uint64_t> morton_codes(const std::vector<Vector3>& p) {
+  std::vector<std::uint64_t> code(p.size(), 0);
+  if (p.empty()) return code;
+  Vector3 lo = p[0], hi = p[0];
+  for (const Vector3& q : p) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  const double ext = (hi - lo).maxCoeff();
+  const double scale =
+      ext > 0 && std::isfinite(ext) && std::isfinite(2097151.0 / ext) ? 2097151.0 / ext : 0.0;
+  if (scale == 0.0) return code;
+  auto spread = [](std::uint64_t x) {  // bit i of x moves to bit 3i
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffULL;
+    x = (x | x << 16) & 0x1f0000ff0000ffULL;
+    x = (x | x << 8) & 0x100f00f00f00f00fULL;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+  };
+  auto cell = [&](double c, double l) {
+    return static_cast<std::uint64_t>(std::min((c - l) * scale, 2097151.0));
+  };
+  for (std::size_t v = 0; v < p.size(); ++v) {
+    const Vector3& q = p[v];
+    code[v] =
+        spread(cell(q.x(), lo.x())) | spread(cell(q.y(), lo.y())) << 1 | spread(cell(q.z(), lo.z())) << 2;
+  }
+  return code;
+}
+
+/// `order` (resized to key.size()) becomes the indices 0 .. n-1 sorted by key, equal keys in
+/// ascending index: the order std::sort gives on (key, index) pairs. An LSD radix sort on bytes,
+/// O(8 n) instead of O(n log n) comparisons; a byte that is the same in every key is skipped.
+/// `scratch` is resized to n and left with unspecified contents.
+inline void stable_sort_by_key(const std::vector<std::uint64_t>& key, std::vector<Index>& order,
+                               std::vector<Index>& scratch) {
+  const std::size_t n = key.size();
+  order.resize(n);
+  scratch.resize(n);
+  if (n == 0) return;
+  std::array<std::array<Index, 256>, 8> count{};
+  for (const std::uint64_t k : key)
+    for (int b = 0; b < 8; ++b) ++count[b][(k >> (8 * b)) & 0xff];
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<Index>(i);
+  for (int b = 0; b < 8; ++b) {
+    std::array<Index, 256>& c = count[b];
+    if (c[(key[0] >> (8 * b)) & 0xff] == static_cast<Index>(n)) continue;  // one bucket: no change
+    Index start = 0;
+    for (Index& x : c) start += std::exchange(x, start);
+    for (const Index v : order) scratch[c[(key[v] >> (8 * b)) & 0xff]++] = v;
+    order.swap(scratch);
+  }
+}
+
+}  // namespace detail
+
 /// Dijkstra geodesics on the edge graph; models `GeodesicBackend`.
 ///
-/// Preparation is O(F log F) (edge extraction) + O(V + E); each query is O((V + E) log V).
+/// Preparation is O(V + F) (counting sorts: neighbour lists by vertex, Morton codes by byte);
+/// each query is O((V + E) log V).
 /// Memory: 24 bytes per undirected edge plus 12 bytes per vertex, plus, in each `Workspace`,
 /// 8 bytes per vertex (12 with a tree) and the heap (16 bytes per entry; it holds the wavefront)
 /// for the default heap, 32 bytes per vertex for the decrease-key heap.
@@ -153,28 +287,11 @@ class DijkstraGeodesics {
   /// \throws InvalidMeshError for non-finite coordinates or bad face indices (check_mesh).
   template <TriangleMesh M>
   explicit DijkstraGeodesics(const M& mesh, Options opts = {}) : opts_(opts) {
-    const MeshAdjacency adj = build_adjacency(mesh);
-    nv_ = adj.num_vertices;
-    std::vector<Vector3> p(static_cast<std::size_t>(nv_));
-    for (Index v = 0; v < nv_; ++v) p[v] = Vector3(position(mesh, v));
+    check_mesh(mesh, "DijkstraGeodesics");
+    const std::vector<Vector3> p = detail::vertex_positions(mesh);
+    nv_ = static_cast<Index>(p.size());
     build_order(p);
-    // CSR in internal order with contiguous weights.
-    offsets_.assign(static_cast<std::size_t>(nv_) + 1, 0);
-    for (Index i = 0; i < nv_; ++i) {
-      const Index v = new_to_old_[i];
-      offsets_[i + 1] = offsets_[i] + (adj.vertex_offsets[v + 1] - adj.vertex_offsets[v]);
-    }
-    targets_.resize(adj.vertex_neighbors.size());
-    weights_.resize(adj.vertex_neighbors.size());
-    for (Index i = 0; i < nv_; ++i) {
-      const Index v = new_to_old_[i];
-      Index k = offsets_[i];
-      for (Index j = adj.vertex_offsets[v]; j < adj.vertex_offsets[v + 1]; ++j, ++k) {
-        const Index w = adj.vertex_neighbors[j];
-        targets_[k] = old_to_new_[w];
-        weights_[k] = (p[v] - p[w]).norm();
-      }
-    }
+    build_csr(detail::upper_edge_rows(mesh, nv_), p);
   }
 
   /// #V of the prepared mesh.
@@ -275,7 +392,8 @@ class DijkstraGeodesics {
   // bounding cube. Edges are short, so graph neighbours share most leading bits; unlike the
   // breadth-first order used before (rings around one seed: long thin strips of consecutive
   // ids), a run of consecutive ids is a compact patch at every scale, which is what a wavefront
-  // from an arbitrary source sweeps through (docs/benchmarks.md compares the orders).
+  // from an arbitrary source sweeps through (docs/benchmarks.md compares the orders). Vertices
+  // in one cell keep the caller's order (the sort is stable).
   void build_order(const std::vector<Vector3>& p) {
     new_to_old_.resize(static_cast<std::size_t>(nv_));
     old_to_new_.resize(static_cast<std::size_t>(nv_));
@@ -283,39 +401,38 @@ class DijkstraGeodesics {
       for (Index v = 0; v < nv_; ++v) new_to_old_[v] = old_to_new_[v] = v;
       return;
     }
-    Vector3 lo = p[0], hi = p[0];
-    for (const Vector3& q : p) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
-    const double ext = (hi - lo).maxCoeff();
-    // 2^21 - 1 cells per axis: three coordinates in 63 bits. An extent that overflowed (finite
-    // coordinates near +-1e308) or is subnormal (scale = inf) would make a cell NaN, whose
-    // conversion is undefined: then every vertex is in cell 0 (the caller's order).
-    const double scale =
-        ext > 0 && std::isfinite(ext) && std::isfinite(2097151.0 / ext) ? 2097151.0 / ext : 0.0;
-    auto spread = [](std::uint64_t x) {  // bit i of x moves to bit 3i
-      x &= 0x1fffff;
-      x = (x | x << 32) & 0x1f00000000ffffULL;
-      x = (x | x << 16) & 0x1f0000ff0000ffULL;
-      x = (x | x << 8) & 0x100f00f00f00f00fULL;
-      x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-      x = (x | x << 2) & 0x1249249249249249ULL;
-      return x;
-    };
-    auto cell = [&](double c, double l) {
-      return scale > 0.0 ? static_cast<std::uint64_t>(std::min((c - l) * scale, 2097151.0))
-                         : std::uint64_t{0};
-    };
-    std::vector<std::pair<std::uint64_t, Index>> key(p.size());
-    for (Index v = 0; v < nv_; ++v) {
-      const Vector3& q = p[v];
-      key[v] = {
-          spread(cell(q.x(), lo.x())) | spread(cell(q.y(), lo.y())) << 1 | spread(cell(q.z(), lo.z())) << 2,
-          v};
+    const std::vector<std::uint64_t> code = detail::morton_codes(p);
+    detail::stable_sort_by_key(code, new_to_old_, old_to_new_);  // old_to_new_ as scratch
+    for (Index i = 0; i < nv_; ++i) old_to_new_[new_to_old_[i]] = i;
+  }
+
+  // The CSR in internal order: row i holds the neighbours of vertex new_to_old_[i] in ascending
+  // caller's id (the order MeshAdjacency lists them in, so ties between equally short paths
+  // resolve as before), renumbered, with the edge lengths next to them. The lower neighbours
+  // come first: visiting the edges (a, b), a < b, by ascending a appends them to row b in order.
+  void build_csr(const detail::UpperEdgeRows& up, const std::vector<Vector3>& p) {
+    const auto n = static_cast<std::size_t>(nv_);
+    offsets_.assign(n + 1, 0);
+    for (Index a = 0; a < nv_; ++a) {
+      offsets_[old_to_new_[a] + 1] += up.offsets[a + 1] - up.offsets[a];
+      for (Index j = up.offsets[a]; j < up.offsets[a + 1]; ++j) ++offsets_[old_to_new_[up.upper[j]] + 1];
     }
-    std::sort(key.begin(), key.end());  // ties (equal cells) by the caller's id: deterministic
-    for (Index i = 0; i < nv_; ++i) {
-      new_to_old_[i] = key[i].second;
-      old_to_new_[key[i].second] = i;
-    }
+    for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
+    targets_.resize(static_cast<std::size_t>(offsets_[n]));
+    weights_.resize(targets_.size());
+    // offsets_[i] serves as row i's fill cursor (ending at the start of row i + 1), then is
+    // shifted back.
+    auto append = [&](Index v, Index w) {
+      const Index k = offsets_[old_to_new_[v]]++;
+      targets_[k] = old_to_new_[w];
+      weights_[k] = (p[v] - p[w]).norm();
+    };
+    for (Index a = 0; a < nv_; ++a)
+      for (Index j = up.offsets[a]; j < up.offsets[a + 1]; ++j) append(up.upper[j], a);
+    for (Index a = 0; a < nv_; ++a)
+      for (Index j = up.offsets[a]; j < up.offsets[a + 1]; ++j) append(a, up.upper[j]);
+    for (std::size_t i = n; i > 0; --i) offsets_[i] = offsets_[i - 1];
+    offsets_[0] = 0;
   }
 
   void prepare(std::span<const Index> sources, double radius, Workspace& ws) const {
