@@ -29,6 +29,11 @@ SETTINGS = [
     ("R = 1, fixed: [0.39, 1.05]", ["--resolution", "1", "--normalization", "fixed", "--mu-lo", "0.39",
                                     "--mu-hi", "1.05"]),
 ]
+# Small leaves flattened onto their cut (the aMRG's min_leaf_area, a share of the surface area).
+for r in ("2", "1"):
+    for leaf in ("0.001", "0.003", "0.01", "0.03"):
+        SETTINGS.append((f"R = {r}, range, leaves < {leaf} flattened",
+                         ["--resolution", r, "--min-leaf-area", leaf]))
 
 
 def run_json(cmd):
@@ -41,6 +46,7 @@ def main():
     ap.add_argument("--work", default="build/cut-stability", help="folder for the walks")
     ap.add_argument("--people", default="0,1,2,3,4,7,10", help="person indices, comma-separated")
     ap.add_argument("--frames", type=int, default=80)
+    ap.add_argument("--only", default="", help="run only the settings whose label contains this text")
     a = ap.parse_args()
     people = [int(p) for p in a.people.split(",")]
     walks = {}
@@ -52,6 +58,8 @@ def main():
     print("| setting | " + " | ".join(f"person {p}" for p in people) + " | mean |")
     print("|---|" + "---|" * (len(people) + 1))
     for label, extra in SETTINGS:
+        if a.only not in label:
+            continue
         rates = [run_json([a.cli, "reeb", walks[p], "--json"] + extra)["flip_rate"] for p in people]
         print(f"| {label} | " + " | ".join(f"{r:.2f}" for r in rates) + f" | {statistics.mean(rates):.2f} |")
 

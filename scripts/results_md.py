@@ -326,9 +326,10 @@ def main():
     for n in notes:
         p(f"- {n}")
     p("")
-    # Sections measured by other scripts, kept as files and copied verbatim (cut stability: written
-    # from scripts/cut_stability.py).
-    for name in ["cut_stability.md"]:
+    # Sections measured by other scripts, kept as files and copied verbatim: cut stability
+    # (scripts/cut_stability.py), the tuning protocol (scripts/tune.py) and the threshold curves
+    # (scripts/threshold_curves.py).
+    for name in ["cut_stability.md", "tuning.md", "thresholds.md"]:
         path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "results", name)
         if os.path.exists(path):
             with open(path) as f:

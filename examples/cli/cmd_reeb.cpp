@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MPL-2.0
 // `descry reeb MESH|FOLDER [--morse integral-geodesic|fiedler|height] [--resolution R] [--levels K]
 //  [--variant mrg|srg] [--normalization range|hilaga|fixed [--mu-lo L --mu-hi H]] [-o FILE]
-//  [--threads T] [--json]`: the Reeb graph of a Morse function on a mesh.
+//  [--min-leaf-area A] [--threads T] [--json]`: the Reeb graph of a Morse function on a mesh.
 //   mrg: Hilaga's multi-resolution region graph, 2^R intervals (or K with --levels), r = 0..R;
+//        --min-leaf-area first flattens the finest graph's leaves below that share of the area
+//        (reeb/small_leaves.hpp, as the aMRG's min_leaf_area setting);
 //   srg: the Spectral Reeb Graph (srg/spectral_reeb_graph.hpp): the contour graph at K levels
 //        (default 32), pruned; nodes/edges/endpoints are the pruned skeleton's.
 // On a folder of frames (a sequence, as `descry synth sequence` writes it) it reports each frame's
@@ -23,6 +25,7 @@
 #include <descry/morse/integral_geodesic.hpp>
 #include <descry/reeb/build_reeb_graph.hpp>
 #include <descry/reeb/export.hpp>
+#include <descry/reeb/small_leaves.hpp>
 #include <descry/sequence/sequence.hpp>
 #include <descry/srg/spectral_reeb_graph.hpp>
 #include <filesystem>
@@ -50,6 +53,7 @@ struct ReebArgs {
   std::string normalization = "range";
   // The reference of --normalization fixed (scale-free mu / A^1.5); NaN: not given.
   double mu_lo = std::numeric_limits<double>::quiet_NaN(), mu_hi = std::numeric_limits<double>::quiet_NaN();
+  double min_leaf_area = 0;
   unsigned threads = 0;
   bool json = false;
 };
@@ -127,6 +131,7 @@ struct ReebSummary {
   std::vector<Index> levels;
   bool too_coarse = false;
   Index genus_sum = 0, raw_nodes = -1;
+  Index flattened_leaves = 0;
 };
 
 inline ReebSummary run_mrg(const ReebArgs& a, const EigenMesh& mesh, const VertexField& f) {
@@ -136,9 +141,11 @@ inline ReebSummary run_mrg(const ReebArgs& a, const EigenMesh& mesh, const Verte
     for (int k = 1; k < a.levels; ++k) o.cuts.push_back(static_cast<double>(k) / a.levels);
     if (o.cuts.empty()) o.resolution = 0;
   }
-  const ReebGraph g = build_reeb_graph(mesh, f, o);
-  if (!a.output.empty()) write_reeb_output(a.output, g);
   ReebSummary s;
+  FlattenedLeaves fl = flatten_small_leaves(mesh, f, o, {.min_area = a.min_leaf_area});
+  s.flattened_leaves = fl.flattened;
+  const ReebGraph g = build_reeb_graph(mesh, fl.values, o);
+  if (!a.output.empty()) write_reeb_output(a.output, g);
   const ReebResolution& fine = g.finest();
   s.nodes = static_cast<Index>(fine.nodes.size());
   s.edges = static_cast<Index>(fine.edges.size());
@@ -300,6 +307,7 @@ inline void run_reeb_sequence(const ReebArgs& a) {
   else
     j["resolution"] = a.resolution;
   if (ig) j["normalization"] = a.normalization;
+  if (a.min_leaf_area > 0) j["min_leaf_area"] = a.min_leaf_area;
   if (fixed) {
     j["mu_reference"] = json::array({ref.lo, ref.hi});
     j["mu_reference_source"] = std::isnan(a.mu_lo) ? "sequence" : "given";
@@ -350,6 +358,7 @@ inline void run_reeb(const ReebArgs& a) {
   const bool srg = a.variant == "srg";
   if (srg && !a.output.empty() && std::filesystem::path(a.output).extension() == ".json")
     throw InvalidArgument("-o: the srg variant writes .obj or .ply polylines");
+  if (srg && a.min_leaf_area > 0) throw InvalidArgument("--min-leaf-area: applies to --variant mrg only");
   // The cuts (one double each) and at least one region node per interval, at every resolution.
   const std::uint64_t intervals =
       a.levels > 0 ? static_cast<std::uint64_t>(a.levels) : (std::uint64_t{1} << a.resolution);
@@ -384,6 +393,10 @@ inline void run_reeb(const ReebArgs& a) {
     if (!srg) {
       j["too_coarse"] = s.too_coarse;
       j["genus_in_nodes"] = s.genus_sum;
+      if (a.min_leaf_area > 0) {
+        j["min_leaf_area"] = a.min_leaf_area;
+        j["flattened_leaves"] = s.flattened_leaves;
+      }
     } else {
       j["raw_nodes"] = s.raw_nodes;
     }
@@ -441,6 +454,10 @@ void register_cmd_reeb(CLI::App& app) {
                           "fixed: the reference's lower end, in units of the scale-free mu / A^1.5");
   descry::cli::add_number(sub, "--mu-hi", args->mu_hi, descry::cli::any_number(),
                           "fixed: the reference's upper end (> --mu-lo)");
+  descry::cli::add_number(
+      sub, "--min-leaf-area", args->min_leaf_area, descry::cli::non_negative().below(1),
+      "mrg: flatten the finest graph's leaves smaller than this share of the surface area "
+      "onto their cut before building (0, the default: off)");
   descry::cli::add_number(sub, "--threads", args->threads, descry::cli::between(0, 1024),
                           "worker threads (default: all cores): the integral geodesic's, or on a folder "
                           "the frames'");

@@ -82,6 +82,7 @@
 #include "descry/reeb/export.hpp"
 #include "descry/reeb/reeb_graph.hpp"
 #include "descry/reeb/reeb_matcher.hpp"
+#include "descry/reeb/small_leaves.hpp"
 #include "descry/registry/builtin_descriptors.hpp"
 #include "descry/sequence/checksum.hpp"
 #include "descry/sequence/csv.hpp"

@@ -40,7 +40,7 @@ TEST_SUITE("amrg") {
     CHECK(AmrgDescriptor::name() == "amrg");
     const auto m = test::humanoid(0.06);
     const auto a = d.extract(m);
-    CHECK(a.num_resolutions() == 3);
+    CHECK(a.num_resolutions() == 2);  // the default R = 1
     CHECK(d.dissimilarity(a, a) == doctest::Approx(0.0).epsilon(1e-12));
     const auto b = d.extract(moved(m, 2.5));
     CHECK(d.similarity(a, b) > 0.995);
@@ -60,7 +60,8 @@ TEST_SUITE("amrg") {
     d.write(full, a);
     std::stringstream cut(full.str().substr(0, full.str().size() / 2));
     CHECK_THROWS_AS(d.read(cut), IoError);
-    CHECK(d.parameters().find("R=2") != std::string::npos);
+    CHECK(d.parameters().find("R=1") != std::string::npos);
+    CHECK(d.parameters().find(";leaf=0.003") != std::string::npos);
   }
 
   // The policies of BasicAmrgDescriptor: a user Morse function, the quantile cuts, a user matcher,
@@ -83,7 +84,28 @@ TEST_SUITE("amrg") {
     // The default composition is today's descriptor, and any TriangleMesh is accepted.
     const AmrgDescriptor d({.resolution = 2});
     const MeshView<VertexMatrix, FaceMatrix> view(sphere.V, sphere.F);
-    CHECK(d.dissimilarity(d.extract(view), d.extract(sphere)) == 0.0);
+    const auto vs = d.extract(sphere);
+    CHECK(d.dissimilarity(d.extract(view), vs) == d.dissimilarity(vs, vs));
     CHECK(d.parameters().find(";f=") == std::string::npos);
+  }
+
+  TEST_CASE("aMRG min_leaf_area: small finest leaves are flattened before the graph is built") {
+    const EigenMesh m = test::humanoid(0.05);
+    const AmrgDescriptor plain({.resolution = 2, .min_leaf_area = 0});
+    const AmrgDescriptor pruned({.resolution = 2, .min_leaf_area = 0.01});
+    CHECK(AmrgOptions{}.resolution == 1);  // the defaults chosen on training people
+    CHECK(AmrgOptions{}.min_leaf_area == 0.003);
+    CHECK(pruned.parameters().find(";leaf=0.01") != std::string::npos);
+    CHECK(plain.parameters().find(";leaf=") == std::string::npos);
+    const auto a = plain.extract(m), b = pruned.extract(m);
+    // Every finest leaf of the pruned graph (one neighbour) holds at least 1% of the area, as
+    // its relative-area attribute (normalised to sum 1) shows.
+    const auto& fine = b.resolutions.back();
+    for (const auto& n : fine.nodes)
+      if (n.up.size() + n.down.size() == 1) CHECK(n.attributes[0][0] >= 0.01);
+    CHECK(fine.nodes.size() <= a.resolutions.back().nodes.size());
+    CHECK(pruned.dissimilarity(b, b) == doctest::Approx(0.0).epsilon(1e-12));
+    const AmrgDescriptor bad({.resolution = 2, .min_leaf_area = 1});
+    CHECK_THROWS_AS(bad.extract(m), InvalidArgument);
   }
 }

@@ -152,6 +152,28 @@ TEST_SUITE("reeb") {
     CHECK(srg["per_frame"].size() == 5);
   }
 
+  TEST_CASE("descry reeb --min-leaf-area: the graph of the flattened function, on a mesh and a folder") {
+    const std::string walk = shell_quoted(small_walk());
+    const std::string frame = shell_quoted(small_walk() / "frame_0000.off");
+    const auto plain = run_cli_json("reeb " + frame + " --resolution 2 --threads 1");
+    CHECK_FALSE(plain.contains("flattened_leaves"));
+    // A share of one half flattens every limb-tip leaf: fewer nodes.
+    const auto all = run_cli_json("reeb " + frame + " --resolution 2 --threads 1 --min-leaf-area 0.5");
+    CHECK(all["min_leaf_area"] == 0.5);
+    CHECK(all["flattened_leaves"].get<int>() > 0);
+    CHECK(all["nodes"].get<int>() < plain["nodes"].get<int>());
+    // A tiny share changes nothing here, and the folder mode reports the setting and the same counts
+    // as the frames alone.
+    const auto tiny = run_cli_json("reeb " + frame + " --resolution 2 --threads 1 --min-leaf-area 1e-9");
+    CHECK(tiny["flattened_leaves"] == 0);
+    CHECK(tiny["nodes"] == plain["nodes"]);
+    const auto seq = run_cli_json("reeb " + walk + " --resolution 2 --threads 1 --min-leaf-area 0.5");
+    CHECK(seq["min_leaf_area"] == 0.5);
+    CHECK(seq["per_frame"][0]["nodes"] == all["nodes"]);
+    check_cli_error("reeb " + frame + " --variant srg --min-leaf-area 0.01", "--min-leaf-area");
+    check_cli_error("reeb " + frame + " --min-leaf-area 1", "--min-leaf-area");
+  }
+
   TEST_CASE("descry reeb FOLDER of identical frames: flip rate 0") {
     const auto d = descry::test::scratch_dir() / "reeb_still";
     std::filesystem::create_directories(d);

@@ -481,6 +481,11 @@ def argument_cases(d):
     refuse("reeb", os.path.join(d, "missing_dir"))
     ok("reeb", F, "--normalization", "fixed", "--mu-lo", "0.4", "--mu-hi", "1", "--json")
     ok("reeb", S, "--resolution", "2", "--normalization", "fixed", "--json", stdout=r'"flip_rate"')
+    for v in non_finite + ["-0.1", "1", "2"]:
+        refuse("reeb", F, "--min-leaf-area", v)
+    refuse("reeb", F, "--variant", "srg", "--min-leaf-area", "0.01")
+    ok("reeb", F, "--min-leaf-area", "0.01", "--json", stdout=r'"flattened_leaves"')
+    ok("reeb", S, "--resolution", "2", "--min-leaf-area", "0.001", "--json", stdout=r'"min_leaf_area"')
     # --- mds
     for v in non_finite + ["-1", "1.5", "2147483648", "99999999999999999999", "3", "1000000"]:
         refuse("mds", F, "--landmarks", v)

@@ -55,7 +55,9 @@ cord_angle_1 0.1 0.2 cord-angle-1:0.2 -1
 cord_angle_2 0.1 0.2 cord-angle-2:0.2 nan
 curvature 0.15 0.05 curvature:0.05 inf
 orientation 0 0.2 orientation:0.2 -0.2
-scored 0,1,2 2 S=2; 3
+scored 0,1 1 S=1; 2
+resolution 1 2 R=2; 11
+min_leaf_area 0.003 0.01 leaf=0.01 1
 same_end_status 1 0 topo=000 2
 same_neighbour_counts 0 1 topo=110 0.5
 same_end_node_counts 0 1 topo=101 -1
@@ -167,7 +169,7 @@ TEST_SUITE("registry") {
 
   TEST_CASE("aMRG settings: ranges in the messages, orientation changes values, all-zero weights refused") {
     const DescriptorRegistry r = builtin_descriptors();
-    CHECK_THROWS_WITH_AS(r.create("amrg", {{"scored", "0,3"}}), doctest::Contains("resolutions in [0, 2]"),
+    CHECK_THROWS_WITH_AS(r.create("amrg", {{"scored", "0,3"}}), doctest::Contains("resolutions in [0, 1]"),
                          InvalidArgument);
     CHECK_THROWS_WITH_AS(r.create("amrg", {{"resolution", "3"}, {"scored", "4"}}),
                          doctest::Contains("resolutions in [0, 3]"), InvalidArgument);
@@ -179,7 +181,8 @@ TEST_SUITE("registry") {
     CHECK_THROWS_AS(r.create("amrg", {{"scored", ""}}), InvalidArgument);
     CHECK_THROWS_AS(r.create("amrg", {{"scored", "0,"}}), InvalidArgument);
     CHECK(r.create("amrg", {{"scored", "all"}}).parameters() == r.create("amrg").parameters());
-    CHECK(r.create("amrg", {{"scored", "2,0"}}).parameters().find("S=0,2;") != std::string::npos);
+    CHECK(r.create("amrg", {{"resolution", "2"}, {"scored", "2,0"}}).parameters().find("S=0,2;") !=
+          std::string::npos);
     CHECK_THROWS_WITH_AS(r.create("amrg", {{"orientation", "-1"}}), doctest::Contains("must be in [0, 1000]"),
                          InvalidArgument);
     CHECK_THROWS_WITH_AS(r.create("amrg", {{"w", "2"}}), doctest::Contains("must be in [0, 1]"),
@@ -250,6 +253,19 @@ TEST_SUITE("registry") {
              {{{"normalization", "none"}}, "normalization='none'"}}) {
       INFO(needle);
       CHECK_THROWS_WITH_AS(r.create("amrg", settings), doctest::Contains(needle.c_str()), InvalidArgument);
+    }
+  }
+
+  TEST_CASE("aMRG min_leaf_area: a share of the area in [0, 1), default 0.003, in the parameters when on") {
+    const DescriptorRegistry r = builtin_descriptors();
+    CHECK(r.create("amrg", {{"min_leaf_area", "0.001"}}).parameters().find(";leaf=0.001") !=
+          std::string::npos);
+    CHECK(r.create("amrg", {{"min_leaf_area", "0.003"}}).parameters() == r.create("amrg", {}).parameters());
+    CHECK(r.create("amrg", {{"min_leaf_area", "0"}}).parameters().find(";leaf=") == std::string::npos);
+    for (const char* v : {"1", "-0.1", "nan", "inf", "x"}) {
+      INFO(v);
+      CHECK_THROWS_WITH_AS(r.create("amrg", {{"min_leaf_area", v}}), doctest::Contains("min_leaf_area"),
+                           InvalidArgument);
     }
   }
 }

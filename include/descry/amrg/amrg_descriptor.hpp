@@ -8,15 +8,17 @@
 ///
 /// extract(mesh): values = Morse function (default mu_N = IntegralGeodesic<DijkstraGeodesics>,
 /// Hilaga's integral geodesic, (mu - min)/(max - min), eq. 9) -> build_reeb_graph with the cut
-/// policy's cuts (default 2^R uniform intervals), all resolutions r = 0..R -> attribute_mrg with
+/// policy's cuts (default 2^R uniform intervals), small finest leaves flattened onto their cut
+/// (reeb/small_leaves.hpp, min_leaf_area), all resolutions r = 0..R -> attribute_mrg with
 /// the attribute set. dissimilarity(a, b) = the matcher's; the default `TungMatcher` gives
 /// 1 - amrg_similarity(a, b) (eq. 10, normalised to [0, 1], both matching orders averaged), so
 /// it is 0 for identical graphs, symmetric and composes with the other descriptors.
 ///
-/// Defaults (documented choices): R = 2 (the first paper tuned the aMRG at r = 2), all
-/// resolutions 0..R scored, Tung and Schmitt's attribute set with AmrgWeights{} (w = 0.5 for a
-/// vs l), end-status consistency on, Hilaga's cover coefficient c = 0.005. A composed variant
-/// (examples/extend_amrg, docs/extending.md):
+/// Defaults (documented choices): R = 1 and finest leaves below 0.3% of the area flattened
+/// (both chosen on training people, docs/results.md "Tuning protocol"; the first paper tuned the
+/// aMRG at R = 2 without flattening), all resolutions 0..R scored, Tung and Schmitt's attribute
+/// set with AmrgWeights{} (w = 0.5 for a vs l), end-status consistency on, Hilaga's cover
+/// coefficient c = 0.005. A composed variant (examples/extend_amrg, docs/extending.md):
 ///
 ///   using Mine = descry::BasicAmrgDescriptor<MyMorse, MyMatcher, descry::QuantileCuts>;
 ///
@@ -49,13 +51,15 @@
 #include "descry/reeb/build_reeb_graph.hpp"
 #include "descry/reeb/cut_policy.hpp"
 #include "descry/reeb/reeb_matcher.hpp"
+#include "descry/reeb/small_leaves.hpp"
 
 namespace descry {
 
 /// Options of AmrgDescriptor and build_amrg().
 struct AmrgOptions {
-  /// R: the finest resolution has 2^R intervals of mu_N. Range [0, 10].
-  Index resolution = 2;
+  /// R: the finest resolution has 2^R intervals of mu_N. Range [0, 10]. Default 1, chosen on
+  /// training people (docs/results.md, "Tuning protocol"); the first paper used R = 2.
+  Index resolution = 1;
   /// Integral geodesic (cover coefficient c, normalisation, threads).
   IntegralGeodesicOptions mu = {};
   /// Weights of the default attribute set (ignored when a custom AttributeSet is given).
@@ -64,6 +68,11 @@ struct AmrgOptions {
   AmrgMatchOptions matching = {};
   /// Curvature smoothing of the shared precomputation.
   MrgContextOptions context = {};
+  /// Leaves of the finest graph below this share of the surface area are flattened onto their
+  /// cut before the graph is built (reeb/small_leaves.hpp): they are bumps of mu that come and
+  /// go with small deformations. 0: off. Range [0, 1). Default 0.003, chosen on training people
+  /// for cut stability (docs/results.md, "Tuning protocol").
+  Scalar min_leaf_area = 0.003;
 };
 
 /// The aMRG descriptor over its policies (see the file comment):
@@ -103,10 +112,15 @@ class BasicAmrgDescriptor {
   /// \throws InvalidMeshError / InvalidArgument as the Morse function and build_amrg.
   template <TriangleMesh M>
   Value extract(const M& mesh) const {
-    const VertexField values = morse_.values(mesh);
+    VertexField values = morse_.values(mesh);
     const Index intervals =
         Index(1) << std::clamp<Index>(opts_.resolution, 0, 10);  // build_amrg refuses R > 10
-    return build_amrg(mesh, values, opts_.resolution, set_, opts_.context, cuts_.cuts(values, intervals));
+    std::vector<Scalar> cuts = cuts_.cuts(values, intervals);
+    if (opts_.min_leaf_area != 0) {
+      ReebGraphOptions at{.resolution = std::clamp<Index>(opts_.resolution, 0, 10), .cuts = cuts};
+      values = flatten_small_leaves(mesh, values, at, {.min_area = opts_.min_leaf_area}).values;
+    }
+    return build_amrg(mesh, values, opts_.resolution, set_, opts_.context, std::move(cuts));
   }
   /// The matching of a against b (one order), with its pairs. \throws as match_amrg.
   AmrgMatch match(const Value& a, const Value& b) const requires std::same_as<Matcher, TungMatcher> {
@@ -150,6 +164,7 @@ class BasicAmrgDescriptor {
     const auto& t = opts_.matching.topology;
     s << ";topo=" << t.same_end_status << t.same_neighbour_counts << t.same_end_node_counts;
     if (opts_.matching.max_group != AmrgMatchOptions{}.max_group) s << ";groups=" << opts_.matching.max_group;
+    if (opts_.min_leaf_area != 0) s << ";leaf=" << opts_.min_leaf_area;
     if constexpr (!std::same_as<Morse, IntegralGeodesic<DijkstraGeodesics>>) s << ";f=" << morse_tag(morse_);
     if constexpr (!std::same_as<Matcher, TungMatcher>) s << ";matcher=" << matcher_.tag();
     if constexpr (!std::same_as<Cuts, UniformCuts>) s << ";cuts=" << cuts_.tag();

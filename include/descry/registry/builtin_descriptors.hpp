@@ -46,7 +46,8 @@ inline std::set<std::string> amrg_setting_names() {
           "same_neighbour_counts",
           "same_end_node_counts",
           "max_group",
-          "diffusion"};
+          "diffusion",
+          "min_leaf_area"};
 }
 
 /// `scored=0,1,2` (or `all`): the resolutions summed into SIM, each an integer in [0, R], no
@@ -107,6 +108,8 @@ inline void apply_amrg_settings(const DescriptorSettings& s, AmrgOptions& o) {
   o.context.curvature.diffusion_passes = static_cast<Index>(
       setting_number("amrg", s, "diffusion", static_cast<double>(o.context.curvature.diffusion_passes),
                      {.lo = 0, .hi = 1000, .integer = true}));
+  o.min_leaf_area =
+      setting_number("amrg", s, "min_leaf_area", o.min_leaf_area, {.lo = 0, .hi = 1, .hi_open = true});
   if (auto it = s.find("scored"); it != s.end())
     o.matching.resolutions = parse_amrg_scored(it->second, o.resolution);
 }
@@ -256,8 +259,9 @@ inline DescriptorRegistry builtin_descriptors() {
         keys.insert({"resolution", "c", "threads", "normalization", "mu_lo", "mu_hi"});
         check_settings("amrg", s, keys);
         AmrgOptions o;
-        o.resolution = static_cast<Index>(
-            setting_number("amrg", s, "resolution", 2, {.lo = 0, .hi = 10, .integer = true}));
+        o.resolution =
+            static_cast<Index>(setting_number("amrg", s, "resolution", static_cast<double>(o.resolution),
+                                              {.lo = 0, .hi = 10, .integer = true}));
         o.mu.c = setting_number("amrg", s, "c", o.mu.c, {.lo = 0, .hi = 1, .lo_open = true});
         o.mu.threads = static_cast<unsigned>(
             setting_number("amrg", s, "threads", 1, {.lo = 0, .hi = 1024, .integer = true}));
@@ -265,12 +269,14 @@ inline DescriptorRegistry builtin_descriptors() {
         detail::apply_amrg_settings(s, o);
         return AnyDescriptor(AmrgDescriptor(o));
       },
-      "augmented multi-resolution Reeb graph (Tung & Schmitt), 1 - SIM; settings resolution (R, default 2), "
+      "augmented multi-resolution Reeb graph (Tung & Schmitt), 1 - SIM; settings resolution (R, default 1), "
       "c, threads, attribute weights hilaga (0.4), w (a vs l, 0.5), volume (0.1), cord_length (0.15), "
       "cord_angle_1 (0.1), cord_angle_2 (0.1), curvature (0.15), orientation (0: off), scored (all|0,1,..), "
       "same_end_status (0|1, 1), same_neighbour_counts (0|1, 0), same_end_node_counts (0|1, 0), max_group "
       "(5), diffusion (10), normalization (range|hilaga|fixed, range), mu_lo and mu_hi (fixed: reference "
-      "range of mu / A^1.5)");
+      "range of mu / A^1.5), min_leaf_area (share of the area below which finest leaves are flattened, "
+      "0.003; 0: "
+      "off)");
   r.add(
       "shvr",
       [](const DescriptorSettings& s) {
