@@ -147,5 +147,10 @@ if(DESCRY_BUILD_EXAMPLES AND Python3_Interpreter_FOUND)
     add_test(NAME cli_roc_flags COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/roc_flags.py
                                         --cli $<TARGET_FILE:descry_cli>)
     set_tests_properties(cli_roc_flags PROPERTIES TIMEOUT 300)
+    # scripts/threshold_curves.py: AUC against the ground-truth threshold, the plots and the
+    # per-threshold verdict on the first paper's claims (tests/cli/threshold_curves.py).
+    add_test(NAME threshold_curves COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/threshold_curves.py
+                                           --cli $<TARGET_FILE:descry_cli>)
+    set_tests_properties(threshold_curves PROPERTIES TIMEOUT 300)
   endif()
 endif()

@@ -1,0 +1,199 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MPL-2.0
+"""AUC of every descriptor as a curve over the ground-truth threshold, and the first paper's
+three claims checked at each threshold (issue 19: a ground truth that does not decide the verdict).
+
+    scripts/threshold_curves.py DB --cli build/release/bin/descry --people 7-13 --out DIR \\
+        [--descriptors shvr,amrg,amrg_r2,mds,srg] [--threads 2] [--pairs within] [--md FILE]
+
+For each descriptor it runs `descry roc DB --people P --windows 0,9` with a sweep of relative
+thresholds nu (a pair is similar when d / d_max < nu; --nu) and absolute ones (d < x metres;
+--distances), d being the mean distance of corresponding vertices. It writes DIR/<name>.json (the
+raw `roc` output), DIR/auc_nu.png and DIR/auc_distance.png (AUC against the threshold, N_t = 0
+solid and 9 dashed), and a Markdown section (--md, default stdout) with the AUC tables and, per
+threshold, whether each claim holds:
+
+1. SHvr and aMRG are comparable: |AUC(SHvr) - AUC(aMRG)| <= --margin (default 0.02), at N_t = 0
+   and at N_t = 9;
+2. both are above MDS: AUC(SHvr) > AUC(MDS) and AUC(aMRG) > AUC(MDS), at N_t = 0 and 9;
+3. time filtering helps: AUC(N_t = 9) > AUC(N_t = 0), for each descriptor.
+
+Settings per descriptor are those of scripts/reproduce.sh (listed in DESCRIPTORS below); the
+descriptors are cached in DIR/cache (or --cache), so a rerun only redraws. Needs python3-matplotlib.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+# name -> (label, `descry roc` arguments); the settings of scripts/reproduce.sh.
+DESCRIPTORS = {
+    "shvr": ("SHvr", ["--descriptor", "shvr", "--set", "grid=100"]),
+    "amrg": ("aMRG (default)", ["--descriptor", "amrg"]),
+    "amrg_r2": ("aMRG, R = 2 (the paper's)", ["--descriptor", "amrg", "--set", "resolution=2",
+                                             "--set", "min_leaf_area=0"]),
+    "mds": ("MDS", ["--descriptor", "mds", "--set", "method=landmark", "--set", "landmarks=100",
+                    "--set", "points=300"]),
+    "srg": ("SRG", ["--descriptor", "srg"]),
+    "sph": ("SPH", ["--descriptor", "sph"]),
+}
+NU = [0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2]
+DISTANCES = [0.01, 0.02, 0.05, 0.1]
+WINDOWS = [0, 9]
+
+
+def fail(msg):
+    sys.exit(f"threshold_curves.py: {msg}")
+
+
+def ensure_matplotlib():
+    """Re-runs this script under the system python3 when the current one lacks matplotlib (a
+    python3 of pyenv or a venv first on PATH, as CMake may pick for the tests)."""
+    try:
+        import matplotlib  # noqa: F401
+        return
+    except ImportError:
+        pass
+    alt = "/usr/bin/python3"
+    if (os.path.exists(alt) and os.path.realpath(alt) != os.path.realpath(sys.executable) and
+            subprocess.run([alt, "-c", "import matplotlib"], capture_output=True).returncode == 0):
+        os.execv(alt, [alt] + sys.argv)
+    fail("needs python3 with matplotlib (Debian: python3-matplotlib)")
+
+
+def run_roc(a, name):
+    out = os.path.join(a.out, f"{name}.json")
+    cmd = [a.cli, "roc", a.db] + DESCRIPTORS[name][1] + [
+        "--people", a.people, "--pairs", a.pairs, "--windows", ",".join(map(str, WINDOWS)),
+        "--gt-thresholds", ",".join(map(str, a.nu)), "--gt-distances", ",".join(map(str, a.distances)),
+        "--threads", str(a.threads), "--cache", a.cache or os.path.join(a.out, "cache"), "--quiet", "--json"]
+    t0 = time.time()
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"{' '.join(cmd)} failed:\n{r.stderr.strip()}")
+    with open(out, "w") as f:
+        f.write(r.stdout)
+    print(f"{name}: {time.time() - t0:.1f} s", file=sys.stderr)
+    return json.loads(r.stdout)
+
+
+def auc_table(j):
+    """{(window, 'nu'|'d', level): auc or None} of one roc output."""
+    t = {}
+    for run in j["runs"]:
+        for lv in run.get("thresholds", []):
+            kind, level = ("nu", lv["gt_threshold"]) if "gt_threshold" in lv else ("d", lv["gt_distance"])
+            t[(run["window"], kind, level)] = lv.get("auc")
+    return t
+
+
+def plot(results, kind, levels, path, xlabel):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for i, (name, t) in enumerate(results.items()):
+        colour = f"C{i}"
+        for w, style in zip(WINDOWS, ("-", "--")):
+            xs = [x for x in levels if t.get((w, kind, x)) is not None]
+            ax.plot([x * (100 if kind == "d" else 1) for x in xs], [t[(w, kind, x)] for x in xs], style,
+                    color=colour, marker="o", ms=3, label=f"{DESCRIPTORS[name][0]}, N_t = {w}")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("AUC")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def fmt(x):
+    return "-" if x is None else f"{x:.3f}"
+
+
+def level_name(kind, x):
+    return f"nu = {x:g}" if kind == "nu" else f"d < {x * 100:g} cm"
+
+
+def verdicts(results, kind, x, margin):
+    """The three claims at one threshold: a list of Markdown cells."""
+    def auc(name, w):
+        return results.get(name, {}).get((w, kind, x))
+    cells = []
+    for w in WINDOWS:  # claim 1
+        s, m = auc("shvr", w), auc("amrg", w)
+        cells.append("-" if s is None or m is None else
+                     f"{'yes' if abs(s - m) <= margin else 'no'} ({m - s:+.3f})")
+    for w in WINDOWS:  # claim 2
+        s, m, d = auc("shvr", w), auc("amrg", w), auc("mds", w)
+        cells.append("-" if None in (s, m, d) else
+                     f"{'yes' if s > d and m > d else 'no'} ({s - d:+.3f}, {m - d:+.3f})")
+    helped = [n for n in results if None not in (auc(n, 0), auc(n, 9)) and auc(n, 9) > auc(n, 0)]
+    known = [n for n in results if None not in (auc(n, 0), auc(n, 9))]
+    cells.append(f"{len(helped)} of {len(known)}" + (f" ({', '.join(DESCRIPTORS[n][0] for n in helped)})"
+                                                     if helped and len(helped) < len(known) else ""))
+    return cells
+
+
+def markdown(a, results, raw):
+    first = next(iter(raw.values()))
+    L = [f"Database `{a.db}`, people {a.people} ({first['frames']} frames, {first['pairs']} {a.pairs} pairs,"
+         f" d_max = {first['gt_max_distance']:.3f} m over them). Command: `scripts/threshold_curves.py "
+         f"{a.db} --people {a.people} --pairs {a.pairs} --descriptors {','.join(results)}`.", ""]
+    L += ["![AUC against nu](auc_nu.png) ![AUC against the absolute threshold](auc_distance.png)", ""]
+    for w in WINDOWS:
+        L += [f"AUC at N_t = {w}:", "", "| threshold | " + " | ".join(DESCRIPTORS[n][0] for n in results) + " |",
+              "|---|" + "---|" * len(results)]
+        for kind, levels in (("nu", a.nu), ("d", a.distances)):
+            for x in levels:
+                L.append(f"| {level_name(kind, x)} | " +
+                         " | ".join(fmt(results[n].get((w, kind, x))) for n in results) + " |")
+        L.append("")
+    L += [f"The first paper's claims per threshold (comparable: |AUC difference| <= {a.margin}; in brackets "
+          "aMRG - SHvr, and SHvr - MDS, aMRG - MDS):", "",
+          "| threshold | 1. comparable, N_t = 0 | 1. comparable, N_t = 9 | 2. above MDS, N_t = 0 | "
+          "2. above MDS, N_t = 9 | 3. filtering helps (N_t 9 > 0) |", "|---|---|---|---|---|---|"]
+    for kind, levels in (("nu", a.nu), ("d", a.distances)):
+        for x in levels:
+            L.append(f"| {level_name(kind, x)} | " + " | ".join(verdicts(results, kind, x, a.margin)) + " |")
+    L += ["", "Seconds per descriptor (extraction + dissimilarities, cached descriptors reused): " +
+          ", ".join(f"{DESCRIPTORS[n][0]} {raw[n]['seconds']:.0f}" for n in results) + "."]
+    return "\n".join(L) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("db", help="a database folder of `descry synth database`")
+    ap.add_argument("--cli", required=True, help="the built descry executable")
+    ap.add_argument("--people", default="7-13", help="`descry roc --people`: the held-out people")
+    ap.add_argument("--pairs", default="within", choices=["within", "cross", "all"])
+    ap.add_argument("--out", required=True, help="folder for the raw JSON, the cache and the plots")
+    ap.add_argument("--descriptors", default="shvr,amrg,mds,srg")
+    ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--margin", type=float, default=0.02)
+    ap.add_argument("--cache", default="", help="descriptor cache folder (default OUT/cache)")
+    ap.add_argument("--md", default="", help="write the Markdown section here (default: stdout)")
+    a = ap.parse_args()
+    ensure_matplotlib()
+    a.nu, a.distances = NU, DISTANCES
+    names = [n for n in a.descriptors.split(",") if n]
+    for n in names:
+        if n not in DESCRIPTORS:
+            fail(f"--descriptors: unknown '{n}' (known: {', '.join(DESCRIPTORS)})")
+    os.makedirs(a.out, exist_ok=True)
+    raw = {n: run_roc(a, n) for n in names}
+    results = {n: auc_table(j) for n, j in raw.items()}
+    plot(results, "nu", a.nu, os.path.join(a.out, "auc_nu.png"), "nu (similar when d / d_max < nu)")
+    plot(results, "d", a.distances, os.path.join(a.out, "auc_distance.png"), "absolute threshold (cm)")
+    text = markdown(a, results, raw)
+    if a.md:
+        with open(a.md, "w") as f:
+            f.write(text)
+    else:
+        sys.stdout.write(text)
+
+
+if __name__ == "__main__":
+    main()
