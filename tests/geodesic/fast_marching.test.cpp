@@ -53,12 +53,19 @@ TEST_SUITE("geodesic") {
       ++tested;
       CHECK(detail::fmm_triangle_update(ta, tb, b, a, cos_c) == doctest::Approx(tc).epsilon(1e-10));
       CHECK(detail::fmm_triangle_update(tb, ta, a, b, cos_c) == doctest::Approx(tc).epsilon(1e-10));
+      // The constants computed once per triangle give the same bits, in either orientation.
+      const detail::FmmTriangle k = detail::fmm_triangle(b, a, cos_c), k2 = detail::fmm_triangle(a, b, cos_c);
+      CHECK(k.c2 == k2.c2);
+      CHECK(detail::fmm_triangle_update(ta, tb, k) == detail::fmm_triangle_update(ta, tb, b, a, cos_c));
+      CHECK(detail::fmm_triangle_update(tb, ta, k2) == detail::fmm_triangle_update(tb, ta, a, b, cos_c));
     }
     CHECK(tested == 300);
     // Inconsistent data (|tb - ta| >= |AB|) and degenerate triangles give "no update", never NaN.
     CHECK(std::isinf(detail::fmm_triangle_update(0.0, 5.0, 1.0, 1.0, 0.5)));
     CHECK(std::isinf(detail::fmm_triangle_update(0.0, 0.0, 1.0, 1.0, 1.0)));
     CHECK(std::isinf(detail::fmm_triangle_update(0.0, 0.0, 0.0, 1.0, 0.5)));
+    CHECK(detail::fmm_triangle(0.0, 1.0, 0.5).c2 == 0.0);  // marked as never valid
+    CHECK(detail::fmm_triangle(1.0, 1.0, 1.0).c2 == 0.0);
   }
 
   TEST_CASE("fast marching: a plane wave on a grid is exact, also with obtuse triangles") {

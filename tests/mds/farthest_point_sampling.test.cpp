@@ -52,6 +52,42 @@ TEST_SUITE("mds") {
     CHECK(std::isfinite(t.covering_radius[1]));
   }
 
+  TEST_CASE("farthest-point sampling keeps the first samples' whole fields and takes a known seed field") {
+    const auto ico = test::icosphere(3);
+    const FastMarchingGeodesics fm(ico);
+    const FarthestPointResult plain = farthest_point_sampling(fm, 60);
+    CHECK(plain.fields.rows() == 0);
+    FarthestPointOptions o;
+    o.keep_fields = 25;
+    o.seed_distance = fm.distance(std::array<Index, 1>{0});
+    const FarthestPointResult r = farthest_point_sampling(fm, 60, o);
+    // Same samples, same distances, bit for bit; each kept row is the sample's unbounded field.
+    CHECK(r.samples == plain.samples);
+    CHECK(r.distance == plain.distance);
+    CHECK(r.covering_radius == plain.covering_radius);
+    REQUIRE(r.fields.rows() == 25);
+    REQUIRE(r.fields.cols() == fm.num_vertices());
+    for (Index k = 0; k < 25; ++k) {
+      CAPTURE(k);
+      const VertexField d = fm.distance(std::array<Index, 1>{r.samples[k]});
+      CHECK(r.fields.row(k).transpose() == d);
+    }
+    o.keep_fields = 60;  // all of them
+    CHECK(farthest_point_sampling(fm, 60, o).samples == plain.samples);
+    o.keep_fields = 61;
+    CHECK_THROWS_AS(farthest_point_sampling(fm, 60, o), InvalidArgument);
+    o.keep_fields = -1;
+    CHECK_THROWS_AS(farthest_point_sampling(fm, 60, o), InvalidArgument);
+    o.keep_fields = 0;
+    o.seed_distance = VertexField::Zero(5);
+    try {
+      farthest_point_sampling(fm, 60, o);
+      FAIL("a seed field of the wrong length was accepted");
+    } catch (const InvalidArgument& e) {
+      CHECK(std::string(e.what()).find("5 entries") != std::string::npos);
+    }
+  }
+
   TEST_CASE(
       "farthest-point sampling: ties go to the smaller index, so a rigidly moved copy is sampled alike") {
     const auto g = test::grid(10, 10);

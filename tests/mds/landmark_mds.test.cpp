@@ -44,6 +44,36 @@ TEST_SUITE("mds") {
     CHECK_THROWS_AS(landmark_mds(b, std::vector<Index>{0, 1, 2, 400}), InvalidArgument);
   }
 
+  TEST_CASE("landmark MDS from rows computed already is the backend overload's result, bit for bit") {
+    const EigenMesh tube = bent(test::cylinder(8, 20, 0.2, 2.0), 1.5);
+    const DijkstraGeodesics dj(tube);
+    FarthestPointOptions fo;
+    fo.keep_fields = 30;
+    const FarthestPointResult fps = farthest_point_sampling(dj, 30, fo);
+    LandmarkMdsOptions o;
+    o.threads = 1;
+    const MdsResult a = landmark_mds(dj, fps.samples, o),
+                    b = landmark_mds_from_rows(fps.fields, fps.samples, o);
+    CHECK(a.points == b.points);
+    CHECK(a.eigenvalues == b.eigenvalues);
+    CHECK(a.stress == b.stress);
+    o.row_cache_bytes = 0;  // the streamed path places the vertices alike
+    CHECK((landmark_mds(dj, fps.samples, o).points - b.points).cwiseAbs().maxCoeff() < 1e-12);
+    const std::span<const Index> first(fps.samples.data(), 29);
+    CHECK_THROWS_AS(landmark_mds_from_rows(fps.fields, first), InvalidArgument);  // 30 rows, 29 landmarks
+    CHECK_THROWS_AS(
+        landmark_mds_from_rows(fps.fields.topRows(3), std::span<const Index>(fps.samples.data(), 3)),
+        InvalidArgument);
+    DistanceMatrix cut = fps.fields;
+    cut(4, 7) = infinity;
+    try {
+      landmark_mds_from_rows(cut, fps.samples);
+      FAIL("an infinite distance was accepted");
+    } catch (const InvalidMeshError& e) {
+      CHECK(std::string(e.what()).find("vertex 7") != std::string::npos);
+    }
+  }
+
   TEST_CASE("landmark MDS on a disconnected mesh is a clear InvalidMeshError") {
     const EigenMesh two = test::disjoint_union(test::icosphere(1), test::icosphere(1), {5, 0, 0});
     const DijkstraGeodesics dj(two);

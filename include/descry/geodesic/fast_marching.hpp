@@ -56,30 +56,49 @@ struct FastMarchingOptions {
 
 namespace detail {
 
-/// Kimmel-Sethian update of vertex C in a triangle (A, B, C) from the arrival times `ta`, `tb`,
-/// with b = |CA|, a = |CB| and `cos_c` the cosine of the angle at C (must be >= 0). Returns the
-/// planar-wavefront arrival time at C, or +inf when the wavefront does not cross the triangle
-/// towards C (the caller then uses the edge updates ta + b, tb + a).
-inline double fmm_triangle_update(double ta, double tb, double b, double a, double cos_c) {
+/// What the update of vertex C in a triangle (A, B, C) needs besides the arrival times: b = |CA|,
+/// a = |CB|, the cosine at C, c2 = |AB|^2 by the law of cosines and sin = sin C; computed once per
+/// triangle by fmm_triangle. c2 = 0 marks a triangle that never gives a planar update (a zero
+/// side, or an angle of 0 or pi at C).
+struct FmmTriangle {
+  double b = 0, a = 0, cos = 1, c2 = 0, sin = 0;
+};
+
+inline FmmTriangle fmm_triangle(double b, double a, double cos_c) {
+  const double sin2 = 1.0 - cos_c * cos_c;
+  const double c2 = a * a + b * b - 2.0 * a * b * cos_c;
+  const bool valid = sin2 > 0.0 && c2 > 0.0 && a > 0.0 && b > 0.0;
+  return {b, a, cos_c, valid ? c2 : 0.0, valid ? std::sqrt(sin2) : 0.0};
+}
+
+/// Kimmel-Sethian update of vertex C in the triangle `k` (cosine at C must be >= 0) from the
+/// arrival times `ta` at A and `tb` at B. Returns the planar-wavefront arrival time at C, or +inf
+/// when the wavefront does not cross the triangle towards C (the caller then uses the edge
+/// updates ta + b, tb + a).
+inline double fmm_triangle_update(double ta, double tb, const FmmTriangle& k) {
+  if (!(k.c2 > 0.0)) return infinity;
+  double a = k.a, b = k.b;
   if (tb < ta) {
     std::swap(ta, tb);
     std::swap(a, b);
   }
   const double u = tb - ta;
-  const double sin2 = 1.0 - cos_c * cos_c;
-  const double c2 = a * a + b * b - 2.0 * a * b * cos_c;
-  if (!(sin2 > 0.0) || !(c2 > 0.0) || !(a > 0.0) || !(b > 0.0)) return infinity;
-  const double disc = c2 - u * u;  // |AB|^2 - (tb - ta)^2: a planar front needs |tb - ta| < |AB|
+  const double disc = k.c2 - u * u;  // |AB|^2 - (tb - ta)^2: a planar front needs |tb - ta| < |AB|
   if (!(disc > 0.0)) return infinity;
   // Larger root of c2 t^2 + 2 b u (a cos - b) t + b^2 (u^2 - a^2 sin^2) = 0; its discriminant
   // simplifies to 4 a^2 b^2 sin^2 (c2 - u^2).
-  const double t = (b * u * (b - a * cos_c) + a * b * std::sqrt(sin2) * std::sqrt(disc)) / c2;
+  const double t = (b * u * (b - a * k.cos) + a * b * k.sin * std::sqrt(disc)) / k.c2;
   if (!(u < t)) return infinity;
   // Causality: the characteristic through C must enter the triangle between A and B:
   // a cos < b (t - u) / t < a / cos (written without dividing by cos, which may be 0).
   const double r = b * (t - u) / t;
-  if (a * cos_c < r && r * cos_c < a) return ta + t;
+  if (a * k.cos < r && r * k.cos < a) return ta + t;
   return infinity;
+}
+
+/// The same update from the triangle's b = |CA|, a = |CB| and `cos_c`, the cosine at C.
+inline double fmm_triangle_update(double ta, double tb, double b, double a, double cos_c) {
+  return fmm_triangle_update(ta, tb, fmm_triangle(b, a, cos_c));
 }
 
 }  // namespace detail
@@ -87,7 +106,7 @@ inline double fmm_triangle_update(double ta, double tb, double b, double a, doub
 /// Fast-marching geodesics; models `GeodesicBackend`. First-order accurate surface distances.
 ///
 /// Preparation: O(F log F) for the adjacency plus the unfoldings of obtuse corners; memory about
-/// 80 bytes per face. Each query: O(N log N); a `Workspace` holds 17 bytes per vertex.
+/// 240 bytes per face. Each query: O(N log N); a `Workspace` holds 17 bytes per vertex.
 class FastMarchingGeodesics {
  public:
   using Options = FastMarchingOptions;
@@ -119,27 +138,29 @@ class FastMarchingGeodesics {
     for (Index v = 0; v < nv_; ++v) P_[v] = Vector3(position(mesh, v));
     F_.resize(static_cast<std::size_t>(nf));
     for (Index f = 0; f < nf; ++f) F_[f] = face(mesh, f);
-    // Corners 3f + k, corner k at vertex F(f, k).
-    corner_cos_.resize(3 * static_cast<std::size_t>(nf));
-    corner_a_.resize(corner_cos_.size());
-    corner_b_.resize(corner_cos_.size());
-    split_.assign(corner_cos_.size(), -1);
+    // Corners 3f + k, corner k at vertex F(f, k); its two others follow in the face's order.
+    corners_.resize(3 * static_cast<std::size_t>(nf));
     for (Index f = 0; f < nf; ++f)
       for (int k = 0; k < 3; ++k) {
-        const Vector3 &C = P_[F_[f][k]], &A = P_[F_[f][(k + 1) % 3]], &B = P_[F_[f][(k + 2) % 3]];
+        Corner& cr = corners_[3 * static_cast<std::size_t>(f) + k];
+        cr.w = F_[f][k];
+        cr.A = F_[f][(k + 1) % 3];
+        cr.B = F_[f][(k + 2) % 3];
+        const Vector3 &C = P_[cr.w], &A = P_[cr.A], &B = P_[cr.B];
         const double b = (A - C).norm(), a = (B - C).norm();
-        const std::size_t c = 3 * static_cast<std::size_t>(f) + k;
-        corner_a_[c] = a;
-        corner_b_[c] = b;
-        corner_cos_[c] = (a > 0 && b > 0) ? std::clamp((A - C).dot(B - C) / (a * b), -1.0, 1.0) : 1.0;
+        cr.tri = detail::fmm_triangle(
+            b, a, (a > 0 && b > 0) ? std::clamp((A - C).dot(B - C) / (a * b), -1.0, 1.0) : 1.0);
       }
     vf_offsets_ = adj.vertex_face_offsets;
-    vf_corner_.resize(adj.vertex_faces.size());
+    vf_others_.resize(2 * adj.vertex_faces.size());
     for (Index v = 0; v < nv_; ++v)
       for (Index j = vf_offsets_[v]; j < vf_offsets_[v + 1]; ++j) {
         const Index f = adj.vertex_faces[j];
         const int k = F_[f][0] == v ? 0 : (F_[f][1] == v ? 1 : 2);
-        vf_corner_[j] = 3 * f + k;
+        for (int o = 0; o < 2; ++o) {
+          const Index c = 3 * f + (k + 1 + o) % 3;
+          vf_others_[2 * static_cast<std::size_t>(j) + o] = {c, corners_[c].w};
+        }
       }
     if (opts_.max_unfold_steps > 0) build_unfoldings(adj);
   }
@@ -182,11 +203,19 @@ class FastMarchingGeodesics {
   }
 
  private:
+  // One corner of a face, everything its update reads in one place (no index arithmetic per
+  // relaxation): its vertex w, the other two A and B, the triangle's constants at w (b = |wA|,
+  // a = |wB|) and the unfolding (index into splits_, or -1).
+  struct Corner {
+    Index w = 0, A = 0, B = 0, split = -1;
+    detail::FmmTriangle tri;
+  };
+
   struct Split {
-    Index d;         // the vertex reached by unfolding
-    double len_cd;   // |CD| in the unfolding (a path on the surface)
-    double cos_acd;  // angle between CA and CD
-    double cos_dcb;  // angle between CD and CB
+    Index d;                  // the vertex reached by unfolding
+    double len_cd;            // |CD| in the unfolding (a path on the surface)
+    detail::FmmTriangle acd;  // the virtual triangle (A, D) at C: b = |CA|, a = |CD|
+    detail::FmmTriangle dcb;  // and (D, B): b = |CD|, a = |CB|
   };
 
   // For every obtuse corner, walk the strip of triangles across the opposite edge, unfolded into
@@ -205,10 +234,10 @@ class FastMarchingGeodesics {
     for (Index f = 0; f < nf; ++f)
       for (int k = 0; k < 3; ++k) {
         const std::size_t c = 3 * static_cast<std::size_t>(f) + k;
-        const double cos_c = corner_cos_[c];
+        const double cos_c = corners_[c].tri.cos;
         if (!(cos_c < 0.0)) continue;
         ++num_obtuse_;
-        const double a = corner_a_[c], b = corner_b_[c];
+        const double a = corners_[c].tri.a, b = corners_[c].tri.b;
         const double theta = std::acos(cos_c);
         const double lo = theta - std::numbers::pi / 2, hi = std::numbers::pi / 2;
         const double margin = 1e-9;
@@ -248,9 +277,9 @@ class FastMarchingGeodesics {
             Split s;
             s.d = qv;
             s.len_cd = len;
-            s.cos_acd = std::cos(phi);
-            s.cos_dcb = std::cos(theta - phi);
-            split_[c] = static_cast<Index>(splits_.size());
+            s.acd = detail::fmm_triangle(b, len, std::cos(phi));
+            s.dcb = detail::fmm_triangle(len, a, std::cos(theta - phi));
+            corners_[c].split = static_cast<Index>(splits_.size());
             splits_.push_back(s);
             break;
           }
@@ -268,35 +297,31 @@ class FastMarchingGeodesics {
       }
     // Reverse index: which corners use a vertex as their split vertex (revisited when it freezes).
     split_user_offsets_.assign(static_cast<std::size_t>(nv_) + 1, 0);
-    for (std::size_t c = 0; c < split_.size(); ++c)
-      if (split_[c] >= 0) ++split_user_offsets_[splits_[split_[c]].d + 1];
+    for (const Corner& cr : corners_)
+      if (cr.split >= 0) ++split_user_offsets_[splits_[cr.split].d + 1];
     for (Index v = 0; v < nv_; ++v) split_user_offsets_[v + 1] += split_user_offsets_[v];
     split_users_.resize(splits_.size());
     std::vector<Index> fill(split_user_offsets_.begin(), split_user_offsets_.end() - 1);
-    for (std::size_t c = 0; c < split_.size(); ++c)
-      if (split_[c] >= 0) split_users_[fill[splits_[split_[c]].d]++] = static_cast<Index>(c);
+    for (std::size_t c = 0; c < corners_.size(); ++c)
+      if (corners_[c].split >= 0) split_users_[fill[splits_[corners_[c].split].d]++] = static_cast<Index>(c);
   }
 
-  // Best arrival time at the vertex of corner c from the frozen vertices of its triangle.
-  double update_corner(Index c, const double* t, const std::uint8_t* frozen) const {
-    const Index f = c / 3;
-    const int k = c % 3;
-    const Index A = F_[f][(k + 1) % 3], B = F_[f][(k + 2) % 3];
-    const double a = corner_a_[c], b = corner_b_[c];
+  // Best arrival time at the vertex of corner `cr` from the frozen vertices of its triangle.
+  double update_corner(const Corner& cr, const double* t, const std::uint8_t* frozen) const {
+    const Index A = cr.A, B = cr.B;
     const bool fa = frozen[A], fb = frozen[B];
     double best = infinity;
-    if (fa) best = std::min(best, t[A] + b);
-    if (fb) best = std::min(best, t[B] + a);
-    const Index si = split_[c];
-    if (si >= 0) {
-      const Split& s = splits_[si];
+    if (fa) best = std::min(best, t[A] + cr.tri.b);
+    if (fb) best = std::min(best, t[B] + cr.tri.a);
+    if (cr.split >= 0) {
+      const Split& s = splits_[cr.split];
       if (frozen[s.d]) {
         best = std::min(best, t[s.d] + s.len_cd);
-        if (fa) best = std::min(best, detail::fmm_triangle_update(t[A], t[s.d], b, s.len_cd, s.cos_acd));
-        if (fb) best = std::min(best, detail::fmm_triangle_update(t[s.d], t[B], s.len_cd, a, s.cos_dcb));
+        if (fa) best = std::min(best, detail::fmm_triangle_update(t[A], t[s.d], s.acd));
+        if (fb) best = std::min(best, detail::fmm_triangle_update(t[s.d], t[B], s.dcb));
       }
-    } else if (fa && fb && corner_cos_[c] >= 0.0) {
-      best = std::min(best, detail::fmm_triangle_update(t[A], t[B], b, a, corner_cos_[c]));
+    } else if (fa && fb && cr.tri.cos >= 0.0) {
+      best = std::min(best, detail::fmm_triangle_update(t[A], t[B], cr.tri));
     }
     return best;
   }
@@ -312,10 +337,9 @@ class FastMarchingGeodesics {
       t[s] = 0.0;
       ws.heap_.push_or_decrease(s, 0.0);
     }
-    auto relax = [&](Index c) {
-      const Index w = F_[c / 3][c % 3];
+    auto relax = [&](Index c, Index w) {
       if (frozen[w]) return;
-      const double cand = update_corner(c, t, frozen);
+      const double cand = update_corner(corners_[c], t, frozen);
       if (cand < t[w]) {
         t[w] = cand;
         ws.heap_.push_or_decrease(w, cand);
@@ -325,13 +349,12 @@ class FastMarchingGeodesics {
       if (ws.heap_.top().key > radius) break;
       const Index v = ws.heap_.pop().v;
       frozen[v] = 1;
-      for (Index j = vf_offsets_[v]; j < vf_offsets_[v + 1]; ++j) {
-        const Index c = vf_corner_[j], f = c / 3, k = c % 3;
-        relax(3 * f + (k + 1) % 3);
-        relax(3 * f + (k + 2) % 3);
-      }
+      const auto end = 2 * static_cast<std::size_t>(vf_offsets_[v + 1]);
+      for (auto j = 2 * static_cast<std::size_t>(vf_offsets_[v]); j < end; ++j)
+        relax(vf_others_[j].c, vf_others_[j].w);
       if (!split_users_.empty())
-        for (Index j = split_user_offsets_[v]; j < split_user_offsets_[v + 1]; ++j) relax(split_users_[j]);
+        for (Index j = split_user_offsets_[v]; j < split_user_offsets_[v + 1]; ++j)
+          relax(split_users_[j], corners_[split_users_[j]].w);
     }
   }
 
@@ -340,11 +363,15 @@ class FastMarchingGeodesics {
   Index num_obtuse_ = 0;
   std::vector<Vector3> P_;
   std::vector<std::array<Index, 3>> F_;
-  std::vector<double> corner_cos_, corner_a_, corner_b_;
-  std::vector<Index> split_;  // per corner: index into splits_ or -1
+  std::vector<Corner> corners_;  // 3 per face, corner 3f + k at vertex F(f, k)
   std::vector<Split> splits_;
   std::vector<Index> split_user_offsets_, split_users_;
-  std::vector<Index> vf_offsets_, vf_corner_;
+  std::vector<Index> vf_offsets_;
+  // Per vertex-face incidence j, entries 2j and 2j + 1: the face's other two corners and their vertices.
+  struct Relaxation {
+    Index c, w;
+  };
+  std::vector<Relaxation> vf_others_;
 };
 
 static_assert(GeodesicBackend<FastMarchingGeodesics>);

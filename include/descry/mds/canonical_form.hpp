@@ -118,15 +118,15 @@ Embedding embedding_of(const B& backend, Index nv, const CanonicalFormOptions& o
     throw InvalidArgument("canonical_form: landmarks " + std::to_string(n_land) + " outside [4, " +
                           std::to_string(nv) + "]");
   // Farthest-point samples: the landmarks and/or the kept subset. The first query also
-  // proves connectivity before any heavy work.
+  // proves connectivity before any heavy work; it is the sampling's seed (vertex 0) too.
   const Index n_fps = std::max(n_land, opts.keep_points);
-  FarthestPointResult fps;
+  FarthestPointOptions fo;
   {
     const std::array<Index, 1> s0{0};
-    const VertexField d0 = backend.distance(std::span<const Index>(s0));
+    fo.seed_distance = backend.distance(std::span<const Index>(s0));
     Index unreachable = 0, first = -1;
     for (Index v = 0; v < nv; ++v)
-      if (!std::isfinite(d0[v])) {
+      if (!std::isfinite(fo.seed_distance[v])) {
         if (first < 0) first = v;
         ++unreachable;
       }
@@ -138,7 +138,16 @@ Embedding embedding_of(const B& backend, Index nv, const CanonicalFormOptions& o
                                  "split the components)",
                              {first});
   }
-  if (n_fps > 0) fps = farthest_point_sampling(backend, n_fps);
+  LandmarkMdsOptions lo;
+  lo.threads = opts.threads;
+  // The landmarks are the first samples: their fields, kept by the sampling when they fit in the
+  // row cache, are landmark MDS's rows (same values, n_land fewer queries).
+  const bool share = m == MdsMethod::landmark &&
+                     distance_matrix_bytes(static_cast<std::size_t>(n_land), static_cast<std::size_t>(nv)) <=
+                         lo.row_cache_bytes;
+  if (share) fo.keep_fields = n_land;
+  FarthestPointResult fps;
+  if (n_fps > 0) fps = farthest_point_sampling(backend, n_fps, fo);
   MdsResult res;
   if (m == MdsMethod::full) {
     DistanceMatrixOptions dm;
@@ -151,9 +160,8 @@ Embedding embedding_of(const B& backend, Index nv, const CanonicalFormOptions& o
     res = classical_mds(D, co);
   } else {
     cf.landmarks.assign(fps.samples.begin(), fps.samples.begin() + n_land);
-    LandmarkMdsOptions lo;
-    lo.threads = opts.threads;
-    res = landmark_mds(backend, cf.landmarks, lo);
+    res = share ? landmark_mds_from_rows(fps.fields, cf.landmarks, lo)
+                : landmark_mds(backend, cf.landmarks, lo);
   }
   cf.P = std::move(res.points);
   if (opts.principal_axes) cf.P = to_principal_axes(cf.P);

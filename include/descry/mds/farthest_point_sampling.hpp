@@ -18,6 +18,7 @@
 
 #include "descry/core/error.hpp"
 #include "descry/core/types.hpp"
+#include "descry/geodesic/distance_matrix.hpp"
 #include "descry/geodesic/geodesic_backend.hpp"
 
 namespace descry {
@@ -34,6 +35,13 @@ struct FarthestPointOptions {
   Index seed = 0;
   /// Bound each query by the covering radius (same result, faster for bounded backends).
   bool bounded_queries = true;
+  /// Keep the whole distance field of the first `keep_fields` samples (their queries are then
+  /// unbounded; the samples are the same): rows of FarthestPointResult::fields, e.g. the landmark
+  /// rows of landmark MDS, which then need no query of their own. In [0, n].
+  Index keep_fields = 0;
+  /// The seed's distance field (#V entries) when the caller has it already (it is then not
+  /// queried again), else empty.
+  VertexField seed_distance;
 };
 
 /// Result of farthest_point_sampling().
@@ -45,13 +53,17 @@ struct FarthestPointResult {
   /// covering_radius[k] = max distance to the first k+1 samples (non-increasing; +inf while a
   /// component has no sample).
   std::vector<double> covering_radius;
+  /// Row k: the distances (metres) from samples[k] to every vertex, for k < keep_fields.
+  DistanceMatrix fields;
 };
 
 /// Picks `n` samples by farthest-point sampling. Ties, distances within kFarthestPointTieTolerance
 /// of the maximum, go to the lowest vertex index, so a rigidly moved copy of a mesh gets the same
 /// samples. Vertices of another connected component are at +inf and therefore picked first (one
 /// per component).
-/// \throws InvalidArgument if n < 1, n > #V or `seed` is out of range; whatever the backend throws.
+/// Memory: keep_fields x #V doubles for the kept fields.
+/// \throws InvalidArgument if n < 1, n > #V, `seed` is out of range, keep_fields is outside
+///         [0, n] or seed_distance is neither empty nor #V long; whatever the backend throws.
 template <GeodesicBackend B>
 FarthestPointResult farthest_point_sampling(const B& backend, Index n,
                                             const FarthestPointOptions& opts = {}) {
@@ -61,10 +73,20 @@ FarthestPointResult farthest_point_sampling(const B& backend, Index n,
                           std::to_string(nv) + "]");
   const std::array<Index, 1> first{opts.seed};
   check_sources(first, nv, "farthest_point_sampling (seed)");
+  if (opts.keep_fields < 0 || opts.keep_fields > n)
+    throw InvalidArgument("farthest_point_sampling: keep_fields " + std::to_string(opts.keep_fields) +
+                          " outside [0, " + std::to_string(n) + "]");
+  if (opts.seed_distance.size() != 0 && opts.seed_distance.size() != nv)
+    throw InvalidArgument("farthest_point_sampling: the seed's distance field has " +
+                          std::to_string(opts.seed_distance.size()) + " entries, the mesh " +
+                          std::to_string(nv) + " vertices");
   FarthestPointResult r;
   r.samples.reserve(static_cast<std::size_t>(n));
   r.samples.push_back(opts.seed);
-  r.distance = backend.distance(std::span<const Index>(first));
+  r.distance =
+      opts.seed_distance.size() ? opts.seed_distance : backend.distance(std::span<const Index>(first));
+  r.fields.resize(opts.keep_fields, nv);
+  if (opts.keep_fields > 0) r.fields.row(0) = r.distance.transpose();
   // Never pick a vertex twice, even when distances are 0 (coincident vertices).
   std::vector<char> picked(static_cast<std::size_t>(nv), 0);
   picked[opts.seed] = 1;
@@ -88,8 +110,12 @@ FarthestPointResult farthest_point_sampling(const B& backend, Index n,
     r.samples.push_back(arg);
     picked[arg] = 1;
     const std::array<Index, 1> s{arg};
-    const double bound = opts.bounded_queries ? radius : infinity;
+    // A bounded query agrees with the unbounded one wherever the minimum can change (<= radius).
+    const auto k = static_cast<Index>(r.samples.size()) - 1;
+    const bool keep = k < opts.keep_fields;
+    const double bound = opts.bounded_queries && !keep ? radius : infinity;
     const VertexField d = backend.distance(std::span<const Index>(s), bound);
+    if (keep) r.fields.row(k) = d.transpose();
     r.distance = r.distance.cwiseMin(d);
     r.distance[arg] = 0.0;
     radius = static_cast<Index>(r.samples.size()) < nv ? farthest(arg) : 0.0;

@@ -54,6 +54,90 @@ namespace detail {
 }
 }  // namespace detail
 
+namespace detail {
+/// Classical MDS of the landmarks' n x n matrix L and what placing a vertex needs: the rows of
+/// L# (v_k^T / sqrt(lambda_k)) scaled by -1/2 and the mean squared distance to each landmark.
+struct LandmarkFrame {
+  MdsResult res;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> c;  // column i: -1/2 L#(:, i)
+  Eigen::VectorXd mean_sq;
+};
+
+inline LandmarkFrame landmark_frame(const DistanceMatrix& L, std::span<const Index> landmarks,
+                                    const LandmarkMdsOptions& opts) {
+  const auto n = static_cast<Index>(landmarks.size());
+  for (Index i = 0; i < n; ++i)
+    for (Index j = 0; j < n; ++j)
+      if (!std::isfinite(L(i, j))) unreachable_vertex(landmarks[j], landmarks[i]);
+  LandmarkFrame fr;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> V;
+  fr.res = classical_mds_impl(L, opts.mds, V);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Lsharp = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n);
+  for (int k = 0; k < 3; ++k)
+    if (fr.res.eigenvalues[k] > 0) Lsharp.row(k) = V.col(k).transpose() / std::sqrt(fr.res.eigenvalues[k]);
+  fr.c.resize(3, n);
+  for (Index i = 0; i < n; ++i) fr.c.col(i) = -0.5 * Lsharp.col(i);
+  fr.mean_sq.resize(n);
+  for (Index i = 0; i < n; ++i) {
+    double s = 0;
+    for (Index j = 0; j < n; ++j) s += 0.5 * (L(j, i) * L(j, i) + L(i, j) * L(i, j));
+    fr.mean_sq[i] = s / n;
+  }
+  return fr;
+}
+
+// x_a += -1/2 Lsharp(:, i) (d_ia^2 - mean_sq_i) for one landmark's row.
+inline void place_from_row(const LandmarkFrame& fr, Index i, Index landmark, std::span<const double> row,
+                           PointMatrix& acc) {
+  const Eigen::Vector3d c = fr.c.col(i);
+  for (Index v = 0; v < acc.rows(); ++v) {
+    const double d = row[static_cast<std::size_t>(v)];
+    if (!std::isfinite(d)) unreachable_vertex(v, landmark);
+    acc.row(v) += (d * d - fr.mean_sq[i]) * c.transpose();
+  }
+}
+
+// Landmarks are placed exactly where classical MDS put them (up to rounding); keep those.
+inline MdsResult finish_landmark_mds(LandmarkFrame& fr, std::span<const Index> landmarks, PointMatrix X) {
+  for (std::size_t i = 0; i < landmarks.size(); ++i)
+    X.row(landmarks[i]) = fr.res.points.row(static_cast<Eigen::Index>(i));
+  fr.res.points = std::move(X);
+  return std::move(fr.res);
+}
+}  // namespace detail
+
+/// Landmark MDS of every vertex from the landmarks' distance rows computed already:
+/// rows(i, v) is the distance (metres) from landmarks[i] to vertex v (for example the kept fields
+/// of farthest_point_sampling, FarthestPointOptions::keep_fields). No geodesic query; the result
+/// is the one of the backend overload below whose queries gave these rows. Cost O(n #V + n^3).
+/// \throws InvalidArgument for fewer than 4 landmarks, a bad index, or rows that are not
+///         n x #V (#V = rows.cols()); InvalidMeshError for an infinite entry (disconnected mesh);
+///         ResourceError, ConvergenceError as classical_mds.
+inline MdsResult landmark_mds_from_rows(const DistanceMatrix& rows, std::span<const Index> landmarks,
+                                        const LandmarkMdsOptions& opts = {}) {
+  const auto n = static_cast<Index>(landmarks.size());
+  if (n < 4)
+    throw InvalidArgument("landmark_mds: need at least 4 landmarks for a 3D embedding (got " +
+                          std::to_string(n) + ")");
+  const auto nv = static_cast<Index>(rows.cols());
+  check_sources(landmarks, nv, "landmark_mds");
+  if (rows.rows() != n)
+    throw InvalidArgument("landmark_mds: " + std::to_string(rows.rows()) + " distance rows for " +
+                          std::to_string(n) + " landmarks");
+  DistanceMatrix L(n, n);
+  for (Index i = 0; i < n; ++i)
+    for (Index j = 0; j < n; ++j) L(i, j) = rows(i, landmarks[j]);
+  for (Index i = 0; i < n; ++i)
+    for (Index v = 0; v < nv; ++v)
+      if (!std::isfinite(rows(i, v))) detail::unreachable_vertex(v, landmarks[i]);
+  detail::LandmarkFrame fr = detail::landmark_frame(L, landmarks, opts);
+  PointMatrix X = PointMatrix::Zero(nv, 3);
+  for (Index i = 0; i < n; ++i)
+    detail::place_from_row(fr, i, landmarks[i],
+                           std::span<const double>(rows.row(i).data(), static_cast<std::size_t>(nv)), X);
+  return detail::finish_landmark_mds(fr, landmarks, std::move(X));
+}
+
 /// Landmark MDS of every vertex of the backend's mesh into R^3.
 /// \param landmarks n >= 4 distinct vertices (farthest-point samples are the usual choice).
 /// \returns points for all #V vertices (metres); eigenvalues, strain, stress (over landmark pairs)
@@ -72,79 +156,34 @@ MdsResult landmark_mds(const B& backend, std::span<const Index> landmarks,
   check_sources(landmarks, nv, "landmark_mds");
   DistanceMatrixOptions dm;
   dm.threads = opts.threads;
-  const bool cache = distance_matrix_bytes(static_cast<std::size_t>(n), static_cast<std::size_t>(nv)) <=
-                     opts.row_cache_bytes;
-  DistanceMatrix rows;
-  DistanceMatrix L;
-  if (cache) {
+  if (distance_matrix_bytes(static_cast<std::size_t>(n), static_cast<std::size_t>(nv)) <=
+      opts.row_cache_bytes) {
     dm.max_bytes = opts.row_cache_bytes;
-    rows = distance_rows(backend, landmarks, dm);
-    L.resize(n, n);
-    for (Index i = 0; i < n; ++i)
-      for (Index j = 0; j < n; ++j) L(i, j) = rows(i, landmarks[j]);
-    for (Index i = 0; i < n; ++i)
-      for (Index v = 0; v < nv; ++v)
-        if (!std::isfinite(rows(i, v))) detail::unreachable_vertex(v, landmarks[i]);
-  } else {
-    L = distance_matrix(backend, landmarks, dm);
+    return landmark_mds_from_rows(distance_rows(backend, landmarks, dm), landmarks, opts);
   }
-  for (Index i = 0; i < n; ++i)
-    for (Index j = 0; j < n; ++j)
-      if (!std::isfinite(L(i, j))) detail::unreachable_vertex(landmarks[j], landmarks[i]);
-
-  Eigen::Matrix<double, Eigen::Dynamic, 3> V;
-  MdsResult res = detail::classical_mds_impl(L, opts.mds, V);
-  // L# and the mean squared distance to each landmark.
-  Eigen::Matrix<double, 3, Eigen::Dynamic> Lsharp = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n);
-  for (int k = 0; k < 3; ++k)
-    if (res.eigenvalues[k] > 0) Lsharp.row(k) = V.col(k).transpose() / std::sqrt(res.eigenvalues[k]);
-  Eigen::VectorXd mean_sq(n);
-  for (Index i = 0; i < n; ++i) {
-    double s = 0;
-    for (Index j = 0; j < n; ++j) s += 0.5 * (L(j, i) * L(j, i) + L(i, j) * L(i, j));
-    mean_sq[i] = s / n;
-  }
-  const PointMatrix landmark_points = res.points;
-
-  // x_a = -1/2 sum_i Lsharp(:, i) (d_ia^2 - mean_sq_i): accumulate landmark by landmark.
-  PointMatrix X = PointMatrix::Zero(nv, 3);
-  auto accumulate = [&](Index i, std::span<const double> row, PointMatrix& acc) {
-    const Eigen::Vector3d c = -0.5 * Lsharp.col(i);
-    for (Index v = 0; v < nv; ++v) {
-      const double d = row[static_cast<std::size_t>(v)];
-      if (!std::isfinite(d)) detail::unreachable_vertex(v, landmarks[i]);
-      acc.row(v) += (d * d - mean_sq[i]) * c.transpose();
-    }
+  detail::LandmarkFrame fr = detail::landmark_frame(distance_matrix(backend, landmarks, dm), landmarks, opts);
+  // Stream: each thread queries its landmarks again and accumulates into its own copy.
+  const unsigned threads = detail::resolve_threads(opts.threads, static_cast<std::size_t>(n));
+  std::vector<PointMatrix> partial(threads, PointMatrix::Zero(nv, 3));
+  std::atomic<unsigned> slot{0};
+  const detail::RowQuery<B> q{backend, infinity};
+  struct Scratch {
+    decltype(q.make()) query;
+    std::vector<double> row;
+    unsigned id;
   };
-  if (cache) {
-    for (Index i = 0; i < n; ++i)
-      accumulate(i, std::span<const double>(rows.row(i).data(), static_cast<std::size_t>(nv)), X);
-  } else {
-    // Stream: each thread queries its landmarks again and accumulates into its own copy.
-    const unsigned threads = detail::resolve_threads(opts.threads, static_cast<std::size_t>(n));
-    std::vector<PointMatrix> partial(threads, PointMatrix::Zero(nv, 3));
-    std::atomic<unsigned> slot{0};
-    const detail::RowQuery<B> q{backend, infinity};
-    struct Scratch {
-      decltype(q.make()) query;
-      std::vector<double> row;
-      unsigned id;
-    };
-    detail::parallel_rows(
-        static_cast<std::size_t>(n), threads,
-        [&] {
-          return Scratch{q.make(), std::vector<double>(static_cast<std::size_t>(nv)), slot.fetch_add(1)};
-        },
-        [&](std::size_t r, Scratch& s) {
-          q(landmarks[r], s.query, std::span<double>(s.row));
-          accumulate(static_cast<Index>(r), s.row, partial[s.id]);
-        });
-    for (const auto& p : partial) X += p;
-  }
-  // Landmarks are placed exactly where classical MDS put them (up to rounding); keep those.
-  for (Index i = 0; i < n; ++i) X.row(landmarks[i]) = landmark_points.row(i);
-  res.points = std::move(X);
-  return res;
+  detail::parallel_rows(
+      static_cast<std::size_t>(n), threads,
+      [&] {
+        return Scratch{q.make(), std::vector<double>(static_cast<std::size_t>(nv)), slot.fetch_add(1)};
+      },
+      [&](std::size_t r, Scratch& s) {
+        q(landmarks[r], s.query, std::span<double>(s.row));
+        detail::place_from_row(fr, static_cast<Index>(r), landmarks[r], s.row, partial[s.id]);
+      });
+  PointMatrix X = PointMatrix::Zero(nv, 3);
+  for (const auto& p : partial) X += p;
+  return detail::finish_landmark_mds(fr, landmarks, std::move(X));
 }
 
 }  // namespace descry
