@@ -5,7 +5,8 @@
 // the same run, small sizes only since it is O(n m)); and the MdsDescriptor per frame with the
 // reproduction's settings (landmark MDS, 100 landmarks, 300 samples, principal-axes alignment,
 // point-to-surface Hausdorff) on a 1000-vertex generated walk frame and CGAL's dino: extraction
-// and one dissimilarity against a rigidly moved copy.
+// and one dissimilarity against a rigidly moved copy. Their before/after comparison (docs/
+// benchmarks.md section 12) builds this same file at the earlier commit and runs both binaries.
 
 #include <benchmark/benchmark.h>
 
