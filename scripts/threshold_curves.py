@@ -93,9 +93,9 @@ def plot(results, kind, levels, path, xlabel):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    for i, (name, t) in enumerate(results.items()):
-        colour = f"C{i}"
+    fig, ax = plt.subplots(figsize=(8.6, 4.2))
+    for name, t in results.items():
+        colour = f"C{list(DESCRIPTORS).index(name)}"  # one colour per descriptor in every plot
         for w, style in zip(WINDOWS, ("-", "--")):
             xs = [x for x in levels if t.get((w, kind, x)) is not None]
             ax.plot([x * (100 if kind == "d" else 1) for x in xs], [t[(w, kind, x)] for x in xs], style,
@@ -103,7 +103,7 @@ def plot(results, kind, levels, path, xlabel):
     ax.set_xlabel(xlabel)
     ax.set_ylabel("AUC")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
