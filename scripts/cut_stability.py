@@ -16,9 +16,10 @@ import os
 import statistics
 import subprocess
 
-# (label, extra arguments of `descry reeb`); the default aMRG is R = 2 with the range normalisation.
+# (label, extra arguments of `descry reeb`). The papers' aMRG is R = 2 with the range normalisation;
+# today's default is R = 1, range, leaves below 0.003 of the area flattened.
 SETTINGS = [
-    ("R = 2, range (default)", ["--resolution", "2"]),
+    ("R = 2, range (the papers')", ["--resolution", "2"]),
     ("R = 2, hilaga", ["--resolution", "2", "--normalization", "hilaga"]),
     ("R = 2, fixed: the sequence's range", ["--resolution", "2", "--normalization", "fixed"]),
     ("R = 2, fixed: [0.39, 1.05]", ["--resolution", "2", "--normalization", "fixed", "--mu-lo", "0.39",

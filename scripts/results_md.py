@@ -252,11 +252,12 @@ def main():
             f"**aMRG is clearly below SHvr** (AUC {fmt(rg)} vs {fmt(sh)} at N_t = {w0}), whereas the first paper finds "
             "them comparable. Likely reasons, in order of our confidence: (1) the aMRG similarity of Tung & Schmitt "
             "could not be read exactly (docs/algorithms.md, \"Augmented Reeb graph attributes\"): descry's attribute "
-            "weights are a reconstruction and "
-            "were *not* tuned on this ground truth, while the paper tuned its aMRG for this task; (2) at R = 2 the "
-            "graph has few nodes, so poses whose limbs move within the same mu intervals (phases of a walk) get "
-            "nearly the same graph, while SHvr sees every limb's position in space; (3) our synthetic people and "
-            "motions are not the paper's data.")
+            "weights are a reconstruction (only R and the small-leaf flattening were tuned, on training people: "
+            "\"Tuning protocol\"), while the paper tuned its aMRG for this task; (2) a Reeb graph of few "
+            "intervals sees little of a pose: poses whose limbs move within the same mu intervals (phases of a "
+            "walk) get nearly the same graph, while SHvr sees every limb's position in space; (3) our synthetic "
+            "people and motions are not the paper's data. How the gap depends on the ground-truth threshold: "
+            "\"AUC against the ground-truth threshold\".")
     elif sh is not None and rg is not None:
         notes.append(f"SHvr and aMRG are within 0.03 AUC of each other at N_t = {w0}, as the paper reports.")
     md = auc(A, "mds", w0)

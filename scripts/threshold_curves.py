@@ -7,14 +7,15 @@ three claims checked at each threshold (issue 19: a ground truth that does not d
         [--descriptors shvr,amrg,amrg_r2,mds,srg] [--threads 2] [--pairs within] [--md FILE]
 
 For each descriptor it runs `descry roc DB --people P --windows 0,9` with a sweep of relative
-thresholds nu (a pair is similar when d / d_max < nu; --nu) and absolute ones (d < x metres;
---distances), d being the mean distance of corresponding vertices. It writes DIR/<name>.json (the
+thresholds nu (a pair is similar when d / d_max < nu: 0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2) and
+absolute ones (d < 1, 2, 5, 10 cm), d being the mean distance of corresponding vertices. It writes DIR/<name>.json (the
 raw `roc` output), DIR/auc_nu.png and DIR/auc_distance.png (AUC against the threshold, N_t = 0
 solid and 9 dashed), and a Markdown section (--md, default stdout) with the AUC tables and, per
 threshold, whether each claim holds:
 
 1. SHvr and aMRG are comparable: |AUC(SHvr) - AUC(aMRG)| <= --margin (default 0.02), at N_t = 0
-   and at N_t = 9;
+   and at N_t = 9 (aMRG: the descriptor named `amrg`, today's default; `amrg_r2` is plotted and
+   tabulated only);
 2. both are above MDS: AUC(SHvr) > AUC(MDS) and AUC(aMRG) > AUC(MDS), at N_t = 0 and 9;
 3. time filtering helps: AUC(N_t = 9) > AUC(N_t = 0), for each descriptor.
 
@@ -67,7 +68,7 @@ def run_roc(a, name):
     out = os.path.join(a.out, f"{name}.json")
     cmd = [a.cli, "roc", a.db] + DESCRIPTORS[name][1] + [
         "--people", a.people, "--pairs", a.pairs, "--windows", ",".join(map(str, WINDOWS)),
-        "--gt-thresholds", ",".join(map(str, a.nu)), "--gt-distances", ",".join(map(str, a.distances)),
+        "--gt-threshold", str(max(a.nu)), "--gt-thresholds", ",".join(map(str, a.nu)), "--gt-distances", ",".join(map(str, a.distances)),
         "--threads", str(a.threads), "--cache", a.cache or os.path.join(a.out, "cache"), "--quiet", "--json"]
     t0 = time.time()
     r = subprocess.run(cmd, capture_output=True, text=True)
@@ -132,8 +133,11 @@ def verdicts(results, kind, x, margin):
                      f"{'yes' if s > d and m > d else 'no'} ({s - d:+.3f}, {m - d:+.3f})")
     helped = [n for n in results if None not in (auc(n, 0), auc(n, 9)) and auc(n, 9) > auc(n, 0)]
     known = [n for n in results if None not in (auc(n, 0), auc(n, 9))]
-    cells.append(f"{len(helped)} of {len(known)}" + (f" ({', '.join(DESCRIPTORS[n][0] for n in helped)})"
-                                                     if helped and len(helped) < len(known) else ""))
+    if not known:
+        cells.append("-")
+    else:
+        cells.append(f"{len(helped)} of {len(known)}" + (f" ({', '.join(DESCRIPTORS[n][0] for n in helped)})"
+                                                         if helped and len(helped) < len(known) else ""))
     return cells
 
 
@@ -141,7 +145,7 @@ def markdown(a, results, raw):
     first = next(iter(raw.values()))
     L = [f"Database `{a.db}`, people {a.people} ({first['frames']} frames, {first['pairs']} {a.pairs} pairs,"
          f" d_max = {first['gt_max_distance']:.3f} m over them). Command: `scripts/threshold_curves.py "
-         f"{a.db} --people {a.people} --pairs {a.pairs} --descriptors {','.join(results)}`.", ""]
+         f"{a.db} --people {a.people} --pairs {a.pairs} --descriptors {','.join(results)} --margin {a.margin:g}`.", ""]
     L += ["![AUC against nu](auc_nu.png) ![AUC against the absolute threshold](auc_distance.png)", ""]
     for w in WINDOWS:
         L += [f"AUC at N_t = {w}:", "", "| threshold | " + " | ".join(DESCRIPTORS[n][0] for n in results) + " |",
@@ -151,8 +155,8 @@ def markdown(a, results, raw):
                 L.append(f"| {level_name(kind, x)} | " +
                          " | ".join(fmt(results[n].get((w, kind, x))) for n in results) + " |")
         L.append("")
-    L += [f"The first paper's claims per threshold (comparable: |AUC difference| <= {a.margin}; in brackets "
-          "aMRG - SHvr, and SHvr - MDS, aMRG - MDS):", "",
+    L += [f"The first paper's claims per threshold (aMRG: today's default; comparable: |AUC difference| <= "
+          f"{a.margin:g}; in brackets aMRG - SHvr, and SHvr - MDS, aMRG - MDS):", "",
           "| threshold | 1. comparable, N_t = 0 | 1. comparable, N_t = 9 | 2. above MDS, N_t = 0 | "
           "2. above MDS, N_t = 9 | 3. filtering helps (N_t 9 > 0) |", "|---|---|---|---|---|---|"]
     for kind, levels in (("nu", a.nu), ("d", a.distances)):
@@ -179,6 +183,10 @@ def main():
     ensure_matplotlib()
     a.nu, a.distances = NU, DISTANCES
     names = [n for n in a.descriptors.split(",") if n]
+    if not names:
+        fail("--descriptors: give at least one descriptor")
+    if not (a.margin >= 0 and a.margin < 1):
+        fail(f"--margin: {a.margin} must lie in [0, 1)")
     for n in names:
         if n not in DESCRIPTORS:
             fail(f"--descriptors: unknown '{n}' (known: {', '.join(DESCRIPTORS)})")

@@ -151,6 +151,6 @@ if(DESCRY_BUILD_EXAMPLES AND Python3_Interpreter_FOUND)
     # per-threshold verdict on the first paper's claims (tests/cli/threshold_curves.py).
     add_test(NAME threshold_curves COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/threshold_curves.py
                                            --cli $<TARGET_FILE:descry_cli>)
-    set_tests_properties(threshold_curves PROPERTIES TIMEOUT 300)
+    set_tests_properties(threshold_curves PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
   endif()
 endif()

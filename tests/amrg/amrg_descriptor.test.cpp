@@ -105,7 +105,9 @@ TEST_SUITE("amrg") {
       if (n.up.size() + n.down.size() == 1) CHECK(n.attributes[0][0] >= 0.01);
     CHECK(fine.nodes.size() <= a.resolutions.back().nodes.size());
     CHECK(pruned.dissimilarity(b, b) == doctest::Approx(0.0).epsilon(1e-12));
-    const AmrgDescriptor bad({.resolution = 2, .min_leaf_area = 1});
-    CHECK_THROWS_AS(bad.extract(m), InvalidArgument);
+    // A bad share is refused when the descriptor is made, before any costly extraction.
+    CHECK_THROWS_WITH_AS(AmrgDescriptor({.resolution = 2, .min_leaf_area = 1}),
+                         doctest::Contains("min_leaf_area"), InvalidArgument);
+    CHECK_THROWS_AS(AmrgDescriptor({.min_leaf_area = -0.5}), InvalidArgument);
   }
 }

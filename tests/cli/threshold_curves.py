@@ -48,7 +48,7 @@ def expected_verdicts(raw, kind, x, margin):
         out.append("-" if None in (s, m, d) else ("yes" if s > d and m > d else "no"))
     known = [n for n in a if None not in (a[n].get((0, kind, x)), a[n].get((9, kind, x)))]
     helped = [n for n in known if a[n][(9, kind, x)] > a[n][(0, kind, x)]]
-    out.append(f"{len(helped)} of {len(known)}")
+    out.append(f"{len(helped)} of {len(known)}" if known else "-")
     return out
 
 
@@ -81,8 +81,23 @@ def checks(cli, db, tmp):
     p = subprocess.run([sys.executable, SCRIPT, db, "--cli", cli, "--out", out, "--descriptors", "shvr,bogus"],
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     check(p.returncode != 0 and "bogus" in p.stderr, f"unknown descriptor not refused: {p.stderr}")
+    for bad, needle in ((["--descriptors", ","], "at least one"), (["--margin", "nan"], "--margin"),
+                        (["--margin", "-0.1"], "--margin")):
+        p = subprocess.run([sys.executable, SCRIPT, db, "--cli", cli, "--out", out] + bad, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+        check(p.returncode != 0 and needle in p.stderr, f"{bad} not refused: {p.stderr}")
     print("threshold_curves: OK")
 
 
+def has_matplotlib():
+    for py in (sys.executable, "/usr/bin/python3"):
+        if os.path.exists(py) and subprocess.run([py, "-c", "import matplotlib"], capture_output=True).returncode == 0:
+            return True
+    return False
+
+
 if __name__ == "__main__":
+    if not has_matplotlib():
+        print("threshold_curves: skipped, no python3 with matplotlib (Debian: python3-matplotlib)")
+        sys.exit(77)  # ctest SKIP_RETURN_CODE
     with_tiny_database(4, "walk,faint", 8, 300, checks)

@@ -12,7 +12,7 @@
 /// (reeb/small_leaves.hpp, min_leaf_area), all resolutions r = 0..R -> attribute_mrg with
 /// the attribute set. dissimilarity(a, b) = the matcher's; the default `TungMatcher` gives
 /// 1 - amrg_similarity(a, b) (eq. 10, normalised to [0, 1], both matching orders averaged), so
-/// it is 0 for identical graphs, symmetric and composes with the other descriptors.
+/// it is 0 for identical graphs (to rounding), symmetric and composes with the other descriptors.
 ///
 /// Defaults (documented choices): R = 1 and finest leaves below 0.3% of the area flattened
 /// (both chosen on training people, docs/results.md "Tuning protocol"; the first paper tuned the
@@ -90,14 +90,15 @@ class BasicAmrgDescriptor {
   using Value = AttributedMrg;
 
   /// Tung and Schmitt's attribute set with `opts.weights`.
+  /// \throws InvalidArgument for min_leaf_area outside [0, 1); as tung_attributes for bad weights.
   explicit BasicAmrgDescriptor(AmrgOptions opts = {})
       : BasicAmrgDescriptor(opts, tung_attributes(opts.weights)) {}
   /// A custom attribute set (e.g. hilaga_attributes(), or one with a user attribute), and
   /// optionally the policies (a default `Morse` is built from `opts.mu`, a default `TungMatcher`
-  /// from `set` and `opts.matching`).
+  /// from `set` and `opts.matching`). \throws InvalidArgument for min_leaf_area outside [0, 1).
   BasicAmrgDescriptor(AmrgOptions opts, AttributeSet set, std::optional<Morse> morse = {},
                       std::optional<Matcher> matcher = {}, Cuts cuts = {})
-      : opts_(std::move(opts)),
+      : opts_(checked(std::move(opts))),
         set_(std::move(set)),
         morse_(morse ? std::move(*morse) : default_morse(opts_)),
         matcher_(matcher ? std::move(*matcher) : default_matcher(set_, opts_)),
@@ -108,8 +109,10 @@ class BasicAmrgDescriptor {
   const AttributeSet& attributes() const { return set_; }
   const Matcher& matcher() const { return matcher_; }
 
-  /// The aMRG of any TriangleMesh (metres).
-  /// \throws InvalidMeshError / InvalidArgument as the Morse function and build_amrg.
+  /// The aMRG of any TriangleMesh (metres). Cost: the Morse function, then one finest graph per
+  /// flattening pass (min_leaf_area > 0), then build_amrg.
+  /// \throws InvalidMeshError / InvalidArgument as the Morse function, flatten_small_leaves and
+  ///         build_amrg.
   template <TriangleMesh M>
   Value extract(const M& mesh) const {
     VertexField values = morse_.values(mesh);
@@ -150,8 +153,9 @@ class BasicAmrgDescriptor {
     return v;
   }
 
-  /// Every parameter value, e.g. "R=2;c=0.005;norm=0;w=area:0.2,...;S=all;topo=100" (";groups=N"
-  /// follows for a max_group other than the default).
+  /// Every parameter value, e.g. "R=1;c=0.005;norm=0;w=area:0.2,...;S=all;topo=100;leaf=0.003"
+  /// (";groups=N" follows for a max_group other than the default, ";leaf=A" for a non-zero
+  /// min_leaf_area).
   std::string parameters() const {
     std::ostringstream s;
     s << "R=" << opts_.resolution << ";c=" << opts_.mu.c
@@ -172,6 +176,12 @@ class BasicAmrgDescriptor {
   }
 
  private:
+  static AmrgOptions checked(AmrgOptions o) {
+    if (!(o.min_leaf_area >= 0 && o.min_leaf_area < 1))
+      throw InvalidArgument(
+          "AmrgDescriptor: AmrgOptions::min_leaf_area must lie in [0, 1) (a share of the area)");
+    return o;
+  }
   static Morse default_morse(const AmrgOptions& o) {
     if constexpr (std::same_as<Morse, IntegralGeodesic<DijkstraGeodesics>>)
       return Morse{o.mu, {}};

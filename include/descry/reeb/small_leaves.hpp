@@ -13,7 +13,8 @@
 /// \code
 ///   descry::ReebGraphOptions o{.resolution = 2};
 ///   descry::VertexField g = descry::flatten_small_leaves(mesh, mu, o, {.min_area = 1e-3}).values;
-///   descry::ReebGraph G = descry::build_reeb_graph(mesh, g, o);   // no leaf below 0.1% of the area
+///   descry::ReebGraph G = descry::build_reeb_graph(mesh, g, o);   // leaves below 0.1% removed
+///   // (unless max_passes ran out, or a leaf is the larger half of a two-node graph)
 /// \endcode
 
 #include <cmath>
@@ -65,6 +66,7 @@ inline Index flatten_leaves_once(const ReebResolution& fine, Scalar max_area, Ve
       continue;
     const Scalar c = fine.cuts[static_cast<std::size_t>(e.cut)];
     const Scalar to = above ? c : std::nextafter(c, std::numeric_limits<Scalar>::infinity());
+    if (!std::isfinite(to)) continue;  // a cut at the largest double: nowhere above it to go
     for (Index v : n.vertices) f[v] = to;
     ++done;
   }
@@ -77,6 +79,8 @@ inline Index flatten_leaves_once(const ReebResolution& fine, Scalar max_area, Ve
 /// (its resolution or user cuts; its other fields are ignored).
 /// \param mesh any TriangleMesh as build_reeb_graph accepts, metres.
 /// \param values one finite value per vertex.
+/// \param cuts the cuts: `cuts.cuts` if non-empty, else the 2^R uniform cuts of `cuts.resolution`.
+/// \param opts the area share below which a leaf is flattened, and the pass limit.
 /// \return the flattened values (a copy; `values` unchanged when min_area = 0) and the counts.
 /// Cost: one build_reeb_graph of the finest resolution per pass, at most max_passes (none
 /// when min_area = 0); O(#V) memory besides.
