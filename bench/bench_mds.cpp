@@ -5,8 +5,10 @@
 // the same run, small sizes only since it is O(n m)); and the MdsDescriptor per frame with the
 // reproduction's settings (landmark MDS, 100 landmarks, 300 samples, principal-axes alignment,
 // point-to-surface Hausdorff) on a 1000-vertex generated walk frame and CGAL's dino: extraction
-// and one dissimilarity against a rigidly moved copy. Their before/after comparison (docs/
-// benchmarks.md section 12) builds this same file at the earlier commit and runs both binaries.
+// and one dissimilarity against a rigidly moved copy; and the dissimilarity of two different frames
+// of a generated person (BM_MdsPairDissimilarity: the pairs the reproduction compares). Their before/after
+// comparison (docs/ benchmarks.md section 12) builds this same file at the earlier commit and runs both
+// binaries.
 
 #include <benchmark/benchmark.h>
 
@@ -134,8 +136,23 @@ void BM_MdsFrameDissimilarity(benchmark::State& state) {
   state.counters["distance"] = x;
 }
 
+// Two different frames, as the reproduction compares them (1000 vertices, person 0): 0, walk
+// frames 0 and 12 of 25 (within a sequence); 1, walk frame 0 and run frame 5 (across motions).
+void BM_MdsPairDissimilarity(benchmark::State& state) {
+  const auto model = synth::make_person_model(synth::person(0), {.vertices = 1000});
+  const auto walk = synth::make_sequence(model, "walk", {.frames = 25});
+  const EigenMesh other =
+      state.range(0) == 0 ? walk.frames[12] : synth::make_sequence(model, "run", {.frames = 25}).frames[5];
+  const MdsDescriptor d = reproduction_mds();
+  const auto a = d.extract(walk.frames[0]), b = d.extract(other);
+  double x = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(x = d.dissimilarity(a, b));
+  state.counters["distance"] = x;
+}
+
 }  // namespace
 
+BENCHMARK(BM_MdsPairDissimilarity)->ArgName("pair")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdsFrameExtract)->ArgName("mesh")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdsFrameDissimilarity)->ArgName("mesh")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FullMds)

@@ -108,4 +108,49 @@ TEST_SUITE("mds") {
     CHECK_THROWS_AS(aligned_surface_distance(a, CanonicalSurface{}), InvalidArgument);
     CHECK_THROWS_AS(CanonicalSurface(m.V, m.F, {static_cast<Index>(m.V.rows())}), InvalidArgument);
   }
+
+  TEST_CASE("aligned surface distance: giving up on hopeless candidates changes no bit") {
+    // The policy without `bounded` measures every candidate in full: the reference.
+    struct FullHausdorff {
+      static constexpr const char* name() { return "hausdorff"; }
+      double operator()(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y,
+                        const TriangleBvh& sx) const {
+        return HausdorffDistance{}(X, sy, Y, sx);
+      }
+    };
+    std::mt19937 rng(21);
+    std::normal_distribution<double> N(0, 1);
+    auto surface = [&](Vector3 scale, double noise) {
+      EigenMesh m = test::icosphere(3);
+      for (Index v = 0; v < m.V.rows(); ++v)
+        for (int k = 0; k < 3; ++k) m.V(v, k) = scale[k] * m.V(v, k) * (1 + noise * N(rng));
+      const Eigen::Matrix3d R =
+          Eigen::AngleAxisd(N(rng), Vector3(N(rng), N(rng), 1).normalized()).toRotationMatrix();
+      m.V = (m.V * R).eval();
+      std::vector<Index> s;
+      for (Index v = 0; v < m.V.rows(); v += 1 + v % 3) s.push_back(v);
+      return CanonicalSurface(m.V, m.F, s);
+    };
+    AlignmentOptions icp;
+    icp.method = AlignmentMethod::principal_axes_icp;
+    for (int k = 0; k < 12; ++k) {
+      CAPTURE(k);
+      // k % 3 == 2: two nearly equal variances, so the coarse rotation search runs too.
+      const Vector3 sa = k % 3 == 2 ? Vector3(2, 2.05, 1) : Vector3(3, 2, 1);
+      const CanonicalSurface a = surface(sa, 0.05), b = surface(Vector3(3, 2.1, 0.9), 0.1 * (k % 4));
+      for (const AlignmentOptions& o : {AlignmentOptions{}, icp}) {
+        const AlignedDistance fast = aligned_surface_distance(a, b, o),
+                              full = aligned_surface_distance(a, b, o, FullHausdorff{});
+        CHECK(fast.distance == full.distance);
+        CHECK(fast.flip == full.flip);
+        CHECK(fast.R == full.R);
+        CHECK(fast.t == full.t);
+        CHECK(fast.icp_iterations == full.icp_iterations);
+      }
+    }
+    const CanonicalSurface a = surface(Vector3(3, 2, 1), 0.0);
+    CHECK(a.frame().variances == principal_frame(a.vertices()).variances);
+    CHECK(aligned_surface_distance(a, a).distance ==
+          aligned_surface_distance(a, a, {}, FullHausdorff{}).distance);
+  }
 }

@@ -84,4 +84,27 @@ TEST_SUITE("mds") {
     bad(3, 1) = static_cast<Index>(m.V.rows());
     CHECK_THROWS_AS(TriangleBvh(m.V, bad), InvalidArgument);
   }
+
+  TEST_CASE("TriangleBvh: the bounded query never misreports, and a search run to the end is stop-free") {
+    const EigenMesh m = test::icosphere(3);
+    const TriangleBvh bvh(m.V, m.F);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> U(-1.6, 1.6), S(0, 1.5);
+    for (int k = 0; k < 500; ++k) {
+      const Vector3 q(U(rng), U(rng), U(rng));
+      const double full = bvh.closest(q).dist2;
+      // Any positive stop: below it when the true distance is, else the same value as every
+      // other positive stop at most the true distance (the directed Hausdorff relies on both).
+      const double ref = bvh.closest_below(q, 1e-300).dist2;
+      CHECK(ref == doctest::Approx(full).epsilon(1e-12));
+      for (int j = 0; j < 5; ++j) {
+        const double stop = S(rng) * S(rng);
+        const TriangleBvh::Hit h = bvh.closest_below(q, stop);
+        if (full < stop * (1 - 1e-9)) CHECK(h.dist2 < stop);
+        if (h.dist2 >= stop) CHECK(h.dist2 == ref);
+        if (ref >= stop) CHECK(h.dist2 == ref);
+        CHECK(h.dist2 >= full * (1 - 1e-12));
+      }
+    }
+  }
 }

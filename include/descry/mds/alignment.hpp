@@ -244,6 +244,7 @@ class CanonicalSurface {
       Q_.row(static_cast<Eigen::Index>(i)) = V_.row(samples_[i]);
     }
     bvh_ = std::make_shared<const TriangleBvh>(V_, F_);
+    frame_ = principal_frame(V_);
   }
 
   const PointMatrix& vertices() const { return V_; }
@@ -253,6 +254,8 @@ class CanonicalSurface {
   const PointMatrix& sample_points() const { return Q_; }
   /// The BVH of the triangles. \pre not default-constructed.
   const TriangleBvh& surface() const { return *bvh_; }
+  /// principal_frame(vertices()), computed once at construction (the alignment's frame).
+  const PrincipalFrame& frame() const { return frame_; }
   bool empty() const { return !bvh_; }
 
   /// Same vertices, triangles and samples (the BVH follows from them).
@@ -267,6 +270,7 @@ class CanonicalSurface {
   std::vector<Index> samples_;
   PointMatrix Q_;
   std::shared_ptr<const TriangleBvh> bvh_;
+  PrincipalFrame frame_;
 };
 
 /// Distance between two canonical surfaces after alignment: each surface's samples against the
@@ -286,7 +290,7 @@ AlignedDistance aligned_surface_distance(const CanonicalSurface& X, const Canoni
     out.distance = dist(QX, Y.surface(), QY, X.surface());
     return out;
   }
-  const PrincipalFrame fx = principal_frame(X.vertices()), fy = principal_frame(Y.vertices());
+  const PrincipalFrame &fx = X.frame(), &fy = Y.frame();
   // Candidate R maps X's principal frame onto Y's: x -> (x - cx) Ax R Ay^T + cy in Y's own
   // coordinates, and y -> (y - cy) Ay R^T Ax^T + cx back; both BVHs serve every candidate.
   auto to_y = [&](const PointMatrix& P, const Eigen::Matrix3d& M) -> PointMatrix {
@@ -300,12 +304,19 @@ AlignedDistance aligned_surface_distance(const CanonicalSurface& X, const Canoni
   const bool same_frame = fx.centroid == fy.centroid && fx.axes == fy.axes;
   double best = std::numeric_limits<double>::infinity();
   Eigen::Matrix3d best_m = Eigen::Matrix3d::Identity();
+  // A policy with `bounded` gives up on a candidate once it is known to be no better than the
+  // best so far (the first minimum wins, so `>= best` loses): same minimum, flip and R.
+  auto measure = [&](const PointMatrix& PX, const PointMatrix& PY) {
+    if constexpr (requires { dist.bounded(PX, Y.surface(), PY, X.surface(), best); })
+      return dist.bounded(PX, Y.surface(), PY, X.surface(), best);
+    else
+      return dist(PX, Y.surface(), PY, X.surface());
+  };
   for (std::size_t i = 0; i < cands.size(); ++i) {
     const bool identity = same_frame && cands[i] == Eigen::Matrix3d::Identity();
     Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
     if (!identity) M = fx.axes * cands[i] * fy.axes.transpose();
-    const double d = identity ? dist(QX, Y.surface(), QY, X.surface())
-                              : dist(to_y(QX, M), Y.surface(), to_x(QY, M), X.surface());
+    const double d = identity ? measure(QX, QY) : measure(to_y(QX, M), to_x(QY, M));
     if (d < best) {
       best = d;
       best_m = M;
@@ -330,8 +341,8 @@ AlignedDistance aligned_surface_distance(const CanonicalSurface& X, const Canoni
   const PointMatrix moved_x = (Xc * R).rowwise() + t.transpose();
   // Y's samples through the inverse motion: y -> (y - t) R^T, then back to X's coordinates.
   const PointMatrix moved_y = to_x((QY.rowwise() - t.transpose()) * R.transpose(), best_m);
-  const double d = dist(moved_x, Y.surface(), moved_y, X.surface());
-  if (d < out.distance) {  // ICP minimises a mean; keep it only when the policy agrees
+  const double d = measure(moved_x, moved_y);  // best == out.distance
+  if (d < out.distance) {                      // ICP minimises a mean; keep it only when the policy agrees
     out.distance = d;
     out.R = best_m * R;
     out.t = (out.t.transpose() * R + t.transpose()).transpose();

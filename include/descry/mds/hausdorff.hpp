@@ -15,6 +15,8 @@
 /// directed Hausdorff pass also stops a query as soon as a neighbour closer than the running
 /// maximum is found (such a point cannot raise the maximum), and visits points in a shuffled
 /// deterministic order so that the running maximum grows early; the result is still exact.
+/// `HausdorffDistance::bounded` also gives up once the distance is known to reach a bound (the
+/// best alignment candidate so far), and starts the second direction at the first one's maximum.
 /// Units: those of the points (metres for canonical forms).
 
 #include <algorithm>
@@ -23,6 +25,7 @@
 #include <cstdint>
 #include <numeric>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "descry/core/error.hpp"
@@ -40,23 +43,62 @@ inline void check_point_sets(const PointMatrix& X, const PointMatrix& Y, const c
 }  // namespace detail
 
 namespace detail {
-/// max over the rows x of X of sqrt(near(x, stop2)), where near returns the squared distance to
-/// the other set, or any value below stop2 once it knows the true one is below (early exit).
+/// The squared directed maximum M2 = max over the rows x of X of near(x, stop2), where near returns
+/// the squared distance to the other set, or any value below stop2 once it knows the true one is
+/// below (early exit). Returns max(floor2, M2) bit for bit, unless M2 >= give_up2: then some value
+/// >= give_up2 as soon as one row proves it (the caller only needs to know the maximum is that
+/// large). A floor (the other direction's maximum, for a symmetric max) lets more rows stop early.
 /// Rows are visited in the order i * stride mod n (stride coprime to n): a fixed pseudo-random
-/// order, so that a large nearest distance is met early and later queries stop early.
+/// order, so that a large nearest distance is met early and later queries stop early. Until a
+/// positive distance is found rows are queried with stop2 = 0 (as without a floor), so that each
+/// row's distance is computed on the same path, whatever floor2 is: the value is identical.
 template <class Near>
-double directed_max(const PointMatrix& X, Near&& near) {
+double directed_max2(const PointMatrix& X, Near&& near, double floor2, double give_up2) {
   const auto n = static_cast<std::uint64_t>(X.rows());
   std::uint64_t stride = 2654435761u % n;
   if (stride == 0) stride = 1;
   while (std::gcd(stride, n) != 1) ++stride;
-  double cmax2 = 0;
+  double cmax2 = 0;  // the exact maximum of this direction's rows so far
   std::uint64_t i = 0;
   for (std::uint64_t k = 0; k < n; ++k, i = (i + stride) % n) {
-    const double d2 = near(X.row(static_cast<Eigen::Index>(i)).transpose(), cmax2);
-    if (d2 > cmax2) cmax2 = d2;  // only when the search ran to the end: d2 is exact
+    const double stop2 = cmax2 > 0 ? std::max(cmax2, floor2) : 0.0;
+    const double d2 = near(X.row(static_cast<Eigen::Index>(i)).transpose(), stop2);
+    if (d2 >= stop2 && d2 > cmax2) {  // only when the search ran to the end: d2 is exact
+      cmax2 = d2;
+      if (cmax2 >= give_up2) return cmax2;
+    }
   }
-  return std::sqrt(cmax2);
+  return std::max(cmax2, floor2);
+}
+
+/// max over the rows x of X of sqrt(near(x, stop2)) (see directed_max2), exact.
+template <class Near>
+double directed_max(const PointMatrix& X, Near&& near) {
+  return std::sqrt(directed_max2(X, std::forward<Near>(near), 0.0, infinity));
+}
+
+/// A squared value g2 with sqrt(g2) >= bound (bound >= 0 or +inf), about bound^2: a squared
+/// maximum m2 >= g2 proves sqrt(m2) >= bound, since sqrt is correctly rounded, hence monotone.
+inline double squared_give_up(double bound) {
+  double g2 = bound * bound;
+  while (std::sqrt(g2) < bound) g2 = std::nextafter(g2, infinity);  // after rounding or underflow
+  return g2;
+}
+
+/// The symmetric Hausdorff distance from the points of X to the surface sy and of Y to sx, if it is
+/// below `bound` (metres; bit for bit max(directed_hausdorff(X, sy), directed_hausdorff(Y, sx)));
+/// otherwise some value >= bound, returned as soon as one point proves it. Inputs unchecked.
+inline double bounded_surface_hausdorff(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y,
+                                        const TriangleBvh& sx, double bound) {
+  const double give_up2 = squared_give_up(bound);
+  if (give_up2 <= 0) return 0.0;  // bound 0: every distance is >= it
+  auto to = [](const TriangleBvh& s) {
+    return [&s](const Vector3& q, double stop2) { return s.closest_below(q, stop2).dist2; };
+  };
+  const double a2 = directed_max2(X, to(sy), 0.0, give_up2);
+  if (a2 >= give_up2) return std::sqrt(a2);
+  // sqrt(max(a2, b2)) == max(sqrt(a2), sqrt(b2)) by the monotony of sqrt.
+  return std::sqrt(directed_max2(Y, to(sx), a2, give_up2));
 }
 }  // namespace detail
 
@@ -141,6 +183,21 @@ struct HausdorffDistance {
   double operator()(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y,
                     const TriangleBvh& sx) const {
     return std::max(directed_hausdorff(X, sy), directed_hausdorff(Y, sx));
+  }
+  /// As the previous, bit for bit, when that distance is below `bound` (metres, >= 0 or +inf);
+  /// otherwise some value >= bound. Stops as soon as one point is at least `bound` from the other
+  /// surface (so the minimum over alignment candidates skips the hopeless ones early), and the
+  /// second direction's points stop at the first one's maximum. Cost: as the previous at most.
+  /// \throws InvalidArgument for an empty X, Y or surface, a non-finite coordinate or a negative
+  /// or NaN bound.
+  double bounded(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y, const TriangleBvh& sx,
+                 double bound) const {
+    if (X.rows() == 0 || Y.rows() == 0 || sx.size() == 0 || sy.size() == 0)
+      throw InvalidArgument("hausdorff: empty point set or surface");
+    if (!detail::all_finite(X) || !detail::all_finite(Y))
+      throw InvalidArgument("hausdorff: non-finite coordinate");
+    if (!(bound >= 0)) throw InvalidArgument("hausdorff: the bound must be >= 0 (or +inf)");
+    return detail::bounded_surface_hausdorff(X, sy, Y, sx, bound);
   }
 };
 
