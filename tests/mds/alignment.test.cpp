@@ -118,6 +118,13 @@ TEST_SUITE("mds") {
         return HausdorffDistance{}(X, sy, Y, sx);
       }
     };
+    struct FullChamfer {
+      static constexpr const char* name() { return "chamfer"; }
+      double operator()(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y,
+                        const TriangleBvh& sx) const {
+        return ChamferDistance{}(X, sy, Y, sx);
+      }
+    };
     std::mt19937 rng(21);
     std::normal_distribution<double> N(0, 1);
     auto surface = [&](Vector3 scale, double noise) {
@@ -147,6 +154,11 @@ TEST_SUITE("mds") {
         CHECK(fast.t == full.t);
         CHECK(fast.icp_iterations == full.icp_iterations);
       }
+      const AlignedDistance cf = aligned_surface_distance(a, b, {}, ChamferDistance{}),
+                            cr = aligned_surface_distance(a, b, {}, FullChamfer{});
+      CHECK(cf.distance == cr.distance);
+      CHECK(cf.flip == cr.flip);
+      CHECK(cf.R == cr.R);
     }
     const CanonicalSurface a = surface(Vector3(3, 2, 1), 0.0);
     CHECK(a.frame().variances == principal_frame(a.vertices()).variances);

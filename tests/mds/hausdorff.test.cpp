@@ -41,7 +41,8 @@ TEST_SUITE("mds") {
     CHECK_THROWS_AS(chamfer_distance(X, PointMatrix::Constant(3, 3, INFINITY)), InvalidArgument);
   }
 
-  TEST_CASE("bounded surface Hausdorff: bit for bit below the bound, at least the bound otherwise") {
+  TEST_CASE(
+      "bounded surface Hausdorff and Chamfer: bit for bit below the bound, at least the bound otherwise") {
     std::mt19937 rng(11);
     const EigenMesh m = icosphere(3), e = icosphere(2, 1.3);
     const TriangleBvh sm(m.V, m.F), se(e.V, e.F);
@@ -57,6 +58,11 @@ TEST_SUITE("mds") {
       // At or below the true value: never below the bound (so never mistaken for a better one).
       for (double f : {1.0, 0.999, 0.5, 0.1, 0.0}) CHECK(h.bounded(X, sm, Y, se, f * exact) >= f * exact);
       CHECK(h.bounded(X, sm, Y, se, 0.0) >= 0.0);
+      const ChamferDistance c;
+      const double mean = c(X, sm, Y, se);
+      CHECK(c.bounded(X, sm, Y, se, infinity) == mean);
+      CHECK(c.bounded(X, sm, Y, se, std::nextafter(mean, infinity)) == mean);
+      for (double f : {1.0, 0.7, 0.2, 0.0}) CHECK(c.bounded(X, sm, Y, se, f * mean) >= f * mean);
     }
     // Rows on the surface (distance 0) first: the same value whatever the floor.
     PointMatrix Z = m.V.topRows(30);
@@ -65,6 +71,8 @@ TEST_SUITE("mds") {
     CHECK_THROWS_AS(h.bounded(Z, sm, Z, sm, -1.0), InvalidArgument);
     CHECK_THROWS_AS(h.bounded(Z, sm, Z, sm, NAN), InvalidArgument);
     CHECK_THROWS_AS(h.bounded(PointMatrix(0, 3), sm, Z, sm, 1.0), InvalidArgument);
+    CHECK_THROWS_AS(ChamferDistance{}.bounded(Z, sm, Z, sm, -1.0), InvalidArgument);
+    CHECK_THROWS_AS(ChamferDistance{}.bounded(Z, sm, PointMatrix(0, 3), sm, 1.0), InvalidArgument);
   }
 
   TEST_CASE("squared give-up threshold: its square root reaches the bound, tiny and huge bounds too") {

@@ -16,7 +16,8 @@
 /// maximum is found (such a point cannot raise the maximum), and visits points in a shuffled
 /// deterministic order so that the running maximum grows early; the result is still exact.
 /// `HausdorffDistance::bounded` also gives up once the distance is known to reach a bound (the
-/// best alignment candidate so far), and starts the second direction at the first one's maximum.
+/// best alignment candidate so far), and starts the second direction at the first one's maximum;
+/// `ChamferDistance::bounded` gives up once its partial sums reach the bound.
 /// Units: those of the points (metres for canonical forms).
 
 #include <algorithm>
@@ -212,6 +213,31 @@ struct ChamferDistance {
   double operator()(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y,
                     const TriangleBvh& sx) const {
     return 0.5 * (mean_surface_distance(X, sy) + mean_surface_distance(Y, sx));
+  }
+  /// As the previous, bit for bit, when that distance is below `bound` (metres, >= 0 or +inf);
+  /// otherwise some value >= bound, as soon as the partial sums prove it (a sum of non-negative
+  /// terms only grows, and every step of the mean is monotone). Cost: as the previous at most.
+  /// \throws InvalidArgument for an empty X, Y or surface, a non-finite coordinate or a negative
+  /// or NaN bound.
+  double bounded(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y, const TriangleBvh& sx,
+                 double bound) const {
+    if (X.rows() == 0 || Y.rows() == 0 || sx.size() == 0 || sy.size() == 0)
+      throw InvalidArgument("chamfer: empty point set or surface");
+    if (!detail::all_finite(X) || !detail::all_finite(Y))
+      throw InvalidArgument("chamfer: non-finite coordinate");
+    if (!(bound >= 0)) throw InvalidArgument("chamfer: the bound must be >= 0 (or +inf)");
+    const auto nx = static_cast<double>(X.rows()), ny = static_cast<double>(Y.rows());
+    double sa = 0, sb = 0;  // summed in mean_surface_distance's order
+    auto value = [&] { return 0.5 * (sa / nx + sb / ny); };
+    for (Eigen::Index i = 0; i < X.rows(); ++i) {
+      sa += std::sqrt(sy.closest(X.row(i).transpose()).dist2);
+      if (value() >= bound) return value();
+    }
+    for (Eigen::Index i = 0; i < Y.rows(); ++i) {
+      sb += std::sqrt(sx.closest(Y.row(i).transpose()).dist2);
+      if (value() >= bound) return value();
+    }
+    return value();
   }
 };
 
