@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "support/fpe.hpp"
 #include "support/mds.hpp"
 #include "support/meshes.hpp"
 
@@ -69,7 +70,10 @@ TEST_SUITE("mds") {
     Z.row(29) *= 1.7;
     CHECK(h.bounded(Z, sm, Z, sm, infinity) == h(Z, sm, Z, sm));
     CHECK_THROWS_AS(h.bounded(Z, sm, Z, sm, -1.0), InvalidArgument);
-    CHECK_THROWS_AS(h.bounded(Z, sm, Z, sm, NAN), InvalidArgument);
+    {
+      test::UntrappedFpe nan_compares;  // the refusal compares the NaN bound
+      CHECK_THROWS_AS(h.bounded(Z, sm, Z, sm, NAN), InvalidArgument);
+    }
     CHECK_THROWS_AS(h.bounded(PointMatrix(0, 3), sm, Z, sm, 1.0), InvalidArgument);
     CHECK_THROWS_AS(ChamferDistance{}.bounded(Z, sm, Z, sm, -1.0), InvalidArgument);
     CHECK_THROWS_AS(ChamferDistance{}.bounded(Z, sm, PointMatrix(0, 3), sm, 1.0), InvalidArgument);
