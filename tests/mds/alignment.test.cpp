@@ -140,7 +140,12 @@ TEST_SUITE("mds") {
     };
     AlignmentOptions icp;
     icp.method = AlignmentMethod::principal_axes_icp;
-    for (int k = 0; k < 12; ++k) {
+#if defined(__SANITIZE_ADDRESS__)
+    const int pairs = 3;  // ICP's full searches take minutes under the sanitizers; 3 cover each branch
+#else
+    const int pairs = 12;
+#endif
+    for (int k = 0; k < pairs; ++k) {
       CAPTURE(k);
       // k % 3 == 2: two nearly equal variances, so the coarse rotation search runs too.
       const Vector3 sa = k % 3 == 2 ? Vector3(2, 2.05, 1) : Vector3(3, 2, 1);
