@@ -41,6 +41,15 @@ inline void check_point_sets(const PointMatrix& X, const PointMatrix& Y, const c
   if (!detail::all_finite(X) || !detail::all_finite(Y))
     throw InvalidArgument(std::string(who) + ": non-finite coordinate");
 }
+// The inputs of a bounded surface distance (HausdorffDistance / ChamferDistance::bounded).
+inline void check_bounded_inputs(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y,
+                                 const TriangleBvh& sx, double bound, const char* who) {
+  if (X.rows() == 0 || Y.rows() == 0 || sx.size() == 0 || sy.size() == 0)
+    throw InvalidArgument(std::string(who) + ": empty point set or surface");
+  if (!detail::all_finite(X) || !detail::all_finite(Y))
+    throw InvalidArgument(std::string(who) + ": non-finite coordinate");
+  if (!(bound >= 0)) throw InvalidArgument(std::string(who) + ": the bound must be >= 0 (or +inf)");
+}
 }  // namespace detail
 
 namespace detail {
@@ -193,11 +202,7 @@ struct HausdorffDistance {
   /// or NaN bound.
   double bounded(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y, const TriangleBvh& sx,
                  double bound) const {
-    if (X.rows() == 0 || Y.rows() == 0 || sx.size() == 0 || sy.size() == 0)
-      throw InvalidArgument("hausdorff: empty point set or surface");
-    if (!detail::all_finite(X) || !detail::all_finite(Y))
-      throw InvalidArgument("hausdorff: non-finite coordinate");
-    if (!(bound >= 0)) throw InvalidArgument("hausdorff: the bound must be >= 0 (or +inf)");
+    detail::check_bounded_inputs(X, sy, Y, sx, bound, "hausdorff");
     return detail::bounded_surface_hausdorff(X, sy, Y, sx, bound);
   }
 };
@@ -221,11 +226,7 @@ struct ChamferDistance {
   /// or NaN bound.
   double bounded(const PointMatrix& X, const TriangleBvh& sy, const PointMatrix& Y, const TriangleBvh& sx,
                  double bound) const {
-    if (X.rows() == 0 || Y.rows() == 0 || sx.size() == 0 || sy.size() == 0)
-      throw InvalidArgument("chamfer: empty point set or surface");
-    if (!detail::all_finite(X) || !detail::all_finite(Y))
-      throw InvalidArgument("chamfer: non-finite coordinate");
-    if (!(bound >= 0)) throw InvalidArgument("chamfer: the bound must be >= 0 (or +inf)");
+    detail::check_bounded_inputs(X, sy, Y, sx, bound, "chamfer");
     const auto nx = static_cast<double>(X.rows()), ny = static_cast<double>(Y.rows());
     double sa = 0, sb = 0;  // summed in mean_surface_distance's order
     auto value = [&] { return 0.5 * (sa / nx + sb / ny); };
