@@ -6,7 +6,9 @@
 # parameters used and the wall times.
 #
 #   scripts/reproduce.sh            # reduced database (documented in results.md), ~10-15 min on 2 cores
-#   scripts/reproduce.sh --full     # 14 people x 28 motions x 100 frames, 20 shapes per class (hours)
+#   scripts/reproduce.sh --full     # the paper's 14 people x 28 motions x 100 frames, 20 shapes per
+#                                   # class, the unstructured database at 14 x 28 x 25 frames, and the
+#                                   # AUC-against-threshold curves on held-out people 7-13 (~1 h on 2 cores)
 #
 # Options: --smoke (tiny sizes, to test this script), --build DIR (a build folder with bin/descry; configured and built in Release if
 # missing, default build/reproduce), --work DIR (data and raw outputs, default
@@ -47,7 +49,9 @@ if [ $FULL = 2 ]; then   # a minute-long check of this script itself, numbers me
   PER_CLASS=2
 elif [ $FULL = 1 ]; then
   PEOPLE=14; MOTIONS=""; FRAMES=100                 # the paper's 14 x 28 x 100
-  U_PEOPLE=14; U_MOTIONS=""; U_FRAMES=100
+  # The unstructured database is descry's own experiment, not the paper's: every person and
+  # motion, but 25 frames (re-meshing 39200 frames alone would take ~35 min on 2 cores).
+  U_PEOPLE=14; U_MOTIONS=""; U_FRAMES=25
   PER_CLASS=20
 else
   PEOPLE=4; MOTIONS=walk,walk-fast,run,sneak,vogue,faint; FRAMES=50
@@ -146,6 +150,14 @@ for d in $DESCRIPTORS; do
     "${THR[@]}" --quiet --cache "$WORK/cache" --json > "$OUT/roc05_$d.json" || echo "roc (gt $GT2) $d failed" >&2
 done
 
+# AUC as a curve over the ground-truth threshold on the held-out people of the full database
+# (the aMRG defaults were tuned on people 0-6): within-sequence pairs, descriptors from the cache.
+if [ $FULL = 1 ]; then
+  timed thresholds "$PY" "$ROOT/scripts/threshold_curves.py" "$WORK/db" --cli "$DESCRY" --people 7-13 \
+    --pairs within --descriptors shvr,amrg,amrg_r2,mds,srg --threads "$THREADS" --cache "$WORK/cache" \
+    --out "$OUT/thresholds" --md "$OUT/thresholds_full.md" || echo "threshold curves failed" >&2
+fi
+
 # --- plots and report ----------------------------------------------------------------------
 echo "== plots and docs/results.md" >&2
 mkdir -p "$ROOT/docs/results"
@@ -162,6 +174,9 @@ for nt in ${WINDOWS//,/ }; do
 done
 args=()
 for d in $DESCRIPTORS; do [ -s "$OUT/pr_$d.csv" ] && args+=("$OUT/pr_$d.csv=$d"); done
+for k in nu distance; do
+  [ -s "$OUT/thresholds/auc_$k.png" ] && cp "$OUT/thresholds/auc_$k.png" "$PLOTS/auc_${k}_full.png"
+done
 [ ${#args[@]} -gt 0 ] && "$PY" "$ROOT/scripts/plot_curves.py" --kind pr --title "Precision-recall, shapes benchmark" -o "$PLOTS/pr.png" "${args[@]}"
 echo "total $(echo "$(now) - $T0" | bc)" >> "$TIMES"
 

@@ -335,6 +335,19 @@ def main():
         if os.path.exists(path):
             with open(path) as f:
                 p(f.read().rstrip() + "\n")
+    full_thr = os.path.join(a.out, "thresholds_full.md")
+    if os.path.exists(full_thr):
+        with open(full_thr) as f:
+            body = f.read().rstrip()
+        body = body.replace("(auc_nu.png)", f"({a.plots}/auc_nu_full.png)").replace(
+            "(auc_distance.png)", f"({a.plots}/auc_distance_full.png)")
+        p("## AUC against the ground-truth threshold on the full database: held-out people 7-13\n")
+        p("Written by this run (`scripts/reproduce.sh --full` calls `scripts/threshold_curves.py`), on the "
+          "database of section 1, its held-out people only: the aMRG defaults were chosen on people 0-6 "
+          "(\"Tuning protocol\"), nothing here chose anything. Within-sequence pairs; the descriptors "
+          "come from the cache of section 1 (the papers' R = 2 aMRG is computed here). The same analysis "
+          "on a 25-frame database, with cross-motion pairs too, is the section before.\n")
+        p(body + "\n")
     p("## Wall times\n")
     p("| step | seconds |")
     p("|---|---|")
