@@ -7,7 +7,7 @@
 /// adjacency, all as flat compressed (CSR) arrays.
 
 #include <algorithm>
-#include <cstdint>
+#include <array>
 #include <span>
 #include <vector>
 
@@ -46,7 +46,58 @@ struct MeshAdjacency {
   }
 };
 
-/// Builds all incidence tables in O(F log F).
+namespace detail {
+
+/// One face side: its larger vertex and where it came from (3 * face + corner).
+struct FaceSide {
+  Index upper, slot;
+};
+
+/// The face sides of a checked mesh grouped by their smaller vertex (row a is
+/// sides[offsets[a] .. offsets[a + 1])), each row sorted by (larger vertex, slot). A counting sort
+/// on the smaller vertex keeps slots ascending within a row, so a stable insertion sort on the
+/// larger vertex finishes a row of usual degree; a long row (a fan of many faces) is sorted by
+/// std::sort on (upper, slot) so that no row costs quadratic time. O(V + F) for bounded degree.
+template <TriangleMesh M>
+void sorted_face_sides(const M& mesh, Index nv, std::vector<Index>& offsets, std::vector<FaceSide>& sides) {
+  const Index nf = num_faces(mesh);
+  offsets.assign(static_cast<std::size_t>(nv) + 1, 0);
+  for (Index f = 0; f < nf; ++f) {
+    const auto t = face(mesh, f);
+    for (int k = 0; k < 3; ++k) ++offsets[std::min(t[k], t[(k + 1) % 3]) + 1];
+  }
+  for (Index v = 0; v < nv; ++v) offsets[v + 1] += offsets[v];
+  sides.resize(static_cast<std::size_t>(nf) * 3);
+  std::vector<Index> fill(offsets.begin(), offsets.end() - 1);
+  for (Index f = 0; f < nf; ++f) {
+    const auto t = face(mesh, f);
+    for (int k = 0; k < 3; ++k) {
+      const Index a = t[k], b = t[(k + 1) % 3];
+      sides[fill[std::min(a, b)]++] = {std::max(a, b), 3 * f + k};
+    }
+  }
+  for (Index v = 0; v < nv; ++v) {
+    FaceSide* first = sides.data() + offsets[v];
+    FaceSide* last = sides.data() + offsets[v + 1];
+    if (last - first > 32) {
+      std::sort(first, last, [](const FaceSide& x, const FaceSide& y) {
+        return x.upper < y.upper || (x.upper == y.upper && x.slot < y.slot);
+      });
+      continue;
+    }
+    for (FaceSide* i = first + 1; i < last; ++i) {
+      const FaceSide x = *i;
+      FaceSide* j = i;
+      for (; j > first && (j - 1)->upper > x.upper; --j) *j = *(j - 1);
+      *j = x;
+    }
+  }
+}
+
+}  // namespace detail
+
+/// Builds all incidence tables in O(V + F) for meshes of bounded vertex degree (counting sorts;
+/// a vertex of degree d adds O(d log d)).
 /// \throws InvalidMeshError for indices out of range, faces repeating a vertex, non-finite
 ///         coordinates (see check_mesh).
 template <TriangleMesh M>
@@ -57,44 +108,32 @@ MeshAdjacency build_adjacency(const M& mesh) {
   A.num_vertices = nv;
   A.num_faces = nf;
 
-  // One key per half-edge: (min, max) packed in 64 bits, plus the (face, corner) it came from.
-  struct HalfEdge {
-    std::uint64_t key;
-    Index slot;  // 3 * f + k
-  };
-  std::vector<HalfEdge> he(static_cast<std::size_t>(nf) * 3);
-  for (Index f = 0; f < nf; ++f) {
-    const auto t = face(mesh, f);
-    for (int k = 0; k < 3; ++k) {
-      const auto a = static_cast<std::uint32_t>(std::min(t[k], t[(k + 1) % 3]));
-      const auto b = static_cast<std::uint32_t>(std::max(t[k], t[(k + 1) % 3]));
-      he[3 * static_cast<std::size_t>(f) + k] = {(std::uint64_t(a) << 32) | b, 3 * f + k};
-    }
-  }
-  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return x.key < y.key || (x.key == y.key && x.slot < y.slot);
-  });
-
+  // Face sides in (smaller vertex, larger vertex, slot) order: equal (a, b) runs are one edge,
+  // numbered in that order, so edges come out sorted lexicographically.
+  std::vector<Index> row;
+  std::vector<detail::FaceSide> sides;
+  detail::sorted_face_sides(mesh, nv, row, sides);
   A.face_edges.resize(nf, 3);
-  std::vector<std::uint64_t> keys;
-  keys.reserve(he.size() / 2 + 1);
-  A.edge_face_offsets.reserve(he.size() / 2 + 2);
-  A.edge_faces.reserve(he.size());
-  for (std::size_t i = 0; i < he.size(); ++i) {
-    if (i == 0 || he[i].key != he[i - 1].key) {
-      keys.push_back(he[i].key);
-      A.edge_face_offsets.push_back(static_cast<Index>(A.edge_faces.size()));
+  std::vector<std::array<Index, 2>> ends;
+  ends.reserve(sides.size() / 2 + 1);
+  A.edge_face_offsets.reserve(sides.size() / 2 + 2);
+  A.edge_faces.reserve(sides.size());
+  for (Index a = 0; a < nv; ++a)
+    for (Index i = row[a]; i < row[a + 1]; ++i) {
+      const detail::FaceSide& s = sides[static_cast<std::size_t>(i)];
+      if (i == row[a] || s.upper != sides[static_cast<std::size_t>(i) - 1].upper) {
+        ends.push_back({a, s.upper});
+        A.edge_face_offsets.push_back(static_cast<Index>(A.edge_faces.size()));
+      }
+      A.face_edges(s.slot / 3, s.slot % 3) = static_cast<Index>(ends.size() - 1);
+      A.edge_faces.push_back(s.slot / 3);
     }
-    const Index e = static_cast<Index>(keys.size() - 1);
-    A.face_edges(he[i].slot / 3, he[i].slot % 3) = e;
-    A.edge_faces.push_back(he[i].slot / 3);
-  }
   A.edge_face_offsets.push_back(static_cast<Index>(A.edge_faces.size()));
-  const Index ne = static_cast<Index>(keys.size());
+  const Index ne = static_cast<Index>(ends.size());
   A.edges.resize(ne, 2);
   for (Index e = 0; e < ne; ++e) {
-    A.edges(e, 0) = static_cast<Index>(keys[e] >> 32);
-    A.edges(e, 1) = static_cast<Index>(keys[e] & 0xffffffffu);
+    A.edges(e, 0) = ends[static_cast<std::size_t>(e)][0];
+    A.edges(e, 1) = ends[static_cast<std::size_t>(e)][1];
   }
 
   // Vertex-vertex: each edge appears at both ends; edges are sorted by (a, b), so filling in
