@@ -105,8 +105,9 @@ inline double fmm_triangle_update(double ta, double tb, double b, double a, doub
 
 /// Fast-marching geodesics; models `GeodesicBackend`. First-order accurate surface distances.
 ///
-/// Preparation: O(F log F) for the adjacency plus the unfoldings of obtuse corners; memory about
-/// 240 bytes per face. Each query: O(N log N); a `Workspace` holds 17 bytes per vertex.
+/// Preparation: O(V + F) for the adjacency (counting sorts) plus the unfoldings of obtuse
+/// corners; memory about 240 bytes per face. Each query: O(N log N); a `Workspace` holds 17
+/// bytes per vertex.
 class FastMarchingGeodesics {
  public:
   using Options = FastMarchingOptions;
