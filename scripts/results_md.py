@@ -137,7 +137,7 @@ def main():
       f"{datetime.datetime.utcnow().strftime('%Y-%m-%d %H:%M UTC')} ({a.nproc} cores); "
       f"total wall time {fmt(times.get('total'), 0)} s. Every number below is read from the raw JSON the "
       f"`descry` CLI wrote (`{a.work or 'build/reproduce-data'}/out/`); rerun the command to regenerate this page. "
-      "Wall times are on a machine shared with other builds, so they are upper bounds.\n")
+      "Wall times are upper bounds: nothing else ran heavy work on the machine, but it was not reserved.\n")
     if a.note:
         p(f"Note on this run: {a.note}\n")
     p("## Setup\n")
@@ -312,9 +312,11 @@ def main():
                      " The order of these descriptors CHANGES with the threshold.")
         if sens.get("shvr") and sens.get("amrg"):
             dd = sens["shvr"].get(0, {}).get("auc", 0) - sens["amrg"].get(0, {}).get("auc", 0)
-            sens_txt += (f" The SHvr - aMRG gap shrinks to {dd:+.3f} there, so how 'comparable' the two are depends "
-                         "strongly on what counts as a similar pose: aMRG separates clearly different poses well but "
-                         "ranks the many near-similar pairs of a lenient ground truth worse than SHvr.")
+            d0 = A["shvr"].get(0, {}).get("auc", 0) - A["amrg"].get(0, {}).get("auc", 0) if A.get("shvr") and A.get("amrg") else 0
+            change = ("reverses" if dd * d0 < 0 else "shrinks" if abs(dd) < abs(d0) else "grows")
+            sens_txt += (f" The SHvr - aMRG difference {change} ({d0:+.3f} at {a.gt:g}, {dd:+.3f} at 0.05), so how "
+                         "'comparable' the two are depends on what counts as a similar pose (the curves over the "
+                         "threshold are in the sections below).")
     notes.append(f"Ground truth threshold: d / d_max < {a.gt} with d_max over the whole database. The faint motion "
                  "(lying on the ground) makes d_max large, so this threshold is lenient: a large share of pairs "
                  "within walks counts as similar (see the positives/negatives counts). The exact threshold of the "

@@ -20,7 +20,8 @@ threshold, whether each claim holds:
 3. time filtering helps: AUC(N_t = 9) > AUC(N_t = 0), for each descriptor.
 
 Settings per descriptor are those of scripts/reproduce.sh (listed in DESCRIPTORS below); the
-descriptors are cached in DIR/cache (or --cache), so a rerun only redraws. Needs python3-matplotlib.
+descriptors are cached in DIR/cache (or --cache), so a rerun costs only the pairs; --reuse takes
+the raw outputs of an earlier run from DIR and only redraws. Needs python3-matplotlib.
 """
 import argparse
 import json
@@ -66,6 +67,9 @@ def ensure_matplotlib():
 
 def run_roc(a, name):
     out = os.path.join(a.out, f"{name}.json")
+    if a.reuse and os.path.exists(out):  # --reuse: redraw from an earlier run's raw output
+        with open(out) as f:
+            return json.load(f)
     cmd = [a.cli, "roc", a.db] + DESCRIPTORS[name][1] + [
         "--people", a.people, "--pairs", a.pairs, "--windows", ",".join(map(str, WINDOWS)),
         "--gt-threshold", str(max(a.nu)), "--gt-thresholds", ",".join(map(str, a.nu)), "--gt-distances", ",".join(map(str, a.distances)),
@@ -141,6 +145,43 @@ def verdicts(results, kind, x, margin):
     return cells
 
 
+def summary(results, a):
+    """The claims in words, counted over all thresholds (each statement computed, never typed)."""
+    levels = [(k, x) for k, xs in (("nu", a.nu), ("d", a.distances)) for x in xs]
+    L = ["In short (counted over the " + str(len(levels)) + " thresholds):", ""]
+    for w in WINDOWS:
+        def diff(k, x):
+            s, m = results.get("shvr", {}).get((w, k, x)), results.get("amrg", {}).get((w, k, x))
+            return None if s is None or m is None else m - s
+        d = [(lv, diff(*lv)) for lv in levels if diff(*lv) is not None]
+        if not d:
+            continue
+        above = [level_name(*lv) for lv, v in d if v > a.margin]
+        close = [level_name(*lv) for lv, v in d if abs(v) <= a.margin]
+        below = [level_name(*lv) for lv, v in d if v < -a.margin]
+        L.append(f"- Claim 1 at N_t = {w}: aMRG within {a.margin:g} of SHvr at {len(close)} of {len(d)} "
+                 f"thresholds ({', '.join(close) or 'none'}); above SHvr at {len(above)} "
+                 f"({', '.join(above) or 'none'}); below at {len(below)} ({', '.join(below) or 'none'}).")
+    for w in WINDOWS:
+        def both(k, x):
+            s, m, q = (results.get(n, {}).get((w, k, x)) for n in ("shvr", "amrg", "mds"))
+            return None if None in (s, m, q) else (s > q and m > q)
+        b = [(lv, both(*lv)) for lv in levels if both(*lv) is not None]
+        if b:
+            fails = [level_name(*lv) for lv, v in b if not v]
+            L.append(f"- Claim 2 at N_t = {w}: SHvr and aMRG both above MDS at {len(b) - len(fails)} of {len(b)} "
+                     f"thresholds" + (f" (not at {', '.join(fails)})." if fails else "."))
+    parts = []
+    for n, t in results.items():
+        known = [lv for lv in levels if None not in (t.get((0,) + lv), t.get((9,) + lv))]
+        if known:
+            gains = sum(1 for lv in known if t[(9,) + lv] > t[(0,) + lv])
+            parts.append(f"{DESCRIPTORS[n][0]} at {gains} of {len(known)}")
+    if parts:
+        L.append("- Claim 3: time filtering (N_t = 9 against 0) raises the AUC of " + "; ".join(parts) + ".")
+    return L
+
+
 def markdown(a, results, raw):
     first = next(iter(raw.values()))
     L = [f"Database `{a.db}`, people {a.people} ({first['frames']} frames, {first['pairs']} {a.pairs} pairs,"
@@ -162,6 +203,7 @@ def markdown(a, results, raw):
     for kind, levels in (("nu", a.nu), ("d", a.distances)):
         for x in levels:
             L.append(f"| {level_name(kind, x)} | " + " | ".join(verdicts(results, kind, x, a.margin)) + " |")
+    L += [""] + summary(results, a)
     L += ["", "Seconds per descriptor (extraction + dissimilarities, cached descriptors reused): " +
           ", ".join(f"{DESCRIPTORS[n][0]} {raw[n]['seconds']:.0f}" for n in results) + "."]
     return "\n".join(L) + "\n"
@@ -179,6 +221,8 @@ def main():
     ap.add_argument("--margin", type=float, default=0.02)
     ap.add_argument("--cache", default="", help="descriptor cache folder (default OUT/cache)")
     ap.add_argument("--md", default="", help="write the Markdown section here (default: stdout)")
+    ap.add_argument("--reuse", action="store_true",
+                    help="take each descriptor's raw output from OUT/<name>.json when present (redraw only)")
     a = ap.parse_args()
     ensure_matplotlib()
     a.nu, a.distances = NU, DISTANCES

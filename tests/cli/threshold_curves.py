@@ -7,7 +7,8 @@ and checks that: every descriptor's raw `descry roc` JSON was written with the r
 windows and levels; both plots exist and are PNG files; the Markdown has one AUC row per level and
 N_t and one verdict row per level; each verdict agrees with the AUCs of the raw JSON (claim 1:
 |SHvr - aMRG| <= margin, claim 2: both above MDS, claim 3: how many descriptors gain from N_t = 9).
-Also checks that an unknown descriptor is refused.
+The summary lines agree with the verdicts, --reuse redraws the same page without running the CLI,
+and an unknown descriptor is refused.
 
     tests/cli/threshold_curves.py --cli build/bin/descry
 """
@@ -78,6 +79,20 @@ def checks(cli, db, tmp):
         got = [c.split(" (")[0] for c in cells]
         want = expected_verdicts(raw, kind, x, 0.02)
         check(got == want, f"{name}: verdicts {got}, expected {want}")
+    # The summary counts agree with the verdict rows: claim 2 at N_t = 0 over all levels.
+    yes2 = sum(1 for kind, x, _ in levels if expected_verdicts(raw, kind, x, 0.02)[2] == "yes")
+    claim2 = [ln for ln in lines if ln.startswith("- Claim 2 at N_t = 0:")]
+    check(len(claim2) == 1 and f"above MDS at {yes2} of {len(levels)} thresholds" in claim2[0],
+          f"claim 2 summary {claim2}, expected {yes2} of {len(levels)}")
+    check(sum(ln.startswith("- Claim 1 at N_t = ") for ln in lines) == 2, "claim 1 summary lines")
+    # --reuse redraws from the raw outputs without running the CLI (a missing --cli would fail).
+    md2 = os.path.join(tmp, "curves2.md")
+    p = subprocess.run([sys.executable, SCRIPT, db, "--cli", os.path.join(tmp, "no-such-descry"), "--people", "2-3",
+                        "--out", out, "--descriptors", "shvr,amrg,mds", "--reuse", "--md", md2],
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    check(p.returncode == 0, f"--reuse failed: {p.stderr}")
+    with open(md2) as f:
+        check(f.read().splitlines() == lines, "--reuse wrote a different page")
     p = subprocess.run([sys.executable, SCRIPT, db, "--cli", cli, "--out", out, "--descriptors", "shvr,bogus"],
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     check(p.returncode != 0 and "bogus" in p.stderr, f"unknown descriptor not refused: {p.stderr}")
