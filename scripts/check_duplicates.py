@@ -29,8 +29,6 @@ KNOWN = {
         "unrelated option checks of the same shape",
     ("include/descry/io/write_mesh.hpp", "include/descry/io/write_mesh.hpp"):
         "the OFF and PLY writers' vertex loops (different formats)",
-    ("include/descry/linalg/cotan_laplacian.hpp", "include/descry/mesh/adjacency.hpp"):
-        "edge-table construction specialised for each (the Laplacian keeps half-edge corners)",
     ("examples/cli/cmd_reeb.cpp", "examples/cli/cmd_retrieve.cpp"): "JSON key lists of different outputs",
     ("examples/cli/cmd_histogram.cpp", "examples/cli/cmd_reeb.cpp"): "JSON key lists of different outputs",
     ("examples/cli/cmd_keyframes.cpp", "examples/cli/cmd_query.cpp"): "each subcommand's own argument struct",

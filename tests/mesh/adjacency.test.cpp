@@ -3,11 +3,10 @@
 
 #include <algorithm>
 #include <array>
+#include <descry/mesh/adjacency.hpp>
 #include <map>
 #include <random>
 #include <vector>
-
-#include <descry/mesh/adjacency.hpp>
 
 #include "support/meshes.hpp"
 
@@ -92,7 +91,8 @@ TEST_SUITE("mesh") {
       CHECK(std::vector<Index>(got.begin(), got.end()) == nb);
       for (std::size_t j = 0; j < got.size(); ++j) {
         const Index ej = A.incident_edges(v)[j];
-        CHECK(((A.edges(ej, 0) == v && A.edges(ej, 1) == got[j]) || (A.edges(ej, 1) == v && A.edges(ej, 0) == got[j])));
+        CHECK(((A.edges(ej, 0) == v && A.edges(ej, 1) == got[j]) ||
+               (A.edges(ej, 1) == v && A.edges(ej, 0) == got[j])));
       }
     }
     CHECK(A.neighbors(2 * n + 3).empty());
