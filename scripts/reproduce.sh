@@ -8,7 +8,7 @@
 #   scripts/reproduce.sh            # reduced database (documented in results.md), ~10-15 min on 2 cores
 #   scripts/reproduce.sh --full     # the paper's 14 people x 28 motions x 100 frames, 20 shapes per
 #                                   # class, the unstructured database at 14 x 28 x 25 frames, and the
-#                                   # AUC-against-threshold curves on held-out people 7-13 (~1 h on 2 cores)
+#                                   # AUC-against-threshold curves on held-out people 7-13 (42 min on 2 cores)
 #
 # Options: --smoke (tiny sizes, to test this script), --build DIR (a build folder with bin/descry; configured and built in Release if
 # missing, default build/reproduce), --work DIR (data and raw outputs, default
