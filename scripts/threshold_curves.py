@@ -122,21 +122,29 @@ def level_name(kind, x):
     return f"nu = {x:g}" if kind == "nu" else f"d < {x * 100:g} cm"
 
 
-def verdicts(results, kind, x, margin):
-    """The three claims at one threshold: a list of Markdown cells."""
+def claims(results, kind, x):
+    """The three claims' inputs at one threshold: per window, aMRG - SHvr (claim 1) and
+    (SHvr - MDS, aMRG - MDS) (claim 2), None where a descriptor is missing; and the descriptors
+    with both windows known and those among them that gain from N_t = 9 (claim 3)."""
     def auc(name, w):
         return results.get(name, {}).get((w, kind, x))
-    cells = []
-    for w in WINDOWS:  # claim 1
-        s, m = auc("shvr", w), auc("amrg", w)
-        cells.append("-" if s is None or m is None else
-                     f"{'yes' if abs(s - m) <= margin else 'no'} ({m - s:+.3f})")
-    for w in WINDOWS:  # claim 2
+    c1, c2 = {}, {}
+    for w in WINDOWS:
         s, m, d = auc("shvr", w), auc("amrg", w), auc("mds", w)
-        cells.append("-" if None in (s, m, d) else
-                     f"{'yes' if s > d and m > d else 'no'} ({s - d:+.3f}, {m - d:+.3f})")
-    helped = [n for n in results if None not in (auc(n, 0), auc(n, 9)) and auc(n, 9) > auc(n, 0)]
+        c1[w] = None if s is None or m is None else m - s
+        c2[w] = None if None in (s, m, d) else (s - d, m - d)
     known = [n for n in results if None not in (auc(n, 0), auc(n, 9))]
+    helped = [n for n in known if auc(n, 9) > auc(n, 0)]
+    return c1, c2, known, helped
+
+
+def verdicts(results, kind, x, margin):
+    """The three claims at one threshold: a list of Markdown cells."""
+    c1, c2, known, helped = claims(results, kind, x)
+    cells = ["-" if c1[w] is None else f"{'yes' if abs(c1[w]) <= margin else 'no'} ({c1[w]:+.3f})"
+             for w in WINDOWS]
+    cells += ["-" if c2[w] is None else
+              f"{'yes' if min(c2[w]) > 0 else 'no'} ({c2[w][0]:+.3f}, {c2[w][1]:+.3f})" for w in WINDOWS]
     if not known:
         cells.append("-")
     else:
@@ -148,12 +156,10 @@ def verdicts(results, kind, x, margin):
 def summary(results, a):
     """The claims in words, counted over all thresholds (each statement computed, never typed)."""
     levels = [(k, x) for k, xs in (("nu", a.nu), ("d", a.distances)) for x in xs]
+    per_level = {lv: claims(results, *lv) for lv in levels}
     L = ["In short (counted over the " + str(len(levels)) + " thresholds):", ""]
     for w in WINDOWS:
-        def diff(k, x):
-            s, m = results.get("shvr", {}).get((w, k, x)), results.get("amrg", {}).get((w, k, x))
-            return None if s is None or m is None else m - s
-        d = [(lv, diff(*lv)) for lv in levels if diff(*lv) is not None]
+        d = [(lv, c[0][w]) for lv, c in per_level.items() if c[0][w] is not None]
         if not d:
             continue
         above = [level_name(*lv) for lv, v in d if v > a.margin]
@@ -163,19 +169,16 @@ def summary(results, a):
                  f"thresholds ({', '.join(close) or 'none'}); above SHvr at {len(above)} "
                  f"({', '.join(above) or 'none'}); below at {len(below)} ({', '.join(below) or 'none'}).")
     for w in WINDOWS:
-        def both(k, x):
-            s, m, q = (results.get(n, {}).get((w, k, x)) for n in ("shvr", "amrg", "mds"))
-            return None if None in (s, m, q) else (s > q and m > q)
-        b = [(lv, both(*lv)) for lv in levels if both(*lv) is not None]
+        b = [(lv, min(c[1][w]) > 0) for lv, c in per_level.items() if c[1][w] is not None]
         if b:
             fails = [level_name(*lv) for lv, v in b if not v]
             L.append(f"- Claim 2 at N_t = {w}: SHvr and aMRG both above MDS at {len(b) - len(fails)} of {len(b)} "
                      f"thresholds" + (f" (not at {', '.join(fails)})." if fails else "."))
     parts = []
-    for n, t in results.items():
-        known = [lv for lv in levels if None not in (t.get((0,) + lv), t.get((9,) + lv))]
+    for n in results:
+        known = [lv for lv, c in per_level.items() if n in c[2]]
         if known:
-            gains = sum(1 for lv in known if t[(9,) + lv] > t[(0,) + lv])
+            gains = sum(1 for lv in known if n in per_level[lv][3])
             parts.append(f"{DESCRIPTORS[n][0]} at {gains} of {len(known)}")
     if parts:
         L.append("- Claim 3: time filtering (N_t = 9 against 0) raises the AUC of " + "; ".join(parts) + ".")
