@@ -310,9 +310,10 @@ def main():
         order2 = sorted([d for d in descs if sens[d] and A[d]], key=lambda d: -sens[d].get(0, {}).get("auc", 0))
         sens_txt += (" The order of these descriptors is the same at both thresholds." if order1 == order2 else
                      " The order of these descriptors CHANGES with the threshold.")
-        if sens.get("shvr") and sens.get("amrg"):
+        s0, r0 = auc(A, "shvr", w0), auc(A, "amrg", w0)  # at the main threshold
+        if sens.get("shvr") and sens.get("amrg") and s0 is not None and r0 is not None:
             dd = sens["shvr"].get(0, {}).get("auc", 0) - sens["amrg"].get(0, {}).get("auc", 0)
-            d0 = A["shvr"].get(0, {}).get("auc", 0) - A["amrg"].get(0, {}).get("auc", 0) if A.get("shvr") and A.get("amrg") else 0
+            d0 = s0 - r0
             change = ("reverses" if dd * d0 < 0 else "shrinks" if abs(dd) < abs(d0) else "grows")
             sens_txt += (f" The SHvr - aMRG difference {change} ({d0:+.3f} at {a.gt:g}, {dd:+.3f} at 0.05), so how "
                          "'comparable' the two are depends on what counts as a similar pose (the curves over the "
