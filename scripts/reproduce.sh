@@ -172,11 +172,11 @@ for nt in ${WINDOWS//,/ }; do
   [ ${#args[@]} -gt 0 ] && "$PY" "$ROOT/scripts/plot_curves.py" --kind roc --title "ROC, N_t = $nt" -o "$PLOTS/roc_nt$nt.png" "${args[@]}"
   [ ${#argsu[@]} -gt 0 ] && "$PY" "$ROOT/scripts/plot_curves.py" --kind roc --title "ROC unstructured, N_t = $nt" -o "$PLOTS/roc_unstructured_nt$nt.png" "${argsu[@]}"
 done
-args=()
-for d in $DESCRIPTORS; do [ -s "$OUT/pr_$d.csv" ] && args+=("$OUT/pr_$d.csv=$d"); done
-for k in nu distance; do
+for k in nu distance; do   # the full run's threshold curves (threshold_curves.py drew them)
   [ -s "$OUT/thresholds/auc_$k.png" ] && cp "$OUT/thresholds/auc_$k.png" "$PLOTS/auc_${k}_full.png"
 done
+args=()
+for d in $DESCRIPTORS; do [ -s "$OUT/pr_$d.csv" ] && args+=("$OUT/pr_$d.csv=$d"); done
 [ ${#args[@]} -gt 0 ] && "$PY" "$ROOT/scripts/plot_curves.py" --kind pr --title "Precision-recall, shapes benchmark" -o "$PLOTS/pr.png" "${args[@]}"
 echo "total $(echo "$(now) - $T0" | bc)" >> "$TIMES"
 
